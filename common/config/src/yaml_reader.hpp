@@ -1,0 +1,58 @@
+#pragma once
+// Private helpers of ilm_config (not installed, not included by other targets): strict, typed
+// access to a YAML map that turns every problem into a ConfigError naming the file and the key.
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "ilm/config/config_error.hpp"
+
+namespace ilm::config_detail {
+
+/// Reads and parses `path`. A missing, unreadable or malformed file throws a ConfigError naming the
+/// file (and the line and column of a YAML syntax error). An empty file gives a null node.
+YAML::Node load_yaml_file(const std::string& path);
+
+/// " (line L, column C)" for a node that came from the parser, empty otherwise (1-based).
+std::string location(const YAML::Node& node);
+
+/// A YAML map of one file, at the dotted key path `path` ("" for the top level of the file).
+/// A null node (empty file, `key:` with no value) reads as an empty map.
+class YamlMap {
+ public:
+  /// Throws unless `node` is a map or null.
+  YamlMap(const YAML::Node& node, std::string file, std::string path);
+
+  const std::string& file() const { return file_; }
+  /// The dotted path of `key` inside this map, as used in error messages.
+  std::string key_path(const std::string& key) const;
+
+  /// Throws for the first key that is not in `known`, that is not a plain scalar, or that repeats.
+  void reject_unknown_keys(const std::vector<std::string>& known) const;
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  /// The value of `key`; call has() first.
+  YAML::Node value(const std::string& key) const { return node_[key]; }
+
+  /// Throws ConfigError(file, key_path(key), reason + where `key`'s value is).
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
+
+  /// Typed reads of a present key. Each throws, naming the key, when the value has another type.
+  double number(const std::string& key) const;      ///< a finite, unquoted number
+  long long integer(const std::string& key) const;  ///< a base-10 integer
+  bool boolean(const std::string& key) const;       ///< true/false (also yes/no, on/off)
+  std::string text(const std::string& key) const;   ///< a non-empty scalar
+  YamlMap map(const std::string& key) const;        ///< a nested map (or null)
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+};
+
+/// "a map", "a list", "a number '3'": what a node is, for "expected X, got Y" messages.
+std::string describe(const YAML::Node& node);
+
+}  // namespace ilm::config_detail

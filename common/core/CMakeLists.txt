@@ -1,0 +1,7 @@
+# ilm_core: the algorithm library. Eigen only: no DDS, no YAML, no logging, no exceptions on the
+# hot path. If a header here ever includes anything else, the layering is broken.
+file(GLOB ILM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(ilm_core STATIC ${ILM_CORE_SOURCES})
+target_include_directories(ilm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ilm_core PUBLIC Eigen3::Eigen PRIVATE ilm_warnings)
+set_target_properties(ilm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

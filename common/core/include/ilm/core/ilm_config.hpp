@@ -1,0 +1,54 @@
+#pragma once
+// Configuration of the iterative solvers (ILM and the ICP baseline). Defaults follow the paper;
+// every field is a key of config/localizer/*.yaml (parsed in common/config, not here).
+
+#include <cstdint>
+
+#include "ilm/core/assignment.hpp"
+#include "ilm/core/pose_estimation.hpp"
+
+namespace ilm {
+
+/// How observations are associated with map landmarks (paper, "Data Association").
+enum class MatchingMode {
+  Separate,   ///< one assignment per landmark type: an L only matches an L
+  Identical,  ///< one assignment over all landmarks, types ignored (robust to misclassification)
+  Both,       ///< run both and keep the one with the lower error (the paper's choice)
+};
+
+/// How each iteration associates points: ILM's optimal one-to-one assignment, or ICP's nearest
+/// neighbour (several observations may take the same landmark; paper, "Iterative Closest Point").
+enum class Association { OptimalAssignment, NearestNeighbour };
+
+/// Outlier dropping (paper, "Outlier Dropping"): when the mean matching error exceeds
+/// `mean_error_threshold` and more than `min_landmarks_exclusive` landmarks are seen, RANSAC over
+/// 3-pair subsets finds the inliers and the pose is re-estimated from them.
+struct OutlierConfig {
+  bool enabled = true;
+  double mean_error_threshold = 0.5;  ///< [m]
+  int min_landmarks_exclusive = 5;    ///< RANSAC needs more than this many matches
+  double inlier_threshold = 0.75;     ///< [m] residual under which a pair supports a hypothesis
+  int ransac_iterations = 60;         ///< random 3-subsets tried (all subsets when fewer exist)
+  std::uint32_t seed = 1;             ///< fixed seed: a frame always gives the same answer
+};
+
+struct IlmConfig {
+  Association association = Association::OptimalAssignment;
+  MatchingMode matching = MatchingMode::Both;
+  AssignmentMethod assignment = AssignmentMethod::JonkerVolgenantCrouse;
+  PoseEstimator estimator = PoseEstimator::Kabsch;
+  int max_iterations = 4;             ///< 1 = a single match-and-estimate step (paper's "iteration 1")
+  double convergence_epsilon = 1e-9;  ///< [m, rad] pose change below which iteration stops
+  double max_match_distance = 0.0;    ///< [m] gating distance; 0 = every observation is matched
+  /// [m] cost charged per unmatched observation when comparing separate and identical matching,
+  /// so that matching fewer observations is not mistaken for a better fit (the gate when gating is on).
+  double unmatched_cost = 1.0;
+  int min_landmarks = 3;              ///< fewer matched observations give TooFewLandmarks
+  int max_observations = 64;          ///< larger frames give TooManyLandmarks (no allocation per frame)
+  double duplicate_radius = 0.05;     ///< [m] same-type detections closer than this are one detection
+  double max_mean_error = 1.0;        ///< [m] a final mean error above this gives HighError
+  double min_sigma = 0.2;             ///< [m] floor of the residual sigma used for the covariance
+  OutlierConfig outliers;
+};
+
+}  // namespace ilm

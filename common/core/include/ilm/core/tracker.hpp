@@ -1,0 +1,70 @@
+#pragma once
+// Frame-to-frame localization as the paper's framework runs it (paper, "Localization Framework"):
+// global localization from the start hypotheses, then ILM with the previous pose as the guess.
+// A frame whose estimate is implausible (an error status, or a jump the robot cannot have made
+// since the last accepted frame) is rejected; after `lost_after_rejections` rejections in a row the
+// tracker is Lost and relocalizes over the whole field. Taking every estimate as the next prior
+// loses the robot for good after a few bad frames (DESIGN.md, measured with a reference ILM).
+
+#include <optional>
+#include <vector>
+
+#include "ilm/core/global_localizer.hpp"
+
+namespace ilm {
+
+struct TrackerConfig {
+  int lost_after_rejections = 8;     ///< consecutive rejected frames before the robot counts as lost
+  double max_speed = 2.0;            ///< [m/s] faster apparent motion is a wrong estimate
+  double max_turn_rate = 6.0;        ///< [rad/s]
+  double jump_margin = 0.6;          ///< [m] allowance on top of max_speed * dt (estimate noise)
+  double heading_margin = 0.5;       ///< [rad]
+  bool relocalize_anywhere = true;   ///< when lost, search the whole field (else the start poses)
+  GlobalConfig global;
+};
+
+enum class TrackState { Initializing, Tracking, Lost };
+std::string_view to_string(TrackState state);
+
+struct TrackUpdate {
+  SolveResult result;           ///< what the frame gave (status Ok only when accepted)
+  TrackState state = TrackState::Initializing;  ///< after this frame
+  bool accepted = false;        ///< the frame's pose became the tracker's pose
+  bool relocalized = false;     ///< the pose came from global localization
+  bool implausible_jump = false;
+  std::vector<Candidate> candidates;  ///< global localization candidates (Ambiguous)
+};
+
+class Tracker {
+ public:
+  Tracker(const FieldMap& map, const IlmConfig& solver_config, const TrackerConfig& config);
+
+  /// Skips global localization: the robot is known to be at `pose`.
+  void set_pose(const Pose2& pose, double t);
+  /// Localizes the frame observed at time t [s]. The guess is the last accepted pose, or `prior`
+  /// when given (a fused state that already includes the motion since then, paper "Filtering").
+  const TrackUpdate& update(double t, const std::vector<Observation>& observations,
+                            const Pose2* prior = nullptr);
+
+  TrackState state() const { return state_; }
+  /// The last accepted pose (nullopt before the first).
+  std::optional<Pose2> pose() const { return has_pose_ ? std::optional<Pose2>(pose_) : std::nullopt; }
+
+ private:
+  void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
+  void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
+  bool plausible(const Pose2& estimate, const Pose2& reference, double dt) const;
+  void accept(double t);
+
+  IterativeSolver solver_;
+  GlobalLocalizer global_;
+  TrackerConfig config_;
+  TrackState state_ = TrackState::Initializing;
+  bool has_pose_ = false;
+  Pose2 pose_;
+  double pose_time_ = 0.0;
+  int rejections_ = 0;
+  TrackUpdate update_;
+};
+
+}  // namespace ilm

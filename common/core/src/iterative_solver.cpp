@@ -1,0 +1,288 @@
+#include "ilm/core/iterative_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "association.hpp"
+#include "ransac.hpp"
+
+namespace ilm {
+namespace {
+
+/// Outcome of one run of Algorithm 1 with one matching mode.
+struct Run {
+  SolveStatus status = SolveStatus::TooFewLandmarks;
+  Pose2 pose;
+  int iterations = 0;
+  double score = std::numeric_limits<double>::infinity();  ///< [m] mean cost, unmatched charged
+};
+
+SolveStatus status_of(PoseFitStatus fit) {
+  switch (fit) {
+    case PoseFitStatus::Ok: return SolveStatus::Ok;
+    case PoseFitStatus::TooFewPoints: return SolveStatus::TooFewLandmarks;
+    case PoseFitStatus::Degenerate: return SolveStatus::DegenerateGeometry;
+    case PoseFitStatus::InvalidInput: return SolveStatus::InvalidInput;
+  }
+  return SolveStatus::InvalidInput;
+}
+
+}  // namespace
+
+struct IterativeSolver::Impl {
+  Impl(const FieldMap& field_map, const IlmConfig& cfg)
+      : map(field_map), config(cfg), associator(field_map, cfg.max_observations) {
+    const auto capacity = static_cast<std::size_t>(std::max(cfg.max_observations, 1));
+    frame.resize(capacity);
+    frame_source.resize(capacity);
+    types.resize(capacity);
+    p_world_guess.resize(capacity);
+    landmark_of.resize(capacity);
+    previous_landmark_of.resize(capacity);
+    kept_landmark_of.resize(capacity);
+    pair_body.resize(capacity);
+    pair_world.resize(capacity);
+    pair_weight.resize(capacity);
+    pair_observation.resize(capacity);
+    inlier.resize(capacity);
+  }
+
+  SolveStatus prepare_frame(const Observation* observations, int count, int& merged);
+  Run run(MatchingMode mode, const Pose2& guess);
+  void associate(const Pose2& pose, MatchingMode mode, double gate);
+  int gather_pairs(const int* matched);
+  double score(const Pose2& pose, const int* matched);
+  bool drop_outliers(Pose2& pose, MatchingMode mode);
+  void finish(const Pose2& pose, SolveResult& out);
+
+  FieldMap map;
+  IlmConfig config;
+  detail::Associator associator;
+  detail::Ransac ransac;
+  int frame_size = 0;
+  // Per-frame scratch, sized once for config.max_observations (no allocation per frame).
+  std::vector<Observation> frame;  // deduplicated observations
+  std::vector<int> frame_source;   // their index in the caller's array
+  std::vector<LandmarkType> types;
+  std::vector<Eigen::Vector2d> p_world_guess;
+  std::vector<int> landmark_of, previous_landmark_of, kept_landmark_of;
+  std::vector<Eigen::Vector2d> pair_body, pair_world;
+  std::vector<double> pair_weight;
+  std::vector<int> pair_observation;
+  std::vector<char> inlier;
+};
+
+SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations, int count, int& merged) {
+  merged = 0;
+  frame_size = 0;
+  if (count < 0 || (count > 0 && observations == nullptr)) return SolveStatus::InvalidInput;
+  if (count > config.max_observations) return SolveStatus::TooManyLandmarks;
+  for (int i = 0; i < count; ++i) {
+    const Observation& o = observations[i];
+    if (!is_valid(o.type) || !o.p_body.allFinite() || !std::isfinite(o.confidence) || o.confidence < 0.0)
+      return SolveStatus::InvalidInput;
+  }
+  // A detector may report one landmark twice (no NMS, or two cameras): fold same-type detections
+  // closer than duplicate_radius into the more confident one, or the one-to-one matching would
+  // force the copy onto a wrong landmark.
+  const double radius_sq = config.duplicate_radius * config.duplicate_radius;
+  for (int i = 0; i < count; ++i) {
+    const Observation& o = observations[i];
+    int duplicate_of = -1;
+    for (int k = 0; k < frame_size && duplicate_of < 0; ++k)
+      if (frame[k].type == o.type && (frame[k].p_body - o.p_body).squaredNorm() < radius_sq) duplicate_of = k;
+    if (duplicate_of >= 0) {
+      ++merged;
+      if (o.confidence > frame[duplicate_of].confidence) frame[duplicate_of] = o, frame_source[duplicate_of] = i;
+      continue;
+    }
+    frame[frame_size] = o;
+    frame_source[frame_size] = i;
+    types[frame_size] = o.type;
+    ++frame_size;
+  }
+  associator.set_frame_types(types.data(), frame_size);
+  return frame_size < std::max(config.min_landmarks, 2) ? SolveStatus::TooFewLandmarks : SolveStatus::Ok;
+}
+
+void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, double gate) {
+  for (int i = 0; i < frame_size; ++i) p_world_guess[i] = pose.transform(frame[i].p_body);
+  associator.associate(p_world_guess.data(), frame_size, config.association, mode, config.assignment, gate,
+                       landmark_of.data());
+}
+
+int IterativeSolver::Impl::gather_pairs(const int* matched) {
+  int n = 0;
+  const auto& landmarks = map.landmarks();
+  for (int i = 0; i < frame_size; ++i) {
+    if (matched[i] < 0) continue;
+    pair_body[n] = frame[i].p_body;
+    pair_world[n] = landmarks[matched[i]].p_world;
+    pair_weight[n] = frame[i].confidence;
+    pair_observation[n] = i;
+    ++n;
+  }
+  return n;
+}
+
+double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
+  const double unmatched = config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
+  double sum = 0.0;
+  for (int i = 0; i < frame_size; ++i)
+    sum += matched[i] < 0 ? unmatched : (pose.transform(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
+  return frame_size > 0 ? sum / frame_size : std::numeric_limits<double>::infinity();
+}
+
+// Algorithm 1: match at the current guess, estimate, repeat until the pose (equivalently the
+// matching) stops changing or max_iterations match-and-estimate steps were made.
+Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
+  Run result;
+  result.pose = guess;
+  for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
+    associate(result.pose, mode, config.max_match_distance);
+    // The same matching as last time would give the same estimate: converged.
+    if (iteration > 1 && std::equal(landmark_of.begin(), landmark_of.begin() + frame_size,
+                                    previous_landmark_of.begin()))
+      break;
+    const int pairs = gather_pairs(landmark_of.data());
+    const PoseFit fit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(),
+                                      pairs);
+    if (fit.status != PoseFitStatus::Ok) {
+      result.status = status_of(fit.status);
+      return result;
+    }
+    const bool converged = position_distance(fit.pose, result.pose) < config.convergence_epsilon &&
+                           heading_distance(fit.pose, result.pose) < config.convergence_epsilon;
+    result.pose = fit.pose;
+    result.iterations = iteration;
+    std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin());
+    if (converged) break;
+  }
+  // previous_landmark_of holds the matching the final pose was estimated from.
+  std::copy(previous_landmark_of.begin(), previous_landmark_of.begin() + frame_size, landmark_of.begin());
+  result.status = result.iterations > 0 ? SolveStatus::Ok : SolveStatus::TooFewLandmarks;
+  result.score = score(result.pose, landmark_of.data());
+  return result;
+}
+
+// Paper, "Outlier Dropping": RANSAC over 3-pair subsets keeps the largest consistent set; the pose
+// is re-estimated from it, then every observation gets one more association from that pose, gated
+// at the inlier threshold, so an observation that was mismatched (not a false detection) comes back.
+bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode) {
+  const OutlierConfig& oc = config.outliers;
+  const int pairs = gather_pairs(kept_landmark_of.data());
+  if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
+  double mean_error = 0.0;
+  for (int k = 0; k < pairs; ++k) mean_error += (pose.transform(pair_body[k]) - pair_world[k]).norm();
+  if (mean_error / pairs <= oc.mean_error_threshold) return false;
+
+  const int inliers = ransac.find_inliers(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, oc,
+                                          inlier.data());
+  if (inliers < 3 || inliers == pairs) return false;
+  for (int k = 0; k < pairs; ++k)
+    if (!inlier[k]) kept_landmark_of[pair_observation[k]] = -1;
+  const int inlier_pairs = gather_pairs(kept_landmark_of.data());
+  const PoseFit inlier_fit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(),
+                                           pair_weight.data(), inlier_pairs);
+  if (inlier_fit.status != PoseFitStatus::Ok) return false;
+  pose = inlier_fit.pose;
+
+  const double gate = config.max_match_distance > 0.0 ? std::min(config.max_match_distance, oc.inlier_threshold)
+                                                      : oc.inlier_threshold;
+  associate(pose, mode, gate);
+  const int rematched = gather_pairs(landmark_of.data());
+  if (rematched >= inlier_pairs) {
+    const PoseFit refit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(),
+                                        rematched);
+    if (refit.status == PoseFitStatus::Ok) {
+      pose = refit.pose;
+      std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, kept_landmark_of.begin());
+    }
+  }
+  return true;
+}
+
+void IterativeSolver::Impl::finish(const Pose2& pose, SolveResult& out) {
+  const int pairs = gather_pairs(kept_landmark_of.data());
+  double sum = 0.0;
+  for (int k = 0; k < pairs; ++k) {
+    const double residual = (pose.transform(pair_body[k]) - pair_world[k]).norm();
+    sum += residual;
+    out.matches.push_back({frame_source[pair_observation[k]], kept_landmark_of[pair_observation[k]], residual});
+  }
+  std::sort(out.matches.begin(), out.matches.end(),
+            [](const Match& a, const Match& b) { return a.observation < b.observation; });
+  out.pose = pose;
+  out.inliers = pairs;
+  out.mean_error = pairs > 0 ? sum / pairs : 0.0;
+  out.covariance = fit_covariance(pose, pair_body.data(), pair_world.data(), pair_weight.data(), pairs,
+                                  config.min_sigma);
+  if (pairs < std::max(config.min_landmarks, 2))
+    out.status = SolveStatus::TooFewLandmarks;
+  else if (out.mean_error > config.max_mean_error)
+    out.status = SolveStatus::HighError;
+  else
+    out.status = SolveStatus::Ok;
+}
+
+IterativeSolver::IterativeSolver(const FieldMap& map, const IlmConfig& config)
+    : impl_(std::make_unique<Impl>(map, config)) {}
+IterativeSolver::~IterativeSolver() = default;
+IterativeSolver::IterativeSolver(IterativeSolver&&) noexcept = default;
+IterativeSolver& IterativeSolver::operator=(IterativeSolver&&) noexcept = default;
+
+const IlmConfig& IterativeSolver::config() const { return impl_->config; }
+const FieldMap& IterativeSolver::map() const { return impl_->map; }
+
+void IterativeSolver::solve(const Observation* observations, int count, const Pose2& guess, SolveResult& out) {
+  Impl& s = *impl_;
+  out.matches.clear();
+  out.pose = guess;
+  out.covariance = Eigen::Matrix3d::Identity() * 1e6;
+  out.iterations = 0;
+  out.inliers = 0;
+  out.mean_error = 0.0;
+  out.outliers_dropped = false;
+  out.matching_used = s.config.matching == MatchingMode::Identical ? MatchingMode::Identical : MatchingMode::Separate;
+  if (!guess.is_finite()) {
+    out.status = SolveStatus::InvalidInput;
+    out.duplicates_merged = 0;
+    return;
+  }
+  out.status = s.prepare_frame(observations, count, out.duplicates_merged);
+  if (out.status != SolveStatus::Ok) return;
+
+  // Paper, "Data Association": match per type and ignoring types, keep the lower error.
+  Run kept;
+  if (s.config.matching != MatchingMode::Identical) {
+    kept = s.run(MatchingMode::Separate, guess);
+    std::swap(s.landmark_of, s.kept_landmark_of);
+  }
+  if (s.config.matching != MatchingMode::Separate) {
+    const Run identical = s.run(MatchingMode::Identical, guess);
+    const bool better = identical.status == SolveStatus::Ok &&
+                        (kept.status != SolveStatus::Ok || identical.score < kept.score - 1e-12);
+    if (better || s.config.matching == MatchingMode::Identical) {
+      kept = identical;
+      out.matching_used = MatchingMode::Identical;
+      std::swap(s.landmark_of, s.kept_landmark_of);
+    }
+  }
+  out.iterations = kept.iterations;
+  if (kept.status != SolveStatus::Ok) {
+    out.status = kept.status;
+    return;
+  }
+  Pose2 pose = kept.pose;
+  out.outliers_dropped = s.drop_outliers(pose, out.matching_used);
+  s.finish(pose, out);
+}
+
+SolveResult IterativeSolver::solve(const std::vector<Observation>& observations, const Pose2& guess) {
+  SolveResult result;
+  result.matches.reserve(observations.size());
+  solve(observations.data(), static_cast<int>(observations.size()), guess, result);
+  return result;
+}
+
+}  // namespace ilm

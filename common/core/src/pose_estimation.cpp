@@ -1,0 +1,149 @@
+#include "ilm/core/pose_estimation.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+namespace ilm {
+namespace {
+
+// Relative size under which the cross-covariance is treated as zero (all body points coincide).
+constexpr double kDegenerateTolerance = 1e-12;
+
+double weight_at(const double* weights, int i) { return weights ? weights[i] : 1.0; }
+
+/// Checks the inputs and counts the pairs that carry weight.
+PoseFitStatus check_inputs(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                           int count, int& weighted_pairs) {
+  weighted_pairs = 0;
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    if (!p_body[i].allFinite() || !p_world[i].allFinite() || !std::isfinite(w) || w < 0.0)
+      return PoseFitStatus::InvalidInput;
+    weighted_pairs += w > 0.0 ? 1 : 0;
+  }
+  return weighted_pairs < 2 ? PoseFitStatus::TooFewPoints : PoseFitStatus::Ok;
+}
+
+}  // namespace
+
+PoseFit estimate_pose(PoseEstimator method, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                      const double* weights, int count) {
+  return method == PoseEstimator::Dlt ? estimate_pose_dlt(p_body, p_world, weights, count)
+                                      : estimate_pose_kabsch(p_body, p_world, weights, count);
+}
+
+// Kabsch in 2D: with centred points a_i = p_body_i - mean_b, b_i = p_world_i - mean_w the optimal
+// rotation maximizes sum w_i b_i . R a_i, which gives theta = atan2(sum w a x b, sum w a . b).
+PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                             int count) {
+  int weighted_pairs = 0;
+  const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
+  if (input != PoseFitStatus::Ok) return {input, {}};
+
+  double w_sum = 0.0;
+  Eigen::Vector2d mean_body = Eigen::Vector2d::Zero(), mean_world = Eigen::Vector2d::Zero();
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    w_sum += w;
+    mean_body += w * p_body[i];
+    mean_world += w * p_world[i];
+  }
+  mean_body /= w_sum;
+  mean_world /= w_sum;
+
+  double dot = 0.0, cross = 0.0, spread = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    const Eigen::Vector2d a = p_body[i] - mean_body, b = p_world[i] - mean_world;
+    dot += w * a.dot(b);
+    cross += w * (a.x() * b.y() - a.y() * b.x());
+    spread += w * a.squaredNorm();
+  }
+  if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) || std::hypot(dot, cross) == 0.0)
+    return {PoseFitStatus::Degenerate, {}};
+
+  Pose2 pose;
+  pose.theta = std::atan2(cross, dot);
+  const Eigen::Vector2d t = mean_world - pose.rotation() * mean_body;
+  pose.x = t.x();
+  pose.y = t.y();
+  return {PoseFitStatus::Ok, pose};
+}
+
+// DLT: p_world = [a -b; b a] p_body + t is linear in z = (a, b, t_x, t_y). Each pair adds two rows
+//   [px -py 1 0] z = qx,   [py px 0 1] z = qy
+// and the weighted normal equations (4 x 4) are solved directly; theta = atan2(b, a). Unlike Kabsch
+// it does not constrain a^2 + b^2 = 1, so under noise its translation differs slightly.
+PoseFit estimate_pose_dlt(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                          int count) {
+  int weighted_pairs = 0;
+  const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
+  if (input != PoseFitStatus::Ok) return {input, {}};
+
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    const Eigen::Vector4d row_x(p_body[i].x(), -p_body[i].y(), 1.0, 0.0);
+    const Eigen::Vector4d row_y(p_body[i].y(), p_body[i].x(), 0.0, 1.0);
+    normal.noalias() += w * (row_x * row_x.transpose() + row_y * row_y.transpose());
+    rhs.noalias() += w * (row_x * p_world[i].x() + row_y * p_world[i].y());
+  }
+  const Eigen::LDLT<Eigen::Matrix4d> ldlt(normal);
+  // All body points coinciding makes the normal matrix singular: (a, b) is then undetermined.
+  const double pivot_scale = normal.diagonal().cwiseAbs().maxCoeff();
+  if (ldlt.info() != Eigen::Success || ldlt.vectorD().cwiseAbs().minCoeff() <= kDegenerateTolerance * pivot_scale)
+    return {PoseFitStatus::Degenerate, {}};
+  const Eigen::Vector4d z = ldlt.solve(rhs);
+  if (!z.allFinite() || std::hypot(z(0), z(1)) == 0.0) return {PoseFitStatus::Degenerate, {}};
+  return {PoseFitStatus::Ok, {z(2), z(3), std::atan2(z(1), z(0))}};
+}
+
+PoseFit translation_only_fit(double theta, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                             const double* weights, int count) {
+  if (!std::isfinite(theta)) return {PoseFitStatus::InvalidInput, {}};
+  Pose2 pose{0.0, 0.0, wrap_angle(theta)};
+  const Eigen::Matrix2d r = pose.rotation();
+  double w_sum = 0.0;
+  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    if (!p_body[i].allFinite() || !p_world[i].allFinite() || !std::isfinite(w) || w < 0.0)
+      return {PoseFitStatus::InvalidInput, {}};
+    w_sum += w;
+    t += w * (p_world[i] - r * p_body[i]);
+  }
+  if (w_sum <= 0.0) return {PoseFitStatus::TooFewPoints, {}};
+  pose.x = t.x() / w_sum;
+  pose.y = t.y() / w_sum;
+  return {PoseFitStatus::Ok, pose};
+}
+
+Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                               const double* weights, int count, double min_sigma) {
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  double weighted_sq_residual = 0.0, w_sum = 0.0;
+  const Eigen::Matrix2d r = pose.rotation();
+  Eigen::Matrix2d dr;  // dR/dtheta
+  dr << r(0, 1), -r(0, 0), r(0, 0), r(0, 1);
+  for (int i = 0; i < count; ++i) {
+    const double w = weight_at(weights, i);
+    Eigen::Matrix<double, 2, 3> jacobian;
+    jacobian.leftCols<2>().setIdentity();
+    jacobian.col(2) = dr * p_body[i];
+    information.noalias() += w * jacobian.transpose() * jacobian;
+    weighted_sq_residual += w * (pose.transform(p_body[i]) - p_world[i]).squaredNorm();
+    w_sum += w;
+  }
+  const int dof = 2 * count - 3;
+  // Normalized weights: sigma^2 estimates the variance of a unit-weight coordinate.
+  double sigma_sq = dof > 0 && w_sum > 0.0 ? weighted_sq_residual / dof : 0.0;
+  sigma_sq = std::max(sigma_sq, min_sigma * min_sigma);
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(information);
+  if (!lu.isInvertible()) return Eigen::Matrix3d::Identity() * 1e6;  // unobservable: say so with a huge variance
+  return sigma_sq * lu.inverse();
+}
+
+}  // namespace ilm

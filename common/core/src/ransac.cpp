@@ -1,0 +1,76 @@
+#include "ransac.hpp"
+
+#include "ilm/core/pose_estimation.hpp"
+
+namespace ilm::detail {
+namespace {
+
+/// xorshift32: tiny, allocation-free and deterministic across platforms (std distributions are not).
+std::uint32_t next_random(std::uint32_t& state) {
+  state ^= state << 13;
+  state ^= state >> 17;
+  state ^= state << 5;
+  return state;
+}
+
+long long triple_count(int n) { return static_cast<long long>(n) * (n - 1) * (n - 2) / 6; }
+
+}  // namespace
+
+int Ransac::score_triple(int a, int b, int c, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                         const double* weights, int count, double threshold, double& residual_sum) const {
+  const Eigen::Vector2d body[3] = {p_body[a], p_body[b], p_body[c]};
+  const Eigen::Vector2d world[3] = {p_world[a], p_world[b], p_world[c]};
+  const double w[3] = {weights[a], weights[b], weights[c]};
+  const PoseFit fit = estimate_pose_kabsch(body, world, w, 3);
+  residual_sum = 0.0;
+  if (fit.status != PoseFitStatus::Ok) return 0;
+  last_pose_ = fit.pose;
+  int inliers = 0;
+  for (int i = 0; i < count; ++i) {
+    const double r = (fit.pose.transform(p_body[i]) - p_world[i]).norm();
+    if (r < threshold) ++inliers, residual_sum += r;
+  }
+  return inliers;
+}
+
+int Ransac::find_inliers(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                         int count, const OutlierConfig& config, char* inlier) {
+  if (count < 3) return 0;
+  int best_inliers = 0;
+  double best_residual = 0.0;
+  Pose2 best_pose;
+  auto consider = [&](int a, int b, int c) {
+    double residual = 0.0;
+    const int n = score_triple(a, b, c, p_body, p_world, weights, count, config.inlier_threshold, residual);
+    if (n > best_inliers || (n == best_inliers && n > 0 && residual < best_residual)) {
+      best_inliers = n, best_residual = residual, best_pose = last_pose_;
+    }
+  };
+  if (triple_count(count) <= config.ransac_iterations) {
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b)
+        for (int c = b + 1; c < count; ++c) consider(a, b, c);
+  } else {
+    std::uint32_t state = config.seed == 0 ? 0x9E3779B9u : config.seed;
+    const auto n = static_cast<std::uint32_t>(count);
+    for (int k = 0; k < config.ransac_iterations; ++k) {
+      const int a = static_cast<int>(next_random(state) % n);
+      int b = static_cast<int>(next_random(state) % (n - 1));
+      int c = static_cast<int>(next_random(state) % (n - 2));
+      // Map (b, c) onto distinct indices different from a: a standard way to draw without repeats.
+      if (b >= a) ++b;
+      const int lo = a < b ? a : b, hi = a < b ? b : a;
+      if (c >= lo) ++c;
+      if (c >= hi) ++c;
+      consider(a, b, c);
+    }
+  }
+  if (best_inliers == 0) return 0;
+  for (int i = 0; i < count; ++i)
+    inlier[i] = (best_pose.transform(p_body[i]) - p_world[i]).norm() < config.inlier_threshold ? 1 : 0;
+  return best_inliers;
+}
+
+}  // namespace ilm::detail
+

@@ -1,0 +1,103 @@
+#include "ilm/core/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ilm {
+
+std::string_view to_string(TrackState state) {
+  switch (state) {
+    case TrackState::Initializing: return "initializing";
+    case TrackState::Tracking: return "tracking";
+    case TrackState::Lost: return "lost";
+  }
+  return "unknown";
+}
+
+Tracker::Tracker(const FieldMap& map, const IlmConfig& solver_config, const TrackerConfig& config)
+    : solver_(map, solver_config), global_(map, solver_config, config.global), config_(config) {
+  update_.result.matches.reserve(static_cast<std::size_t>(solver_config.max_observations));
+}
+
+void Tracker::set_pose(const Pose2& pose, double t) {
+  pose_ = pose;
+  pose_time_ = t;
+  has_pose_ = true;
+  rejections_ = 0;
+  state_ = TrackState::Tracking;
+}
+
+const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations, const Pose2* prior) {
+  update_.accepted = update_.relocalized = update_.implausible_jump = false;
+  update_.candidates.clear();
+  switch (state_) {
+    case TrackState::Initializing: relocalize(t, observations, false); break;
+    case TrackState::Tracking: track(t, observations, prior); break;
+    case TrackState::Lost: relocalize(t, observations, config_.relocalize_anywhere); break;
+  }
+  update_.state = state_;
+  return update_;
+}
+
+bool Tracker::plausible(const Pose2& estimate, const Pose2& reference, double dt) const {
+  dt = std::max(0.0, dt);
+  return position_distance(estimate, reference) <= config_.max_speed * dt + config_.jump_margin &&
+         heading_distance(estimate, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
+}
+
+void Tracker::accept(double t) {
+  pose_ = update_.result.pose;
+  pose_time_ = t;
+  has_pose_ = true;
+  rejections_ = 0;
+  state_ = TrackState::Tracking;
+  update_.accepted = true;
+}
+
+void Tracker::track(double t, const std::vector<Observation>& observations, const Pose2* prior) {
+  const Pose2& guess = prior && prior->is_finite() ? *prior : pose_;
+  // A prior is current; the last accepted pose is as old as the last accepted frame.
+  const double dt = prior && prior->is_finite() ? 0.0 : t - pose_time_;
+  solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
+  if (update_.result.ok() && plausible(update_.result.pose, guess, dt)) {
+    accept(t);
+    return;
+  }
+  if (update_.result.ok()) {
+    update_.implausible_jump = true;
+    update_.result.status = SolveStatus::HighError;
+  }
+  // A frame with too few landmarks says nothing about being lost; only contradicting frames count.
+  if (update_.result.status != SolveStatus::TooFewLandmarks && ++rejections_ >= config_.lost_after_rejections)
+    state_ = TrackState::Lost;
+}
+
+void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
+  GlobalResult g = anywhere ? global_.localize_anywhere(observations) : global_.localize_at_start(observations);
+  update_.candidates = g.candidates;
+  update_.result = std::move(g.best);
+  if (g.status != SolveStatus::Ok && g.status != SolveStatus::Ambiguous) {
+    update_.result.status = g.status;
+    return;
+  }
+  // Mirrored candidates cannot be told apart from this frame; the one nearer the last known pose
+  // is the better bet (a carried robot rarely lands in the opposite half, turned around).
+  // Position and heading both count (1 m per radian): mirrored candidates differ by pi in heading.
+  const auto distance_to_last = [&](const Candidate& c) {
+    return position_distance(c.pose, pose_) + heading_distance(c.pose, pose_);
+  };
+  const Candidate* chosen = &g.candidates.front();
+  if (has_pose_)
+    for (const Candidate& c : g.candidates)
+      if (distance_to_last(c) < distance_to_last(*chosen)) chosen = &c;
+  if (chosen != &g.candidates.front()) {
+    // Re-solve from the chosen candidate so the result's matches and covariance belong to it.
+    solver_.solve(observations.data(), static_cast<int>(observations.size()), chosen->pose, update_.result);
+    if (!update_.result.ok()) return;
+  }
+  update_.result.status = SolveStatus::Ok;
+  update_.relocalized = true;
+  accept(t);
+}
+
+}  // namespace ilm

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages the build needs, and only those that are missing.
+# Idempotent: a second run installs nothing and takes well under a second.
+set -euo pipefail
+
+# Build tools and the libraries the layered targets link (see CMakeLists.txt):
+#   core      -> Eigen
+#   config    -> yaml-cpp
+#   tools     -> nlohmann-json, CLI11, spdlog
+#   tests     -> GoogleTest/GoogleMock, Google Benchmark
+#   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures)
+PACKAGES=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev
+  libyaml-cpp-dev
+  libspdlog-dev libfmt-dev
+  nlohmann-json3-dev
+  libcli11-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  libopencv-dev
+  python3
+)
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$pkg")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+# Retry once after refreshing the package lists: a fresh machine may have stale or empty lists.
+if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+echo "setup: done"

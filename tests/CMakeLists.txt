@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/unit/test_<name>.cpp is its own executable, registered with ctest per test case.
+file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+foreach(test_source ${ILM_UNIT_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config GTest::gtest_main GTest::gmock
+                                             ilm_warnings)
+  target_compile_definitions(${test_name} PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+add_subdirectory(tools)

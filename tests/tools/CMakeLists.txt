@@ -1,0 +1,1 @@
+# process-level tests of the tools are added here

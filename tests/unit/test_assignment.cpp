@@ -1,0 +1,329 @@
+// Property tests of the linear assignment solver (paper, "Data Association") against exhaustive
+// search, for both methods, every shape from 1x1 to 8x8, ties, forbidden pairs and gating.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <random>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "ilm/core/assignment.hpp"
+
+// Counts global allocations so a test can check that solving is allocation-free. Not inlined, so
+// GCC does not flag the malloc/free pair inside them as a new/delete mismatch.
+namespace {
+long g_allocation_count = 0;
+}  // namespace
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  ++g_allocation_count;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ilm {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTolerance = 1e-9;
+
+struct Problem {
+  int rows = 0;
+  int cols = 0;
+  std::vector<double> cost;
+  CostMatrixView view() const { return {cost.data(), rows, cols}; }
+};
+
+// Exhaustive search over injective maps. Plain: every element of the smaller side is matched to a
+// distinct element of the larger side. Gated: every row takes a distinct column or pays `gate`.
+class ExhaustiveOracle {
+ public:
+  explicit ExhaustiveOracle(const CostMatrixView& cost) : cost_(cost) {}
+
+  double min_cost() {
+    by_rows_ = cost_.rows <= cost_.cols;
+    used_.assign(static_cast<std::size_t>(by_rows_ ? cost_.cols : cost_.rows), 0);
+    best_ = kInf;
+    search_plain(0, 0.0);
+    return best_;
+  }
+
+  double min_gated_cost(double gate) {
+    gate_ = gate;
+    used_.assign(static_cast<std::size_t>(cost_.cols), 0);
+    best_ = kInf;
+    search_gated(0, 0.0);
+    return best_;
+  }
+
+ private:
+  void search_plain(int depth, double total) {
+    const int smaller = by_rows_ ? cost_.rows : cost_.cols;
+    if (depth == smaller) {
+      best_ = std::min(best_, total);
+      return;
+    }
+    for (std::size_t other = 0; other < used_.size(); ++other) {
+      const int k = static_cast<int>(other);
+      const double c = by_rows_ ? cost_(depth, k) : cost_(k, depth);
+      if (used_[other] || c == kInf) continue;
+      used_[other] = 1;
+      search_plain(depth + 1, total + c);
+      used_[other] = 0;
+    }
+  }
+
+  void search_gated(int row, double total) {
+    if (row == cost_.rows) {
+      best_ = std::min(best_, total);
+      return;
+    }
+    search_gated(row + 1, total + gate_);
+    for (int j = 0; j < cost_.cols; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      if (used_[index] || cost_(row, j) == kInf) continue;
+      used_[index] = 1;
+      search_gated(row + 1, total + cost_(row, j));
+      used_[index] = 0;
+    }
+  }
+
+  CostMatrixView cost_;
+  bool by_rows_ = true;
+  double gate_ = 0.0;
+  double best_ = kInf;
+  std::vector<char> used_;
+};
+
+// Integer costs in [0, 4] (many ties), integers in [-3, 6] (negative costs) or reals in [0, 10],
+// with a forbidden-pair probability from 0 to 0.9 so that many instances are infeasible.
+Problem random_problem(std::mt19937& rng, int rows, int cols) {
+  static constexpr double kForbiddenProbability[] = {0.0, 0.15, 0.4, 0.7, 0.9};
+  const int kind = std::uniform_int_distribution<int>(0, 2)(rng);
+  const double p_forbidden = kForbiddenProbability[std::uniform_int_distribution<int>(0, 4)(rng)];
+  std::uniform_int_distribution<int> small(0, 4);
+  std::uniform_int_distribution<int> signed_small(-3, 6);
+  std::uniform_real_distribution<double> real(0.0, 10.0);
+  std::bernoulli_distribution forbidden(p_forbidden);
+  Problem p{rows, cols, std::vector<double>(static_cast<std::size_t>(rows * cols))};
+  for (double& c : p.cost) {
+    c = kind == 0 ? small(rng) : kind == 1 ? signed_small(rng) : real(rng);
+    if (forbidden(rng)) c = kForbidden;
+  }
+  return p;
+}
+
+// One-to-one, in range, no forbidden pair; `expected_matches` assigned rows unless negative.
+void expect_valid(const Problem& p, const std::vector<int>& row_to_col, int expected_matches) {
+  std::vector<char> col_used(static_cast<std::size_t>(p.cols), 0);
+  int matches = 0;
+  for (int i = 0; i < p.rows; ++i) {
+    const int j = row_to_col[static_cast<std::size_t>(i)];
+    if (j == -1) continue;
+    ASSERT_GE(j, 0);
+    ASSERT_LT(j, p.cols);
+    EXPECT_FALSE(col_used[static_cast<std::size_t>(j)]) << "column " << j << " assigned twice";
+    col_used[static_cast<std::size_t>(j)] = 1;
+    EXPECT_NE(p.view()(i, j), kForbidden) << "forbidden pair (" << i << ", " << j << ") used";
+    ++matches;
+  }
+  if (expected_matches >= 0) {
+    EXPECT_EQ(matches, expected_matches);
+  }
+}
+
+std::string method_name(AssignmentMethod method) {
+  return method == AssignmentMethod::Hungarian ? "Hungarian" : "JonkerVolgenant";
+}
+
+using ShapeAndMethod = std::tuple<int, int, AssignmentMethod>;
+
+std::string shape_and_method_name(const ::testing::TestParamInfo<ShapeAndMethod>& param_info) {
+  const auto [rows, cols, method] = param_info.param;
+  return method_name(method) + "_" + std::to_string(rows) + "x" + std::to_string(cols);
+}
+
+std::string method_test_name(const ::testing::TestParamInfo<AssignmentMethod>& param_info) {
+  return method_name(param_info.param);
+}
+
+class AssignmentVsOracle : public ::testing::TestWithParam<ShapeAndMethod> {};
+
+TEST_P(AssignmentVsOracle, OptimalFeasibleAndOneToOne) {
+  const auto [rows, cols, method] = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(1000 + 10 * rows + cols));
+  LinearAssignment solver(8, 8);
+  int feasible = 0;
+  int infeasible = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Problem p = random_problem(rng, rows, cols);
+    const double oracle = ExhaustiveOracle(p.view()).min_cost();
+    std::vector<int> row_to_col(static_cast<std::size_t>(rows), 7);
+    const AssignmentStatus status = solver.solve(p.view(), row_to_col.data(), method);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    if (oracle == kInf) {
+      ++infeasible;
+      ASSERT_EQ(status, AssignmentStatus::Infeasible);
+      for (int j : row_to_col) EXPECT_EQ(j, -1);
+      continue;
+    }
+    ++feasible;
+    ASSERT_EQ(status, AssignmentStatus::Ok);
+    expect_valid(p, row_to_col, std::min(rows, cols));
+    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data()), oracle, kTolerance);
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
+}
+
+TEST_P(AssignmentVsOracle, GatedOptimalAndOneToOne) {
+  const auto [rows, cols, method] = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(2000 + 10 * rows + cols));
+  LinearAssignment solver(8, 8);
+  // Gates on and between the integer cost values, so "match" and "stay unmatched" often tie.
+  static constexpr double kGates[] = {0.5, 1.0, 2.0, 3.5, 6.0};
+  int unmatched = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const Problem p = random_problem(rng, rows, cols);
+    const double gate = kGates[trial % 5];
+    const double oracle = ExhaustiveOracle(p.view()).min_gated_cost(gate);
+    std::vector<int> row_to_col(static_cast<std::size_t>(rows), 7);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", gate " + std::to_string(gate));
+    ASSERT_EQ(solver.solve_gated(p.view(), gate, row_to_col.data(), method), AssignmentStatus::Ok);
+    expect_valid(p, row_to_col, -1);
+    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data(), gate), oracle, kTolerance);
+    for (int j : row_to_col) unmatched += j == -1 ? 1 : 0;
+  }
+  EXPECT_GT(unmatched, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, AssignmentVsOracle,
+                         ::testing::Combine(::testing::Range(1, 9), ::testing::Range(1, 9),
+                                            ::testing::Values(AssignmentMethod::JonkerVolgenantCrouse,
+                                                              AssignmentMethod::Hungarian)),
+                         shape_and_method_name);
+
+class AssignmentCases : public ::testing::TestWithParam<AssignmentMethod> {};
+
+TEST_P(AssignmentCases, EmptyProblemsAreOkAndUnassigned) {
+  LinearAssignment solver(5, 5);
+  std::vector<int> row_to_col(5, 3);
+  EXPECT_EQ(solver.solve({nullptr, 0, 0}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(solver.solve({nullptr, 0, 5}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(solver.solve({nullptr, 5, 0}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, std::vector<int>(5, -1));
+  row_to_col.assign(5, 3);
+  EXPECT_EQ(solver.solve_gated({nullptr, 5, 0}, 1.0, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, std::vector<int>(5, -1));
+}
+
+TEST_P(AssignmentCases, OneByOne) {
+  LinearAssignment solver(1, 1);
+  int col = 5;
+  const double allowed = 3.5;
+  EXPECT_EQ(solver.solve({&allowed, 1, 1}, &col, GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(col, 0);
+  EXPECT_EQ(solver.solve_gated({&allowed, 1, 1}, 2.0, &col, GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(col, -1);
+  EXPECT_EQ(solver.solve_gated({&allowed, 1, 1}, 4.0, &col, GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(col, 0);
+  const double forbidden = kForbidden;
+  EXPECT_EQ(solver.solve({&forbidden, 1, 1}, &col, GetParam()), AssignmentStatus::Infeasible);
+  EXPECT_EQ(col, -1);
+}
+
+TEST_P(AssignmentCases, NanOrMinusInfinityIsInvalidCost) {
+  LinearAssignment solver(3, 3);
+  std::vector<int> row_to_col(2);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), -kInf}) {
+    const std::vector<double> cost = {1.0, 2.0, 3.0, 4.0, bad, 6.0};
+    EXPECT_EQ(solver.solve({cost.data(), 2, 3}, row_to_col.data(), GetParam()),
+              AssignmentStatus::InvalidCost);
+    EXPECT_EQ(solver.solve({cost.data(), 3, 2}, row_to_col.data(), GetParam()),
+              AssignmentStatus::InvalidCost);
+    EXPECT_EQ(solver.solve_gated({cost.data(), 2, 3}, 1.0, row_to_col.data(), GetParam()),
+              AssignmentStatus::InvalidCost);
+  }
+}
+
+TEST_P(AssignmentCases, AboveCapacityIsTooLarge) {
+  LinearAssignment solver(4, 6);
+  const std::vector<double> cost(7 * 7, 1.0);
+  std::vector<int> row_to_col(7);
+  EXPECT_EQ(solver.solve({cost.data(), 5, 3}, row_to_col.data(), GetParam()), AssignmentStatus::TooLarge);
+  EXPECT_EQ(solver.solve({cost.data(), 3, 7}, row_to_col.data(), GetParam()), AssignmentStatus::TooLarge);
+  EXPECT_EQ(solver.solve_gated({cost.data(), 5, 6}, 1.0, row_to_col.data(), GetParam()),
+            AssignmentStatus::TooLarge);
+  EXPECT_EQ(solver.solve({cost.data(), 4, 6}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+}
+
+TEST_P(AssignmentCases, HandCheckedThreeByThree) {
+  // Row 1 wants column 1 (cost 0), but then row 0 pays 3 or 4; the optimum gives column 1 to
+  // row 0 and column 0 to row 1: 1 + 2 + 2 = 5 (the other five permutations cost 6 to 11).
+  const std::vector<double> cost = {4, 1, 3,  //
+                                    2, 0, 5,  //
+                                    3, 2, 2};
+  LinearAssignment solver(3, 3);
+  std::vector<int> row_to_col(3);
+  ASSERT_EQ(solver.solve({cost.data(), 3, 3}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, (std::vector<int>{1, 0, 2}));
+  EXPECT_DOUBLE_EQ(assignment_cost({cost.data(), 3, 3}, row_to_col.data()), 5.0);
+}
+
+TEST_P(AssignmentCases, GateLeavesFarObservationUnmatchedInsteadOfStealingAMatch) {
+  // Observation 0 is 0.1 m from landmark A. Observation 1 is a false positive 2 m from A and 5 m
+  // from B. Forced one-to-one, the cheapest plan moves observation 0 to B (3 + 2 < 0.1 + 5); with
+  // a 1.5 m gate the false positive stays unmatched and observation 0 keeps A.
+  const std::vector<double> cost = {0.1, 3.0,  //
+                                    2.0, 5.0};
+  LinearAssignment solver(2, 2);
+  std::vector<int> row_to_col(2);
+  ASSERT_EQ(solver.solve({cost.data(), 2, 2}, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, (std::vector<int>{1, 0}));
+  ASSERT_EQ(solver.solve_gated({cost.data(), 2, 2}, 1.5, row_to_col.data(), GetParam()),
+            AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, (std::vector<int>{0, -1}));
+  for (double no_gate : {0.0, -1.0, kInf, std::numeric_limits<double>::quiet_NaN()}) {
+    ASSERT_EQ(solver.solve_gated({cost.data(), 2, 2}, no_gate, row_to_col.data(), GetParam()),
+              AssignmentStatus::Ok);
+    EXPECT_EQ(row_to_col, (std::vector<int>{1, 0})) << "gate " << no_gate << " must mean no gating";
+  }
+}
+
+TEST_P(AssignmentCases, EveryShapeWithinCapacitySolvesWithoutAllocating) {
+  // Unequal capacities catch scratch sized for the wrong side: transposed and gated shapes included.
+  for (const auto& [max_rows, max_cols] : {std::pair{12, 31}, std::pair{31, 12}}) {
+    LinearAssignment solver(max_rows, max_cols);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> distance(0.0, 10.0);
+    std::vector<double> cost(static_cast<std::size_t>(max_rows * max_cols));
+    for (double& c : cost) c = distance(rng);
+    std::vector<int> row_to_col(static_cast<std::size_t>(max_rows));
+    const long before = g_allocation_count;
+    for (int rows = 1; rows <= max_rows; ++rows) {
+      for (int cols = 1; cols <= max_cols; ++cols) {
+        const CostMatrixView view{cost.data(), rows, cols};
+        ASSERT_EQ(solver.solve(view, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+        ASSERT_EQ(solver.solve_gated(view, 2.0, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+      }
+    }
+    EXPECT_EQ(g_allocation_count, before) << "capacity " << max_rows << "x" << max_cols;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, AssignmentCases,
+                         ::testing::Values(AssignmentMethod::JonkerVolgenantCrouse,
+                                           AssignmentMethod::Hungarian),
+                         method_test_name);
+
+}  // namespace
+}  // namespace ilm

@@ -1,0 +1,131 @@
+#include "localize_session.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "log_io.hpp"
+
+namespace ilm {
+namespace {
+
+nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<Pose2>& pose) {
+  nlohmann::json matches = nlohmann::json::array();
+  for (const Match& m : u.result.matches) matches.push_back({m.observation, m.landmark});
+  nlohmann::json j = {{"t", t},
+                      {"status", std::string(to_string(u.result.status))},
+                      {"state", std::string(to_string(u.state))},
+                      {"mean_error", u.result.mean_error},
+                      {"iterations", u.result.iterations},
+                      {"inliers", u.result.inliers},
+                      {"matches", std::move(matches)}};
+  // x, y, theta: the frame's estimate when it was accepted, otherwise the pose the localizer holds
+  // (null before the first fix), so every line can be plotted.
+  const std::optional<Pose2> shown = u.accepted ? std::optional<Pose2>(u.result.pose) : pose;
+  j["x"] = shown ? nlohmann::json(shown->x) : nlohmann::json(nullptr);
+  j["y"] = shown ? nlohmann::json(shown->y) : nlohmann::json(nullptr);
+  j["theta"] = shown ? nlohmann::json(shown->theta) : nlohmann::json(nullptr);
+  if (u.accepted) {
+    const Eigen::Matrix3d& c = u.result.covariance;
+    j["covariance"] = {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)};
+  }
+  if (u.candidates.size() > 1) {
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const Candidate& c : u.candidates) candidates.push_back(log::to_json(c.pose));
+    j["candidates"] = std::move(candidates);  // mirrored poses the frame cannot tell apart
+  }
+  return j;
+}
+
+}  // namespace
+
+LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
+                                 std::optional<Pose2> initial, std::string fuse)
+    : tracker_(map, config, tracker_config), fuse_(std::move(fuse)) {
+  fusion_active_ = fuse_ == "on";
+  if (initial) {
+    tracker_.set_pose(*initial, 0.0);
+    ekf_.reset(*initial, Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal());
+  }
+}
+
+void LocalizeSession::advance_odometry(double t) {
+  if (have_odometry_ && t > odometry_time_) ekf_.predict(last_odometry_, t - odometry_time_);
+  if (t > odometry_time_ || !have_odometry_) odometry_time_ = t;
+}
+
+SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const std::string& source) {
+  SessionSummary summary;
+  log::Record record;
+  std::string line;
+  long line_number = 0;
+  double solve_seconds = 0.0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (const auto error = log::parse_line(line, record)) {
+      ++summary.malformed_lines;
+      spdlog::warn("{}:{}: skipped malformed line: {}", source, line_number, *error);
+      continue;
+    }
+    if (record.kind == log::Record::Kind::Odometry) {
+      ++summary.odometry_samples;
+      if (fuse_ == "auto") fusion_active_ = true;
+      advance_odometry(record.odometry.t);
+      last_odometry_ = record.odometry.odometry;
+      have_odometry_ = true;
+      continue;
+    }
+    if (record.kind != log::Record::Kind::Frame) continue;
+    const log::FrameRecord& frame = record.frame;
+    ++summary.frames;
+    const bool fusing = fusion_active_ && ekf_.initialized();
+    if (fusing) advance_odometry(frame.t);
+    const Pose2 prior = ekf_.pose();
+
+    const auto start = std::chrono::steady_clock::now();
+    const TrackUpdate& u = tracker_.update(frame.t, frame.landmarks, fusing ? &prior : nullptr);
+    solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    if (fusion_active_ && u.accepted) {
+      if (u.relocalized || !ekf_.initialized())
+        ekf_.reset(u.result.pose, u.result.covariance);
+      else
+        ekf_.correct(u.result.pose, u.result.covariance);
+      if (!have_odometry_) odometry_time_ = frame.t;
+    }
+    nlohmann::json j = frame_output(frame.t, u, tracker_.pose());
+    if (fusion_active_ && ekf_.initialized()) j["fused"] = log::to_json(ekf_.pose());
+    out << j.dump() << '\n';
+
+    ++summary.statuses[std::string(to_string(u.result.status))];
+    if (frame.ground_truth) {
+      if (u.accepted) summary.ilm.add(u.result.pose, *frame.ground_truth);
+      if (fusion_active_ && ekf_.initialized()) summary.fused.add(ekf_.pose(), *frame.ground_truth);
+    }
+  }
+  summary.fusion = fusion_active_;
+  summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / summary.frames : 0.0;
+  return summary;
+}
+
+void print_summary(const SessionSummary& s, std::ostream& out) {
+  const auto percent = [&](long n) { return s.frames ? 100.0 * n / s.frames : 0.0; };
+  const long ok = s.statuses.count("ok") ? s.statuses.at("ok") : 0;
+  out << "ilm-localize: " << s.frames << " frames, " << ok << " localized (" << percent(ok) << " %), "
+      << s.malformed_lines << " malformed lines skipped, " << s.odometry_samples << " odometry samples\n";
+  out << "  statuses:";
+  for (const auto& [status, n] : s.statuses) out << ' ' << status << '=' << n;
+  out << "\n  mean time per frame: " << s.mean_solve_us << " us\n";
+  const auto print_accuracy = [&](const char* name, const AccuracyStats& a) {
+    if (a.count() == 0) return;
+    out << "  " << name << " vs ground truth over " << a.count() << " frames: position RMSE " << a.position_rmse()
+        << " m (max " << a.max_position() << " m), heading RMSE " << a.heading_rmse() * 180.0 / M_PI
+        << " deg (max " << a.max_heading() * 180.0 / M_PI << " deg)\n";
+  };
+  print_accuracy("ILM per frame", s.ilm);
+  if (s.fusion) print_accuracy("ILM + odometry EKF", s.fused);
+}
+
+}  // namespace ilm

@@ -1,0 +1,109 @@
+// ilm-localize: localizes a recorded log of landmark detections offline.
+//
+//   ilm-localize [LOG] [options]      LOG: JSON lines (see log_io.hpp); standard input when omitted
+//
+// Writes one JSON line per frame to standard output and an accuracy summary to standard error
+// (accuracy only where the log carries ground truth). When the log carries odometry, the frames are
+// also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <iostream>
+
+#include "ilm/config/field_config.hpp"
+#include "ilm/config/solver_config.hpp"
+#include "localize_session.hpp"
+
+namespace {
+
+using namespace ilm;
+
+std::optional<Pose2> parse_pose_argument(const std::string& text) {
+  Pose2 p;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || !p.is_finite()) return std::nullopt;
+  in >> std::ws;
+  if (!in.eof()) return std::nullopt;
+  return p;
+}
+
+void print_map(const FieldMap& map) {
+  for (const auto& l : map.landmarks())
+    std::cout << nlohmann::json{{"id", l.id}, {"name", map.name(l.id)}, {"type", std::string(to_string(l.type))},
+                                {"x", l.p_world.x()}, {"y", l.p_world.y()}}
+                     .dump()
+              << '\n';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
+  std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator, fuse = "auto";
+  int max_iterations = 0;
+  double max_match_distance = -1.0;
+  bool show_map = false, quiet = false;
+  app.add_option("log", log_path, "JSON-lines log to localize (standard input when omitted)");
+  app.add_option("--field", field_path, "field YAML (config/field/); default: RoboCup AdultSize");
+  app.add_option("--config", config_path, "solver YAML (config/localizer/ilm.yaml); default: built-in defaults");
+  app.add_option("--initial", initial_text, "initial pose X,Y,THETA [m, m, rad]; default: global localization");
+  app.add_option("--method", method, "ilm (optimal assignment) or icp (nearest neighbour)")
+      ->check(CLI::IsMember({"ilm", "icp"}));
+  app.add_option("--max-iterations", max_iterations, "match-and-estimate steps per frame (1 = no iteration)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--matching", matching, "separate, identical or both (paper, Data Association)")
+      ->check(CLI::IsMember({"separate", "identical", "both"}));
+  app.add_option("--estimator", estimator, "kabsch or dlt")->check(CLI::IsMember({"kabsch", "dlt"}));
+  app.add_option("--max-match-distance", max_match_distance, "gating distance [m]; 0 = no gating")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fuse", fuse, "fuse odometry in an EKF: auto (when the log has odometry), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
+  app.add_flag("--quiet", quiet, "no summary on standard error");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const FieldMap map = field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
+                                            : load_field_map(field_path);
+    if (show_map) {
+      print_map(map);
+      return 0;
+    }
+    IlmConfig config = config_path.empty() ? IlmConfig{} : load_solver_config(config_path);
+    if (method == "icp") config.association = Association::NearestNeighbour;
+    if (max_iterations > 0) config.max_iterations = max_iterations;
+    if (!matching.empty())
+      config.matching = matching == "separate"    ? MatchingMode::Separate
+                        : matching == "identical" ? MatchingMode::Identical
+                                                  : MatchingMode::Both;
+    if (!estimator.empty()) config.estimator = estimator == "dlt" ? PoseEstimator::Dlt : PoseEstimator::Kabsch;
+    if (max_match_distance >= 0.0) config.max_match_distance = max_match_distance;
+
+    std::optional<Pose2> initial;
+    if (!initial_text.empty() && !(initial = parse_pose_argument(initial_text))) {
+      spdlog::error("--initial: expected X,Y,THETA as three finite numbers, got '{}'", initial_text);
+      return 2;
+    }
+    std::ifstream file;
+    if (!log_path.empty()) {
+      file.open(log_path);
+      if (!file) {
+        spdlog::error("{}: cannot open the log for reading", log_path);
+        return 1;
+      }
+    }
+    std::istream& in = log_path.empty() ? std::cin : file;
+    const std::string source = log_path.empty() ? "<stdin>" : log_path;
+    LocalizeSession session(map, config, TrackerConfig{}, initial, fuse);
+    const SessionSummary summary = session.run(in, std::cout, source);
+    if (!quiet) print_summary(summary, std::cerr);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
