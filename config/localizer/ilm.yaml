@@ -56,8 +56,10 @@ max_observations: 64
 # Same-type detections closer than this [m] are merged into one detection before matching. >= 0.
 duplicate_radius: 0.05
 
-# A final mean matching error above this [m] gives the status HighError. > 0.
-max_mean_error: 1.0
+# A final mean matching error above this [m] gives the status HighError: with the paper's +-0.5 m
+# detection noise a correct fit averages 0.2-0.35 m, a wrong matching that survives is usually above
+# 0.6 m. > 0.
+max_mean_error: 0.6
 
 # Floor [m] of the residual standard deviation used to scale the pose covariance, so a fit of few
 # landmarks (whose residuals understate the noise) does not claim near-zero uncertainty. Set it near

@@ -1,1 +1,12 @@
-# process-level tests of the tools are added here
+# Process-level tests of the command-line tools: they run the real binaries on real files.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(ILM_TOOL_CASES
+    sample_log_accuracy noiseless_exact per_frame_accuracy hard_detections_fused malformed_lines_are_skipped standard_input
+    print_map initial_pose bad_arguments field_file icp_method)
+foreach(case ${ILM_TOOL_CASES})
+  add_test(NAME tools.ilm_localize.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ilm_localize.py ${case}
+                   --localize $<TARGET_FILE:ilm-localize> --generate $<TARGET_FILE:ilm-make-sample-log>
+                   --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(tools.ilm_localize.${case} PROPERTIES LABELS tools TIMEOUT 120)
+endforeach()

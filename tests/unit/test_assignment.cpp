@@ -27,8 +27,12 @@ long g_allocation_count = 0;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace ilm {
 namespace {
@@ -243,7 +247,7 @@ TEST_P(AssignmentCases, OneByOne) {
 
 TEST_P(AssignmentCases, NanOrMinusInfinityIsInvalidCost) {
   LinearAssignment solver(3, 3);
-  std::vector<int> row_to_col(2);
+  std::vector<int> row_to_col(3);
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), -kInf}) {
     const std::vector<double> cost = {1.0, 2.0, 3.0, 4.0, bad, 6.0};
     EXPECT_EQ(solver.solve({cost.data(), 2, 3}, row_to_col.data(), GetParam()),

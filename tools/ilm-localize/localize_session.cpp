@@ -106,12 +106,12 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
     }
   }
   summary.fusion = fusion_active_;
-  summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / summary.frames : 0.0;
+  summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
   return summary;
 }
 
 void print_summary(const SessionSummary& s, std::ostream& out) {
-  const auto percent = [&](long n) { return s.frames ? 100.0 * n / s.frames : 0.0; };
+  const auto percent = [&](long n) { return s.frames ? 100.0 * static_cast<double>(n) / static_cast<double>(s.frames) : 0.0; };
   const long ok = s.statuses.count("ok") ? s.statuses.at("ok") : 0;
   out << "ilm-localize: " << s.frames << " frames, " << ok << " localized (" << percent(ok) << " %), "
       << s.malformed_lines << " malformed lines skipped, " << s.odometry_samples << " odometry samples\n";

@@ -6,6 +6,7 @@
 // (accuracy only where the log carries ground truth). When the log carries odometry, the frames are
 // also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <fstream>
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
   CLI11_PARSE(app, argc, argv);
+  // Standard output carries the JSON lines; every diagnostic goes to standard error.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("ilm-localize"));
+  spdlog::set_pattern("%n: %^%l%$: %v");
 
   try {
     const FieldMap map = field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())

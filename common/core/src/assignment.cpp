@@ -12,7 +12,9 @@
 namespace ilm {
 namespace {
 
-std::size_t to_size(int n) { return static_cast<std::size_t>(std::max(n, 0)); }
+std::size_t to_size(int n) {
+  return static_cast<std::size_t>(std::max(n, 0));
+}
 
 void fill_unassigned(int* row_to_col, int rows) {
   if (row_to_col == nullptr) return;
@@ -20,8 +22,7 @@ void fill_unassigned(int* row_to_col, int rows) {
 }
 
 // Checks everything except the cost values; returns Ok when the values should be scanned next.
-AssignmentStatus check_shape(const CostMatrixView& cost, const int* row_to_col, int max_rows,
-                             int max_cols) {
+AssignmentStatus check_shape(const CostMatrixView& cost, const int* row_to_col, int max_rows, int max_cols) {
   if (cost.rows < 0 || cost.cols < 0) return AssignmentStatus::InvalidCost;
   if (cost.rows > max_rows || cost.cols > max_cols) return AssignmentStatus::TooLarge;
   if (cost.rows > 0 && row_to_col == nullptr) return AssignmentStatus::InvalidCost;
@@ -30,13 +31,15 @@ AssignmentStatus check_shape(const CostMatrixView& cost, const int* row_to_col, 
 }
 
 // NaN has no order and -inf would make every assignment through it "optimal"; +inf (kForbidden)
-// and any finite value are fine.
+// and any finite value are fine. `c > -inf` is false exactly for NaN and -inf. The check runs on
+// every solve, so it is one branch-free select per entry; the flag is a double because GCC
+// vectorizes that select but not a bool or int flag fed by double comparisons.
 bool costs_valid(const CostMatrixView& cost) {
-  const double* end = cost.data + to_size(cost.rows) * to_size(cost.cols);
-  for (const double* c = cost.data; c != end; ++c) {
-    if (std::isnan(*c) || *c == -std::numeric_limits<double>::infinity()) return false;
-  }
-  return true;
+  constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
+  const std::size_t count = to_size(cost.rows) * to_size(cost.cols);
+  double invalid = 0.0;
+  for (std::size_t k = 0; k < count; ++k) invalid = cost.data[k] > kMinusInf ? invalid : 1.0;
+  return invalid == 0.0;
 }
 
 }  // namespace

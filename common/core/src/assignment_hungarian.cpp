@@ -76,11 +76,15 @@ struct HungarianState {
 
 }  // namespace
 
-AssignmentStatus LinearAssignment::solve_hungarian(const double* cost, int rows, int cols,
-                                                   int* row_to_col) {
-  HungarianState s{hungarian_matrix_.data(), rows,          cols,
-                   star_col_of_row_.data(),  star_row_of_col_.data(), prime_col_of_row_.data(),
-                   row_covered_.data(),      col_covered_.data()};
+AssignmentStatus LinearAssignment::solve_hungarian(const double* cost, int rows, int cols, int* row_to_col) {
+  HungarianState s{hungarian_matrix_.data(),
+                   rows,
+                   cols,
+                   star_col_of_row_.data(),
+                   star_row_of_col_.data(),
+                   prime_col_of_row_.data(),
+                   row_covered_.data(),
+                   col_covered_.data()};
   std::copy(cost, cost + static_cast<std::ptrdiff_t>(rows) * cols, s.matrix);
 
   // Step 1: subtract each row's minimum. A row with only forbidden pairs can never be assigned.

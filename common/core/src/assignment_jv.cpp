@@ -10,7 +10,8 @@
 // that makes the rectangular (rows < cols) optimum exact (Crouse 2016).
 //
 // Runs about eight times per localization frame, so it works only on preallocated scratch memory
-// through raw pointers: no allocation, no exceptions.
+// through raw pointers: no allocation, no exceptions. Measured alternatives that were slower on the
+// target machine: branch-free selects in the scans, and a separate argmin pass per scan.
 
 #include <algorithm>
 #include <cstddef>
@@ -38,23 +39,51 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
   std::fill(row4col, row4col + cols, -1);
 
   for (int cur_row = 0; cur_row < rows; ++cur_row) {
-    for (int j = 0; j < cols; ++j) {
-      shortest[j] = kInf;
-      remaining[j] = j;
+    // Shortest augmenting path search from cur_row (Crouse 2016): SR = {cur_row}, SC = {}. Each
+    // step moves the closest unvisited column into SC; if it is free it ends the path (the sink),
+    // otherwise its matched row joins SR and the edges out of that row are relaxed. Among equally
+    // close columns a free one is preferred because it ends the search sooner; that only breaks
+    // ties, the result stays optimal. `lowest`/`best` track the closest unvisited column.
+    double lowest = kInf;
+    int best = -1;
+    {
+      // Relax the edges out of cur_row. Every column is unvisited at infinite distance here, so
+      // the per-row reset of shortest, path and remaining is fused into this scan.
+      const double* const cost_row = cost + static_cast<std::ptrdiff_t>(cur_row) * cols;
+      const double u_row = u[cur_row];
+      for (int j = 0; j < cols; ++j) {
+        const double dist = cost_row[j] - u_row - v[j];
+        remaining[j] = j;
+        path[j] = cur_row;
+        shortest[j] = dist;
+        if (dist < lowest || (dist == lowest && row4col[j] < 0)) {
+          lowest = dist;
+          best = j;
+        }
+      }
     }
     int num_remaining = cols;
-    double min_val = 0.0;  // length of the shortest path found so far (to the last column in SC)
-    int row = cur_row;     // last row added to SR
+    double min_val = 0.0;  // distance of the column that entered SC last
     int sink = -1;
-
-    // Shortest augmenting path search (Crouse 2016): relax the edges out of `row`,
-    // then move the closest unvisited column into SC. Among equally close columns prefer a free
-    // one, which ends the search earlier; this is only a tie-break, the result stays optimal.
-    while (sink < 0) {
+    for (;;) {
+      // Every unvisited column is unreachable through allowed pairs: the rows in SR have only the
+      // |SR| - 1 columns of SC as neighbours, so by Hall's theorem no assignment of all rows exists.
+      if (best < 0 || lowest == kInf) return AssignmentStatus::Infeasible;
+      min_val = lowest;
+      const int col = remaining[best];
+      --num_remaining;
+      remaining[best] = remaining[num_remaining];
+      remaining[num_remaining] = col;
+      const int row = row4col[col];
+      if (row < 0) {
+        sink = col;
+        break;
+      }
+      // Relax the edges out of `row`, the new member of SR, and find the next closest column.
       const double* const cost_row = cost + static_cast<std::ptrdiff_t>(row) * cols;
       const double offset = min_val - u[row];
-      double lowest = kInf;
-      int best = -1;
+      lowest = kInf;
+      best = -1;
       for (int k = 0; k < num_remaining; ++k) {
         const int j = remaining[k];
         const double reduced = offset + cost_row[j] - v[j];
@@ -68,20 +97,6 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
           lowest = dist;
           best = k;
         }
-      }
-      // Every unvisited column is unreachable through allowed pairs: the rows in SR have only the
-      // |SR| - 1 columns of SC as neighbours, so by Hall's theorem no assignment of all rows exists.
-      if (best < 0 || lowest == kInf) return AssignmentStatus::Infeasible;
-
-      min_val = lowest;
-      const int col = remaining[best];
-      --num_remaining;
-      remaining[best] = remaining[num_remaining];
-      remaining[num_remaining] = col;
-      if (row4col[col] < 0) {
-        sink = col;
-      } else {
-        row = row4col[col];
       }
     }
 

@@ -12,13 +12,14 @@ IlmConfig with_iterations(IlmConfig config, int iterations) {
   return config;
 }
 
-std::vector<Pose2> make_start_hypotheses(const FieldDimensions& d, const std::vector<double>& fractions) {
+std::vector<Pose2> make_start_hypotheses(const FieldDimensions& d, const GlobalConfig& config) {
   std::vector<Pose2> poses;
-  for (const double f : fractions) {
-    const double x = -f * d.field_length / 2.0;
-    poses.push_back({x, d.field_width / 2.0, -M_PI / 2.0});   // left touch line, facing right
-    poses.push_back({x, -d.field_width / 2.0, M_PI / 2.0});   // right touch line, facing left
-  }
+  for (const double offset : config.start_heading_offsets)
+    for (const double f : config.start_x_fractions) {
+      const double x = -f * d.field_length / 2.0;
+      poses.push_back({x, d.field_width / 2.0, wrap_angle(-M_PI / 2.0 + offset)});  // left touch line
+      poses.push_back({x, -d.field_width / 2.0, wrap_angle(M_PI / 2.0 + offset)});  // right touch line
+    }
   return poses;
 }
 
@@ -48,7 +49,7 @@ double rank_score(const SolveResult& r, int observation_count, double unmatched_
 GlobalLocalizer::GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config, const GlobalConfig& config)
     : solver_(map, with_iterations(solver_config, config.grid_max_iterations)),
       config_(config),
-      start_hypotheses_(make_start_hypotheses(map.dimensions(), config.start_x_fractions)),
+      start_hypotheses_(make_start_hypotheses(map.dimensions(), config)),
       grid_hypotheses_(make_grid(map.dimensions(), config.grid_spacing, std::max(1, config.grid_headings))) {
   scratch_.matches.reserve(static_cast<std::size_t>(solver_config.max_observations));
 }

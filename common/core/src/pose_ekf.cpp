@@ -57,7 +57,7 @@ CorrectionOutcome PoseEkf::correct(const Pose2& z, const Eigen::Matrix3d& r) {
   const Eigen::Matrix3d s_inv = lu.inverse();
   last_mahalanobis_sq_ = innovation.dot(s_inv * innovation);
   if (config_.mahalanobis_gate > 0.0 && last_mahalanobis_sq_ > config_.mahalanobis_gate) {
-    if (++consecutive_rejections_ < config_.reset_after_rejections || config_.reset_after_rejections <= 0)
+    if (++consecutive_rejections_ <= config_.reset_after_rejections || config_.reset_after_rejections <= 0)
       return CorrectionOutcome::Gated;
     reset(z, r);
     return CorrectionOutcome::Reset;

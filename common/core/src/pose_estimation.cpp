@@ -61,6 +61,8 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
     cross += w * (a.x() * b.y() - a.y() * b.x());
     spread += w * a.squaredNorm();
   }
+  // Coordinates near the double range overflow the sums: no finite answer exists, say so.
+  if (!std::isfinite(dot) || !std::isfinite(cross) || !std::isfinite(spread)) return {PoseFitStatus::Degenerate, {}};
   if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) || std::hypot(dot, cross) == 0.0)
     return {PoseFitStatus::Degenerate, {}};
 
@@ -69,6 +71,7 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
   const Eigen::Vector2d t = mean_world - pose.rotation() * mean_body;
   pose.x = t.x();
   pose.y = t.y();
+  if (!pose.is_finite()) return {PoseFitStatus::Degenerate, {}};
   return {PoseFitStatus::Ok, pose};
 }
 

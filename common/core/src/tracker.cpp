@@ -17,6 +17,7 @@ std::string_view to_string(TrackState state) {
 Tracker::Tracker(const FieldMap& map, const IlmConfig& solver_config, const TrackerConfig& config)
     : solver_(map, solver_config), global_(map, solver_config, config.global), config_(config) {
   update_.result.matches.reserve(static_cast<std::size_t>(solver_config.max_observations));
+  retry_scratch_.matches.reserve(static_cast<std::size_t>(solver_config.max_observations));
 }
 
 void Tracker::set_pose(const Pose2& pose, double t) {
@@ -33,7 +34,12 @@ const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& obs
   switch (state_) {
     case TrackState::Initializing: relocalize(t, observations, false); break;
     case TrackState::Tracking: track(t, observations, prior); break;
-    case TrackState::Lost: relocalize(t, observations, config_.relocalize_anywhere); break;
+    case TrackState::Lost:
+      // Lost is not blind: the frame may still fit near the last pose (or the fused prior), which
+      // is cheaper and safer than the symmetric whole-field search.
+      track(t, observations, prior);
+      if (!update_.accepted) relocalize(t, observations, config_.relocalize_anywhere);
+      break;
   }
   update_.state = state_;
   return update_;
@@ -41,7 +47,11 @@ const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& obs
 
 bool Tracker::plausible(const Pose2& estimate, const Pose2& reference, double dt) const {
   dt = std::max(0.0, dt);
-  return position_distance(estimate, reference) <= config_.max_speed * dt + config_.jump_margin &&
+  const double distance = position_distance(estimate, reference);
+  // The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
+  // mirror is nearer the reference is more likely the mirror's.
+  if (position_distance(mirrored_through_centre(estimate), reference) < distance) return false;
+  return distance <= std::min(config_.max_speed * dt + config_.jump_margin, config_.max_jump) &&
          heading_distance(estimate, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
 }
 
@@ -63,6 +73,10 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
     accept(t);
     return;
   }
+  if (retry_headings(observations, guess, dt)) {
+    accept(t);
+    return;
+  }
   if (update_.result.ok()) {
     update_.implausible_jump = true;
     update_.result.status = SolveStatus::HighError;
@@ -70,6 +84,24 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // A frame with too few landmarks says nothing about being lost; only contradicting frames count.
   if (update_.result.status != SolveStatus::TooFewLandmarks && ++rejections_ >= config_.lost_after_rejections)
     state_ = TrackState::Lost;
+}
+
+bool Tracker::retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
+  const int n = config_.heading_hypotheses;
+  if (n <= 1 || static_cast<int>(observations.size()) < config_.heading_retry_min_inliers) return false;
+  bool found = false;
+  double best_error = config_.heading_retry_max_mean_error;
+  for (int h = 1; h < n; ++h) {
+    const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
+    solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
+    if (!retry_scratch_.ok() || retry_scratch_.inliers < config_.heading_retry_min_inliers ||
+        retry_scratch_.mean_error >= best_error || !plausible(retry_scratch_.pose, guess, dt))
+      continue;
+    best_error = retry_scratch_.mean_error;
+    std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
+    found = true;
+  }
+  return found;
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {

@@ -17,13 +17,14 @@ std::vector<SimDetection> observe(const FieldMap& map, const Pose2& T_world_body
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_real_distribution<double> jitter(-noise.position_noise, noise.position_noise);
   std::uniform_int_distribution<int> any_type(0, kLandmarkTypeCount - 1);
+  std::uniform_int_distribution<int> other_type(0, kLandmarkTypeCount - 2);  // one of the three others
   std::vector<SimDetection> frame;
   for (const Landmark& l : map.landmarks()) {
     if (!is_visible(camera, T_world_body, l.p_world)) continue;
     // Draw every random number for every visible landmark, so that changing one rate does not
     // shift the noise of the others.
     const double miss_draw = unit(rng), class_draw = unit(rng);
-    const int wrong_type = any_type(rng);
+    const int wrong_type = other_type(rng);
     const Eigen::Vector2d offset(jitter(rng), jitter(rng));
     if (miss_draw < noise.miss_rate) continue;
     SimDetection d;
@@ -31,9 +32,8 @@ std::vector<SimDetection> observe(const FieldMap& map, const Pose2& T_world_body
     d.observation.p_body = T_world_body.inverse_transform(l.p_world) + offset;
     d.observation.type = l.type;
     if (class_draw < noise.misclassification_rate)
-      d.observation.type = static_cast<LandmarkType>(wrong_type == static_cast<int>(l.type)
-                                                         ? (wrong_type + 1) % kLandmarkTypeCount
-                                                         : wrong_type);
+      d.observation.type =
+          static_cast<LandmarkType>(wrong_type >= static_cast<int>(l.type) ? wrong_type + 1 : wrong_type);
     d.observation.confidence = 1.0;
     frame.push_back(d);
   }

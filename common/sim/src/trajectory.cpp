@@ -47,9 +47,7 @@ Trajectory Trajectory::make(TrajectoryShape shape, const FieldDimensions& f, con
   const std::vector<Eigen::Vector2d> path = waypoints_of(shape, f, config);
   std::optional<Eigen::Vector2d> entry;
   if (config.enter_from_touch_line) {
-    // The own half's touch line point nearest the first waypoint, kept inside the own half.
-    const double x = std::min(path[0].x(), -0.25 * f.field_length / 2.0);
-    entry = Eigen::Vector2d(x, path[0].y() >= 0.0 ? f.field_width / 2.0 : -f.field_width / 2.0);
+    entry = Eigen::Vector2d(-f.field_length / 4.0, path[0].y() >= 0.0 ? f.field_width / 2.0 : -f.field_width / 2.0);
   }
   return Trajectory(path, config, entry);
 }
@@ -116,6 +114,10 @@ Trajectory::Trajectory(const std::vector<Eigen::Vector2d>& waypoints, const Traj
     // Face the field from the touch line, walk to the first waypoint, turn onto the first leg.
     Pose2 pose{entry->x(), entry->y(), entry->y() > 0.0 ? -M_PI / 2.0 : M_PI / 2.0};
     double t = 0.0;
+    if (config.standing_time > 0.0) {
+      entry_segments_.push_back({t, config.standing_time, pose, {0.0, 0.0, 0.0}});
+      t += config.standing_time;
+    }
     append_turn(entry_segments_, t, pose, heading_between(*entry, waypoints[0]), config);
     append_walk(entry_segments_, t, pose, waypoints[0], config);
     append_turn(entry_segments_, t, pose, first_heading, config);

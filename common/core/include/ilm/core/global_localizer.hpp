@@ -15,8 +15,13 @@ namespace ilm {
 struct GlobalConfig {
   int min_landmarks_exclusive = 5;  ///< accept only frames with more than this many matched landmarks
   double max_mean_error = 0.5;      ///< [m] accept only a mean matching error below this
-  /// Start poses: x = -fraction * field_length / 2 on both touch lines, heading into the field.
-  std::vector<double> start_x_fractions = {0.25, 0.5, 0.75};
+  /// Start poses: x = -fraction * field_length / 2 on both touch lines, heading into the field
+  /// plus each offset. The paper's six are {0.25, 0.5, 0.75} x {0}; with those alone a robot
+  /// standing between two of them sometimes converges to a wrong matching that still passes the
+  /// acceptance test (tests/unit/test_global_localizer.cpp), so the default is denser. A start
+  /// search costs a few hundred microseconds once per game.
+  std::vector<double> start_x_fractions = {0.1, 0.25, 0.4, 0.55, 0.7, 0.85};
+  std::vector<double> start_heading_offsets = {0.0, -0.4, 0.4};  ///< [rad]
   /// [m] a start solution must lie in the own half (x <= this): the rules break the symmetry there.
   double start_max_x = 0.5;
   double grid_spacing = 1.5;        ///< [m] whole-field grid step
@@ -46,7 +51,7 @@ class GlobalLocalizer {
  public:
   GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config, const GlobalConfig& config);
 
-  /// The six start hypotheses of the rules (own half x < 0, touch lines, facing the field).
+  /// The start hypotheses of the rules (own half x < 0, touch lines, facing the field).
   const std::vector<Pose2>& start_hypotheses() const { return start_hypotheses_; }
   const std::vector<Pose2>& grid_hypotheses() const { return grid_hypotheses_; }
 

@@ -46,7 +46,7 @@ struct IlmConfig {
   int min_landmarks = 3;              ///< fewer matched observations give TooFewLandmarks
   int max_observations = 64;          ///< larger frames give TooManyLandmarks (no allocation per frame)
   double duplicate_radius = 0.05;     ///< [m] same-type detections closer than this are one detection
-  double max_mean_error = 1.0;        ///< [m] a final mean error above this gives HighError
+  double max_mean_error = 0.6;        ///< [m] a final mean error above this gives HighError
   double min_sigma = 0.2;             ///< [m] floor of the residual sigma used for the covariance
   OutlierConfig outliers;
 };

@@ -18,8 +18,14 @@ struct TrackerConfig {
   double max_speed = 2.0;            ///< [m/s] faster apparent motion is a wrong estimate
   double max_turn_rate = 6.0;        ///< [rad/s]
   double jump_margin = 0.6;          ///< [m] allowance on top of max_speed * dt (estimate noise)
+  double max_jump = 3.0;             ///< [m] cap on the allowance after a long time without a fix
   double heading_margin = 0.5;       ///< [rad]
   bool relocalize_anywhere = true;   ///< when lost, search the whole field (else the start poses)
+  /// When a frame does not fit from the last pose, retry from the last position with this many
+  /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
+  int heading_hypotheses = 8;
+  int heading_retry_min_inliers = 5;       ///< a retried heading needs this many matches ...
+  double heading_retry_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
   GlobalConfig global;
 };
 
@@ -54,6 +60,7 @@ class Tracker {
   void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
   bool plausible(const Pose2& estimate, const Pose2& reference, double dt) const;
+  bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void accept(double t);
 
   IterativeSolver solver_;
@@ -65,6 +72,7 @@ class Tracker {
   double pose_time_ = 0.0;
   int rejections_ = 0;
   TrackUpdate update_;
+  SolveResult retry_scratch_;
 };
 
 }  // namespace ilm

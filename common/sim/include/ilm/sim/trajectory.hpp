@@ -25,8 +25,10 @@ struct TrajectoryConfig {
   unsigned seed = 1;       ///< random walk only
   int random_waypoints = 12;
   /// Start as the rules require (paper, "Global Localization"): on the own half's touch line
-  /// nearest the first waypoint, facing the field, and walk from there onto the lap.
+  /// (halfway between the centre and the goal line, on the side of the first waypoint), facing the
+  /// field, standing for `standing_time` (the robot waits for the game to start), then walk onto the lap.
   bool enter_from_touch_line = true;
+  double standing_time = 2.0;  ///< [s]
 };
 
 /// The true state at one instant.

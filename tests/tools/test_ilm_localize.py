@@ -1,0 +1,185 @@
+#!/usr/bin/env python3
+"""Process-level tests of ilm-localize: each case runs the real binary on real files and asserts what
+a user of the tool relies on. Usage: test_ilm_localize.py CASE --localize BIN --generate BIN
+--source REPO --work DIR (ctest passes these; see tests/tools/CMakeLists.txt)."""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+
+def run(cmd, stdin=None, check=True):
+    p = subprocess.run(cmd, input=stdin, capture_output=True, text=True, timeout=100)
+    if check and p.returncode != 0:
+        sys.exit(f"command failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr}")
+    return p
+
+
+def frames_of(path):
+    with open(path) as f:
+        return [json.loads(l) for l in f if '"landmarks"' in l]
+
+
+def outputs_of(text):
+    return [json.loads(l) for l in text.splitlines() if l.strip()]
+
+
+def heading_error(a, b):
+    return abs(math.remainder(a - b, 2 * math.pi))
+
+
+def rmse(outputs, frames, key=None):
+    errs = []
+    for out, frame in zip(outputs, frames):
+        pose = out.get(key) if key else (out if out["status"] == "ok" else None)
+        if pose is None or pose.get("x") is None:
+            continue
+        g = frame["ground_truth"]
+        errs.append(math.hypot(pose["x"] - g["x"], pose["y"] - g["y"]))
+    assert errs, "no localized frame"
+    return math.sqrt(sum(e * e for e in errs) / len(errs)), len(errs)
+
+
+def expect(condition, message):
+    if not condition:
+        sys.exit("FAILED: " + message)
+
+
+def case_sample_log_accuracy(a):
+    """The shipped paper-noise sample log: ILM fused with odometry under 0.2 m position RMSE."""
+    log = os.path.join(a.source, "tests/data/sample_log.jsonl")
+    p = run([a.localize, log])
+    outputs, frames = outputs_of(p.stdout), frames_of(log)
+    expect(len(outputs) == len(frames), f"{len(outputs)} output lines for {len(frames)} frames")
+    fused, n = rmse(outputs, frames, "fused")
+    print(f"fused position RMSE {fused:.3f} m over {n} frames")
+    expect(n >= 0.95 * len(frames), f"only {n} of {len(frames)} frames have a fused pose")
+    expect(fused < 0.2, f"fused position RMSE {fused:.3f} m >= 0.2 m")
+    expect("position RMSE" in p.stderr, "no accuracy summary on stderr")
+
+
+def case_per_frame_accuracy(a):
+    """Frame-by-frame ILM (no odometry) with the paper's noise on the paper's rectangle."""
+    log = os.path.join(a.work, "rectangle.jsonl")
+    run([a.generate, "--shape", "rectangle", "--seed", "5", "--no-odometry", "--out", log])
+    outputs, frames = outputs_of(run([a.localize, log, "--quiet"]).stdout), frames_of(log)
+    err, n = rmse(outputs, frames)
+    print(f"rectangle: per-frame position RMSE {err:.3f} m over {n}/{len(frames)} frames")
+    expect(n >= 0.85 * len(frames), f"only {n} of {len(frames)} frames localized")
+    expect(err < 0.4, f"per-frame RMSE {err:.3f} m")
+    expect(all("fused" not in o for o in outputs), "fused output without odometry in the log")
+
+
+def case_hard_detections_fused(a):
+    """Every trajectory, a detector that misclassifies, invents and misses landmarks, fused with
+    odometry: the robot is never lost for good."""
+    for shape, seed in (("rectangle", 21), ("c", 22), ("x", 23), ("zigzag", 24), ("random_walk", 25)):
+        log = os.path.join(a.work, f"{shape}.jsonl")
+        run([a.generate, "--shape", shape, "--seed", str(seed), "--misclassification", "0.05",
+             "--false-positives", "0.3", "--miss-rate", "0.1", "--out", log])
+        outputs, frames = outputs_of(run([a.localize, log, "--quiet"]).stdout), frames_of(log)
+        err, n = rmse(outputs, frames, "fused")
+        print(f"{shape}: fused position RMSE {err:.3f} m over {n}/{len(frames)} frames")
+        expect(n >= 0.95 * len(frames), f"{shape}: only {n} of {len(frames)} frames have a fused pose")
+        expect(err < 0.3, f"{shape}: fused RMSE {err:.3f} m")
+
+
+def case_noiseless_exact(a):
+    """Noiseless frames: every localized frame is the true pose to 1e-9."""
+    log = os.path.join(a.work, "noiseless.jsonl")
+    run([a.generate, "--shape", "c", "--noise", "0", "--no-odometry", "--seed", "2", "--out", log])
+    outputs, frames = outputs_of(run([a.localize, log, "--quiet"]).stdout), frames_of(log)
+    ok = [(o, f) for o, f in zip(outputs, frames) if o["status"] == "ok"]
+    expect(len(ok) >= 0.9 * len(frames), f"only {len(ok)} of {len(frames)} noiseless frames localized")
+    worst = max(max(math.hypot(o["x"] - f["ground_truth"]["x"], o["y"] - f["ground_truth"]["y"]),
+                    heading_error(o["theta"], f["ground_truth"]["theta"])) for o, f in ok)
+    print(f"{len(ok)} frames, worst error {worst:.2e}")
+    expect(worst < 1e-9, f"worst error {worst:.3e} >= 1e-9")
+    for o, f in ok:
+        expect(o["mean_error"] < 1e-9 and o["inliers"] == len(f["landmarks"]), "not every landmark matched")
+
+
+def case_malformed_lines_are_skipped(a):
+    good = '{"t": 0.0, "landmarks": [{"type": "X", "x": 1.0, "y": 0.0}, {"type": "X", "x": 1.0, "y": 3.0}]}'
+    lines = [good, "this is not json", '{"t": 1, "landmarks": [{"type": "Q", "x": 1, "y": 2}]}',
+             '{"landmarks": []}', '{"t": 2, "landmarks": [{"type": "L", "x": "far", "y": 2}]}', good,
+             '{"t": 3, "landmarks": [{"type": "L", "x": 1e999, "y": 0}]}']
+    p = run([a.localize, "--initial", "-1,0,0"], stdin="\n".join(lines) + "\n")
+    outputs = outputs_of(p.stdout)
+    expect(len(outputs) == 2, f"expected 2 output lines, got {len(outputs)}")
+    for n in (2, 3, 4, 5, 7):  # 7: JSON has no infinity; 1e999 is out of range, so not valid JSON
+        expect(f":{n}: skipped malformed line" in p.stderr, f"line {n} not reported:\n{p.stderr}")
+    expect('unknown type "Q"' in p.stderr, "unknown type not named")
+    expect(all(o["status"] == "too_few_landmarks" for o in outputs), "two landmarks are too few")
+    expect("5 malformed lines skipped" in p.stderr, "summary does not count malformed lines")
+
+
+def case_standard_input(a):
+    log = os.path.join(a.source, "tests/data/sample_log.jsonl")
+    with open(log) as f:
+        text = f.read()
+    from_stdin = run([a.localize, "--quiet"], stdin=text).stdout
+    from_file = run([a.localize, log, "--quiet"]).stdout
+    expect(from_stdin == from_file, "standard input and file give different results")
+
+
+def case_print_map(a):
+    rows = outputs_of(run([a.localize, "--print-map"]).stdout)
+    expect(len(rows) == 31, f"{len(rows)} landmarks")
+    counts = {t: sum(r["type"] == t for r in rows) for t in ("L", "T", "X", "goalpost")}
+    expect(counts == {"L": 12, "T": 10, "X": 5, "goalpost": 4}, f"counts {counts}")
+    expect([r["id"] for r in rows] == list(range(31)), "ids are not 0..30")
+    kid = outputs_of(run([a.localize, "--print-map", "--field",
+                          os.path.join(a.source, "config/field/kid_size.yaml")]).stdout)
+    expect(max(r["x"] for r in kid) == 4.5, "KidSize goal line is not at x = 4.5")
+
+
+def case_initial_pose(a):
+    log = os.path.join(a.work, "start.jsonl")
+    run([a.generate, "--shape", "x", "--noise", "0", "--no-odometry", "--out", log])
+    frames = frames_of(log)
+    g = frames[0]["ground_truth"]
+    out = outputs_of(run([a.localize, log, "--quiet", "--initial", f"{g['x']},{g['y']},{g['theta']}"]).stdout)
+    expect(out[0]["status"] == "ok" and out[0]["state"] == "tracking", f"first frame: {out[0]}")
+
+
+def case_bad_arguments(a):
+    p = run([a.localize, "--initial", "1,2"], check=False)
+    expect(p.returncode == 2 and "--initial" in p.stderr, f"bad --initial: {p.returncode} {p.stderr}")
+    p = run([a.localize, "/nonexistent/log.jsonl"], check=False)
+    expect(p.returncode != 0 and "/nonexistent/log.jsonl" in p.stderr, "missing log not named")
+    p = run([a.localize, "--method", "mcl"], check=False)
+    expect(p.returncode != 0, "unknown --method accepted")
+
+
+def case_field_file(a):
+    bad = os.path.join(a.work, "bad_field.yaml")
+    with open(bad, "w") as f:
+        f.write("base: " + os.path.join(a.source, "config/field/adult_size.yaml") + "\nfield_width: -9\n")
+    p = run([a.localize, "--field", bad, "--print-map"], check=False)
+    expect(p.returncode != 0, "negative width accepted")
+    expect("bad_field.yaml" in p.stderr and "field_width" in p.stderr, f"error does not name file and key: {p.stderr}")
+
+
+def case_icp_method(a):
+    log = os.path.join(a.work, "icp.jsonl")
+    run([a.generate, "--shape", "rectangle", "--noise", "0", "--no-odometry", "--out", log])
+    out = outputs_of(run([a.localize, log, "--quiet", "--method", "icp", "--max-iterations", "8"]).stdout)
+    expect(sum(o["status"] == "ok" for o in out) > 0.8 * len(out), "ICP baseline does not track a noiseless log")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("case")
+    for option in ("--localize", "--generate", "--source", "--work"):
+        parser.add_argument(option, required=True)
+    a = parser.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    globals()["case_" + a.case](a)
+    print("PASSED", a.case)
+
+
+if __name__ == "__main__":
+    main()

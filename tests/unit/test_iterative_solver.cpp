@@ -1,0 +1,211 @@
+// ILM (paper, Algorithm 1) and the ICP baseline: exactness, iteration semantics, robustness to
+// misclassification, outliers and bad input.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "ilm/core/iterative_solver.hpp"
+#include "ilm/sim/camera.hpp"
+#include "test_helpers.hpp"
+
+namespace ilm {
+namespace {
+
+const FieldMap& adult_map() {
+  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
+  return map;
+}
+
+sim::DetectionNoise noiseless() {
+  sim::DetectionNoise n;
+  n.position_noise = 0.0;
+  return n;
+}
+
+/// A random pose inside the field from which the camera sees at least `min_visible` landmarks.
+Pose2 pose_seeing(std::mt19937& rng, int min_visible, std::vector<sim::SimDetection>& frame) {
+  std::uniform_real_distribution<double> ux(-6.5, 6.5), uy(-4.0, 4.0), ut(-M_PI, M_PI);
+  for (;;) {
+    const Pose2 p{ux(rng), uy(rng), ut(rng)};
+    frame = sim::observe(adult_map(), p, {}, noiseless(), rng);
+    if (static_cast<int>(frame.size()) >= min_visible) return p;
+  }
+}
+
+struct SolverCase {
+  const char* name;
+  MatchingMode matching;
+  PoseEstimator estimator;
+  AssignmentMethod assignment;
+};
+
+class NoiselessFrames : public ::testing::TestWithParam<SolverCase> {};
+
+TEST_P(NoiselessFrames, RecoverTruePoseAndMatchesFromNearbyGuess) {
+  IlmConfig config;
+  config.matching = GetParam().matching;
+  config.estimator = GetParam().estimator;
+  config.assignment = GetParam().assignment;
+  IterativeSolver solver(adult_map(), config);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> offset(-0.4, 0.4), turn(-0.15, 0.15);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<sim::SimDetection> frame;
+    const Pose2 truth = pose_seeing(rng, 3, frame);
+    const Pose2 guess{truth.x + offset(rng), truth.y + offset(rng), wrap_angle(truth.theta + turn(rng))};
+    const SolveResult r = solver.solve(sim::observations_of(frame), guess);
+    ASSERT_EQ(r.status, SolveStatus::Ok) << "trial " << trial;
+    EXPECT_POSE_NEAR(r.pose, truth, 1e-9, 1e-9);
+    EXPECT_NEAR(r.mean_error, 0.0, 1e-9);
+    ASSERT_EQ(r.matches.size(), frame.size());
+    for (const Match& m : r.matches) EXPECT_EQ(m.landmark, frame[m.observation].true_landmark);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, NoiselessFrames,
+    ::testing::Values(SolverCase{"BothKabschJv", MatchingMode::Both, PoseEstimator::Kabsch,
+                                 AssignmentMethod::JonkerVolgenantCrouse},
+                      SolverCase{"SeparateDltJv", MatchingMode::Separate, PoseEstimator::Dlt,
+                                 AssignmentMethod::JonkerVolgenantCrouse},
+                      SolverCase{"IdenticalKabschHungarian", MatchingMode::Identical, PoseEstimator::Kabsch,
+                                 AssignmentMethod::Hungarian}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
+
+TEST(IterativeSolver, MaxIterationsOneIsASingleMatchAndEstimateStep) {
+  IlmConfig config;
+  config.max_iterations = 1;
+  IterativeSolver solver(adult_map(), config);
+  std::mt19937 rng(3);
+  std::vector<sim::SimDetection> frame;
+  const Pose2 truth = pose_seeing(rng, 5, frame);
+  const SolveResult r = solver.solve(sim::observations_of(frame), {truth.x + 0.3, truth.y - 0.2, truth.theta});
+  EXPECT_EQ(r.iterations, 1);
+}
+
+TEST(IterativeSolver, StopsWhenTheMatchingNoLongerChanges) {
+  IlmConfig config;
+  config.max_iterations = 50;
+  IterativeSolver solver(adult_map(), config);
+  std::mt19937 rng(4);
+  std::vector<sim::SimDetection> frame;
+  const Pose2 truth = pose_seeing(rng, 5, frame);
+  const SolveResult r = solver.solve(sim::observations_of(frame), {truth.x + 0.3, truth.y, truth.theta});
+  EXPECT_EQ(r.status, SolveStatus::Ok);
+  EXPECT_LT(r.iterations, 5);  // converged long before the cap
+}
+
+// Paper, "ILM vs ICP": from a poor guess, one-to-one matching converges more often than nearest
+// neighbour, because ICP lets several observations take the same landmark.
+TEST(IterativeSolver, IlmConvergesFromFartherGuessesThanIcp) {
+  IlmConfig ilm_config, icp_config;
+  ilm_config.max_iterations = icp_config.max_iterations = 8;
+  ilm_config.outliers.enabled = icp_config.outliers.enabled = false;
+  icp_config.association = Association::NearestNeighbour;
+  IterativeSolver ilm(adult_map(), ilm_config), icp(adult_map(), icp_config);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> offset(-2.0, 2.0), turn(-0.5, 0.5);
+  int ilm_correct = 0, icp_correct = 0;
+  const int trials = 400;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<sim::SimDetection> frame;
+    const Pose2 truth = pose_seeing(rng, 4, frame);
+    const Pose2 guess{truth.x + offset(rng), truth.y + offset(rng), wrap_angle(truth.theta + turn(rng))};
+    const auto observations = sim::observations_of(frame);
+    ilm_correct += position_distance(ilm.solve(observations, guess).pose, truth) < 1e-6 ? 1 : 0;
+    icp_correct += position_distance(icp.solve(observations, guess).pose, truth) < 1e-6 ? 1 : 0;
+  }
+  EXPECT_GT(ilm_correct, icp_correct + trials / 20) << "ILM " << ilm_correct << " vs ICP " << icp_correct;
+}
+
+// Paper, "Data Association": a misclassified landmark ruins separate matching; matching both ways
+// and keeping the lower error recovers.
+TEST(IterativeSolver, BothMatchingSurvivesAMisclassifiedLandmark) {
+  IlmConfig config;
+  config.outliers.enabled = false;
+  IterativeSolver solver(adult_map(), config);
+  std::mt19937 rng(6);
+  int recovered = 0, trials = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<sim::SimDetection> frame;
+    const Pose2 truth = pose_seeing(rng, 5, frame);
+    auto observations = sim::observations_of(frame);
+    observations[0].type = observations[0].type == LandmarkType::L ? LandmarkType::T : LandmarkType::L;
+    const SolveResult r = solver.solve(observations, {truth.x + 0.2, truth.y + 0.2, truth.theta});
+    ++trials;
+    recovered += r.ok() && position_distance(r.pose, truth) < 1e-6 ? 1 : 0;
+  }
+  EXPECT_GE(recovered, trials * 9 / 10);
+}
+
+// Paper, "Outlier Dropping": false detections raise the mean error; RANSAC removes them.
+TEST(IterativeSolver, RansacDropsFalseDetections) {
+  IterativeSolver solver(adult_map(), IlmConfig{});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> far(3.0, 6.0), side(-3.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<sim::SimDetection> frame;
+    const Pose2 truth = pose_seeing(rng, 7, frame);
+    auto observations = sim::observations_of(frame);
+    const int real = static_cast<int>(observations.size());
+    for (int k = 0; k < 2; ++k) observations.push_back({LandmarkType::X, {far(rng), side(rng)}, 1.0});
+    const SolveResult r = solver.solve(observations, {truth.x + 0.1, truth.y, truth.theta});
+    ASSERT_EQ(r.status, SolveStatus::Ok) << "trial " << trial;
+    EXPECT_POSE_NEAR(r.pose, truth, 0.6, 0.2);
+    if (r.outliers_dropped) {
+      EXPECT_POSE_NEAR(r.pose, truth, 1e-6, 1e-6);
+      for (const Match& m : r.matches) EXPECT_LT(m.observation, real) << "a false detection was kept";
+    }
+  }
+}
+
+TEST(IterativeSolver, GatingLeavesAFarFalseDetectionUnmatched) {
+  IlmConfig config;
+  config.max_match_distance = 1.0;
+  config.outliers.enabled = false;
+  IterativeSolver solver(adult_map(), config);
+  std::mt19937 rng(8);
+  std::vector<sim::SimDetection> frame;
+  const Pose2 truth = pose_seeing(rng, 5, frame);
+  auto observations = sim::observations_of(frame);
+  // A detection 2.5 m from every landmark: put it where the world has nothing.
+  Eigen::Vector2d empty_world(0.0, 3.0);
+  observations.push_back({LandmarkType::L, truth.inverse_transform(empty_world), 1.0});
+  const SolveResult r = solver.solve(observations, truth);
+  ASSERT_EQ(r.status, SolveStatus::Ok);
+  EXPECT_POSE_NEAR(r.pose, truth, 1e-9, 1e-9);
+  for (const Match& m : r.matches) EXPECT_NE(m.observation, static_cast<int>(observations.size()) - 1);
+}
+
+TEST(IterativeSolver, DuplicatedDetectionsAreMerged) {
+  IterativeSolver solver(adult_map(), IlmConfig{});
+  std::mt19937 rng(9);
+  std::vector<sim::SimDetection> frame;
+  const Pose2 truth = pose_seeing(rng, 4, frame);
+  auto observations = sim::observations_of(frame);
+  const auto copy = observations;
+  observations.insert(observations.end(), copy.begin(), copy.end());
+  const SolveResult r = solver.solve(observations, truth);
+  ASSERT_EQ(r.status, SolveStatus::Ok);
+  EXPECT_EQ(r.duplicates_merged, static_cast<int>(copy.size()));
+  EXPECT_POSE_NEAR(r.pose, truth, 1e-9, 1e-9);
+}
+
+TEST(IterativeSolver, CovarianceIsSymmetricPositiveDefinite) {
+  IterativeSolver solver(adult_map(), IlmConfig{});
+  std::mt19937 rng(10);
+  sim::DetectionNoise noise;
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<sim::SimDetection> frame;
+    const Pose2 truth = pose_seeing(rng, 5, frame);
+    frame = sim::observe(adult_map(), truth, {}, noise, rng);
+    const SolveResult r = solver.solve(sim::observations_of(frame), truth);
+    if (!r.ok()) continue;
+    EXPECT_TRUE(r.covariance.isApprox(r.covariance.transpose()));
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(r.covariance).eigenvalues().minCoeff(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace ilm
