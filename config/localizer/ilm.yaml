@@ -67,13 +67,16 @@ max_mean_error: 0.6
 min_sigma: 0.2
 
 # Outlier dropping ("Outlier Dropping"): when the mean matching error exceeds mean_error_threshold
-# and more than min_landmarks_exclusive landmarks are matched, RANSAC over 3-pair subsets finds the
-# inliers and the pose is re-estimated from them.
+# (or one match's residual exceeds max_residual) and more than min_landmarks_exclusive landmarks are
+# matched, RANSAC over 3-pair subsets finds the inliers and the pose is re-estimated from them.
 outliers:
   # Run outlier dropping at all (true or false).
   enabled: true
   # Mean matching error [m] above which outlier dropping runs; the paper uses 0.5. >= 0.
   mean_error_threshold: 0.5
+  # Residual [m] of a single match above which outlier dropping runs too: two false detections
+  # among eight true ones keep the mean under 0.5 m yet bias the pose. 0 = the paper's test only. >= 0.
+  max_residual: 1.0
   # RANSAC runs only with more than this many matches; the paper uses "more than 5". Integer in
   # [2, 4096] (a 3-pair subset needs at least 3 matches).
   min_landmarks_exclusive: 5

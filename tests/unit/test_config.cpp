@@ -323,6 +323,7 @@ void expect_equal(const IlmConfig& actual, const IlmConfig& expected) {
   EXPECT_DOUBLE_EQ(actual.min_sigma, expected.min_sigma);
   EXPECT_EQ(actual.outliers.enabled, expected.outliers.enabled);
   EXPECT_DOUBLE_EQ(actual.outliers.mean_error_threshold, expected.outliers.mean_error_threshold);
+  EXPECT_DOUBLE_EQ(actual.outliers.max_residual, expected.outliers.max_residual);
   EXPECT_EQ(actual.outliers.min_landmarks_exclusive, expected.outliers.min_landmarks_exclusive);
   EXPECT_DOUBLE_EQ(actual.outliers.inlier_threshold, expected.outliers.inlier_threshold);
   EXPECT_EQ(actual.outliers.ransac_iterations, expected.outliers.ransac_iterations);
@@ -347,7 +348,7 @@ TEST(SolverConfig, EveryKeyIsApplied) {
                 "max_match_distance: 1.5\nunmatched_cost: 2\nmin_landmarks: 3\n"
                 "max_observations: 128\nduplicate_radius: 0.1\nmax_mean_error: 0.8\n"
                 "min_sigma: 0.02\noutliers:\n  enabled: false\n"
-                "  mean_error_threshold: 0.4\n  min_landmarks_exclusive: 6\n"
+                "  mean_error_threshold: 0.4\n  max_residual: 1.2\n  min_landmarks_exclusive: 6\n"
                 "  inlier_threshold: 0.3\n  ransac_iterations: 100\n  seed: 4294967295\n");
   IlmConfig expected;
   expected.association = Association::NearestNeighbour;
@@ -363,7 +364,7 @@ TEST(SolverConfig, EveryKeyIsApplied) {
   expected.duplicate_radius = 0.1;
   expected.max_mean_error = 0.8;
   expected.min_sigma = 0.02;
-  expected.outliers = {false, 0.4, 6, 0.3, 100, 4294967295u};
+  expected.outliers = {false, 0.4, 1.2, 6, 0.3, 100, 4294967295u};
   expect_equal(load_solver_config(path), expected);
   EXPECT_EQ(to_yaml(expected.association), "nearest_neighbour");
   EXPECT_EQ(to_yaml(IlmConfig{}.assignment), "jv");

@@ -5,7 +5,9 @@
 #include <random>
 
 #include "ilm/core/accuracy.hpp"
+#include "ilm/core/fused_localizer.hpp"
 #include "ilm/core/tracker.hpp"
+#include "ilm/sim/odometry.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/trajectory.hpp"
 #include "test_helpers.hpp"
@@ -26,40 +28,75 @@ sim::DetectionNoise hard_noise() {
   return n;
 }
 
-class TrackerOnTrajectories : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(TrackerOnTrajectories, StaysLocalizedThroughNoiseAndDetectorMistakes) {
-  const auto shape = sim::trajectory_shape_from_string(GetParam());
-  ASSERT_TRUE(shape.has_value());
-  const sim::Trajectory trajectory = sim::Trajectory::make(*shape, adult_map().dimensions(), {});
-  Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
-  std::mt19937 rng(17);
-  AccuracyStats accepted;
+/// Runs a trajectory at 20 Hz frames and 100 Hz odometry with the paper's noise; returns the error
+/// statistics of the fused pose (or of the accepted ILM poses when fusion is off).
+struct RunStats {
+  AccuracyStats error;
   int frames = 0, tracking = 0;
+};
+
+RunStats run_trajectory(const std::string& shape_name, const sim::DetectionNoise& noise, FusionMode fusion,
+                        unsigned seed) {
+  const auto shape = sim::trajectory_shape_from_string(shape_name);
+  EXPECT_TRUE(shape.has_value());
+  const sim::Trajectory trajectory = sim::Trajectory::make(*shape, adult_map().dimensions(), {});
+  FusedLocalizer localizer(adult_map(), IlmConfig{}, TrackerConfig{}, fusion);
+  std::mt19937 rng(seed);
+  RunStats stats;
   const double duration = trajectory.entry_duration() + trajectory.lap_duration();
-  for (double t = 0.0; t < duration; t += 0.05, ++frames) {
-    const Pose2 truth = trajectory.at(t).pose;
-    const auto observations = sim::observations_of(sim::observe(adult_map(), truth, {}, hard_noise(), rng));
-    const TrackUpdate& u = tracker.update(t, observations);
-    if (u.accepted) accepted.add(u.result.pose, truth);
-    tracking += u.state == TrackState::Tracking ? 1 : 0;
+  for (int step = 0; step * 0.01 < duration; ++step) {
+    const double t = step * 0.01;
+    const sim::TrajectorySample truth = trajectory.at(t);
+    localizer.add_odometry(t, sim::noisy_odometry(truth.velocity, 0.01, {}, rng));
+    if (step % 5 != 0) continue;
+    const TrackUpdate& u =
+        localizer.add_frame(t, sim::observations_of(sim::observe(adult_map(), truth.pose, {}, noise, rng)));
+    ++stats.frames;
+    stats.tracking += u.state == TrackState::Tracking ? 1 : 0;
+    if (fusion == FusionMode::Off) {
+      if (u.accepted) stats.error.add(u.result.pose, truth.pose);
+    } else if (const auto fused = localizer.fused_pose()) {
+      stats.error.add(*fused, truth.pose);
+    }
   }
-  // Frame-by-frame ILM with +-0.5 m noise and 4-8 landmarks: about 0.25-0.35 m (DESIGN.md).
-  EXPECT_LT(accepted.position_rmse(), 0.45) << GetParam();
-  EXPECT_LT(accepted.max_position(), 2.0) << GetParam();
-  EXPECT_GT(tracking, frames * 8 / 10) << GetParam();
+  return stats;
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, TrackerOnTrajectories,
-                         ::testing::Values("rectangle", "c", "x", "zigzag", "random_walk"),
+class FusedOnTrajectories : public ::testing::TestWithParam<const char*> {};
+
+// With odometry (the paper's framework), a detector that misclassifies, invents and misses
+// landmarks does not lose the robot on any of the simulator's trajectories.
+TEST_P(FusedOnTrajectories, StaysLocalizedThroughDetectorMistakes) {
+  const RunStats stats = run_trajectory(GetParam(), hard_noise(), FusionMode::On, 17);
+  EXPECT_GE(stats.error.count(), stats.frames * 95 / 100) << GetParam();
+  EXPECT_LT(stats.error.position_rmse(), 0.3) << GetParam();
+  EXPECT_LT(stats.error.max_position(), 1.2) << GetParam();
+  EXPECT_LT(stats.error.heading_rmse(), 0.1) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, FusedOnTrajectories, ::testing::Values("rectangle", "c", "x", "zigzag", "random_walk"),
                          [](const auto& test_info) { return std::string(test_info.param); });
+
+// Frame by frame, without odometry, on the paper's simulated rectangle with its +-0.5 m noise:
+// about 0.25-0.35 m (DESIGN.md). (Without odometry a robot that turns while it sees fewer than
+// three landmarks can lose its heading; README, "Limits".)
+TEST(Tracker, FrameByFrameOnThePapersRectangle) {
+  const RunStats stats = run_trajectory("rectangle", sim::DetectionNoise{}, FusionMode::Off, 19);
+  EXPECT_GE(stats.error.count(), stats.frames * 85 / 100);
+  EXPECT_LT(stats.error.position_rmse(), 0.4);
+  EXPECT_GT(stats.tracking, stats.frames * 9 / 10);
+}
 
 TEST(Tracker, RecoversFromAKidnapping) {
   Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
   std::mt19937 rng(23);
   sim::DetectionNoise noise;
   noise.position_noise = 0.2;
-  const Pose2 before{-5.0, -2.0, 0.0}, after{-2.0, -0.5, 0.8};  // carried 3.4 m and turned
+  const Pose2 before{-5.0, -2.0, 0.0}, after{-2.0, 1.0, -0.4};  // carried 4.2 m and turned
+  // Relocalization needs a frame with more than five landmarks (paper, "Global Localization").
+  int visible = 0;
+  for (const Landmark& l : adult_map().landmarks()) visible += sim::is_visible({}, after, l.p_world) ? 1 : 0;
+  ASSERT_GT(visible, 5);
   tracker.set_pose(before, 0.0);
   double t = 0.0;
   for (int k = 0; k < 20; ++k, t += 0.05)

@@ -42,18 +42,10 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
 }  // namespace
 
 LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
-                                 std::optional<Pose2> initial, std::string fuse)
-    : tracker_(map, config, tracker_config), fuse_(std::move(fuse)) {
-  fusion_active_ = fuse_ == "on";
-  if (initial) {
-    tracker_.set_pose(*initial, 0.0);
-    ekf_.reset(*initial, Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal());
-  }
-}
-
-void LocalizeSession::advance_odometry(double t) {
-  if (have_odometry_ && t > odometry_time_) ekf_.predict(last_odometry_, t - odometry_time_);
-  if (t > odometry_time_ || !have_odometry_) odometry_time_ = t;
+                                 std::optional<Pose2> initial, FusionMode fusion)
+    : localizer_(map, config, tracker_config, fusion) {
+  // A user-given start is trusted to about half a metre and 0.3 rad.
+  if (initial) localizer_.set_pose(*initial, Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal(), 0.0);
 }
 
 SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const std::string& source) {
@@ -71,41 +63,28 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
     }
     if (record.kind == log::Record::Kind::Odometry) {
       ++summary.odometry_samples;
-      if (fuse_ == "auto") fusion_active_ = true;
-      advance_odometry(record.odometry.t);
-      last_odometry_ = record.odometry.odometry;
-      have_odometry_ = true;
+      localizer_.add_odometry(record.odometry.t, record.odometry.odometry);
       continue;
     }
     if (record.kind != log::Record::Kind::Frame) continue;
     const log::FrameRecord& frame = record.frame;
     ++summary.frames;
-    const bool fusing = fusion_active_ && ekf_.initialized();
-    if (fusing) advance_odometry(frame.t);
-    const Pose2 prior = ekf_.pose();
-
     const auto start = std::chrono::steady_clock::now();
-    const TrackUpdate& u = tracker_.update(frame.t, frame.landmarks, fusing ? &prior : nullptr);
+    const TrackUpdate& u = localizer_.add_frame(frame.t, frame.landmarks);
     solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    if (fusion_active_ && u.accepted) {
-      if (u.relocalized || !ekf_.initialized())
-        ekf_.reset(u.result.pose, u.result.covariance);
-      else
-        ekf_.correct(u.result.pose, u.result.covariance);
-      if (!have_odometry_) odometry_time_ = frame.t;
-    }
-    nlohmann::json j = frame_output(frame.t, u, tracker_.pose());
-    if (fusion_active_ && ekf_.initialized()) j["fused"] = log::to_json(ekf_.pose());
+    const std::optional<Pose2> fused = localizer_.fused_pose();
+    nlohmann::json j = frame_output(frame.t, u, localizer_.tracker().pose());
+    if (fused) j["fused"] = log::to_json(*fused);
     out << j.dump() << '\n';
 
     ++summary.statuses[std::string(to_string(u.result.status))];
     if (frame.ground_truth) {
       if (u.accepted) summary.ilm.add(u.result.pose, *frame.ground_truth);
-      if (fusion_active_ && ekf_.initialized()) summary.fused.add(ekf_.pose(), *frame.ground_truth);
+      if (fused) summary.fused.add(*fused, *frame.ground_truth);
     }
   }
-  summary.fusion = fusion_active_;
+  summary.fusion = localizer_.fusing();
   summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
   return summary;
 }

@@ -1,8 +1,6 @@
 #pragma once
-// The loop of ilm-localize, separate from main() so that it reads as the algorithm it runs:
-// every frame goes to the Tracker (global localization, then ILM from the previous pose); with
-// odometry in the log, an EKF predicts between frames and corrects on every accepted estimate, and
-// its pose is the next frame's guess.
+// The loop of ilm-localize: reads log records, feeds them to a FusedLocalizer (the paper's
+// framework, in the core) and writes one JSON line per frame.
 
 #include <iosfwd>
 #include <map>
@@ -10,8 +8,7 @@
 #include <string>
 
 #include "ilm/core/accuracy.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/fused_localizer.hpp"
 
 namespace ilm {
 
@@ -28,24 +25,15 @@ struct SessionSummary {
 
 class LocalizeSession {
  public:
-  /// `fuse`: "auto" (fuse once odometry appears), "on" or "off".
   LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
-                  std::optional<Pose2> initial, std::string fuse);
+                  std::optional<Pose2> initial, FusionMode fusion);
 
   /// Reads the whole log; writes one JSON line per frame to `out`; reports malformed lines on the
   /// log with their line number.
   SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
 
  private:
-  void advance_odometry(double t);
-
-  Tracker tracker_;
-  PoseEkf ekf_;
-  std::string fuse_;
-  bool fusion_active_ = false;
-  Odometry last_odometry_;
-  double odometry_time_ = 0.0;
-  bool have_odometry_ = false;
+  FusedLocalizer localizer_;
 };
 
 void print_summary(const SessionSummary& summary, std::ostream& out);

@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
     }
     std::istream& in = log_path.empty() ? std::cin : file;
     const std::string source = log_path.empty() ? "<stdin>" : log_path;
-    LocalizeSession session(map, config, TrackerConfig{}, initial, fuse);
+    const FusionMode fusion = fuse == "on" ? FusionMode::On : fuse == "off" ? FusionMode::Off : FusionMode::Auto;
+    LocalizeSession session(map, config, TrackerConfig{}, initial, fusion);
     const SessionSummary summary = session.run(in, std::cout, source);
     if (!quiet) print_summary(summary, std::cerr);
     return 0;

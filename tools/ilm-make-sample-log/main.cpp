@@ -17,6 +17,7 @@
 
 #include "ilm/config/field_config.hpp"
 #include "ilm/sim/camera.hpp"
+#include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"
 #include "log_io.hpp"
 
@@ -66,12 +67,9 @@ int main(int argc, char** argv) {
     std::ostream& out = out_path.empty() ? std::cout : file;
 
     std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> odometry_jitter(-odometry_noise, odometry_noise);
+    const sim::OdometryNoise odometry_model{odometry_noise, 0.01};
     const double duration = laps * trajectory.lap_duration();
     const double frame_dt = 1.0 / frame_rate, odometry_dt = 1.0 / odometry_rate;
-    // The paper's odometry noise is a per-10-ms increment; scale it to the chosen sample period so
-    // the drift per second stays the same.
-    const double increment_scale = std::sqrt(odometry_dt / 0.01);
     long next_frame = 0, next_odometry = 0;
     while (true) {
       const double t_frame = static_cast<double>(next_frame) * frame_dt;
@@ -80,10 +78,7 @@ int main(int argc, char** argv) {
       if (t > duration) break;
       const sim::TrajectorySample truth = trajectory.at(t);
       if (t_odometry <= t_frame) {
-        log::OdometryRecord r{t, truth.velocity};
-        r.odometry.v_forward += odometry_jitter(rng) * increment_scale / odometry_dt;
-        r.odometry.v_side += odometry_jitter(rng) * increment_scale / odometry_dt;
-        r.odometry.yaw_rate += odometry_jitter(rng) * increment_scale / odometry_dt;
+        const log::OdometryRecord r{t, sim::noisy_odometry(truth.velocity, odometry_dt, odometry_model, rng)};
         out << log::to_json(r).dump() << '\n';
         ++next_odometry;
         continue;

@@ -47,7 +47,7 @@ const std::vector<std::string> kTopKeys = {
     "convergence_epsilon", "max_match_distance", "unmatched_cost", "min_landmarks", "max_observations",
     "duplicate_radius",    "max_mean_error",     "min_sigma",      "outliers"};
 const std::vector<std::string> kOutlierKeys = {
-    "enabled",          "mean_error_threshold", "min_landmarks_exclusive",
+    "enabled",          "mean_error_threshold", "max_residual", "min_landmarks_exclusive",
     "inlier_threshold", "ransac_iterations",    "seed"};
 
 template <typename E, std::size_t N>
@@ -107,6 +107,7 @@ void read_outliers(const YamlMap& map, OutlierConfig& out) {
   map.reject_unknown_keys(kOutlierKeys);
   if (map.has("enabled")) out.enabled = map.boolean("enabled");
   read_number(map, "mean_error_threshold", 0.0, Bound::AtLeast, out.mean_error_threshold);
+  read_number(map, "max_residual", 0.0, Bound::AtLeast, out.max_residual);
   // RANSAC draws 3-pair subsets, so it needs at least 3 matches: more than 2.
   read_integer(map, "min_landmarks_exclusive", 2, kMaxObservationsLimit, out.min_landmarks_exclusive);
   read_number(map, "inlier_threshold", 0.0, Bound::Above, out.inlier_threshold);

@@ -15,6 +15,7 @@ struct Run {
   Pose2 pose;
   int iterations = 0;
   double score = std::numeric_limits<double>::infinity();  ///< [m] mean cost, unmatched charged
+  bool outliers_dropped = false;
 };
 
 SolveStatus status_of(PoseFitStatus fit) {
@@ -39,7 +40,8 @@ struct IterativeSolver::Impl {
     p_world_guess.resize(capacity);
     landmark_of.resize(capacity);
     previous_landmark_of.resize(capacity);
-    kept_landmark_of.resize(capacity);
+    separate_landmark_of.resize(capacity);
+    identical_landmark_of.resize(capacity);
     pair_body.resize(capacity);
     pair_world.resize(capacity);
     pair_weight.resize(capacity);
@@ -52,8 +54,9 @@ struct IterativeSolver::Impl {
   void associate(const Pose2& pose, MatchingMode mode, double gate);
   int gather_pairs(const int* matched);
   double score(const Pose2& pose, const int* matched);
-  bool drop_outliers(Pose2& pose, MatchingMode mode);
-  void finish(const Pose2& pose, SolveResult& out);
+  bool drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched);
+  Run run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched);
+  void finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out);
 
   FieldMap map;
   IlmConfig config;
@@ -65,7 +68,8 @@ struct IterativeSolver::Impl {
   std::vector<int> frame_source;   // their index in the caller's array
   std::vector<LandmarkType> types;
   std::vector<Eigen::Vector2d> p_world_guess;
-  std::vector<int> landmark_of, previous_landmark_of, kept_landmark_of;
+  std::vector<int> landmark_of, previous_landmark_of;
+  std::vector<int> separate_landmark_of, identical_landmark_of;  // each run's final matching
   std::vector<Eigen::Vector2d> pair_body, pair_world;
   std::vector<double> pair_weight;
   std::vector<int> pair_observation;
@@ -168,20 +172,26 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
 // Paper, "Outlier Dropping": RANSAC over 3-pair subsets keeps the largest consistent set; the pose
 // is re-estimated from it, then every observation gets one more association from that pose, gated
 // at the inlier threshold, so an observation that was mismatched (not a false detection) comes back.
-bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode) {
+bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched) {
   const OutlierConfig& oc = config.outliers;
-  const int pairs = gather_pairs(kept_landmark_of.data());
+  const int pairs = gather_pairs(matched.data());
   if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
-  double mean_error = 0.0;
-  for (int k = 0; k < pairs; ++k) mean_error += (pose.transform(pair_body[k]) - pair_world[k]).norm();
-  if (mean_error / pairs <= oc.mean_error_threshold) return false;
+  double error_sum = 0.0, worst = 0.0;
+  for (int k = 0; k < pairs; ++k) {
+    const double residual = (pose.transform(pair_body[k]) - pair_world[k]).norm();
+    error_sum += residual;
+    worst = std::max(worst, residual);
+  }
+  const bool mean_too_high = error_sum / pairs > oc.mean_error_threshold;
+  const bool single_outlier = oc.max_residual > 0.0 && worst > oc.max_residual;
+  if (!mean_too_high && !single_outlier) return false;
 
   const int inliers = ransac.find_inliers(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, oc,
                                           inlier.data());
   if (inliers < 3 || inliers == pairs) return false;
   for (int k = 0; k < pairs; ++k)
-    if (!inlier[k]) kept_landmark_of[pair_observation[k]] = -1;
-  const int inlier_pairs = gather_pairs(kept_landmark_of.data());
+    if (!inlier[k]) matched[pair_observation[k]] = -1;
+  const int inlier_pairs = gather_pairs(matched.data());
   const PoseFit inlier_fit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(),
                                            pair_weight.data(), inlier_pairs);
   if (inlier_fit.status != PoseFitStatus::Ok) return false;
@@ -196,19 +206,31 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode) {
                                         rematched);
     if (refit.status == PoseFitStatus::Ok) {
       pose = refit.pose;
-      std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, kept_landmark_of.begin());
+      std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, matched.begin());
     }
   }
   return true;
 }
 
-void IterativeSolver::Impl::finish(const Pose2& pose, SolveResult& out) {
-  const int pairs = gather_pairs(kept_landmark_of.data());
+// One matching mode's full answer: Algorithm 1, then outlier dropping on its own matching, so
+// that separate and identical matching are compared after each has dropped its outliers (a
+// false detection lowers identical matching's raw error by taking a near landmark of another type).
+Run IterativeSolver::Impl::run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched) {
+  Run r = run(mode, guess);
+  std::swap(landmark_of, matched);
+  if (r.status != SolveStatus::Ok) return r;
+  r.outliers_dropped = drop_outliers(r.pose, mode, matched);
+  if (r.outliers_dropped) r.score = score(r.pose, matched.data());
+  return r;
+}
+
+void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out) {
+  const int pairs = gather_pairs(matched.data());
   double sum = 0.0;
   for (int k = 0; k < pairs; ++k) {
     const double residual = (pose.transform(pair_body[k]) - pair_world[k]).norm();
     sum += residual;
-    out.matches.push_back({frame_source[pair_observation[k]], kept_landmark_of[pair_observation[k]], residual});
+    out.matches.push_back({frame_source[pair_observation[k]], matched[pair_observation[k]], residual});
   }
   std::sort(out.matches.begin(), out.matches.end(),
             [](const Match& a, const Match& b) { return a.observation < b.observation; });
@@ -254,28 +276,25 @@ void IterativeSolver::solve(const Observation* observations, int count, const Po
 
   // Paper, "Data Association": match per type and ignoring types, keep the lower error.
   Run kept;
-  if (s.config.matching != MatchingMode::Identical) {
-    kept = s.run(MatchingMode::Separate, guess);
-    std::swap(s.landmark_of, s.kept_landmark_of);
-  }
+  const std::vector<int>* kept_matching = &s.separate_landmark_of;
+  if (s.config.matching != MatchingMode::Identical) kept = s.run_and_refine(MatchingMode::Separate, guess, s.separate_landmark_of);
   if (s.config.matching != MatchingMode::Separate) {
-    const Run identical = s.run(MatchingMode::Identical, guess);
+    const Run identical = s.run_and_refine(MatchingMode::Identical, guess, s.identical_landmark_of);
     const bool better = identical.status == SolveStatus::Ok &&
                         (kept.status != SolveStatus::Ok || identical.score < kept.score - 1e-12);
     if (better || s.config.matching == MatchingMode::Identical) {
       kept = identical;
+      kept_matching = &s.identical_landmark_of;
       out.matching_used = MatchingMode::Identical;
-      std::swap(s.landmark_of, s.kept_landmark_of);
     }
   }
   out.iterations = kept.iterations;
+  out.outliers_dropped = kept.outliers_dropped;
   if (kept.status != SolveStatus::Ok) {
     out.status = kept.status;
     return;
   }
-  Pose2 pose = kept.pose;
-  out.outliers_dropped = s.drop_outliers(pose, out.matching_used);
-  s.finish(pose, out);
+  s.finish(kept.pose, *kept_matching, out);
 }
 
 SolveResult IterativeSolver::solve(const std::vector<Observation>& observations, const Pose2& guess) {

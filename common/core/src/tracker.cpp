@@ -45,14 +45,19 @@ const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& obs
   return update_;
 }
 
-bool Tracker::plausible(const Pose2& estimate, const Pose2& reference, double dt) const {
-  dt = std::max(0.0, dt);
-  const double distance = position_distance(estimate, reference);
+bool Tracker::confident(const SolveResult& r) const {
+  return r.ok() && r.inliers >= config_.confident_min_inliers && r.mean_error < config_.confident_max_mean_error;
+}
+
+bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt) const {
+  if (!r.ok()) return false;
+  const double distance = position_distance(r.pose, reference);
   // The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
   // mirror is nearer the reference is more likely the mirror's.
-  if (position_distance(mirrored_through_centre(estimate), reference) < distance) return false;
+  if (position_distance(mirrored_through_centre(r.pose), reference) < distance) return false;
+  dt = std::max(0.0, dt);
   return distance <= std::min(config_.max_speed * dt + config_.jump_margin, config_.max_jump) &&
-         heading_distance(estimate, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
+         heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
 }
 
 void Tracker::accept(double t) {
@@ -69,7 +74,7 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // A prior is current; the last accepted pose is as old as the last accepted frame.
   const double dt = prior && prior->is_finite() ? 0.0 : t - pose_time_;
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
-  if (update_.result.ok() && plausible(update_.result.pose, guess, dt)) {
+  if (acceptable(update_.result, guess, dt)) {
     accept(t);
     return;
   }
@@ -88,14 +93,14 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
 
 bool Tracker::retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
   const int n = config_.heading_hypotheses;
-  if (n <= 1 || static_cast<int>(observations.size()) < config_.heading_retry_min_inliers) return false;
+  if (n <= 1 || static_cast<int>(observations.size()) < config_.confident_min_inliers) return false;
   bool found = false;
-  double best_error = config_.heading_retry_max_mean_error;
+  double best_error = config_.confident_max_mean_error;
   for (int h = 1; h < n; ++h) {
     const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
     solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
-    if (!retry_scratch_.ok() || retry_scratch_.inliers < config_.heading_retry_min_inliers ||
-        retry_scratch_.mean_error >= best_error || !plausible(retry_scratch_.pose, guess, dt))
+    if (!confident(retry_scratch_) || retry_scratch_.mean_error >= best_error ||
+        !acceptable(retry_scratch_, guess, dt))
       continue;
     best_error = retry_scratch_.mean_error;
     std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation

@@ -26,6 +26,9 @@ enum class Association { OptimalAssignment, NearestNeighbour };
 struct OutlierConfig {
   bool enabled = true;
   double mean_error_threshold = 0.5;  ///< [m]
+  /// [m] a single match with a larger residual also triggers RANSAC (0 = the paper's test only):
+  /// two false detections among eight true ones keep the mean under 0.5 m yet bias the pose.
+  double max_residual = 1.0;
   int min_landmarks_exclusive = 5;    ///< RANSAC needs more than this many matches
   double inlier_threshold = 0.75;     ///< [m] residual under which a pair supports a hypothesis
   int ransac_iterations = 60;         ///< random 3-subsets tried (all subsets when fewer exist)

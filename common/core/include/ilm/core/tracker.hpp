@@ -24,8 +24,10 @@ struct TrackerConfig {
   /// When a frame does not fit from the last pose, retry from the last position with this many
   /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
   int heading_hypotheses = 8;
-  int heading_retry_min_inliers = 5;       ///< a retried heading needs this many matches ...
-  double heading_retry_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
+  /// A "confident" fix, required for a retried heading and for a local fix while lost (when the
+  /// motion limit is off): at least this many matches ...
+  int confident_min_inliers = 5;
+  double confident_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
   GlobalConfig global;
 };
 
@@ -59,7 +61,8 @@ class Tracker {
  private:
   void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
-  bool plausible(const Pose2& estimate, const Pose2& reference, double dt) const;
+  bool confident(const SolveResult& result) const;
+  bool acceptable(const SolveResult& result, const Pose2& reference, double dt) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void accept(double t);
 
