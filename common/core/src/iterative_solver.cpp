@@ -56,6 +56,7 @@ struct IterativeSolver::Impl {
   double score(const Pose2& pose, const int* matched);
   bool drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched);
   Run run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched);
+  bool typed_result_is_consistent(const Run& typed) const;
   void finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out);
 
   FieldMap map;
@@ -212,6 +213,25 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   return true;
 }
 
+// Identical matching can only change the answer when the typed answer shows a sign of a
+// misclassified or false detection: an unmatched observation, a dropped outlier, or an
+// observation whose typed landmark is not its nearest landmark of any type. Otherwise the
+// type-agnostic assignment at that pose is the same matching (every observation already holds
+// its nearest landmark, one-to-one), so the second run is skipped; this halves the frame time.
+bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) const {
+  if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
+  const auto& landmarks = map.landmarks();
+  for (int i = 0; i < frame_size; ++i) {
+    const int own = separate_landmark_of[i];
+    if (own < 0) return false;
+    const Eigen::Vector2d p = typed.pose.transform(frame[i].p_body);
+    const double own_sq = (landmarks[own].p_world - p).squaredNorm();
+    for (const Landmark& l : landmarks)
+      if (l.id != own && (l.p_world - p).squaredNorm() < own_sq) return false;
+  }
+  return true;
+}
+
 // One matching mode's full answer: Algorithm 1, then outlier dropping on its own matching, so
 // that separate and identical matching are compared after each has dropped its outliers (a
 // false detection lowers identical matching's raw error by taking a near landmark of another type).
@@ -278,7 +298,8 @@ void IterativeSolver::solve(const Observation* observations, int count, const Po
   Run kept;
   const std::vector<int>* kept_matching = &s.separate_landmark_of;
   if (s.config.matching != MatchingMode::Identical) kept = s.run_and_refine(MatchingMode::Separate, guess, s.separate_landmark_of);
-  if (s.config.matching != MatchingMode::Separate) {
+  if (s.config.matching == MatchingMode::Identical ||
+      (s.config.matching == MatchingMode::Both && !s.typed_result_is_consistent(kept))) {
     const Run identical = s.run_and_refine(MatchingMode::Identical, guess, s.identical_landmark_of);
     const bool better = identical.status == SolveStatus::Ok &&
                         (kept.status != SolveStatus::Ok || identical.score < kept.score - 1e-12);
