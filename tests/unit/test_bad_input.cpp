@@ -19,8 +19,10 @@ struct BadFrame {
 
 std::vector<Observation> good_frame() {
   // Seen from the centre spot facing the opponent goal: centre circle crosses, penalty mark, ...
-  return {{LandmarkType::X, {0.0, 1.5}, 1.0}, {LandmarkType::X, {0.0, -1.5}, 1.0},
-          {LandmarkType::X, {4.9, 0.0}, 1.0}, {LandmarkType::L, {4.0, 3.0}, 1.0},
+  return {{LandmarkType::X, {0.0, 1.5}, 1.0},
+          {LandmarkType::X, {0.0, -1.5}, 1.0},
+          {LandmarkType::X, {4.9, 0.0}, 1.0},
+          {LandmarkType::L, {4.0, 3.0}, 1.0},
           {LandmarkType::L, {4.0, -3.0}, 1.0}};
 }
 
@@ -34,13 +36,17 @@ std::vector<BadFrame> bad_frames() {
   };
   cases.push_back({"Empty", {}, {}, SolveStatus::TooFewLandmarks});
   cases.push_back({"OneLandmark", {{LandmarkType::X, {1.0, 0.0}, 1.0}}, {}, SolveStatus::TooFewLandmarks});
-  cases.push_back({"NanCoordinate", with([&](auto& f) { f[2].p_body.x() = nan; }), {}, SolveStatus::InvalidInput});
-  cases.push_back({"InfiniteCoordinate", with([&](auto& f) { f[0].p_body.y() = -inf; }), {},
-                   SolveStatus::InvalidInput});
-  cases.push_back({"NanConfidence", with([&](auto& f) { f[1].confidence = nan; }), {}, SolveStatus::InvalidInput});
-  cases.push_back({"NegativeConfidence", with([&](auto& f) { f[1].confidence = -1.0; }), {},
-                   SolveStatus::InvalidInput});
-  cases.push_back({"UnknownType", with([](auto& f) { f[3].type = static_cast<LandmarkType>(9); }), {},
+  cases.push_back(
+      {"NanCoordinate", with([&](auto& f) { f[2].p_body.x() = nan; }), {}, SolveStatus::InvalidInput});
+  cases.push_back(
+      {"InfiniteCoordinate", with([&](auto& f) { f[0].p_body.y() = -inf; }), {}, SolveStatus::InvalidInput});
+  cases.push_back(
+      {"NanConfidence", with([&](auto& f) { f[1].confidence = nan; }), {}, SolveStatus::InvalidInput});
+  cases.push_back(
+      {"NegativeConfidence", with([&](auto& f) { f[1].confidence = -1.0; }), {}, SolveStatus::InvalidInput});
+  cases.push_back({"UnknownType",
+                   with([](auto& f) { f[3].type = static_cast<LandmarkType>(9); }),
+                   {},
                    SolveStatus::InvalidInput});
   cases.push_back({"NanGuess", good_frame(), {nan, 0.0, 0.0}, SolveStatus::InvalidInput});
   cases.push_back({"InfiniteGuessHeading", good_frame(), {0.0, 0.0, inf}, SolveStatus::InvalidInput});
@@ -49,14 +55,17 @@ std::vector<BadFrame> bad_frames() {
   std::vector<Observation> same_spot(20, Observation{LandmarkType::X, {2.0, 0.0}, 1.0});
   cases.push_back({"TwentyCopiesOfOneDetection", same_spot, {}, SolveStatus::TooFewLandmarks});
   cases.push_back({"AllAtOnePointDifferentTypes",
-                   {{LandmarkType::L, {2.0, 0.0}, 1.0}, {LandmarkType::T, {2.0, 0.0}, 1.0},
+                   {{LandmarkType::L, {2.0, 0.0}, 1.0},
+                    {LandmarkType::T, {2.0, 0.0}, 1.0},
                     {LandmarkType::X, {2.0, 0.0}, 1.0}},
                    {},
                    SolveStatus::DegenerateGeometry});
-  cases.push_back({"ZeroConfidenceEverywhere", with([](auto& f) {
+  cases.push_back({"ZeroConfidenceEverywhere",
+                   with([](auto& f) {
                      for (auto& o : f) o.confidence = 0.0;
                    }),
-                   {}, SolveStatus::TooFewLandmarks});
+                   {},
+                   SolveStatus::TooFewLandmarks});
   return cases;
 }
 

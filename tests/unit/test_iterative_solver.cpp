@@ -79,7 +79,8 @@ TEST_P(NoiselessFrames, ExactFromANearbyGuess) {
     const Pose2 truth = pose_seeing(rng, 5, frame);
     const Pose2 guess{truth.x + offset(rng), truth.y + offset(rng), wrap_angle(truth.theta + turn(rng))};
     const SolveResult r = solver.solve(sim::observations_of(frame), guess);
-    exact += r.ok() && position_distance(r.pose, truth) < 1e-9 && heading_distance(r.pose, truth) < 1e-9 ? 1 : 0;
+    exact +=
+        r.ok() && position_distance(r.pose, truth) < 1e-9 && heading_distance(r.pose, truth) < 1e-9 ? 1 : 0;
   }
   EXPECT_GE(exact, trials * 97 / 100);
 }
@@ -101,7 +102,8 @@ TEST(IterativeSolver, MaxIterationsOneIsASingleMatchAndEstimateStep) {
   std::mt19937 rng(3);
   std::vector<sim::SimDetection> frame;
   const Pose2 truth = pose_seeing(rng, 5, frame);
-  const SolveResult r = solver.solve(sim::observations_of(frame), {truth.x + 0.3, truth.y - 0.2, truth.theta});
+  const SolveResult r =
+      solver.solve(sim::observations_of(frame), {truth.x + 0.3, truth.y - 0.2, truth.theta});
   EXPECT_EQ(r.iterations, 1);
 }
 
@@ -147,7 +149,9 @@ TEST_P(IlmAgainstIcp, ConvergesFromMoreGuesses) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GuessOffsets, IlmAgainstIcp, ::testing::Values(1.0, 2.0, 3.0),
-                         [](const auto& test_info) { return "PlusMinus" + std::to_string(int(test_info.param)) + "m"; });
+                         [](const auto& test_info) {
+                           return "PlusMinus" + std::to_string(int(test_info.param)) + "m";
+                         });
 
 // Paper, "Data Association": a misclassified landmark ruins separate matching; matching both ways
 // and keeping the lower error recovers.

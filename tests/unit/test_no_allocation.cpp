@@ -22,11 +22,21 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace ilm {
 namespace {
@@ -58,8 +68,8 @@ long allocations_while_solving(const IlmConfig& config) {
   IterativeSolver solver(map, config);
   SolveResult result;
   result.matches.reserve(static_cast<std::size_t>(config.max_observations));
-  solver.solve(frames[0].observations.data(), static_cast<int>(frames[0].observations.size()), frames[0].guess,
-               result);
+  solver.solve(frames[0].observations.data(), static_cast<int>(frames[0].observations.size()),
+               frames[0].guess, result);
   const long before = g_allocations.load();
   int outlier_frames = 0;
   for (const Frame& f : frames) {
@@ -71,7 +81,9 @@ long allocations_while_solving(const IlmConfig& config) {
   return after - before;
 }
 
-TEST(NoAllocation, IlmWithOutlierDropping) { EXPECT_EQ(allocations_while_solving(IlmConfig{}), 0); }
+TEST(NoAllocation, IlmWithOutlierDropping) {
+  EXPECT_EQ(allocations_while_solving(IlmConfig{}), 0);
+}
 
 TEST(NoAllocation, IcpBaseline) {
   IlmConfig config;

@@ -7,8 +7,8 @@
 #include "ilm/core/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
 #include "ilm/core/tracker.hpp"
-#include "ilm/sim/odometry.hpp"
 #include "ilm/sim/camera.hpp"
+#include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"
 #include "test_helpers.hpp"
 
@@ -74,7 +74,8 @@ TEST_P(FusedOnTrajectories, StaysLocalizedThroughDetectorMistakes) {
   EXPECT_LT(stats.error.heading_rmse(), 0.1) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, FusedOnTrajectories, ::testing::Values("rectangle", "c", "x", "zigzag", "random_walk"),
+INSTANTIATE_TEST_SUITE_P(Shapes, FusedOnTrajectories,
+                         ::testing::Values("rectangle", "c", "x", "zigzag", "random_walk"),
                          [](const auto& test_info) { return std::string(test_info.param); });
 
 // Frame by frame, without odometry, on the paper's simulated rectangle with its +-0.5 m noise:
@@ -105,7 +106,8 @@ TEST(Tracker, RecoversFromAKidnapping) {
   bool was_lost = false;
   int frames_to_recover = -1;
   for (int k = 0; k < 60; ++k, t += 0.05) {
-    const TrackUpdate& u = tracker.update(t, sim::observations_of(sim::observe(adult_map(), after, {}, noise, rng)));
+    const TrackUpdate& u =
+        tracker.update(t, sim::observations_of(sim::observe(adult_map(), after, {}, noise, rng)));
     was_lost = was_lost || u.state == TrackState::Lost;
     if (was_lost && u.accepted && position_distance(u.result.pose, after) < 0.5) {
       frames_to_recover = k;

@@ -32,10 +32,12 @@ const std::vector<BenchFrame>& frames() {
     camera.max_range = 9.0;
     while (out.size() < 256) {
       const Pose2 truth{ux(rng), uy(rng), ut(rng)};
-      auto observations = sim::observations_of(sim::observe(adult_map(), truth, camera, sim::DetectionNoise{}, rng));
+      auto observations =
+          sim::observations_of(sim::observe(adult_map(), truth, camera, sim::DetectionNoise{}, rng));
       if (observations.size() < 8 || observations.size() > 12) continue;
       const double a = dir(rng);
-      out.push_back({std::move(observations), {truth.x + 0.5 * std::cos(a), truth.y + 0.5 * std::sin(a), truth.theta}});
+      out.push_back(
+          {std::move(observations), {truth.x + 0.5 * std::cos(a), truth.y + 0.5 * std::sin(a), truth.theta}});
     }
     return out;
   }();
@@ -54,7 +56,8 @@ void run_solver(benchmark::State& state, IlmConfig config) {
     benchmark::DoNotOptimize(result.pose);
     ok += result.ok() ? 1 : 0;
   }
-  state.counters["ok_fraction"] = benchmark::Counter(static_cast<double>(ok), benchmark::Counter::kAvgIterations);
+  state.counters["ok_fraction"] =
+      benchmark::Counter(static_cast<double>(ok), benchmark::Counter::kAvgIterations);
 }
 
 void BM_IlmFrame_Kabsch(benchmark::State& state) {
@@ -94,8 +97,12 @@ void run_estimator(benchmark::State& state, PoseEstimator method) {
     benchmark::DoNotOptimize(fit);
   }
 }
-void BM_Kabsch_10Pairs(benchmark::State& state) { run_estimator(state, PoseEstimator::Kabsch); }
-void BM_Dlt_10Pairs(benchmark::State& state) { run_estimator(state, PoseEstimator::Dlt); }
+void BM_Kabsch_10Pairs(benchmark::State& state) {
+  run_estimator(state, PoseEstimator::Kabsch);
+}
+void BM_Dlt_10Pairs(benchmark::State& state) {
+  run_estimator(state, PoseEstimator::Dlt);
+}
 
 BENCHMARK(BM_IlmFrame_Kabsch);
 BENCHMARK(BM_IlmFrame_Dlt);

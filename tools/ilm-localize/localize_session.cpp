@@ -41,8 +41,9 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
 
 }  // namespace
 
-LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
-                                 std::optional<Pose2> initial, FusionMode fusion)
+LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
+                                 const TrackerConfig& tracker_config, std::optional<Pose2> initial,
+                                 FusionMode fusion)
     : localizer_(map, config, tracker_config, fusion) {
   // A user-given start is trusted to about half a metre and 0.3 rad.
   if (initial) localizer_.set_pose(*initial, Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal(), 0.0);
@@ -90,7 +91,9 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
 }
 
 void print_summary(const SessionSummary& s, std::ostream& out) {
-  const auto percent = [&](long n) { return s.frames ? 100.0 * static_cast<double>(n) / static_cast<double>(s.frames) : 0.0; };
+  const auto percent = [&](long n) {
+    return s.frames ? 100.0 * static_cast<double>(n) / static_cast<double>(s.frames) : 0.0;
+  };
   const long ok = s.statuses.count("ok") ? s.statuses.at("ok") : 0;
   out << "ilm-localize: " << s.frames << " frames, " << ok << " localized (" << percent(ok) << " %), "
       << s.malformed_lines << " malformed lines skipped, " << s.odometry_samples << " odometry samples\n";
@@ -99,9 +102,9 @@ void print_summary(const SessionSummary& s, std::ostream& out) {
   out << "\n  mean time per frame: " << s.mean_solve_us << " us\n";
   const auto print_accuracy = [&](const char* name, const AccuracyStats& a) {
     if (a.count() == 0) return;
-    out << "  " << name << " vs ground truth over " << a.count() << " frames: position RMSE " << a.position_rmse()
-        << " m (max " << a.max_position() << " m), heading RMSE " << a.heading_rmse() * 180.0 / M_PI
-        << " deg (max " << a.max_heading() * 180.0 / M_PI << " deg)\n";
+    out << "  " << name << " vs ground truth over " << a.count() << " frames: position RMSE "
+        << a.position_rmse() << " m (max " << a.max_position() << " m), heading RMSE "
+        << a.heading_rmse() * 180.0 / M_PI << " deg (max " << a.max_heading() * 180.0 / M_PI << " deg)\n";
   };
   print_accuracy("ILM per frame", s.ilm);
   if (s.fusion) print_accuracy("ILM + odometry EKF", s.fused);

@@ -20,7 +20,7 @@ struct SessionSummary {
   AccuracyStats ilm;                     ///< accepted ILM poses against ground truth
   AccuracyStats fused;                   ///< fused poses against ground truth (fusion on)
   bool fusion = false;
-  double mean_solve_us = 0.0;            ///< mean time per frame in the tracker [us]
+  double mean_solve_us = 0.0;  ///< mean time per frame in the tracker [us]
 };
 
 class LocalizeSession {

@@ -11,8 +11,8 @@ using nlohmann::json;
 /// The number at `key`, or a reason why there is none.
 std::optional<std::string> number_at(const json& object, const char* key, double& out, bool required = true) {
   const auto it = object.find(key);
-  if (it == object.end()) return required ? std::optional<std::string>(std::string("missing \"") + key + "\"")
-                                          : std::nullopt;
+  if (it == object.end())
+    return required ? std::optional<std::string>(std::string("missing \"") + key + "\"") : std::nullopt;
   if (!it->is_number()) return std::string("\"") + key + "\" is not a number";
   out = it->get<double>();
   return std::nullopt;
@@ -24,11 +24,13 @@ std::optional<std::string> parse_landmark(const json& item, std::size_t index, O
   const auto type_it = item.find("type");
   if (type_it == item.end() || !type_it->is_string()) return where + "missing or non-string \"type\"";
   const auto type = landmark_type_from_string(type_it->get<std::string>());
-  if (!type) return where + "unknown type \"" + type_it->get<std::string>() + "\" (expected L, T, X or goalpost)";
+  if (!type)
+    return where + "unknown type \"" + type_it->get<std::string>() + "\" (expected L, T, X or goalpost)";
   out.type = *type;
   out.confidence = 1.0;
   for (const auto& [key, target, required] :
-       {std::tuple<const char*, double*, bool>{"x", &out.p_body.x(), true}, {"y", &out.p_body.y(), true},
+       {std::tuple<const char*, double*, bool>{"x", &out.p_body.x(), true},
+        {"y", &out.p_body.y(), true},
         {"confidence", &out.confidence, false}})
     if (auto error = number_at(item, key, *target, required)) return where + *error;
   return std::nullopt;
@@ -36,7 +38,8 @@ std::optional<std::string> parse_landmark(const json& item, std::size_t index, O
 
 std::optional<std::string> parse_pose(const json& item, const char* name, Pose2& out) {
   if (!item.is_object()) return std::string("\"") + name + "\" is not an object";
-  for (const auto& [key, target] : {std::pair<const char*, double*>{"x", &out.x}, {"y", &out.y}, {"theta", &out.theta}})
+  for (const auto& [key, target] :
+       {std::pair<const char*, double*>{"x", &out.x}, {"y", &out.y}, {"theta", &out.theta}})
     if (auto error = number_at(item, key, *target)) return std::string(name) + ": " + *error;
   return std::nullopt;
 }
@@ -61,7 +64,8 @@ std::optional<std::string> parse_line(const std::string& line, Record& out) {
     out.odometry.t = t;
     Odometry& u = out.odometry.odometry;
     for (const auto& [key, target] : {std::pair<const char*, double*>{"v_forward", &u.v_forward},
-                                      {"v_side", &u.v_side}, {"yaw_rate", &u.yaw_rate}})
+                                      {"v_side", &u.v_side},
+                                      {"yaw_rate", &u.yaw_rate}})
       if (auto error = number_at(o, key, *target)) return "odometry: " + *error;
     out.kind = Record::Kind::Odometry;
     return std::nullopt;
@@ -82,12 +86,16 @@ std::optional<std::string> parse_line(const std::string& line, Record& out) {
   return std::nullopt;
 }
 
-nlohmann::json to_json(const Pose2& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}}; }
+nlohmann::json to_json(const Pose2& pose) {
+  return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}};
+}
 
 nlohmann::json to_json(const FrameRecord& frame) {
   json landmarks = json::array();
   for (const auto& o : frame.landmarks)
-    landmarks.push_back({{"type", std::string(to_string(o.type))}, {"x", o.p_body.x()}, {"y", o.p_body.y()},
+    landmarks.push_back({{"type", std::string(to_string(o.type))},
+                         {"x", o.p_body.x()},
+                         {"y", o.p_body.y()},
                          {"confidence", o.confidence}});
   json j = {{"t", frame.t}, {"landmarks", std::move(landmarks)}};
   if (frame.ground_truth) j["ground_truth"] = to_json(*frame.ground_truth);
@@ -96,8 +104,10 @@ nlohmann::json to_json(const FrameRecord& frame) {
 
 nlohmann::json to_json(const OdometryRecord& r) {
   return {{"t", r.t},
-          {"odometry", {{"v_forward", r.odometry.v_forward}, {"v_side", r.odometry.v_side},
-                        {"yaw_rate", r.odometry.yaw_rate}}}};
+          {"odometry",
+           {{"v_forward", r.odometry.v_forward},
+            {"v_side", r.odometry.v_side},
+            {"yaw_rate", r.odometry.yaw_rate}}}};
 }
 
 }  // namespace ilm::log

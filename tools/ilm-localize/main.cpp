@@ -5,14 +5,14 @@
 // Writes one JSON line per frame to standard output and an accuracy summary to standard error
 // (accuracy only where the log carries ground truth). When the log carries odometry, the frames are
 // also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <iostream>
 
 #include "ilm/config/field_config.hpp"
 #include "ilm/config/solver_config.hpp"
@@ -26,7 +26,8 @@ std::optional<Pose2> parse_pose_argument(const std::string& text) {
   Pose2 p;
   char c1 = 0, c2 = 0;
   std::istringstream in(text);
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || !p.is_finite()) return std::nullopt;
+  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || !p.is_finite())
+    return std::nullopt;
   in >> std::ws;
   if (!in.eof()) return std::nullopt;
   return p;
@@ -34,8 +35,11 @@ std::optional<Pose2> parse_pose_argument(const std::string& text) {
 
 void print_map(const FieldMap& map) {
   for (const auto& l : map.landmarks())
-    std::cout << nlohmann::json{{"id", l.id}, {"name", map.name(l.id)}, {"type", std::string(to_string(l.type))},
-                                {"x", l.p_world.x()}, {"y", l.p_world.y()}}
+    std::cout << nlohmann::json{{"id", l.id},
+                                {"name", map.name(l.id)},
+                                {"type", std::string(to_string(l.type))},
+                                {"x", l.p_world.x()},
+                                {"y", l.p_world.y()}}
                      .dump()
               << '\n';
 }
@@ -44,14 +48,17 @@ void print_map(const FieldMap& map) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
-  std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator, fuse = "auto";
+  std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator,
+                                                               fuse = "auto";
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
   app.add_option("log", log_path, "JSON-lines log to localize (standard input when omitted)");
   app.add_option("--field", field_path, "field YAML (config/field/); default: RoboCup AdultSize");
-  app.add_option("--config", config_path, "solver YAML (config/localizer/ilm.yaml); default: built-in defaults");
-  app.add_option("--initial", initial_text, "initial pose X,Y,THETA [m, m, rad]; default: global localization");
+  app.add_option("--config", config_path,
+                 "solver YAML (config/localizer/ilm.yaml); default: built-in defaults");
+  app.add_option("--initial", initial_text,
+                 "initial pose X,Y,THETA [m, m, rad]; default: global localization");
   app.add_option("--method", method, "ilm (optimal assignment) or icp (nearest neighbour)")
       ->check(CLI::IsMember({"ilm", "icp"}));
   app.add_option("--max-iterations", max_iterations, "match-and-estimate steps per frame (1 = no iteration)")
@@ -84,7 +91,8 @@ int main(int argc, char** argv) {
       config.matching = matching == "separate"    ? MatchingMode::Separate
                         : matching == "identical" ? MatchingMode::Identical
                                                   : MatchingMode::Both;
-    if (!estimator.empty()) config.estimator = estimator == "dlt" ? PoseEstimator::Dlt : PoseEstimator::Kabsch;
+    if (!estimator.empty())
+      config.estimator = estimator == "dlt" ? PoseEstimator::Dlt : PoseEstimator::Kabsch;
     if (max_match_distance >= 0.0) config.max_match_distance = max_match_distance;
 
     std::optional<Pose2> initial;
@@ -102,7 +110,9 @@ int main(int argc, char** argv) {
     }
     std::istream& in = log_path.empty() ? std::cin : file;
     const std::string source = log_path.empty() ? "<stdin>" : log_path;
-    const FusionMode fusion = fuse == "on" ? FusionMode::On : fuse == "off" ? FusionMode::Off : FusionMode::Auto;
+    const FusionMode fusion = fuse == "on"    ? FusionMode::On
+                              : fuse == "off" ? FusionMode::Off
+                                              : FusionMode::Auto;
     LocalizeSession session(map, config, TrackerConfig{}, initial, fusion);
     const SessionSummary summary = session.run(in, std::cout, source);
     if (!quiet) print_summary(summary, std::cerr);

@@ -9,7 +9,6 @@
 // The shipped tests/data/sample_log.jsonl was made with:
 //   ilm-make-sample-log --shape rectangle --laps 1 --seed 7 > tests/data/sample_log.jsonl
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -39,10 +38,12 @@ int main(int argc, char** argv) {
   app.add_option("--speed", trajectory_config.speed, "walking speed [m/s]")->check(CLI::PositiveNumber);
   app.add_option("--frame-rate", frame_rate, "detection frames per second")->check(CLI::PositiveNumber);
   app.add_option("--odometry-rate", odometry_rate, "odometry samples per second")->check(CLI::PositiveNumber);
-  app.add_option("--odometry-noise", odometry_noise, "uniform +- noise per 10 ms on position [m] and heading [rad]")
+  app.add_option("--odometry-noise", odometry_noise,
+                 "uniform +- noise per 10 ms on position [m] and heading [rad]")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-odometry", no_odometry, "write detection frames only");
-  app.add_option("--noise", noise.position_noise, "uniform +- noise on detections [m]")->check(CLI::NonNegativeNumber);
+  app.add_option("--noise", noise.position_noise, "uniform +- noise on detections [m]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--misclassification", noise.misclassification_rate, "probability of a wrong type")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--false-positives", noise.false_positive_rate, "expected false detections per frame")

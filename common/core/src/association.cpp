@@ -37,13 +37,13 @@ void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Asso
   }
   for (int t = 0; t < kLandmarkTypeCount; ++t)
     associate_subset(p_world_guess, observations_of_type_[t].data(), observation_count_of_type_[t],
-                     landmarks_of_type_[t].data(), static_cast<int>(landmarks_of_type_[t].size()), association,
-                     method, gate, landmark_of);
+                     landmarks_of_type_[t].data(), static_cast<int>(landmarks_of_type_[t].size()),
+                     association, method, gate, landmark_of);
 }
 
 void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
-                                  const int* cols, int col_count, Association association, AssignmentMethod method,
-                                  double gate, int* landmark_of) {
+                                  const int* cols, int col_count, Association association,
+                                  AssignmentMethod method, double gate, int* landmark_of) {
   if (row_count == 0 || col_count == 0) return;
   const bool gated = gate > 0.0;
   if (association == Association::NearestNeighbour) {

@@ -7,7 +7,8 @@ namespace ilm {
 namespace {
 
 void require_positive(std::vector<DimensionError>& errors, const char* key, double value) {
-  if (!std::isfinite(value) || value <= 0.0) errors.push_back({key, "must be a positive finite number of metres"});
+  if (!std::isfinite(value) || value <= 0.0)
+    errors.push_back({key, "must be a positive finite number of metres"});
 }
 
 void require_less(std::vector<DimensionError>& errors, const char* key, double value, double bound,
@@ -43,7 +44,8 @@ std::vector<DimensionError> validate(const FieldDimensions& d) {
   // The circle may not reach the goal lines or the touch lines.
   require_less(errors, "centre_circle_diameter", d.centre_circle_diameter, d.field_width, "field_width");
   require_less(errors, "centre_circle_diameter", d.centre_circle_diameter / 2.0,
-               d.field_length / 2.0 - d.penalty_area_length, "twice the distance from the halfway line to "
+               d.field_length / 2.0 - d.penalty_area_length,
+               "twice the distance from the halfway line to "
                "the penalty area");
   return errors;
 }
@@ -55,8 +57,8 @@ void FieldMap::add(LandmarkType type, double x, double y, std::string name) {
 
 FieldMap FieldMap::from_dimensions(const FieldDimensions& d, const std::vector<NamedLandmark>& extra) {
   const auto errors = validate(d);
-  if (!errors.empty()) throw std::invalid_argument("field dimension '" + errors.front().key + "' " +
-                                                   errors.front().reason);
+  if (!errors.empty())
+    throw std::invalid_argument("field dimension '" + errors.front().key + "' " + errors.front().reason);
   FieldMap map;
   map.dims_ = d;
   const double gx = d.field_length / 2.0;  // goal line x
@@ -88,13 +90,16 @@ FieldMap FieldMap::from_dimensions(const FieldDimensions& d, const std::vector<N
       map.add(LandmarkType::T, h.sign * gx, s.sign * d.penalty_area_width / 2.0,
               "penalty_area_junction_" + suffix);
     }
-  for (const auto& s : lateral) map.add(LandmarkType::T, 0.0, s.sign * sy, std::string("halfway_junction_") + s.name);
+  for (const auto& s : lateral)
+    map.add(LandmarkType::T, 0.0, s.sign * sy, std::string("halfway_junction_") + s.name);
   // X crosses: penalty marks, centre mark, the centre circle's crossings of the halfway line.
   for (const auto& h : halves)
-    map.add(LandmarkType::X, h.sign * (gx - d.penalty_mark_distance), 0.0, std::string("penalty_mark_") + h.name);
+    map.add(LandmarkType::X, h.sign * (gx - d.penalty_mark_distance), 0.0,
+            std::string("penalty_mark_") + h.name);
   map.add(LandmarkType::X, 0.0, 0.0, "centre_mark");
   for (const auto& s : lateral)
-    map.add(LandmarkType::X, 0.0, s.sign * d.centre_circle_diameter / 2.0, std::string("centre_circle_cross_") + s.name);
+    map.add(LandmarkType::X, 0.0, s.sign * d.centre_circle_diameter / 2.0,
+            std::string("centre_circle_cross_") + s.name);
   // Goal posts on the goal lines.
   for (const auto& h : halves)
     for (const auto& s : lateral)
@@ -104,7 +109,8 @@ FieldMap FieldMap::from_dimensions(const FieldDimensions& d, const std::vector<N
   for (const auto& e : extra) {
     if (!is_valid(e.landmark.type) || !e.landmark.p_world.allFinite())
       throw std::invalid_argument("extra landmark '" + e.name + "' has an invalid type or position");
-    if (map.find(e.name) >= 0) throw std::invalid_argument("extra landmark name '" + e.name + "' is already used");
+    if (map.find(e.name) >= 0)
+      throw std::invalid_argument("extra landmark name '" + e.name + "' is already used");
     map.add(e.landmark.type, e.landmark.p_world.x(), e.landmark.p_world.y(), e.name);
   }
   return map;

@@ -3,8 +3,12 @@
 namespace ilm {
 
 FusedLocalizer::FusedLocalizer(const FieldMap& map, const IlmConfig& solver_config,
-                               const TrackerConfig& tracker_config, FusionMode mode, const EkfConfig& ekf_config)
-    : tracker_(map, solver_config, tracker_config), ekf_(ekf_config), mode_(mode), fusing_(mode == FusionMode::On) {}
+                               const TrackerConfig& tracker_config, FusionMode mode,
+                               const EkfConfig& ekf_config)
+    : tracker_(map, solver_config, tracker_config),
+      ekf_(ekf_config),
+      mode_(mode),
+      fusing_(mode == FusionMode::On) {}
 
 void FusedLocalizer::set_pose(const Pose2& pose, const Eigen::Matrix3d& covariance, double t) {
   tracker_.set_pose(pose, t);

@@ -46,7 +46,8 @@ double rank_score(const SolveResult& r, int observation_count, double unmatched_
 
 }  // namespace
 
-GlobalLocalizer::GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config, const GlobalConfig& config)
+GlobalLocalizer::GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config,
+                                 const GlobalConfig& config)
     : solver_(map, with_iterations(solver_config, config.grid_max_iterations)),
       config_(config),
       start_hypotheses_(make_start_hypotheses(map.dimensions(), config)),
@@ -71,8 +72,9 @@ GlobalResult GlobalLocalizer::localize(const std::vector<Observation>& observati
                                        const std::vector<Pose2>& hypotheses, bool own_half_only) {
   GlobalResult out;
   const int n = static_cast<int>(observations.size());
-  const double unmatched_cost = solver_.config().max_match_distance > 0.0 ? solver_.config().max_match_distance
-                                                                          : solver_.config().unmatched_cost;
+  const double unmatched_cost = solver_.config().max_match_distance > 0.0
+                                    ? solver_.config().max_match_distance
+                                    : solver_.config().unmatched_cost;
   std::vector<Candidate> accepted;
   double best_score = std::numeric_limits<double>::infinity();
   for (const Pose2& hypothesis : hypotheses) {
@@ -87,7 +89,8 @@ GlobalResult GlobalLocalizer::localize(const std::vector<Observation>& observati
       if (out.candidates.empty() && accepted.empty()) out.best = scratch_;
       continue;
     }
-    const Candidate c{scratch_.pose, scratch_.mean_error, scratch_.inliers, rank_score(scratch_, n, unmatched_cost)};
+    const Candidate c{scratch_.pose, scratch_.mean_error, scratch_.inliers,
+                      rank_score(scratch_, n, unmatched_cost)};
     if (c.score < best_score) best_score = c.score, out.best = scratch_;
     accepted.push_back(c);
   }
@@ -98,7 +101,8 @@ GlobalResult GlobalLocalizer::localize(const std::vector<Observation>& observati
       out.status = SolveStatus::NotLocalized;
     return out;
   }
-  std::sort(accepted.begin(), accepted.end(), [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  std::sort(accepted.begin(), accepted.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
   // Keep distinct poses that fit (nearly) as well as the best.
   for (const Candidate& c : accepted) {
     if (c.score > best_score + config_.ambiguity_margin) break;

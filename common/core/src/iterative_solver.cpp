@@ -20,10 +20,14 @@ struct Run {
 
 SolveStatus status_of(PoseFitStatus fit) {
   switch (fit) {
-    case PoseFitStatus::Ok: return SolveStatus::Ok;
-    case PoseFitStatus::TooFewPoints: return SolveStatus::TooFewLandmarks;
-    case PoseFitStatus::Degenerate: return SolveStatus::DegenerateGeometry;
-    case PoseFitStatus::InvalidInput: return SolveStatus::InvalidInput;
+    case PoseFitStatus::Ok:
+      return SolveStatus::Ok;
+    case PoseFitStatus::TooFewPoints:
+      return SolveStatus::TooFewLandmarks;
+    case PoseFitStatus::Degenerate:
+      return SolveStatus::DegenerateGeometry;
+    case PoseFitStatus::InvalidInput:
+      return SolveStatus::InvalidInput;
   }
   return SolveStatus::InvalidInput;
 }
@@ -98,7 +102,8 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
       if (frame[k].type == o.type && (frame[k].p_body - o.p_body).squaredNorm() < radius_sq) duplicate_of = k;
     if (duplicate_of >= 0) {
       ++merged;
-      if (o.confidence > frame[duplicate_of].confidence) frame[duplicate_of] = o, frame_source[duplicate_of] = i;
+      if (o.confidence > frame[duplicate_of].confidence)
+        frame[duplicate_of] = o, frame_source[duplicate_of] = i;
       continue;
     }
     frame[frame_size] = o;
@@ -131,10 +136,12 @@ int IterativeSolver::Impl::gather_pairs(const int* matched) {
 }
 
 double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
-  const double unmatched = config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
+  const double unmatched =
+      config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
   double sum = 0.0;
   for (int i = 0; i < frame_size; ++i)
-    sum += matched[i] < 0 ? unmatched : (pose.transform(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
+    sum += matched[i] < 0 ? unmatched
+                          : (pose.transform(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
   return frame_size > 0 ? sum / frame_size : std::numeric_limits<double>::infinity();
 }
 
@@ -146,12 +153,12 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
   for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
     associate(result.pose, mode, config.max_match_distance);
     // The same matching as last time would give the same estimate: converged.
-    if (iteration > 1 && std::equal(landmark_of.begin(), landmark_of.begin() + frame_size,
-                                    previous_landmark_of.begin()))
+    if (iteration > 1 &&
+        std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin()))
       break;
     const int pairs = gather_pairs(landmark_of.data());
-    const PoseFit fit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(),
-                                      pairs);
+    const PoseFit fit =
+        estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), pairs);
     if (fit.status != PoseFitStatus::Ok) {
       result.status = status_of(fit.status);
       return result;
@@ -187,24 +194,25 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   const bool single_outlier = oc.max_residual > 0.0 && worst > oc.max_residual;
   if (!mean_too_high && !single_outlier) return false;
 
-  const int inliers = ransac.find_inliers(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, oc,
-                                          inlier.data());
+  const int inliers =
+      ransac.find_inliers(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, oc, inlier.data());
   if (inliers < 3 || inliers == pairs) return false;
   for (int k = 0; k < pairs; ++k)
     if (!inlier[k]) matched[pair_observation[k]] = -1;
   const int inlier_pairs = gather_pairs(matched.data());
-  const PoseFit inlier_fit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(),
-                                           pair_weight.data(), inlier_pairs);
+  const PoseFit inlier_fit =
+      estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), inlier_pairs);
   if (inlier_fit.status != PoseFitStatus::Ok) return false;
   pose = inlier_fit.pose;
 
-  const double gate = config.max_match_distance > 0.0 ? std::min(config.max_match_distance, oc.inlier_threshold)
-                                                      : oc.inlier_threshold;
+  const double gate = config.max_match_distance > 0.0
+                          ? std::min(config.max_match_distance, oc.inlier_threshold)
+                          : oc.inlier_threshold;
   associate(pose, mode, gate);
   const int rematched = gather_pairs(landmark_of.data());
   if (rematched >= inlier_pairs) {
-    const PoseFit refit = estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(),
-                                        rematched);
+    const PoseFit refit =
+        estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), rematched);
     if (refit.status == PoseFitStatus::Ok) {
       pose = refit.pose;
       std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, matched.begin());
@@ -257,8 +265,8 @@ void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& ma
   out.pose = pose;
   out.inliers = pairs;
   out.mean_error = pairs > 0 ? sum / pairs : 0.0;
-  out.covariance = fit_covariance(pose, pair_body.data(), pair_world.data(), pair_weight.data(), pairs,
-                                  config.min_sigma);
+  out.covariance =
+      fit_covariance(pose, pair_body.data(), pair_world.data(), pair_weight.data(), pairs, config.min_sigma);
   if (pairs < std::max(config.min_landmarks, 2))
     out.status = SolveStatus::TooFewLandmarks;
   else if (out.mean_error > config.max_mean_error)
@@ -273,10 +281,15 @@ IterativeSolver::~IterativeSolver() = default;
 IterativeSolver::IterativeSolver(IterativeSolver&&) noexcept = default;
 IterativeSolver& IterativeSolver::operator=(IterativeSolver&&) noexcept = default;
 
-const IlmConfig& IterativeSolver::config() const { return impl_->config; }
-const FieldMap& IterativeSolver::map() const { return impl_->map; }
+const IlmConfig& IterativeSolver::config() const {
+  return impl_->config;
+}
+const FieldMap& IterativeSolver::map() const {
+  return impl_->map;
+}
 
-void IterativeSolver::solve(const Observation* observations, int count, const Pose2& guess, SolveResult& out) {
+void IterativeSolver::solve(const Observation* observations, int count, const Pose2& guess,
+                            SolveResult& out) {
   Impl& s = *impl_;
   out.matches.clear();
   out.pose = guess;
@@ -285,7 +298,8 @@ void IterativeSolver::solve(const Observation* observations, int count, const Po
   out.inliers = 0;
   out.mean_error = 0.0;
   out.outliers_dropped = false;
-  out.matching_used = s.config.matching == MatchingMode::Identical ? MatchingMode::Identical : MatchingMode::Separate;
+  out.matching_used =
+      s.config.matching == MatchingMode::Identical ? MatchingMode::Identical : MatchingMode::Separate;
   if (!guess.is_finite()) {
     out.status = SolveStatus::InvalidInput;
     out.duplicates_merged = 0;
@@ -297,7 +311,8 @@ void IterativeSolver::solve(const Observation* observations, int count, const Po
   // Paper, "Data Association": match per type and ignoring types, keep the lower error.
   Run kept;
   const std::vector<int>* kept_matching = &s.separate_landmark_of;
-  if (s.config.matching != MatchingMode::Identical) kept = s.run_and_refine(MatchingMode::Separate, guess, s.separate_landmark_of);
+  if (s.config.matching != MatchingMode::Identical)
+    kept = s.run_and_refine(MatchingMode::Separate, guess, s.separate_landmark_of);
   if (s.config.matching == MatchingMode::Identical ||
       (s.config.matching == MatchingMode::Both && !s.typed_result_is_consistent(kept))) {
     const Run identical = s.run_and_refine(MatchingMode::Identical, guess, s.identical_landmark_of);

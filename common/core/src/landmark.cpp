@@ -4,10 +4,14 @@ namespace ilm {
 
 std::string_view to_string(LandmarkType type) {
   switch (type) {
-    case LandmarkType::L: return "L";
-    case LandmarkType::T: return "T";
-    case LandmarkType::X: return "X";
-    case LandmarkType::GoalPost: return "goalpost";
+    case LandmarkType::L:
+      return "L";
+    case LandmarkType::T:
+      return "T";
+    case LandmarkType::X:
+      return "X";
+    case LandmarkType::GoalPost:
+      return "goalpost";
   }
   return "unknown";
 }

@@ -11,11 +11,13 @@ namespace {
 // Relative size under which the cross-covariance is treated as zero (all body points coincide).
 constexpr double kDegenerateTolerance = 1e-12;
 
-double weight_at(const double* weights, int i) { return weights ? weights[i] : 1.0; }
+double weight_at(const double* weights, int i) {
+  return weights ? weights[i] : 1.0;
+}
 
 /// Checks the inputs and counts the pairs that carry weight.
-PoseFitStatus check_inputs(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
-                           int count, int& weighted_pairs) {
+PoseFitStatus check_inputs(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                           const double* weights, int count, int& weighted_pairs) {
   weighted_pairs = 0;
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
@@ -36,8 +38,8 @@ PoseFit estimate_pose(PoseEstimator method, const Eigen::Vector2d* p_body, const
 
 // Kabsch in 2D: with centred points a_i = p_body_i - mean_b, b_i = p_world_i - mean_w the optimal
 // rotation maximizes sum w_i b_i . R a_i, which gives theta = atan2(sum w a x b, sum w a . b).
-PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
-                             int count) {
+PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                             const double* weights, int count) {
   int weighted_pairs = 0;
   const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
   if (input != PoseFitStatus::Ok) return {input, {}};
@@ -62,8 +64,10 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
     spread += w * a.squaredNorm();
   }
   // Coordinates near the double range overflow the sums: no finite answer exists, say so.
-  if (!std::isfinite(dot) || !std::isfinite(cross) || !std::isfinite(spread)) return {PoseFitStatus::Degenerate, {}};
-  if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) || std::hypot(dot, cross) == 0.0)
+  if (!std::isfinite(dot) || !std::isfinite(cross) || !std::isfinite(spread))
+    return {PoseFitStatus::Degenerate, {}};
+  if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) ||
+      std::hypot(dot, cross) == 0.0)
     return {PoseFitStatus::Degenerate, {}};
 
   Pose2 pose;
@@ -79,8 +83,8 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
 //   [px -py 1 0] z = qx,   [py px 0 1] z = qy
 // and the weighted normal equations (4 x 4) are solved directly; theta = atan2(b, a). Unlike Kabsch
 // it does not constrain a^2 + b^2 = 1, so under noise its translation differs slightly.
-PoseFit estimate_pose_dlt(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
-                          int count) {
+PoseFit estimate_pose_dlt(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                          const double* weights, int count) {
   int weighted_pairs = 0;
   const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
   if (input != PoseFitStatus::Ok) return {input, {}};
@@ -97,7 +101,8 @@ PoseFit estimate_pose_dlt(const Eigen::Vector2d* p_body, const Eigen::Vector2d* 
   const Eigen::LDLT<Eigen::Matrix4d> ldlt(normal);
   // All body points coinciding makes the normal matrix singular: (a, b) is then undetermined.
   const double pivot_scale = normal.diagonal().cwiseAbs().maxCoeff();
-  if (ldlt.info() != Eigen::Success || ldlt.vectorD().cwiseAbs().minCoeff() <= kDegenerateTolerance * pivot_scale)
+  if (ldlt.info() != Eigen::Success ||
+      ldlt.vectorD().cwiseAbs().minCoeff() <= kDegenerateTolerance * pivot_scale)
     return {PoseFitStatus::Degenerate, {}};
   const Eigen::Vector4d z = ldlt.solve(rhs);
   if (!z.allFinite() || std::hypot(z(0), z(1)) == 0.0) return {PoseFitStatus::Degenerate, {}};
@@ -124,8 +129,9 @@ PoseFit translation_only_fit(double theta, const Eigen::Vector2d* p_body, const 
   return {PoseFitStatus::Ok, pose};
 }
 
-Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
-                               const double* weights, int count, double min_sigma) {
+Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
+                               const Eigen::Vector2d* p_world, const double* weights, int count,
+                               double min_sigma) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   double weighted_sq_residual = 0.0, w_sum = 0.0;
   const Eigen::Matrix2d r = pose.rotation();
@@ -145,7 +151,8 @@ Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
   double sigma_sq = dof > 0 && w_sum > 0.0 ? weighted_sq_residual / dof : 0.0;
   sigma_sq = std::max(sigma_sq, min_sigma * min_sigma);
   const Eigen::FullPivLU<Eigen::Matrix3d> lu(information);
-  if (!lu.isInvertible()) return Eigen::Matrix3d::Identity() * 1e6;  // unobservable: say so with a huge variance
+  if (!lu.isInvertible())
+    return Eigen::Matrix3d::Identity() * 1e6;  // unobservable: say so with a huge variance
   return sigma_sq * lu.inverse();
 }
 

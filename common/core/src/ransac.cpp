@@ -13,7 +13,9 @@ std::uint32_t next_random(std::uint32_t& state) {
   return state;
 }
 
-long long triple_count(int n) { return static_cast<long long>(n) * (n - 1) * (n - 2) / 6; }
+long long triple_count(int n) {
+  return static_cast<long long>(n) * (n - 1) * (n - 2) / 6;
+}
 
 }  // namespace
 
@@ -73,4 +75,3 @@ int Ransac::find_inliers(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p
 }
 
 }  // namespace ilm::detail
-

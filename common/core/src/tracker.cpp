@@ -7,9 +7,12 @@ namespace ilm {
 
 std::string_view to_string(TrackState state) {
   switch (state) {
-    case TrackState::Initializing: return "initializing";
-    case TrackState::Tracking: return "tracking";
-    case TrackState::Lost: return "lost";
+    case TrackState::Initializing:
+      return "initializing";
+    case TrackState::Tracking:
+      return "tracking";
+    case TrackState::Lost:
+      return "lost";
   }
   return "unknown";
 }
@@ -28,12 +31,17 @@ void Tracker::set_pose(const Pose2& pose, double t) {
   state_ = TrackState::Tracking;
 }
 
-const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations, const Pose2* prior) {
+const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations,
+                                   const Pose2* prior) {
   update_.accepted = update_.relocalized = update_.implausible_jump = false;
   update_.candidates.clear();
   switch (state_) {
-    case TrackState::Initializing: relocalize(t, observations, false); break;
-    case TrackState::Tracking: track(t, observations, prior); break;
+    case TrackState::Initializing:
+      relocalize(t, observations, false);
+      break;
+    case TrackState::Tracking:
+      track(t, observations, prior);
+      break;
     case TrackState::Lost:
       // Lost is not blind: the frame may still fit near the last pose (or the fused prior), which
       // is cheaper and safer than the symmetric whole-field search.
@@ -46,7 +54,8 @@ const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& obs
 }
 
 bool Tracker::confident(const SolveResult& r) const {
-  return r.ok() && r.inliers >= config_.confident_min_inliers && r.mean_error < config_.confident_max_mean_error;
+  return r.ok() && r.inliers >= config_.confident_min_inliers &&
+         r.mean_error < config_.confident_max_mean_error;
 }
 
 bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt) const {
@@ -110,7 +119,8 @@ bool Tracker::retry_headings(const std::vector<Observation>& observations, const
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
-  GlobalResult g = anywhere ? global_.localize_anywhere(observations) : global_.localize_at_start(observations);
+  GlobalResult g =
+      anywhere ? global_.localize_anywhere(observations) : global_.localize_at_start(observations);
   update_.candidates = g.candidates;
   update_.result = std::move(g.best);
   if (g.status != SolveStatus::Ok && g.status != SolveStatus::Ambiguous) {

@@ -34,11 +34,16 @@ std::optional<TrajectoryShape> trajectory_shape_from_string(const std::string& n
 
 std::string to_string(TrajectoryShape shape) {
   switch (shape) {
-    case TrajectoryShape::Rectangle: return "rectangle";
-    case TrajectoryShape::C: return "c";
-    case TrajectoryShape::X: return "x";
-    case TrajectoryShape::Zigzag: return "zigzag";
-    case TrajectoryShape::RandomWalk: return "random_walk";
+    case TrajectoryShape::Rectangle:
+      return "rectangle";
+    case TrajectoryShape::C:
+      return "c";
+    case TrajectoryShape::X:
+      return "x";
+    case TrajectoryShape::Zigzag:
+      return "zigzag";
+    case TrajectoryShape::RandomWalk:
+      return "random_walk";
   }
   return "unknown";
 }
@@ -47,7 +52,8 @@ Trajectory Trajectory::make(TrajectoryShape shape, const FieldDimensions& f, con
   const std::vector<Eigen::Vector2d> path = waypoints_of(shape, f, config);
   std::optional<Eigen::Vector2d> entry;
   if (config.enter_from_touch_line) {
-    entry = Eigen::Vector2d(-f.field_length / 4.0, path[0].y() >= 0.0 ? f.field_width / 2.0 : -f.field_width / 2.0);
+    entry = Eigen::Vector2d(-f.field_length / 4.0,
+                            path[0].y() >= 0.0 ? f.field_width / 2.0 : -f.field_width / 2.0);
   }
   return Trajectory(path, config, entry);
 }
@@ -78,8 +84,8 @@ std::vector<Eigen::Vector2d> Trajectory::waypoints_of(TrajectoryShape shape, con
   throw std::invalid_argument("unknown trajectory shape");
 }
 
-void Trajectory::append_walk(std::vector<Segment>& segments, double& t, Pose2& pose, const Eigen::Vector2d& to,
-                             const TrajectoryConfig& config) {
+void Trajectory::append_walk(std::vector<Segment>& segments, double& t, Pose2& pose,
+                             const Eigen::Vector2d& to, const TrajectoryConfig& config) {
   const Eigen::Vector2d leg = to - pose.translation();
   const double duration = leg.norm() / config.speed;
   if (duration <= 0.0) return;

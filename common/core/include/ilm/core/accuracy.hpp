@@ -23,8 +23,12 @@ class AccuracyStats {
     max_heading_ = std::max(max_heading_, e_head);
   }
   long count() const { return count_; }
-  double position_rmse() const { return count_ ? std::sqrt(sum_sq_position_ / static_cast<double>(count_)) : 0.0; }  ///< [m]
-  double heading_rmse() const { return count_ ? std::sqrt(sum_sq_heading_ / static_cast<double>(count_)) : 0.0; }    ///< [rad]
+  double position_rmse() const {
+    return count_ ? std::sqrt(sum_sq_position_ / static_cast<double>(count_)) : 0.0;
+  }  ///< [m]
+  double heading_rmse() const {
+    return count_ ? std::sqrt(sum_sq_heading_ / static_cast<double>(count_)) : 0.0;
+  }  ///< [rad]
   double min_position() const { return count_ ? min_position_ : 0.0; }
   double max_position() const { return count_ ? max_position_ : 0.0; }
   double min_heading() const { return count_ ? min_heading_ : 0.0; }

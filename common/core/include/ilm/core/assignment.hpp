@@ -11,10 +11,10 @@ namespace ilm {
 inline constexpr double kForbidden = std::numeric_limits<double>::infinity();
 
 enum class AssignmentStatus {
-  Ok,          ///< optimal assignment found
-  Infeasible,  ///< forbidden pairs leave no assignment of every row (or column, when cols < rows)
-  InvalidCost, ///< a cost is NaN or -inf
-  TooLarge,    ///< rows or cols exceed the capacity given at construction
+  Ok,           ///< optimal assignment found
+  Infeasible,   ///< forbidden pairs leave no assignment of every row (or column, when cols < rows)
+  InvalidCost,  ///< a cost is NaN or -inf
+  TooLarge,     ///< rows or cols exceed the capacity given at construction
 };
 
 /// Read-only row-major cost matrix: cost(i, j) = data[i * cols + j]. kForbidden marks forbidden pairs.

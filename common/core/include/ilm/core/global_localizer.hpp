@@ -24,12 +24,12 @@ struct GlobalConfig {
   std::vector<double> start_heading_offsets = {0.0, -0.4, 0.4};  ///< [rad]
   /// [m] a start solution must lie in the own half (x <= this): the rules break the symmetry there.
   double start_max_x = 0.5;
-  double grid_spacing = 1.5;        ///< [m] whole-field grid step
-  int grid_headings = 8;            ///< headings tried at each grid position
-  int grid_max_iterations = 8;      ///< iterations per hypothesis (a far guess needs more)
-  double ambiguity_margin = 0.05;   ///< [m] candidates whose error is within this of the best are kept
-  double distinct_distance = 1.0;   ///< [m] candidates closer than this (and heading) are one candidate
-  double distinct_heading = 0.5;    ///< [rad]
+  double grid_spacing = 1.5;       ///< [m] whole-field grid step
+  int grid_headings = 8;           ///< headings tried at each grid position
+  int grid_max_iterations = 8;     ///< iterations per hypothesis (a far guess needs more)
+  double ambiguity_margin = 0.05;  ///< [m] candidates whose error is within this of the best are kept
+  double distinct_distance = 1.0;  ///< [m] candidates closer than this (and heading) are one candidate
+  double distinct_heading = 0.5;   ///< [rad]
 };
 
 /// One distinct pose that explains the frame.
@@ -37,7 +37,7 @@ struct Candidate {
   Pose2 pose;
   double mean_error = 0.0;  ///< [m]
   int inliers = 0;
-  double score = 0.0;       ///< [m] mean cost with unmatched observations charged (lower is better)
+  double score = 0.0;  ///< [m] mean cost with unmatched observations charged (lower is better)
 };
 
 struct GlobalResult {

@@ -29,10 +29,10 @@ struct OutlierConfig {
   /// [m] a single match with a larger residual also triggers RANSAC (0 = the paper's test only):
   /// two false detections among eight true ones keep the mean under 0.5 m yet bias the pose.
   double max_residual = 1.0;
-  int min_landmarks_exclusive = 5;    ///< RANSAC needs more than this many matches
-  double inlier_threshold = 0.75;     ///< [m] residual under which a pair supports a hypothesis
-  int ransac_iterations = 60;         ///< random 3-subsets tried (all subsets when fewer exist)
-  std::uint32_t seed = 1;             ///< fixed seed: a frame always gives the same answer
+  int min_landmarks_exclusive = 5;  ///< RANSAC needs more than this many matches
+  double inlier_threshold = 0.75;   ///< [m] residual under which a pair supports a hypothesis
+  int ransac_iterations = 60;       ///< random 3-subsets tried (all subsets when fewer exist)
+  std::uint32_t seed = 1;           ///< fixed seed: a frame always gives the same answer
 };
 
 struct IlmConfig {
@@ -46,11 +46,11 @@ struct IlmConfig {
   /// [m] cost charged per unmatched observation when comparing separate and identical matching,
   /// so that matching fewer observations is not mistaken for a better fit (the gate when gating is on).
   double unmatched_cost = 1.0;
-  int min_landmarks = 3;              ///< fewer matched observations give TooFewLandmarks
-  int max_observations = 64;          ///< larger frames give TooManyLandmarks (no allocation per frame)
-  double duplicate_radius = 0.05;     ///< [m] same-type detections closer than this are one detection
-  double max_mean_error = 0.6;        ///< [m] a final mean error above this gives HighError
-  double min_sigma = 0.2;             ///< [m] floor of the residual sigma used for the covariance
+  int min_landmarks = 3;           ///< fewer matched observations give TooFewLandmarks
+  int max_observations = 64;       ///< larger frames give TooManyLandmarks (no allocation per frame)
+  double duplicate_radius = 0.05;  ///< [m] same-type detections closer than this are one detection
+  double max_mean_error = 0.6;     ///< [m] a final mean error above this gives HighError
+  double min_sigma = 0.2;          ///< [m] floor of the residual sigma used for the covariance
   OutlierConfig outliers;
 };
 

@@ -17,7 +17,9 @@ std::string_view to_string(LandmarkType type);
 /// Parses the log/YAML spelling; nullopt for anything else.
 std::optional<LandmarkType> landmark_type_from_string(std::string_view text);
 /// True for one of the four enumerators (a value cast from an integer may be none of them).
-inline bool is_valid(LandmarkType type) { return static_cast<int>(type) < kLandmarkTypeCount; }
+inline bool is_valid(LandmarkType type) {
+  return static_cast<int>(type) < kLandmarkTypeCount;
+}
 
 /// A landmark of the field map, in the world frame (origin at the centre spot, x toward the
 /// opponent goal, y to the left of that).

@@ -47,13 +47,19 @@ struct Pose2 {
 };
 
 /// Euclidean distance between the positions of two poses [m].
-inline double position_distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double position_distance(const Pose2& a, const Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 /// Absolute heading difference in [0, pi] [rad].
-inline double heading_distance(const Pose2& a, const Pose2& b) { return std::abs(wrap_angle(a.theta - b.theta)); }
+inline double heading_distance(const Pose2& a, const Pose2& b) {
+  return std::abs(wrap_angle(a.theta - b.theta));
+}
 
 /// The pose mirrored through the centre spot: the field is point-symmetric, so a robot at
 /// (x, y, theta) sees exactly what a robot at (-x, -y, theta + pi) sees (paper, "Global Localization").
-inline Pose2 mirrored_through_centre(const Pose2& p) { return {-p.x, -p.y, wrap_angle(p.theta + M_PI)}; }
+inline Pose2 mirrored_through_centre(const Pose2& p) {
+  return {-p.x, -p.y, wrap_angle(p.theta + M_PI)};
+}
 
 }  // namespace ilm

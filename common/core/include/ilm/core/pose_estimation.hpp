@@ -43,7 +43,8 @@ PoseFit translation_only_fit(double theta, const Eigen::Vector2d* p_body, const 
 /// First-order covariance of (x, y, theta) for a rigid fit: sigma^2 (J^T W J)^-1 with
 /// J_i = [I, dR/dtheta p_body_i], sigma^2 from the weighted residuals over (2n - 3) degrees of
 /// freedom, floored at min_sigma^2 so that noiseless data does not claim a perfect pose.
-Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
-                               const double* weights, int count, double min_sigma);
+Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
+                               const Eigen::Vector2d* p_world, const double* weights, int count,
+                               double min_sigma);
 
 }  // namespace ilm

@@ -33,15 +33,15 @@ struct Match {
 
 struct SolveResult {
   SolveStatus status = SolveStatus::InvalidInput;
-  Pose2 pose;                                                 ///< T_world_body; the guess when not Ok
+  Pose2 pose;                                                ///< T_world_body; the guess when not Ok
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< of (x [m], y [m], theta [rad])
-  int iterations = 0;          ///< match-and-estimate steps of the kept run
-  int inliers = 0;             ///< matches used by the final estimate
-  double mean_error = 0.0;     ///< [m] mean residual over those matches
-  MatchingMode matching_used = MatchingMode::Separate;  ///< Separate or Identical: the run kept
-  bool outliers_dropped = false;   ///< RANSAC ran and removed at least one match
-  int duplicates_merged = 0;       ///< detections folded into a near-identical one
-  std::vector<Match> matches;      ///< the final inlier matches, by observation index
+  int iterations = 0;                                        ///< match-and-estimate steps of the kept run
+  int inliers = 0;                                           ///< matches used by the final estimate
+  double mean_error = 0.0;                                   ///< [m] mean residual over those matches
+  MatchingMode matching_used = MatchingMode::Separate;       ///< Separate or Identical: the run kept
+  bool outliers_dropped = false;                             ///< RANSAC ran and removed at least one match
+  int duplicates_merged = 0;                                 ///< detections folded into a near-identical one
+  std::vector<Match> matches;  ///< the final inlier matches, by observation index
 
   bool ok() const { return status == SolveStatus::Ok; }
 };

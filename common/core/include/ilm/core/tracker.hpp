@@ -14,13 +14,13 @@
 namespace ilm {
 
 struct TrackerConfig {
-  int lost_after_rejections = 8;     ///< consecutive rejected frames before the robot counts as lost
-  double max_speed = 2.0;            ///< [m/s] faster apparent motion is a wrong estimate
-  double max_turn_rate = 6.0;        ///< [rad/s]
-  double jump_margin = 0.6;          ///< [m] allowance on top of max_speed * dt (estimate noise)
-  double max_jump = 3.0;             ///< [m] cap on the allowance after a long time without a fix
-  double heading_margin = 0.5;       ///< [rad]
-  bool relocalize_anywhere = true;   ///< when lost, search the whole field (else the start poses)
+  int lost_after_rejections = 8;    ///< consecutive rejected frames before the robot counts as lost
+  double max_speed = 2.0;           ///< [m/s] faster apparent motion is a wrong estimate
+  double max_turn_rate = 6.0;       ///< [rad/s]
+  double jump_margin = 0.6;         ///< [m] allowance on top of max_speed * dt (estimate noise)
+  double max_jump = 3.0;            ///< [m] cap on the allowance after a long time without a fix
+  double heading_margin = 0.5;      ///< [rad]
+  bool relocalize_anywhere = true;  ///< when lost, search the whole field (else the start poses)
   /// When a frame does not fit from the last pose, retry from the last position with this many
   /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
   int heading_hypotheses = 8;
@@ -35,10 +35,10 @@ enum class TrackState { Initializing, Tracking, Lost };
 std::string_view to_string(TrackState state);
 
 struct TrackUpdate {
-  SolveResult result;           ///< what the frame gave (status Ok only when accepted)
+  SolveResult result;                           ///< what the frame gave (status Ok only when accepted)
   TrackState state = TrackState::Initializing;  ///< after this frame
-  bool accepted = false;        ///< the frame's pose became the tracker's pose
-  bool relocalized = false;     ///< the pose came from global localization
+  bool accepted = false;                        ///< the frame's pose became the tracker's pose
+  bool relocalized = false;                     ///< the pose came from global localization
   bool implausible_jump = false;
   std::vector<Candidate> candidates;  ///< global localization candidates (Ambiguous)
 };

@@ -10,8 +10,8 @@
 namespace ilm::sim {
 
 struct OdometryNoise {
-  double increment = 0.02;        ///< [m, rad] uniform +-this per reference period
-  double reference_period = 0.01; ///< [s] the paper's 10 ms
+  double increment = 0.02;         ///< [m, rad] uniform +-this per reference period
+  double reference_period = 0.01;  ///< [s] the paper's 10 ms
 };
 
 /// The true velocity plus noise for a sample of length `period` [s]. The increment is scaled with

@@ -33,8 +33,8 @@ struct TrajectoryConfig {
 
 /// The true state at one instant.
 struct TrajectorySample {
-  Pose2 pose;          ///< T_world_body
-  Odometry velocity;   ///< true body-frame velocities
+  Pose2 pose;         ///< T_world_body
+  Odometry velocity;  ///< true body-frame velocities
 };
 
 class Trajectory {
@@ -58,7 +58,7 @@ class Trajectory {
   };
   std::vector<Eigen::Vector2d> waypoints_;
   static std::vector<Eigen::Vector2d> waypoints_of(TrajectoryShape shape, const FieldDimensions& field,
-                                                 const TrajectoryConfig& config);
+                                                   const TrajectoryConfig& config);
   static TrajectorySample sample(const std::vector<Segment>& segments, double t);
   static void append_walk(std::vector<Segment>& segments, double& t, Pose2& pose, const Eigen::Vector2d& to,
                           const TrajectoryConfig& config);
