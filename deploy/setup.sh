@@ -10,7 +10,7 @@ set -euo pipefail
 #   tests     -> GoogleTest/GoogleMock, Google Benchmark
 #   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures)
 PACKAGES=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++
   libeigen3-dev
   libyaml-cpp-dev
   libspdlog-dev libfmt-dev

@@ -14,3 +14,14 @@ foreach(test_source ${ILM_UNIT_TESTS})
 endforeach()
 
 add_subdirectory(tools)
+
+# Formatting: every C++ file of the project follows .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME format.clang_format
+           COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run -Werror"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(format.clang_format PROPERTIES LABELS format)
+else()
+  message(STATUS "clang-format not found: the format test is not registered")
+endif()

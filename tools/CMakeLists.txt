@@ -15,3 +15,6 @@ if(ILM_BUILD_BENCHMARKS)
   add_executable(ilm-benchmarks ${ILM_BENCHMARK_SOURCES})
   target_link_libraries(ilm-benchmarks PRIVATE ilm_core ilm_sim benchmark::benchmark_main ilm_warnings)
 endif()
+
+add_executable(ilm-convergence ilm-convergence/main.cpp)
+target_link_libraries(ilm-convergence PRIVATE ilm_core ilm_sim CLI11::CLI11 ilm_warnings)
