@@ -87,3 +87,68 @@ outliers:
   # Seed of RANSAC's random generator; fixed so a frame always gives the same answer.
   # Integer in [0, 4294967295].
   seed: 1
+
+# Global localization ("Global Localization"): ILM from several hypotheses, keeping the best.
+global:
+  # Accept only a frame with more than this many matched landmarks; the paper uses 5. Integer >= 2.
+  min_landmarks_exclusive: 5
+  # Accept only a mean matching error [m] below this; the paper uses 0.5. > 0.
+  max_mean_error: 0.5
+  # Start hypotheses on both own touch lines at x = -fraction * field_length / 2, facing the
+  # field. The paper's six are [0.25, 0.5, 0.75] with heading offset [0]; with those alone a robot
+  # standing between two of them sometimes converged to a wrong matching that passed the test, so
+  # the default is denser. Numbers in [0, 1].
+  start_x_fractions: [0.1, 0.25, 0.4, 0.55, 0.7, 0.85]
+  # Heading offsets [rad] tried at every start position. Numbers in [-pi, pi].
+  start_heading_offsets: [0.0, -0.4, 0.4]
+  # A start solution must lie in the own half, x <= this [m]: the rules break the symmetry there.
+  start_max_x: 0.5
+  # Whole-field grid for a lost or carried robot: spacing [m] (>= 0.1), headings per position
+  # (integer in [1, 360]) and ILM iterations per hypothesis (integer >= 1).
+  grid_spacing: 1.5
+  grid_headings: 8
+  grid_max_iterations: 8
+  # Candidates whose error is within this [m] of the best are reported too (the field's mirror
+  # image always is). >= 0.
+  ambiguity_margin: 0.05
+  # Candidates closer than this [m] and this heading [rad] are one candidate. >= 0.
+  distinct_distance: 1.0
+  distinct_heading: 0.5
+
+# Frame-to-frame tracking: when to reject a frame and when the robot counts as lost.
+tracker:
+  # Consecutive contradicting frames (frames with too few landmarks do not count) before the robot
+  # is lost and the whole field is searched. Integer >= 1.
+  lost_after_rejections: 8
+  # A fix farther from the guess than max_speed [m/s] * time since the last fix + jump_margin [m]
+  # (at most max_jump [m]) is a wrong estimate; likewise for the heading with max_turn_rate [rad/s]
+  # and heading_margin [rad]. max_speed, max_turn_rate, max_jump > 0; margins >= 0.
+  max_speed: 2.0
+  max_turn_rate: 6.0
+  jump_margin: 0.6
+  max_jump: 3.0
+  heading_margin: 0.5
+  # When lost, search the whole field (true) or only the start hypotheses (false).
+  relocalize_anywhere: true
+  # When a frame does not fit from the guess, retry from the same position with this many headings
+  # (a robot that turned while it saw too little). 0 or 1 disables it. Integer in [0, 360].
+  heading_hypotheses: 8
+  # A retried heading is accepted only with at least this many matches (integer >= 3) and a mean
+  # error [m] below confident_max_mean_error (> 0).
+  confident_min_inliers: 5
+  confident_max_mean_error: 0.35
+
+# Odometry fusion ("Filtering"): EKF on the paper's motion model, state (x, y, theta).
+ekf:
+  # Process noise added per second of prediction: position [m^2/s] per axis and heading [rad^2/s].
+  # The defaults match the paper's simulated odometry (+-0.02 m, +-0.02 rad every 10 ms). > 0.
+  position_noise_density: 0.015
+  heading_noise_density: 0.015
+  # Chi-square gate on the Mahalanobis distance of a correction (3 dof; 16.27 is the 0.999
+  # quantile); 0 disables gating. >= 0.
+  mahalanobis_gate: 16.27
+  # After this many gated corrections in a row the filter resets to the next estimate (the
+  # pose was lost; refusing every measurement would never recover). Integer >= 0 (0 = never reset).
+  reset_after_rejections: 10
+  # Longer prediction gaps [s] are split into steps of this length. > 0.
+  max_prediction_step: 0.5

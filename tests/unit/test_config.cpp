@@ -14,6 +14,7 @@
 #include "ilm/config/config_error.hpp"
 #include "ilm/config/field_config.hpp"
 #include "ilm/config/solver_config.hpp"
+#include "temp_dir.hpp"
 
 namespace ilm {
 namespace {
@@ -23,35 +24,6 @@ using ::testing::HasSubstr;
 
 const std::string kSourceDir = ILM_SOURCE_DIR;
 const std::string kFieldDir = kSourceDir + "/config/field/";
-
-/// A fresh directory under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const unsigned salt = std::random_device{}();
-    dir_ = fs::temp_directory_path() /
-           ("ilm_test_config_" + std::to_string(salt) + "_" + std::to_string(counter.fetch_add(1)));
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  /// Writes `text` to `name` inside the directory and returns the file's path.
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  fs::path dir_;
-};
 
 /// Every dimension key of a valid AdultSize base file, one per line.
 const std::string kAdultDimensions =

@@ -42,9 +42,9 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
 }  // namespace
 
 LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
-                                 const TrackerConfig& tracker_config, std::optional<Pose2> initial,
-                                 FusionMode fusion)
-    : localizer_(map, config, tracker_config, fusion) {
+                                 const TrackerConfig& tracker_config, const EkfConfig& ekf_config,
+                                 std::optional<Pose2> initial, FusionMode fusion)
+    : localizer_(map, config, tracker_config, fusion, ekf_config) {
   // A user-given start is trusted to about half a metre and 0.3 rad.
   if (initial) localizer_.set_pose(*initial, Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal(), 0.0);
 }

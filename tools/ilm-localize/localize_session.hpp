@@ -26,7 +26,7 @@ struct SessionSummary {
 class LocalizeSession {
  public:
   LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
-                  std::optional<Pose2> initial, FusionMode fusion);
+                  const EkfConfig& ekf_config, std::optional<Pose2> initial, FusionMode fusion);
 
   /// Reads the whole log; writes one JSON line per frame to `out`; reports malformed lines on the
   /// log with their line number.

@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "ilm/config/field_config.hpp"
-#include "ilm/config/solver_config.hpp"
+#include "ilm/config/localizer_config.hpp"
 #include "localize_session.hpp"
 
 namespace {
@@ -84,7 +84,9 @@ int main(int argc, char** argv) {
       print_map(map);
       return 0;
     }
-    IlmConfig config = config_path.empty() ? IlmConfig{} : load_solver_config(config_path);
+    const LocalizerConfig loaded =
+        config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
+    IlmConfig config = loaded.solver;
     if (method == "icp") config.association = Association::NearestNeighbour;
     if (max_iterations > 0) config.max_iterations = max_iterations;
     if (!matching.empty())
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
     const FusionMode fusion = fuse == "on"    ? FusionMode::On
                               : fuse == "off" ? FusionMode::Off
                                               : FusionMode::Auto;
-    LocalizeSession session(map, config, TrackerConfig{}, initial, fusion);
+    LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion);
     const SessionSummary summary = session.run(in, std::cout, source);
     if (!quiet) print_summary(summary, std::cerr);
     return 0;

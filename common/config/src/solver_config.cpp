@@ -3,15 +3,19 @@
 #include <array>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "ilm/config/localizer_config.hpp"
+#include "solver_keys.hpp"
 #include "yaml_reader.hpp"
 
 namespace ilm {
 namespace {
 
+using config_detail::Bound;
+using config_detail::read_integer;
+using config_detail::read_number;
 using config_detail::YamlMap;
 
 /// Largest frame the solver may be configured for (its scratch memory is sized from this).
@@ -42,10 +46,23 @@ constexpr std::array<Spelling<PoseEstimator>, 2> kEstimators = {{
     {"dlt", PoseEstimator::Dlt},
 }};
 
-const std::vector<std::string> kTopKeys = {
-    "association",         "matching",           "assignment",     "estimator",     "max_iterations",
-    "convergence_epsilon", "max_match_distance", "unmatched_cost", "min_landmarks", "max_observations",
-    "duplicate_radius",    "max_mean_error",     "min_sigma",      "outliers"};
+const std::vector<std::string> kTopKeys = {"association",
+                                           "matching",
+                                           "assignment",
+                                           "estimator",
+                                           "max_iterations",
+                                           "convergence_epsilon",
+                                           "max_match_distance",
+                                           "unmatched_cost",
+                                           "min_landmarks",
+                                           "max_observations",
+                                           "duplicate_radius",
+                                           "max_mean_error",
+                                           "min_sigma",
+                                           "outliers",
+                                           "global",
+                                           "tracker",
+                                           "ekf"};  // the last three: localizer_config.cpp
 const std::vector<std::string> kOutlierKeys = {
     "enabled",          "mean_error_threshold", "max_residual", "min_landmarks_exclusive",
     "inlier_threshold", "ransac_iterations",    "seed"};
@@ -74,35 +91,6 @@ void read_enum(const YamlMap& map, const std::string& key, const std::array<Spel
   map.fail(key, "unknown value '" + text + "', expected one of " + valid);
 }
 
-std::string format_number(double value) {
-  std::ostringstream stream;
-  stream << value;
-  return stream.str();
-}
-
-enum class Bound { AtLeast, Above };
-
-void read_number(const YamlMap& map, const std::string& key, double min, Bound bound, double& out) {
-  if (!map.has(key)) return;
-  const double value = map.number(key);
-  if (bound == Bound::AtLeast ? value < min : value <= min) {
-    const std::string relation = bound == Bound::AtLeast ? ">= " : "> ";
-    map.fail(key, "must be " + relation + format_number(min) + ", got " + map.value(key).Scalar());
-  }
-  out = value;
-}
-
-template <typename Int>
-void read_integer(const YamlMap& map, const std::string& key, long long min, long long max, Int& out) {
-  if (!map.has(key)) return;
-  const long long value = map.integer(key);
-  if (value < min || value > max) {
-    map.fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                      std::to_string(value));
-  }
-  out = static_cast<Int>(value);
-}
-
 void read_outliers(const YamlMap& map, OutlierConfig& out) {
   map.reject_unknown_keys(kOutlierKeys);
   if (map.has("enabled")) out.enabled = map.boolean("enabled");
@@ -115,7 +103,11 @@ void read_outliers(const YamlMap& map, OutlierConfig& out) {
   read_integer(map, "seed", 0, std::numeric_limits<std::uint32_t>::max(), out.seed);
 }
 
-void read_top_level(const YamlMap& map, IlmConfig& out) {
+}  // namespace
+
+namespace config_detail {
+
+void read_solver_keys(const YamlMap& map, IlmConfig& out) {
   map.reject_unknown_keys(kTopKeys);
   read_enum(map, "association", kAssociations, out.association);
   read_enum(map, "matching", kMatchingModes, out.matching);
@@ -134,7 +126,7 @@ void read_top_level(const YamlMap& map, IlmConfig& out) {
 }
 
 /// Checks between keys, blamed on the key the file sets (min_landmarks when it sets both).
-void check_consistency(const YamlMap& map, const IlmConfig& config) {
+void check_solver_consistency(const YamlMap& map, const IlmConfig& config) {
   if (config.min_landmarks > config.max_observations) {
     const std::string key = map.has("min_landmarks") ? "min_landmarks" : "max_observations";
     map.fail(key, "min_landmarks (" + std::to_string(config.min_landmarks) + ") exceeds max_observations (" +
@@ -142,14 +134,10 @@ void check_consistency(const YamlMap& map, const IlmConfig& config) {
   }
 }
 
-}  // namespace
+}  // namespace config_detail
 
 IlmConfig load_solver_config(const std::string& path) {
-  const YamlMap root(config_detail::load_yaml_file(path), path, "");
-  IlmConfig config;
-  read_top_level(root, config);
-  check_consistency(root, config);
-  return config;
+  return load_localizer_config(path).solver;
 }
 
 std::string_view to_yaml(Association value) {

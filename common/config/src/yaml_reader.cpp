@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <system_error>
 
 namespace ilm::config_detail {
@@ -168,6 +169,17 @@ std::string YamlMap::text(const std::string& key) const {
 
 YamlMap YamlMap::map(const std::string& key) const {
   return YamlMap(value(key), file_, key_path(key));
+}
+
+void read_number(const YamlMap& map, const std::string& key, double min, Bound bound, double& out) {
+  if (!map.has(key)) return;
+  const double value = map.number(key);
+  if (bound == Bound::AtLeast ? value < min : value <= min) {
+    std::ostringstream bound_text;
+    bound_text << (bound == Bound::AtLeast ? ">= " : "> ") << min;
+    map.fail(key, "must be " + bound_text.str() + ", got " + map.value(key).Scalar());
+  }
+  out = value;
 }
 
 }  // namespace ilm::config_detail

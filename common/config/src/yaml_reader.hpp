@@ -52,6 +52,23 @@ class YamlMap {
   std::string path_;
 };
 
+enum class Bound { AtLeast, Above };
+
+/// Reads `key` into `out` when present; a value below `min` (or not above it) throws naming the key.
+void read_number(const YamlMap& map, const std::string& key, double min, Bound bound, double& out);
+
+/// Reads integer `key` into `out` when present; a value outside [min, max] throws naming the key.
+template <typename Int>
+void read_integer(const YamlMap& map, const std::string& key, long long min, long long max, Int& out) {
+  if (!map.has(key)) return;
+  const long long value = map.integer(key);
+  if (value < min || value > max) {
+    map.fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                      std::to_string(value));
+  }
+  out = static_cast<Int>(value);
+}
+
 /// "a map", "a list", "a number '3'": what a node is, for "expected X, got Y" messages.
 std::string describe(const YAML::Node& node);
 

@@ -1,0 +1,100 @@
+// The localizer file's global/tracker/ekf sections: the shipped file states the defaults, every key
+// is applied, and bad values name the file and the dotted key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "ilm/config/localizer_config.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kShipped = std::string(ILM_SOURCE_DIR) + "/config/localizer/ilm.yaml";
+
+TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
+  const LocalizerConfig c = load_localizer_config(kShipped);
+  const TrackerConfig t;
+  const EkfConfig e;
+  EXPECT_EQ(c.tracker.global.start_x_fractions, t.global.start_x_fractions);
+  EXPECT_EQ(c.tracker.global.start_heading_offsets, t.global.start_heading_offsets);
+  EXPECT_EQ(c.tracker.global.min_landmarks_exclusive, t.global.min_landmarks_exclusive);
+  EXPECT_DOUBLE_EQ(c.tracker.global.max_mean_error, t.global.max_mean_error);
+  EXPECT_DOUBLE_EQ(c.tracker.global.start_max_x, t.global.start_max_x);
+  EXPECT_DOUBLE_EQ(c.tracker.global.grid_spacing, t.global.grid_spacing);
+  EXPECT_EQ(c.tracker.global.grid_headings, t.global.grid_headings);
+  EXPECT_EQ(c.tracker.global.grid_max_iterations, t.global.grid_max_iterations);
+  EXPECT_DOUBLE_EQ(c.tracker.global.ambiguity_margin, t.global.ambiguity_margin);
+  EXPECT_DOUBLE_EQ(c.tracker.global.distinct_distance, t.global.distinct_distance);
+  EXPECT_DOUBLE_EQ(c.tracker.global.distinct_heading, t.global.distinct_heading);
+  EXPECT_EQ(c.tracker.lost_after_rejections, t.lost_after_rejections);
+  EXPECT_DOUBLE_EQ(c.tracker.max_speed, t.max_speed);
+  EXPECT_DOUBLE_EQ(c.tracker.max_turn_rate, t.max_turn_rate);
+  EXPECT_DOUBLE_EQ(c.tracker.jump_margin, t.jump_margin);
+  EXPECT_DOUBLE_EQ(c.tracker.max_jump, t.max_jump);
+  EXPECT_DOUBLE_EQ(c.tracker.heading_margin, t.heading_margin);
+  EXPECT_EQ(c.tracker.relocalize_anywhere, t.relocalize_anywhere);
+  EXPECT_EQ(c.tracker.heading_hypotheses, t.heading_hypotheses);
+  EXPECT_EQ(c.tracker.confident_min_inliers, t.confident_min_inliers);
+  EXPECT_DOUBLE_EQ(c.tracker.confident_max_mean_error, t.confident_max_mean_error);
+  EXPECT_DOUBLE_EQ(c.ekf.position_noise_density, e.position_noise_density);
+  EXPECT_DOUBLE_EQ(c.ekf.heading_noise_density, e.heading_noise_density);
+  EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, e.mahalanobis_gate);
+  EXPECT_EQ(c.ekf.reset_after_rejections, e.reset_after_rejections);
+  EXPECT_DOUBLE_EQ(c.ekf.max_prediction_step, e.max_prediction_step);
+}
+
+TEST(LocalizerConfig, SectionKeysAreApplied) {
+  const TempDir dir;
+  const LocalizerConfig c = load_localizer_config(dir.write(
+      "l.yaml",
+      "max_iterations: 6\nglobal:\n  start_x_fractions: [0.25, 0.5, 0.75]\n  start_heading_offsets: [0]\n"
+      "  grid_spacing: 1.0\ntracker:\n  lost_after_rejections: 3\n  relocalize_anywhere: false\n"
+      "ekf:\n  mahalanobis_gate: 0\n  reset_after_rejections: 4\n"));
+  EXPECT_EQ(c.solver.max_iterations, 6);
+  EXPECT_EQ(c.tracker.global.start_x_fractions, (std::vector<double>{0.25, 0.5, 0.75}));
+  EXPECT_EQ(c.tracker.global.start_heading_offsets, (std::vector<double>{0.0}));
+  EXPECT_DOUBLE_EQ(c.tracker.global.grid_spacing, 1.0);
+  EXPECT_EQ(c.tracker.lost_after_rejections, 3);
+  EXPECT_FALSE(c.tracker.relocalize_anywhere);
+  EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, 0.0);
+  EXPECT_EQ(c.ekf.reset_after_rejections, 4);
+}
+
+struct BadSection {
+  const char* name;
+  const char* yaml;
+  const char* key;
+};
+
+class LocalizerConfigErrors : public ::testing::TestWithParam<BadSection> {};
+
+TEST_P(LocalizerConfigErrors, NameTheFileAndTheDottedKey) {
+  const TempDir dir;
+  const std::string path = dir.write("bad.yaml", GetParam().yaml);
+  try {
+    load_localizer_config(path);
+    FAIL() << "accepted " << GetParam().yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), GetParam().key);
+    EXPECT_THAT(e.what(), HasSubstr(GetParam().key));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sections, LocalizerConfigErrors,
+    ::testing::Values(
+        BadSection{"UnknownGlobalKey", "global:\n  grid_spacin: 1\n", "global.grid_spacin"},
+        BadSection{"FractionOutOfRange", "global:\n  start_x_fractions: [0.5, 1.5]\n",
+                   "global.start_x_fractions"},
+        BadSection{"EmptyList", "global:\n  start_heading_offsets: []\n", "global.start_heading_offsets"},
+        BadSection{"NegativeSpeed", "tracker:\n  max_speed: -1\n", "tracker.max_speed"},
+        BadSection{"NotABoolean", "tracker:\n  relocalize_anywhere: maybe\n", "tracker.relocalize_anywhere"},
+        BadSection{"ZeroNoise", "ekf:\n  position_noise_density: 0\n", "ekf.position_noise_density"},
+        BadSection{"UnknownEkfKey", "ekf:\n  gate: 3\n", "ekf.gate"}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
+
+}  // namespace
+}  // namespace ilm
