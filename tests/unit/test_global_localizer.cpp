@@ -11,10 +11,7 @@
 namespace ilm {
 namespace {
 
-const FieldMap& adult_map() {
-  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
-  return map;
-}
+using test::adult_map;
 
 std::vector<Observation> noiseless_frame(const Pose2& pose, const sim::CameraModel& camera = {}) {
   std::mt19937 rng(1);

@@ -53,6 +53,12 @@ inline double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
+/// The RoboCup AdultSize landmark map, built once.
+inline const FieldMap& adult_map() {
+  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
+  return map;
+}
+
 /// A pose anywhere on the field (boundary included), heading uniform in [-pi, pi).
 inline Pose2 random_pose(std::mt19937& rng, const FieldDimensions& field = FieldDimensions::adult_size()) {
   const double x = uniform(rng, -field.field_length / 2.0, field.field_length / 2.0);

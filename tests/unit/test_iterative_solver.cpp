@@ -12,10 +12,7 @@
 namespace ilm {
 namespace {
 
-const FieldMap& adult_map() {
-  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
-  return map;
-}
+using test::adult_map;
 
 sim::DetectionNoise noiseless() {
   sim::DetectionNoise n;

@@ -27,10 +27,7 @@ Eigen::Vector2d point_at(const Pose2& T_world_body, double range, double bearing
   return T_world_body.transform({range * std::cos(bearing), range * std::sin(bearing)});
 }
 
-const FieldMap& adult_map() {
-  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
-  return map;
-}
+using test::adult_map;
 
 TEST(Camera, VisibilityRespectsTheFieldOfView) {
   const CameraModel camera;  // 110 degrees

@@ -15,10 +15,7 @@
 namespace ilm {
 namespace {
 
-const FieldMap& adult_map() {
-  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
-  return map;
-}
+using test::adult_map;
 
 sim::DetectionNoise hard_noise() {
   sim::DetectionNoise n;  // the paper's +-0.5 m, plus a detector that makes mistakes
