@@ -130,6 +130,9 @@ tracker:
   heading_margin: 0.5
   # When lost, search the whole field (true) or only the start hypotheses (false).
   relocalize_anywhere: true
+  # A whole-field relocalization is taken only once this many consecutive frames (the first
+  # included) agree with it; 1 takes it at once. Integer >= 1.
+  relocalization_confirmations: 3
   # When a frame does not fit from the guess, retry from the same position with this many headings
   # (a robot that turned while it saw too little). 0 or 1 disables it. Integer in [0, 360].
   heading_hypotheses: 8

@@ -35,6 +35,7 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.tracker.max_jump, t.max_jump);
   EXPECT_DOUBLE_EQ(c.tracker.heading_margin, t.heading_margin);
   EXPECT_EQ(c.tracker.relocalize_anywhere, t.relocalize_anywhere);
+  EXPECT_EQ(c.tracker.relocalization_confirmations, t.relocalization_confirmations);
   EXPECT_EQ(c.tracker.heading_hypotheses, t.heading_hypotheses);
   EXPECT_EQ(c.tracker.confident_min_inliers, t.confident_min_inliers);
   EXPECT_DOUBLE_EQ(c.tracker.confident_max_mean_error, t.confident_max_mean_error);

@@ -46,7 +46,11 @@ const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& obs
       // Lost is not blind: the frame may still fit near the last pose (or the fused prior), which
       // is cheaper and safer than the symmetric whole-field search.
       track(t, observations, prior);
-      if (!update_.accepted) relocalize(t, observations, config_.relocalize_anywhere);
+      if (update_.accepted) break;
+      if (pending_)
+        confirm_pending(t, observations);
+      else
+        relocalize(t, observations, config_.relocalize_anywhere);
       break;
   }
   update_.state = state_;
@@ -74,6 +78,7 @@ void Tracker::accept(double t) {
   pose_time_ = t;
   has_pose_ = true;
   rejections_ = 0;
+  pending_ = false;
   state_ = TrackState::Tracking;
   update_.accepted = true;
 }
@@ -142,7 +147,33 @@ void Tracker::relocalize(double t, const std::vector<Observation>& observations,
     solver_.solve(observations.data(), static_cast<int>(observations.size()), chosen->pose, update_.result);
     if (!update_.result.ok()) return;
   }
+  if (anywhere && config_.relocalization_confirmations > 1) {
+    pending_ = true;
+    pending_pose_ = update_.result.pose;
+    pending_time_ = t;
+    pending_count_ = 1;
+    update_.result.status = SolveStatus::NotLocalized;  // not yet: see confirm_pending()
+    return;
+  }
   update_.result.status = SolveStatus::Ok;
+  update_.relocalized = true;
+  accept(t);
+}
+
+void Tracker::confirm_pending(double t, const std::vector<Observation>& observations) {
+  solver_.solve(observations.data(), static_cast<int>(observations.size()), pending_pose_, update_.result);
+  if (update_.result.status == SolveStatus::TooFewLandmarks) return;  // no evidence either way
+  if (!acceptable(update_.result, pending_pose_, t - pending_time_)) {
+    pending_ = false;  // the frame contradicts the candidate: search again next frame
+    if (update_.result.ok()) update_.result.status = SolveStatus::NotLocalized;
+    return;
+  }
+  pending_pose_ = update_.result.pose;
+  pending_time_ = t;
+  if (++pending_count_ < config_.relocalization_confirmations) {
+    update_.result.status = SolveStatus::NotLocalized;
+    return;
+  }
   update_.relocalized = true;
   accept(t);
 }

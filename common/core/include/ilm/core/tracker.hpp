@@ -21,6 +21,10 @@ struct TrackerConfig {
   double max_jump = 3.0;            ///< [m] cap on the allowance after a long time without a fix
   double heading_margin = 0.5;      ///< [rad]
   bool relocalize_anywhere = true;  ///< when lost, search the whole field (else the start poses)
+  /// A pose found by the whole-field search is taken only after this many consecutive frames
+  /// (the first included) agree with it: one noisy frame with a false detection can fit a wrong
+  /// place, the same wrong place rarely fits the frames that follow.
+  int relocalization_confirmations = 3;
   /// When a frame does not fit from the last pose, retry from the last position with this many
   /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
   int heading_hypotheses = 8;
@@ -65,6 +69,7 @@ class Tracker {
   bool acceptable(const SolveResult& result, const Pose2& reference, double dt) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void accept(double t);
+  void confirm_pending(double t, const std::vector<Observation>& observations);
 
   IterativeSolver solver_;
   GlobalLocalizer global_;
@@ -74,6 +79,11 @@ class Tracker {
   Pose2 pose_;
   double pose_time_ = 0.0;
   int rejections_ = 0;
+  // A relocalization waiting for confirmation (TrackerConfig::relocalization_confirmations).
+  bool pending_ = false;
+  Pose2 pending_pose_;
+  double pending_time_ = 0.0;
+  int pending_count_ = 0;
   TrackUpdate update_;
   SolveResult retry_scratch_;
 };
