@@ -1,0 +1,40 @@
+#pragma once
+// Conversions between the IDL types (ilm_msgs.idl) and the core's. Values are copied as they are:
+// checking them is the receiver's job (the core gives a defined status for every bad value).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ilm/core/landmark.hpp"
+#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/solve_result.hpp"
+#include "ilm_msgs/ilm_msgs.h"
+
+namespace ilm::dds {
+
+double to_seconds(const msg::TimeStamp& stamp);
+/// Seconds to a stamp; a negative or non-finite time gives zero.
+msg::TimeStamp to_stamp(double seconds);
+/// Seconds since the epoch, now (system clock: comparable across processes on one machine).
+double now_seconds();
+
+msg::Pose2D to_msg(const Pose2& pose);
+Pose2 from_msg(const msg::Pose2D& pose);
+
+/// nullopt for an enumerator no other vendor's writer should send (the sample is then malformed).
+std::optional<ilm::LandmarkType> from_msg(msg::LandmarkType type);
+msg::LandmarkType to_msg(ilm::LandmarkType type);
+msg::PoseStatus to_msg(SolveStatus status);
+
+/// The body-frame observations of a `landmarks` sample; false when a detection has an unknown type.
+bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out);
+
+/// A `pose_estimate` sample for a solve of the frame `frame_id` observed at `stamp`.
+msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robot_id,
+                              const msg::TimeStamp& stamp, unsigned long long frame_id,
+                              const std::string& solver, double solve_time_us);
+
+Odometry from_msg(const msg::Odometry& sample);
+
+}  // namespace ilm::dds

@@ -1,0 +1,120 @@
+#include "ilm/dds/convert.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace ilm::dds {
+
+double to_seconds(const msg::TimeStamp& stamp) {
+  return stamp.sec() + 1e-9 * stamp.nanosec();
+}
+
+msg::TimeStamp to_stamp(double seconds) {
+  msg::TimeStamp stamp;
+  if (!std::isfinite(seconds) || seconds < 0.0) return stamp;
+  const double whole = std::floor(seconds);
+  stamp.sec(static_cast<int32_t>(whole));
+  stamp.nanosec(static_cast<uint32_t>(std::min(999999999.0, std::round((seconds - whole) * 1e9))));
+  return stamp;
+}
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+msg::Pose2D to_msg(const Pose2& pose) {
+  msg::Pose2D out;
+  out.x(pose.x);
+  out.y(pose.y);
+  out.theta(pose.theta);
+  return out;
+}
+
+Pose2 from_msg(const msg::Pose2D& pose) {
+  return {pose.x(), pose.y(), pose.theta()};
+}
+
+std::optional<ilm::LandmarkType> from_msg(msg::LandmarkType type) {
+  switch (type) {
+    case msg::LANDMARK_L:
+      return ilm::LandmarkType::L;
+    case msg::LANDMARK_T:
+      return ilm::LandmarkType::T;
+    case msg::LANDMARK_X:
+      return ilm::LandmarkType::X;
+    case msg::LANDMARK_GOALPOST:
+      return ilm::LandmarkType::GoalPost;
+  }
+  return std::nullopt;
+}
+
+msg::LandmarkType to_msg(ilm::LandmarkType type) {
+  switch (type) {
+    case ilm::LandmarkType::L:
+      return msg::LANDMARK_L;
+    case ilm::LandmarkType::T:
+      return msg::LANDMARK_T;
+    case ilm::LandmarkType::X:
+      return msg::LANDMARK_X;
+    case ilm::LandmarkType::GoalPost:
+      return msg::LANDMARK_GOALPOST;
+  }
+  return msg::LANDMARK_L;
+}
+
+msg::PoseStatus to_msg(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::Ok:
+      return msg::POSE_OK;
+    case SolveStatus::TooFewLandmarks:
+      return msg::POSE_TOO_FEW_LANDMARKS;
+    case SolveStatus::InvalidInput:
+      return msg::POSE_INVALID_INPUT;
+    case SolveStatus::TooManyLandmarks:
+      return msg::POSE_TOO_MANY_LANDMARKS;
+    case SolveStatus::DegenerateGeometry:
+      return msg::POSE_DEGENERATE_GEOMETRY;
+    case SolveStatus::HighError:
+      return msg::POSE_HIGH_ERROR;
+    case SolveStatus::Ambiguous:
+      return msg::POSE_AMBIGUOUS;
+    case SolveStatus::NotLocalized:
+      return msg::POSE_NOT_LOCALIZED;
+  }
+  return msg::POSE_INVALID_INPUT;
+}
+
+bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out) {
+  out.clear();
+  for (const msg::LandmarkDetection& d : sample.landmarks()) {
+    const auto type = from_msg(d.type());
+    if (!type) return false;
+    out.push_back({*type, {d.x(), d.y()}, d.confidence()});
+  }
+  return true;
+}
+
+msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robot_id,
+                              const msg::TimeStamp& stamp, unsigned long long frame_id,
+                              const std::string& solver, double solve_time_us) {
+  msg::PoseEstimate e;
+  e.robot_id(robot_id);
+  e.stamp(stamp);
+  e.frame_id(frame_id);
+  e.solver(solver);
+  e.status(to_msg(result.status));
+  e.pose(to_msg(result.pose));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e.covariance()[static_cast<std::size_t>(3 * r + c)] = result.covariance(r, c);
+  e.mean_error(result.mean_error);
+  e.inliers(static_cast<uint32_t>(result.inliers));
+  e.iterations(static_cast<uint32_t>(result.iterations));
+  e.solve_time_us(solve_time_us);
+  return e;
+}
+
+Odometry from_msg(const msg::Odometry& sample) {
+  return {sample.v_forward(), sample.v_side(), sample.yaw_rate()};
+}
+
+}  // namespace ilm::dds

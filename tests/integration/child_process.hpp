@@ -1,0 +1,78 @@
+#pragma once
+// A real process for integration tests: started with posix_spawn, stopped with a signal, reaped
+// with a timeout, and killed for sure when the test ends (also when it fails).
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace ilm::test {
+
+class ChildProcess {
+ public:
+  explicit ChildProcess(const std::vector<std::string>& argv) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) != 0)
+      throw std::runtime_error("cannot start " + argv[0]);
+  }
+  /// Asks the process to stop (SIGTERM), and kills it after 2 s if it has not.
+  ~ChildProcess() {
+    if (!running()) return;
+    ::kill(pid_, SIGTERM);
+    if (wait_for_exit(std::chrono::milliseconds(2000))) return;
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  void signal(int sig) const {
+    if (!exit_status_) ::kill(pid_, sig);
+  }
+  bool running() {
+    poll();
+    return !exit_status_;
+  }
+  /// The exit status (as from waitpid) once the process ended within `timeout`.
+  std::optional<int> wait_for_exit(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (running() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return exit_status_;
+  }
+
+ private:
+  void poll() {
+    if (exit_status_) return;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) exit_status_ = status;
+  }
+
+  pid_t pid_ = -1;
+  std::optional<int> exit_status_;
+};
+
+/// Polls `condition` every 10 ms until it holds or `timeout` passes.
+template <class Condition>
+bool eventually(Condition condition, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return condition();
+}
+
+}  // namespace ilm::test
