@@ -28,13 +28,19 @@ endif()
 
 # Integration tests: real service processes over loopback DDS, each test on its own domain.
 if(ILM_BUILD_SERVICES)
+  get_property(ILM_SERVICE_TARGETS GLOBAL PROPERTY ILM_SERVICE_TARGETS)
   file(GLOB ILM_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.cpp)
   foreach(test_source ${ILM_INTEGRATION_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     add_executable(${test_name} ${test_source})
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_dds GTest::gtest_main ilm_warnings)
-    target_compile_definitions(${test_name} PRIVATE ILM_SOLVER_BINARY="$<TARGET_FILE:ilm-solver>")
-    add_dependencies(${test_name} ilm-solver)
+    target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_log ilm_dds GTest::gtest_main ilm_warnings)
+    # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
+    target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
+                                                    ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    foreach(service ${ILM_SERVICE_TARGETS})
+      add_dependencies(${test_name} ${service})
+    endforeach()
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
   endforeach()
 endif()

@@ -18,6 +18,11 @@ extern char** environ;
 
 namespace ilm::test {
 
+/// Path of a service executable of this build: services/<name>/<name>.
+inline std::string service_binary(const std::string& name) {
+  return std::string(ILM_SERVICES_BUILD_DIR) + "/" + name + "/" + name;
+}
+
 class ChildProcess {
  public:
   explicit ChildProcess(const std::vector<std::string>& argv) {

@@ -23,7 +23,8 @@ using namespace std::chrono_literals;
 class SolverHarness {
  public:
   explicit SolverHarness(int domain)
-      : solver_({ILM_SOLVER_BINARY, "--domain", std::to_string(domain), "--robot-id", "robot1"}),
+      : solver_(
+            {test::service_binary("ilm-solver"), "--domain", std::to_string(domain), "--robot-id", "robot1"}),
         participant_(domain, dds::default_profiles_path(), "test_solver_service"),
         landmarks_(participant_, "landmarks"),
         estimates_(participant_, "pose_estimate",

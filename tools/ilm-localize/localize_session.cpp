@@ -6,7 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "log_io.hpp"
+#include "ilm/log/log_io.hpp"
 
 namespace ilm {
 namespace {

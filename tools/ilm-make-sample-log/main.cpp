@@ -15,10 +15,10 @@
 #include <random>
 
 #include "ilm/config/field_config.hpp"
+#include "ilm/log/log_io.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"
-#include "log_io.hpp"
 
 int main(int argc, char** argv) {
   using namespace ilm;

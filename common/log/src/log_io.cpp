@@ -1,4 +1,4 @@
-#include "log_io.hpp"
+#include "ilm/log/log_io.hpp"
 
 #include <cmath>
 #include <tuple>
