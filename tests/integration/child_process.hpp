@@ -23,6 +23,11 @@ inline std::string service_binary(const std::string& name) {
   return std::string(ILM_SERVICES_BUILD_DIR) + "/" + name + "/" + name;
 }
 
+/// Path of a tool of this build: tools/<name>.
+inline std::string tool_binary(const std::string& name) {
+  return std::string(ILM_SERVICES_BUILD_DIR) + "/../tools/" + name;
+}
+
 class ChildProcess {
  public:
   explicit ChildProcess(const std::vector<std::string>& argv) {

@@ -1,0 +1,75 @@
+#include "ilm/config/deploy_config.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "yaml_reader.hpp"
+
+namespace ilm {
+namespace {
+
+using config_detail::Bound;
+using config_detail::read_integer;
+using config_detail::read_number;
+using config_detail::YamlMap;
+
+std::vector<std::string> read_args(const YamlMap& map, const std::string& key) {
+  std::vector<std::string> args;
+  if (!map.has(key)) return args;
+  const YAML::Node list = map.value(key);
+  if (!list.IsSequence()) map.fail(key, "expected a list of strings, got " + config_detail::describe(list));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].IsScalar()) map.fail(key, "element " + std::to_string(i) + " is not a string");
+    args.push_back(list[i].Scalar());
+  }
+  return args;
+}
+
+ProcessSpec read_process(const YamlMap& map) {
+  map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
+                           "max_restarts", "start_delay"});
+  ProcessSpec p;
+  if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
+  p.command = map.text("command");
+  p.name = map.has("name") ? map.text("name") : std::filesystem::path(p.command).filename().string();
+  p.args = read_args(map, "args");
+  if (map.has("dds")) p.dds = map.boolean("dds");
+  if (map.has("pass_out_dir")) p.pass_out_dir = map.boolean("pass_out_dir");
+  if (map.has("may_exit")) p.may_exit = map.boolean("may_exit");
+  if (map.has("restart")) {
+    const std::string policy = map.text("restart");
+    if (policy == "never")
+      p.restart = RestartPolicy::Never;
+    else if (policy == "on-failure")
+      p.restart = RestartPolicy::OnFailure;
+    else
+      map.fail("restart", "unknown value '" + policy + "', expected one of never, on-failure");
+  }
+  read_integer(map, "max_restarts", 0, 1000, p.max_restarts);
+  read_number(map, "start_delay", 0.0, Bound::AtLeast, p.start_delay);
+  return p;
+}
+
+}  // namespace
+
+DeployConfig load_deploy_config(const std::string& path) {
+  const YamlMap root(config_detail::load_yaml_file(path), path, "");
+  root.reject_unknown_keys({"name", "domain", "duration", "processes"});
+  DeployConfig d;
+  d.name = root.has("name") ? root.text("name") : std::filesystem::path(path).stem().string();
+  read_integer(root, "domain", 0, 232, d.domain);
+  read_number(root, "duration", 0.0, Bound::AtLeast, d.duration);
+  if (!root.has("processes") || !root.value("processes").IsSequence() || root.value("processes").size() == 0)
+    root.fail("processes", "expected a non-empty list of processes");
+  const YAML::Node list = root.value("processes");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlMap entry(list[i], path, "processes[" + std::to_string(i) + "]");
+    ProcessSpec p = read_process(entry);
+    if (!names.insert(p.name).second) entry.fail("name", "'" + p.name + "' is used by another process");
+    d.processes.push_back(std::move(p));
+  }
+  return d;
+}
+
+}  // namespace ilm

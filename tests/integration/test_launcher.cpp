@@ -1,0 +1,129 @@
+// ilm-launch as a real process: it runs a deployment for its duration, prefixes and keeps each
+// process's output, forwards Ctrl-C, restarts per policy, and fails when a process dies that the
+// deployment did not expect to die.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "child_process.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Runs ilm-launch on `deployment` (YAML text) with extra arguments; its output goes to a file.
+class LaunchRun {
+ public:
+  LaunchRun(const std::string& deployment, const std::string& extra_args)
+      : deploy_(dir_.write("deploy.yaml", deployment)),
+        out_dir_(dir_.path("run")),
+        output_(dir_.path("output.txt")),
+        launcher_({"/bin/sh", "-c",
+                   "exec " + test::tool_binary("ilm-launch") + " " + deploy_ + " --out " + out_dir_ + " " +
+                       extra_args + " > " + output_ + " 2>&1"}) {}
+
+  std::optional<int> wait(std::chrono::milliseconds timeout) { return launcher_.wait_for_exit(timeout); }
+  test::ChildProcess& launcher() { return launcher_; }
+  std::string output() const { return read_file(output_); }
+  std::string log_of(const std::string& name) const { return read_file(out_dir_ + "/" + name + ".log"); }
+
+ private:
+  TempDir dir_;
+  std::string deploy_, out_dir_, output_;
+  test::ChildProcess launcher_;
+};
+
+int exit_code(const std::optional<int>& status) {
+  return status && WIFEXITED(*status) ? WEXITSTATUS(*status) : -1;
+}
+
+TEST(Launcher, RunsForItsDurationAndKeepsEveryProcessOutput) {
+  LaunchRun run(
+      "name: duration_test\nprocesses:\n"
+      "  - command: ilm-solver\n"
+      "  - name: sleeper\n    command: sleep\n    args: ['30']\n    dds: false\n",
+      "--duration 2 --domain 150");
+  const auto status = run.wait(15s);
+  ASSERT_TRUE(status.has_value()) << "ilm-launch did not stop after its 2 s duration";
+  EXPECT_EQ(exit_code(status), 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("[ilm-solver] "));
+  EXPECT_THAT(run.output(), HasSubstr("duration reached"));
+  EXPECT_THAT(run.log_of("ilm-solver"), HasSubstr("solving landmarks"));
+  EXPECT_THAT(run.log_of("ilm-solver"), HasSubstr("stopping"));  // it got SIGTERM and stopped cleanly
+}
+
+TEST(Launcher, FailsWhenAProcessDiesUnexpectedly) {
+  LaunchRun run(
+      "processes:\n"
+      "  - name: sleeper\n    command: sleep\n    args: ['30']\n    dds: false\n"
+      "  - name: crasher\n    command: sh\n    args: ['-c', 'sleep 0.5; exit 3']\n    dds: false\n",
+      "");
+  const auto status = run.wait(15s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(status), 1);
+  EXPECT_THAT(run.output(), HasSubstr("FAILED: crasher exited with status 3"));
+}
+
+TEST(Launcher, RestartsOnFailureUpToItsLimit) {
+  LaunchRun run(
+      "processes:\n"
+      "  - name: flaky\n    command: sh\n    args: ['-c', 'echo started; exit 1']\n    dds: false\n"
+      "    restart: on-failure\n    max_restarts: 2\n",
+      "");
+  const auto status = run.wait(15s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(status), 1);
+  const std::string log = run.log_of("flaky");
+  std::size_t starts = 0;
+  for (std::size_t at = log.find("started"); at != std::string::npos; at = log.find("started", at + 1))
+    ++starts;
+  EXPECT_EQ(starts, 3u) << "one start and two restarts";
+}
+
+TEST(Launcher, AnExpectedEndIsNotAFailure) {
+  LaunchRun run(
+      "processes:\n"
+      "  - name: replay\n    command: sh\n    args: ['-c', 'echo replayed']\n    dds: false\n    may_exit: "
+      "true\n",
+      "");
+  const auto status = run.wait(15s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(status), 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("[replay] replayed"));
+}
+
+TEST(Launcher, ForwardsCtrlCAndStopsEverything) {
+  LaunchRun run("processes:\n  - command: ilm-solver\n", "--domain 151");
+  ASSERT_TRUE(
+      test::eventually([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
+  run.launcher().signal(SIGINT);
+  const auto status = run.wait(8s);
+  ASSERT_TRUE(status.has_value()) << "ilm-launch did not stop after SIGINT";
+  EXPECT_EQ(exit_code(status), 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("interrupted"));
+  EXPECT_THAT(run.log_of("ilm-solver"), HasSubstr("stopping"));
+}
+
+TEST(Launcher, BadDeploymentNamesTheFileAndKey) {
+  LaunchRun run("processes:\n  - command: ilm-solver\n    restrat: never\n", "");
+  const auto status = run.wait(10s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(status), 2);
+  EXPECT_THAT(run.output(), HasSubstr("deploy.yaml"));
+  EXPECT_THAT(run.output(), HasSubstr("processes[0].restrat"));
+}
+
+}  // namespace
+}  // namespace ilm

@@ -1,0 +1,132 @@
+#include "launcher.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace ilm::launch {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+Launcher::Launcher(DeployConfig deployment, LaunchOptions options)
+    : deployment_(std::move(deployment)), options_(std::move(options)) {}
+
+std::string Launcher::resolve(const std::string& command) const {
+  if (command.find('/') != std::string::npos) return fs::absolute(command).string();
+  for (const fs::path& candidate :
+       {options_.build_dir / "services" / command / command, options_.build_dir / "tools" / command})
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream dirs(path);
+    for (std::string dir; std::getline(dirs, dir, ':');)
+      if (!dir.empty() && access((fs::path(dir) / command).c_str(), X_OK) == 0)
+        return (fs::path(dir) / command).string();
+  }
+  throw std::runtime_error("process command '" + command + "' is neither a service or tool of " +
+                           options_.build_dir.string() + " nor on PATH (build first: deploy/build.sh)");
+}
+
+std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
+  std::vector<std::string> argv{resolve(spec.command)};
+  if (spec.dds) argv.insert(argv.end(), {"--domain", std::to_string(options_.domain)});
+  if (spec.pass_out_dir) argv.insert(argv.end(), {"--out", options_.out_dir.string()});
+  argv.insert(argv.end(), spec.args.begin(), spec.args.end());
+  return argv;
+}
+
+void Launcher::say(const std::string& line) {
+  std::lock_guard<std::mutex> lock(output_mutex_);
+  std::cout << "[ilm-launch] " << line << '\n' << std::flush;
+}
+
+bool Launcher::supervise() {
+  for (std::size_t i = 0; i < children_.size(); ++i) {
+    if (finished_[i]) continue;
+    SupervisedProcess& child = *children_[i];
+    const std::optional<int> status = child.poll();
+    if (!status) continue;
+    const ProcessSpec& spec = deployment_.processes[i];
+    if (spec.may_exit && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) {
+      finished_[i] = true;
+      say(spec.name + " finished");
+      continue;
+    }
+    if (spec.restart == RestartPolicy::OnFailure && child.starts() <= spec.max_restarts) {
+      say(spec.name + " " + describe_status(*status) + "; restarting (" + std::to_string(child.starts()) +
+          " of " + std::to_string(spec.max_restarts) + ")");
+      child.start();
+      continue;
+    }
+    failure_ = spec.name + " " + describe_status(*status);
+    return false;
+  }
+  return true;
+}
+
+void Launcher::stop_all() {
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->signal(SIGTERM);
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  for (auto& child : children_) {
+    while (child->running() && !child->poll() && Clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (child->running() && !child->poll()) {
+      say(child->name() + " did not stop within 5 s of SIGTERM; killing it");
+      child->signal(SIGKILL);
+      if (failure_.empty()) failure_ = child->name() + " did not stop on SIGTERM";
+    }
+  }
+}
+
+int Launcher::run(dds::ShutdownSignal& shutdown) {
+  fs::create_directories(options_.out_dir);
+  for (const ProcessSpec& spec : deployment_.processes)
+    children_.push_back(std::make_unique<SupervisedProcess>(
+        spec.name, argv_of(spec), (options_.out_dir / (spec.name + ".log")).string(), output_mutex_));
+  finished_.assign(children_.size(), false);
+  say("deployment '" + deployment_.name + "' on DDS domain " + std::to_string(options_.domain) +
+      ", run folder " + options_.out_dir.string());
+
+  const auto start = Clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::vector<bool> started(children_.size(), false);
+  std::string reason = "every process finished";
+  for (;;) {
+    for (std::size_t i = 0; i < children_.size(); ++i)
+      if (!started[i] && elapsed() >= deployment_.processes[i].start_delay) {
+        children_[i]->start();
+        started[i] = true;
+      }
+    if (shutdown.wait_for(std::chrono::milliseconds(50))) {
+      reason = "interrupted";
+      break;
+    }
+    if (options_.duration > 0.0 && elapsed() >= options_.duration) {
+      reason = "duration reached";
+      break;
+    }
+    if (!supervise()) {
+      reason = "unexpected end of " + failure_;
+      break;
+    }
+    bool all_done = true;
+    for (std::size_t i = 0; i < children_.size(); ++i) all_done = all_done && started[i] && finished_[i];
+    if (all_done) break;
+  }
+  say("stopping (" + reason + ")");
+  stop_all();
+  if (!failure_.empty()) {
+    say("FAILED: " + failure_);
+    return 1;
+  }
+  say("done; logs in " + options_.out_dir.string());
+  return 0;
+}
+
+}  // namespace ilm::launch

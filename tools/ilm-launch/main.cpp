@@ -1,0 +1,53 @@
+// ilm-launch: starts the processes of a deployment (config/deploy/<name>.yaml), prefixes their
+// output with their names, forwards Ctrl-C, stops them all after --duration, keeps each one's log
+// in the run folder, and exits non-zero when a process ended that the deployment did not expect.
+//
+//   ilm-launch config/deploy/<name>.yaml [--duration S] [--out DIR] [--domain N]
+#include <CLI/CLI.hpp>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "ilm/config/deploy_config.hpp"
+#include "launcher.hpp"
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  ilm::dds::ShutdownSignal shutdown;  // before any thread: the output readers inherit the mask
+  CLI::App cli{"Starts and supervises the processes of a deployment."};
+  std::string deploy_path, out_dir;
+  double duration = -1.0;
+  int domain = -1;
+  cli.add_option("deployment", deploy_path, "deployment YAML (config/deploy/)")->required();
+  cli.add_option("--duration", duration,
+                 "stop everything after S seconds (default: the file's, else until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--out", out_dir,
+                 "run folder for logs, report and figures (default: a new folder under runs/)");
+  cli.add_option("--domain", domain, "DDS domain for every process (default: the file's)")
+      ->check(CLI::Range(0, 232))
+      ->envname("ILM_DDS_DOMAIN");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    const ilm::DeployConfig deployment = ilm::load_deploy_config(deploy_path);
+    ilm::launch::LaunchOptions options;
+    options.domain = domain >= 0 ? domain : deployment.domain;
+    options.duration = duration >= 0.0 ? duration : deployment.duration;
+    if (out_dir.empty()) {
+      char stamp[32];
+      const std::time_t now = std::time(nullptr);
+      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+      out_dir = (fs::path(ILM_SOURCE_DIR) / "runs" / (deployment.name + "-" + stamp)).string();
+    }
+    options.out_dir = fs::absolute(out_dir);
+    // This binary is <build>/tools/ilm-launch: the services are beside it.
+    options.build_dir = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
+    // Relative paths in deployments (config/...) are relative to the repository root.
+    fs::current_path(ILM_SOURCE_DIR);
+    ilm::launch::Launcher launcher(deployment, options);
+    return launcher.run(shutdown);
+  } catch (const std::exception& e) {
+    std::cerr << "ilm-launch: " << e.what() << '\n';
+    return 2;
+  }
+}

@@ -1,0 +1,103 @@
+#include "supervised_process.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace ilm::launch {
+
+SupervisedProcess::SupervisedProcess(std::string name, std::vector<std::string> argv,
+                                     const std::string& log_path, std::mutex& output_mutex)
+    : name_(std::move(name)),
+      argv_(std::move(argv)),
+      log_(log_path, std::ios::app),
+      output_mutex_(output_mutex) {}
+
+SupervisedProcess::~SupervisedProcess() {
+  if (running()) {
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  if (reader_.joinable()) reader_.join();
+}
+
+void SupervisedProcess::start() {
+  if (reader_.joinable()) reader_.join();  // the previous run's output is fully copied
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::runtime_error(name_ + ": cannot create a pipe");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  // Its own process group, so a Ctrl-C on the terminal reaches the launcher only, which then stops
+  // the children in order; and with the launcher's blocked signals unblocked again.
+  posix_spawnattr_setpgroup(&attributes, 0);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+  std::vector<char*> args;
+  for (auto& a : argv_) args.push_back(a.data());
+  args.push_back(nullptr);
+  const int error = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  close(pipe_fds[1]);
+  if (error != 0) {
+    close(pipe_fds[0]);
+    pid_ = -1;
+    throw std::runtime_error(name_ + ": cannot start " + argv_[0] + ": " + std::strerror(error));
+  }
+  status_.reset();
+  ++starts_;
+  reader_ = std::thread([this, fd = pipe_fds[0]] { pump_output(fd); });
+}
+
+void SupervisedProcess::pump_output(int fd) {
+  std::string pending;
+  char buffer[4096];
+  const auto emit = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(output_mutex_);
+    std::cout << '[' << name_ << "] " << line << '\n' << std::flush;
+    log_ << line << '\n' << std::flush;
+  };
+  for (;;) {
+    const ssize_t n = read(fd, buffer, sizeof buffer);
+    if (n <= 0) break;
+    pending.append(buffer, static_cast<std::size_t>(n));
+    for (std::size_t end; (end = pending.find('\n')) != std::string::npos; pending.erase(0, end + 1))
+      emit(pending.substr(0, end));
+  }
+  if (!pending.empty()) emit(pending);
+  close(fd);
+}
+
+std::optional<int> SupervisedProcess::poll() {
+  if (pid_ <= 0 || status_) return status_;
+  int status = 0;
+  if (waitpid(pid_, &status, WNOHANG) == pid_) status_ = status;
+  return status_;
+}
+
+void SupervisedProcess::signal(int sig) const {
+  if (running()) ::kill(pid_, sig);
+}
+
+std::string describe_status(int s) {
+  if (WIFEXITED(s)) return "exited with status " + std::to_string(WEXITSTATUS(s));
+  if (WIFSIGNALED(s))
+    return "killed by signal " + std::to_string(WTERMSIG(s)) + " (" + strsignal(WTERMSIG(s)) + ")";
+  return "ended (wait status " + std::to_string(s) + ")";
+}
+
+}  // namespace ilm::launch

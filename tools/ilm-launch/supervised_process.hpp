@@ -1,0 +1,50 @@
+#pragma once
+// One child of ilm-launch: started with posix_spawn in its own process group, its standard output
+// and error read line by line on a thread, prefixed with its name on the launcher's output and
+// copied to <run dir>/<name>.log.
+
+#include <sys/types.h>
+
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace ilm::launch {
+
+class SupervisedProcess {
+ public:
+  SupervisedProcess(std::string name, std::vector<std::string> argv, const std::string& log_path,
+                    std::mutex& output_mutex);
+  ~SupervisedProcess();
+  SupervisedProcess(const SupervisedProcess&) = delete;
+  SupervisedProcess& operator=(const SupervisedProcess&) = delete;
+
+  /// Starts (or restarts) the process. Throws std::runtime_error when it cannot be started.
+  void start();
+  /// The wait status once the process has ended (non-blocking).
+  std::optional<int> poll();
+  void signal(int sig) const;
+  bool running() const { return pid_ > 0 && !status_; }
+  const std::string& name() const { return name_; }
+  int starts() const { return starts_; }
+
+ private:
+  void pump_output(int fd);
+
+  std::string name_;
+  std::vector<std::string> argv_;
+  std::ofstream log_;
+  std::mutex& output_mutex_;
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+  int starts_ = 0;
+  std::thread reader_;
+};
+
+/// "exited with status 3", "killed by signal 9 (Killed)".
+std::string describe_status(int wait_status);
+
+}  // namespace ilm::launch
