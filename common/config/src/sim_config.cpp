@@ -1,0 +1,138 @@
+#include "ilm/config/sim_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "yaml_reader.hpp"
+
+namespace ilm {
+namespace {
+
+using config_detail::YamlMap;
+
+/// The IDL's bound on robot_id (string<32> in idl/ilm_msgs.idl).
+constexpr std::size_t kMaxRobotIdLength = 32;
+/// The detections sequence holds 256; keep spurious ones well below that.
+constexpr double kMaxFalsePositives = 64.0;
+constexpr double kMaxRate = 1000.0;
+
+const std::vector<std::string> kKeys = {"robot_id",
+                                        "field",
+                                        "shape",
+                                        "speed",
+                                        "turn_rate",
+                                        "standing_time",
+                                        "laps",
+                                        "duration",
+                                        "frame_rate",
+                                        "odometry_rate",
+                                        "odometry_noise",
+                                        "seed",
+                                        "noise",
+                                        "misclassification",
+                                        "false_positives",
+                                        "miss_rate",
+                                        "range",
+                                        "min_range",
+                                        "fov"};
+
+std::string number_text(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/// Checks one value; `what` is e.g. "> 0" or "in [0, 1]".
+void require(bool ok, const std::string& origin, const std::string& key, const std::string& what,
+             double value) {
+  if (!ok) throw ConfigError(origin, key, "must be " + what + ", got " + number_text(value));
+}
+
+void read_double(const YamlMap& map, const std::string& key, double& out) {
+  if (map.has(key)) out = map.number(key);
+}
+
+}  // namespace
+
+const std::vector<std::string>& sim_trajectory_shapes() {
+  static const std::vector<std::string> shapes = {"rectangle", "c", "x", "zigzag", "random_walk"};
+  return shapes;
+}
+
+void validate_sim_config(const SimConfig& c, const std::string& origin) {
+  if (c.robot_id.empty() || c.robot_id.size() > kMaxRobotIdLength)
+    throw ConfigError(
+        origin, "robot_id",
+        "must have 1 to " + std::to_string(kMaxRobotIdLength) + " characters, got '" + c.robot_id + "'");
+  const auto& shapes = sim_trajectory_shapes();
+  if (std::find(shapes.begin(), shapes.end(), c.shape) == shapes.end()) {
+    std::string valid;
+    for (const auto& s : shapes) valid += (valid.empty() ? "" : ", ") + s;
+    throw ConfigError(origin, "shape", "unknown value '" + c.shape + "', expected one of " + valid);
+  }
+  require(c.speed > 0.0, origin, "speed", "> 0", c.speed);
+  require(c.turn_rate > 0.0, origin, "turn_rate", "> 0", c.turn_rate);
+  require(c.standing_time >= 0.0, origin, "standing_time", ">= 0", c.standing_time);
+  require(c.laps >= 0.0, origin, "laps", ">= 0", c.laps);
+  require(c.duration >= 0.0, origin, "duration", ">= 0", c.duration);
+  require(c.frame_rate > 0.0 && c.frame_rate <= kMaxRate, origin, "frame_rate", "in (0, 1000]", c.frame_rate);
+  require(c.odometry_rate > 0.0 && c.odometry_rate <= kMaxRate, origin, "odometry_rate", "in (0, 1000]",
+          c.odometry_rate);
+  require(c.odometry_noise >= 0.0, origin, "odometry_noise", ">= 0", c.odometry_noise);
+  require(c.noise >= 0.0, origin, "noise", ">= 0", c.noise);
+  require(c.misclassification >= 0.0 && c.misclassification <= 1.0, origin, "misclassification", "in [0, 1]",
+          c.misclassification);
+  require(c.false_positives >= 0.0 && c.false_positives <= kMaxFalsePositives, origin, "false_positives",
+          "in [0, 64]", c.false_positives);
+  require(c.miss_rate >= 0.0 && c.miss_rate <= 1.0, origin, "miss_rate", "in [0, 1]", c.miss_rate);
+  require(c.min_range >= 0.0, origin, "min_range", ">= 0", c.min_range);
+  require(c.range > c.min_range, origin, "range", "> min_range (" + number_text(c.min_range) + ")", c.range);
+  require(c.fov > 0.0 && c.fov <= 360.0, origin, "fov", "in (0, 360]", c.fov);
+}
+
+SimConfig load_sim_config(const std::string& path) {
+  const YamlMap map(config_detail::load_yaml_file(path), path, "");
+  map.reject_unknown_keys(kKeys);
+  SimConfig c;
+  if (map.has("robot_id")) c.robot_id = map.text("robot_id");
+  if (map.has("field")) {
+    namespace fs = std::filesystem;
+    const fs::path field = map.text("field");
+    c.field = field.is_absolute() ? field.string()
+                                  : (fs::path(path).parent_path() / field).lexically_normal().string();
+  }
+  if (map.has("shape")) c.shape = map.text("shape");
+  read_double(map, "speed", c.speed);
+  read_double(map, "turn_rate", c.turn_rate);
+  read_double(map, "standing_time", c.standing_time);
+  read_double(map, "laps", c.laps);
+  read_double(map, "duration", c.duration);
+  read_double(map, "frame_rate", c.frame_rate);
+  read_double(map, "odometry_rate", c.odometry_rate);
+  read_double(map, "odometry_noise", c.odometry_noise);
+  config_detail::read_integer(map, "seed", 0, std::numeric_limits<std::uint32_t>::max(), c.seed);
+  read_double(map, "noise", c.noise);
+  read_double(map, "misclassification", c.misclassification);
+  read_double(map, "false_positives", c.false_positives);
+  read_double(map, "miss_rate", c.miss_rate);
+  read_double(map, "range", c.range);
+  read_double(map, "min_range", c.min_range);
+  read_double(map, "fov", c.fov);
+  try {
+    validate_sim_config(c, path);
+  } catch (const ConfigError& e) {
+    // Blame the key where the file sets it, with its line and column.
+    if (map.has(e.key())) map.fail(e.key(), e.reason());
+    // range > min_range failing on the default range: name the key the file does set.
+    if (e.key() == "range" && map.has("min_range"))
+      map.fail("min_range",
+               "must be below range (" + number_text(c.range) + "), got " + number_text(c.min_range));
+    throw;
+  }
+  return c;
+}
+
+}  // namespace ilm

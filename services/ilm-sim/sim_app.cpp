@@ -1,0 +1,223 @@
+#include "sim_app.hpp"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include "ilm/dds/convert.hpp"
+
+namespace ilm {
+namespace {
+
+constexpr std::int64_t kNsPerSecond = 1000000000;
+/// A tick later than this behind its schedule makes `health` report HEALTH_DEGRADED.
+constexpr std::int64_t kLagWarningNs = 100000000;
+/// The IDL's bound on a Detections sequence.
+constexpr std::size_t kMaxDetections = 256;
+
+/// [ns] time of tick `k` of a stream at `rate_hz`: computed from the index, so it never drifts.
+std::int64_t tick_ns(std::int64_t k, double rate_hz) {
+  return std::llround(static_cast<double>(k) * 1e9 / rate_hz);
+}
+
+double seconds_of(std::int64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
+  const auto shape = sim::trajectory_shape_from_string(config.shape);
+  if (!shape) throw std::invalid_argument("unknown trajectory shape '" + config.shape + "'");
+  return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
+}
+
+/// Waits until `deadline` or a shutdown signal (true). Polls the signal when already late.
+bool wait_until(dds::ShutdownSignal& shutdown, std::chrono::steady_clock::time_point deadline) {
+  using namespace std::chrono;
+  for (;;) {
+    const auto remaining = deadline - steady_clock::now();
+    if (remaining <= steady_clock::duration::zero()) return shutdown.wait_for(milliseconds(0));
+    const auto whole_ms = duration_cast<milliseconds>(remaining);
+    if (whole_ms.count() == 0) {
+      std::this_thread::sleep_until(deadline);
+      return shutdown.wait_for(milliseconds(0));
+    }
+    if (shutdown.wait_for(whole_ms)) return true;
+  }
+}
+
+}  // namespace
+
+sim::TrajectoryConfig trajectory_config_of(const SimConfig& config) {
+  sim::TrajectoryConfig out;
+  out.speed = config.speed;
+  out.turn_rate = config.turn_rate;
+  out.seed = config.seed;
+  out.enter_from_touch_line = true;  // the rules' start position
+  out.standing_time = config.standing_time;
+  return out;
+}
+
+sim::CameraModel camera_of(const SimConfig& config) {
+  sim::CameraModel out;
+  out.fov_rad = config.fov * M_PI / 180.0;
+  out.max_range = config.range;
+  out.min_range = config.min_range;
+  return out;
+}
+
+sim::DetectionNoise detection_noise_of(const SimConfig& config) {
+  sim::DetectionNoise out;
+  out.position_noise = config.noise;
+  out.misclassification_rate = config.misclassification;
+  out.false_positive_rate = config.false_positives;
+  out.miss_rate = config.miss_rate;
+  return out;
+}
+
+sim::OdometryNoise odometry_noise_of(const SimConfig& config) {
+  sim::OdometryNoise out;
+  out.increment = config.odometry_noise;
+  out.reference_period = 0.01;  // the paper's 10 ms
+  return out;
+}
+
+SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
+               std::string process_name)
+    : map_(map),
+      config_(config),
+      process_name_(std::move(process_name)),
+      trajectory_(make_trajectory(map, config)),
+      camera_(camera_of(config)),
+      detection_noise_(detection_noise_of(config)),
+      odometry_noise_(odometry_noise_of(config)),
+      detection_rng_(config.seed),
+      odometry_rng_(),
+      stop_time_(std::numeric_limits<double>::infinity()),
+      detections_(participant, "detections"),
+      odometry_(participant, "odometry"),
+      ground_truth_(participant, "sim/ground_truth"),
+      health_(participant, "health") {
+  // Its own stream, so that the odometry noise does not depend on how many detections were drawn.
+  std::seed_seq odometry_seed{config.seed, 0x0d0u};
+  odometry_rng_.seed(odometry_seed);
+  if (config.duration > 0.0) stop_time_ = config.duration;
+  if (config.laps > 0.0)
+    stop_time_ =
+        std::min(stop_time_, trajectory_.entry_duration() + config.laps * trajectory_.lap_duration());
+}
+
+msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {
+  const std::int64_t ns = start_ns_ + t_ns;
+  msg::TimeStamp stamp;
+  stamp.sec(static_cast<std::int32_t>(ns / kNsPerSecond));
+  stamp.nanosec(static_cast<std::uint32_t>(ns % kNsPerSecond));
+  return stamp;
+}
+
+void SimApp::count(bool written) {
+  if (written)
+    ++published_;
+  else
+    ++failed_;
+}
+
+void SimApp::publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
+  const Odometry u =
+      sim::noisy_odometry(truth.velocity, 1.0 / config_.odometry_rate, odometry_noise_, odometry_rng_);
+  msg::Odometry o;
+  o.robot_id(config_.robot_id);
+  o.stamp(stamp_of(t_ns));
+  o.v_forward(u.v_forward);
+  o.v_side(u.v_side);
+  o.yaw_rate(u.yaw_rate);
+  count(odometry_.write(o));
+  msg::GroundTruth g;
+  g.robot_id(config_.robot_id);
+  g.stamp(o.stamp());
+  g.pose(dds::to_msg(truth.pose));
+  count(ground_truth_.write(g));
+}
+
+void SimApp::publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth) {
+  const std::vector<sim::SimDetection> frame =
+      sim::observe(map_, truth.pose, camera_, detection_noise_, detection_rng_);
+  msg::Detections d;
+  d.robot_id(config_.robot_id);
+  d.stamp(stamp_of(t_ns));  // the exposure time
+  d.frame_id(++frames_);
+  d.detections().reserve(std::min(frame.size(), kMaxDetections));
+  for (const sim::SimDetection& s : frame) {
+    if (d.detections().size() == kMaxDetections) break;
+    msg::LandmarkDetection m;
+    m.type(dds::to_msg(s.observation.type));
+    m.x(s.observation.p_body.x());
+    m.y(s.observation.p_body.y());
+    m.confidence(s.observation.confidence);
+    d.detections().push_back(m);
+  }
+  count(detections_.write(d));
+}
+
+void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
+  msg::Health h;
+  h.process(process_name_);
+  h.robot_id(config_.robot_id);
+  h.stamp(dds::to_stamp(dds::now_seconds()));
+  h.state(state);
+  h.detail(detail.substr(0, 255));
+  h.received(0);  // a simulator takes nothing in
+  h.published(published_);
+  h.dropped(failed_);  // samples the writers refused
+  health_.write(h);
+}
+
+void SimApp::run(dds::ShutdownSignal& shutdown) {
+  start_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                  std::chrono::system_clock::now().time_since_epoch())
+                  .count();
+  const Clock::time_point start = Clock::now();
+  const std::int64_t stop_ns =
+      std::isfinite(stop_time_) ? std::llround(stop_time_ * 1e9) : std::numeric_limits<std::int64_t>::max();
+  std::int64_t odometry_k = 0, frame_k = 0, health_k = 0, max_lag_ns = 0;
+  for (;;) {
+    const std::int64_t t_odometry = tick_ns(odometry_k, config_.odometry_rate);
+    const std::int64_t t_frame = tick_ns(frame_k, config_.frame_rate);
+    const std::int64_t t_health = health_k * kNsPerSecond;
+    const std::int64_t t_ns = std::min({t_odometry, t_frame, t_health});
+    if (t_ns >= stop_ns) break;
+    const Clock::time_point deadline = start + std::chrono::nanoseconds(t_ns);
+    if (wait_until(shutdown, deadline)) break;
+    max_lag_ns = std::max<std::int64_t>(
+        max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
+    const sim::TrajectorySample truth = trajectory_.at(seconds_of(t_ns));
+    // Ground truth first at a shared instant, so a reader has the true pose before the frame.
+    if (t_ns == t_odometry) {
+      publish_odometry(t_ns, truth);
+      ++odometry_k;
+    }
+    if (t_ns == t_frame) {
+      publish_frame(t_ns, truth);
+      ++frame_k;
+    }
+    if (t_ns == t_health) {
+      const std::string where =
+          fmt::format("t={:.0f} s, {} frames, shape {}", seconds_of(t_ns), frames_, config_.shape);
+      if (max_lag_ns > kLagWarningNs)
+        publish_health(msg::HEALTH_DEGRADED,
+                       fmt::format("behind real time by {} ms; {}", max_lag_ns / 1000000, where));
+      else
+        publish_health(msg::HEALTH_OK, "running: " + where);
+      max_lag_ns = 0;
+      ++health_k;
+    }
+  }
+  publish_health(msg::HEALTH_STOPPING, "stopping after " + std::to_string(frames_) + " frames");
+  spdlog::info("stopping after {} frames, {} samples published", frames_, published_);
+}
+
+}  // namespace ilm

@@ -1,0 +1,77 @@
+#pragma once
+// ilm-sim's DDS side: a robot walking a trajectory in real time, its camera and its state
+// estimator. Publishes `detections` (at the frame rate), `odometry` and `sim/ground_truth` (at the
+// odometry rate) and `health` (every second). The simulated camera sits at the body origin facing
+// forward, so its detections are in the body frame: the perception adapter's identity camera pose.
+//
+// Time: simulation time 0 is the wall-clock time of run(); every sample is stamped with
+// start + t. Ticks follow a steady-clock schedule computed from their index (t_k = k / rate, in
+// whole nanoseconds), so the rates hold without drift, and a late tick is caught up, never
+// skipped: what is published depends on the settings and the seed only, not on the timing.
+
+#include <chrono>
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "ilm/config/sim_config.hpp"
+#include "ilm/core/field_map.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/shutdown.hpp"
+#include "ilm/sim/camera.hpp"
+#include "ilm/sim/odometry.hpp"
+#include "ilm/sim/trajectory.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+
+namespace ilm {
+
+/// The sim:: models of a validated SimConfig.
+sim::TrajectoryConfig trajectory_config_of(const SimConfig& config);
+sim::CameraModel camera_of(const SimConfig& config);
+sim::DetectionNoise detection_noise_of(const SimConfig& config);
+sim::OdometryNoise odometry_noise_of(const SimConfig& config);
+
+class SimApp {
+ public:
+  /// `config` must have passed validate_sim_config. Throws for an unknown shape.
+  SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
+         std::string process_name = "ilm-sim");
+
+  /// Runs the simulation from now until its laps or duration end, or until SIGINT/SIGTERM.
+  /// Publishes a last `health` sample with HEALTH_STOPPING.
+  void run(dds::ShutdownSignal& shutdown);
+
+  /// [s] simulation time at which run() stops by itself; infinity when it runs until a signal.
+  double stop_time() const { return stop_time_; }
+  const sim::Trajectory& trajectory() const { return trajectory_; }
+
+  unsigned long long frames_published() const { return frames_; }
+  unsigned long long samples_published() const { return published_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  void publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  void publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  void publish_health(msg::HealthState state, const std::string& detail);
+  msg::TimeStamp stamp_of(std::int64_t t_ns) const;
+  void count(bool written);
+
+  FieldMap map_;
+  SimConfig config_;
+  std::string process_name_;
+  sim::Trajectory trajectory_;
+  sim::CameraModel camera_;
+  sim::DetectionNoise detection_noise_;
+  sim::OdometryNoise odometry_noise_;
+  std::mt19937 detection_rng_, odometry_rng_;
+  double stop_time_;
+  std::int64_t start_ns_ = 0;  // [ns since the epoch] simulation time 0
+  unsigned long long frames_ = 0, published_ = 0, failed_ = 0;
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
+  dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> ground_truth_;
+  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
+};
+
+}  // namespace ilm

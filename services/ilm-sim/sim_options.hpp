@@ -1,0 +1,31 @@
+#pragma once
+// ilm-sim's command line: one option per SimConfig key (frame_rate -> --frame-rate) plus the
+// process's own (--domain, --dds-profiles, --config, --process-name). A value given on the
+// command line overrides the --config file's.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ilm/config/sim_config.hpp"
+
+namespace ilm {
+
+struct SimOptions {
+  int domain = 0;
+  std::string profiles;     ///< Fast DDS XML profiles
+  std::string config_path;  ///< empty: built-in defaults
+  std::string process_name = "ilm-sim";
+  SimConfig given;  ///< the values of the SimConfig options (meaningful where given)
+  std::vector<std::function<void(SimConfig&)>> overrides;  ///< copy what was given into a config
+};
+
+/// Adds every option to `cli`, bound to `options` (which must outlive the parse).
+void add_sim_options(CLI::App& cli, SimOptions& options);
+
+/// After parsing: the --config file (or the defaults) with the command line's values on top,
+/// validated. Throws ConfigError naming the file or the command line, and the key.
+SimConfig resolve_sim_config(const SimOptions& options);
+
+}  // namespace ilm

@@ -1,0 +1,334 @@
+// ilm-perception as a real process over loopback DDS: detections in the camera frame come out as
+// body-frame landmarks with the configured camera pose applied, malformed and filtered detections
+// are removed and counted per reason in `health`, out-of-order frames and other robots' frames never
+// come out, a replayed log plays to its end and exits 0, SIGTERM stops it within 2 s, and a bad
+// config file exits non-zero naming the file and the key. Each test runs on its own DDS domain.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "child_process.hpp"
+#include "ilm/dds/convert.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm/log/log_io.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// A scratch directory, removed with its files when the test ends.
+struct ScratchDir {
+  std::filesystem::path dir;
+  ScratchDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "ilm_perception_XXXXXX").string();
+    dir = mkdtemp(pattern.data());
+  }
+  ~ScratchDir() { std::filesystem::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+};
+
+/// "a=1 b=2" after the "; " of a health detail -> {a: 1, b: 2}.
+std::map<std::string, unsigned long long> parse_detail(const std::string& detail) {
+  std::map<std::string, unsigned long long> out;
+  std::istringstream in(detail.substr(detail.find(';') + 1));
+  std::string item;
+  while (in >> item)
+    if (const auto eq = item.find('='); eq != std::string::npos)
+      out[item.substr(0, eq)] = std::stoull(item.substr(eq + 1));
+  return out;
+}
+
+/// The test's side of the DDS conversation with one ilm-perception process.
+class PerceptionHarness {
+ public:
+  PerceptionHarness(int domain, std::vector<std::string> extra_args)
+      : participant_(domain, dds::default_profiles_path(), "test_perception_service"),
+        detections_(participant_, "detections"),
+        landmarks_(participant_, "landmarks",
+                   [this](const msg::Landmarks& l, const dds::fdds::SampleInfo&) {
+                     std::lock_guard<std::mutex> lock(mutex_);
+                     landmarks_received_.push_back(l);
+                   }),
+        odometry_(participant_, "odometry",
+                  [this](const msg::Odometry&, const dds::fdds::SampleInfo&) { ++odometry_received_; }),
+        health_(participant_, "health", [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (h.process() == "ilm-perception") last_health_ = h;
+        }) {
+    // Readers exist before the process starts, so a replay finds them at once.
+    std::vector<std::string> argv = {test::service_binary("ilm-perception"), "--domain",
+                                     std::to_string(domain)};
+    argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+    process_.emplace(argv);
+  }
+
+  bool connected() {
+    return test::eventually([&] { return detections_.matched() > 0 && landmarks_.matched() > 0; }, 10s);
+  }
+  void send(const std::string& robot_id, unsigned long long frame_id, double t,
+            const std::vector<msg::LandmarkDetection>& detections) {
+    msg::Detections sample;
+    sample.robot_id(robot_id);
+    sample.frame_id(frame_id);
+    sample.stamp(dds::to_stamp(t));
+    sample.detections(detections);
+    detections_.write(sample);
+    std::this_thread::sleep_for(30ms);  // `landmarks` keeps the last 1: let each frame through
+  }
+  std::vector<msg::Landmarks> landmarks() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return landmarks_received_;
+  }
+  std::optional<msg::Health> health() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_health_;
+  }
+  int odometry_received() const { return odometry_received_; }
+  test::ChildProcess& process() { return *process_; }
+
+ private:
+  dds::Participant participant_;
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
+  std::mutex mutex_;
+  std::vector<msg::Landmarks> landmarks_received_;
+  std::atomic<int> odometry_received_{0};
+  std::optional<msg::Health> last_health_;
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
+  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
+  dds::Reader<msg::Health, msg::HealthPubSubType> health_;
+  std::optional<test::ChildProcess> process_;  // last: stopped before the readers go
+};
+
+std::string detail_of(PerceptionHarness& h) {
+  const auto health = h.health();
+  return health ? std::string(health->detail().c_str()) : std::string("no health");
+}
+
+msg::LandmarkDetection detection(double x, double y, double confidence,
+                                 msg::LandmarkType type = msg::LANDMARK_L) {
+  msg::LandmarkDetection d;
+  d.type(type);
+  d.x(x);
+  d.y(y);
+  d.confidence(confidence);
+  return d;
+}
+
+const char* kCameraConfig =
+    "camera:\n  x: 0.1\n  y: 0.0\n  yaw: 0.2\nmin_confidence: 0.5\nmax_range: 6.0\nmax_age: 1.0\n";
+
+// Two good detections, then one of each kind the adapter must remove.
+std::vector<msg::LandmarkDetection> mixed_frame() {
+  return {detection(2.0, 1.0, 0.9, msg::LANDMARK_T),
+          detection(1.0, -1.0, 0.8),
+          detection(1.0, 0.5, 0.2),                                       // low_confidence
+          detection(7.0, 0.0, 0.9),                                       // out_of_range: 7.1 m from the body
+          detection(std::nan(""), 0.0, 0.9),                              // non_finite
+          detection(25.0, 1.0, 0.9),                                      // out_of_bounds
+          detection(1.0, 1.0, std::nan("")),                              // bad_confidence
+          detection(1.0, 1.0, 0.9, static_cast<msg::LandmarkType>(77))};  // unknown_type
+}
+
+void expect_transformed(const msg::LandmarkDetection& out, double x_cam, double y_cam) {
+  const double c = std::cos(0.2), s = std::sin(0.2);  // kCameraConfig's pose
+  EXPECT_NEAR(out.x(), c * x_cam - s * y_cam + 0.1, 1e-9);
+  EXPECT_NEAR(out.y(), s * x_cam + c * y_cam, 1e-9);
+}
+
+void expect_clean_exit(test::ChildProcess& p, std::chrono::milliseconds within) {
+  const auto status = p.wait_for_exit(within);
+  ASSERT_TRUE(status.has_value()) << "ilm-perception did not stop in time";
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "status " << *status;
+}
+
+TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
+  const ScratchDir dir;
+  PerceptionHarness h(130, {"--config", dir.write("camera.yaml", kCameraConfig)});
+  ASSERT_TRUE(h.connected()) << "no DDS match with ilm-perception within 10 s";
+  ASSERT_TRUE(test::eventually(
+      [&, k = 0ull]() mutable {
+        ++k;
+        h.send("robot1", k, 100.0 + 0.05 * static_cast<double>(k), mixed_frame());
+        return !h.landmarks().empty();
+      },
+      5s));
+  const unsigned long long first = h.landmarks().back().frame_id() + 1000;
+  for (unsigned long long k = first; k < first + 20; ++k)
+    h.send("robot1", k, 200.0 + 0.05 * static_cast<double>(k - first), mixed_frame());
+  ASSERT_TRUE(test::eventually([&] { return h.landmarks().back().frame_id() == first + 19; }, 3s));
+  const auto frames = h.landmarks();
+  EXPECT_GE(frames.size(), 15u) << "too many frames lost on loopback";
+  for (const auto& f : frames) {
+    EXPECT_EQ(f.robot_id(), "robot1");
+    ASSERT_EQ(f.landmarks().size(), 2u) << "frame " << f.frame_id() << ": a bad detection got through";
+    EXPECT_EQ(f.landmarks()[0].type(), msg::LANDMARK_T);
+    expect_transformed(f.landmarks()[0], 2.0, 1.0);
+    expect_transformed(f.landmarks()[1], 1.0, -1.0);
+    if (f.frame_id() >= first) {
+      EXPECT_NEAR(dds::to_seconds(f.stamp()), 200.0 + 0.05 * static_cast<double>(f.frame_id() - first), 1e-6);
+    }
+  }
+  // Every frame the process published had one detection of each of the six drop reasons.
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        const auto health = h.health();
+        return health && health->published() >= frames.size() &&
+               parse_detail(health->detail().c_str())["non_finite"] == health->published();
+      },
+      4s))
+      << detail_of(h);
+  const msg::Health health = *h.health();
+  auto counts = parse_detail(health.detail().c_str());
+  for (const char* reason :
+       {"low_confidence", "out_of_range", "non_finite", "out_of_bounds", "bad_confidence", "unknown_type"})
+    EXPECT_EQ(counts[reason], health.published()) << reason << " in '" << health.detail().c_str() << "'";
+  EXPECT_EQ(health.dropped(), 6 * health.published());
+  EXPECT_EQ(health.received(), health.published());
+
+  h.process().signal(SIGTERM);
+  expect_clean_exit(h.process(), 2s);
+}
+
+TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
+  PerceptionHarness h(131, {"--max-age", "1.0"});
+  ASSERT_TRUE(h.connected());
+  const std::vector<msg::LandmarkDetection> good = {detection(2.0, 1.0, 0.9)};
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        h.send("robot1", 1, 10.0, good);
+        return !h.landmarks().empty();
+      },
+      5s));
+  h.send("robot1", 101, 11.0, good);
+  h.send("robot1", 102, 10.5, good);  // backwards: older than 11.0 but within max_age
+  h.send("robot1", 103, 5.0, good);   // stale: older than 11.0 by more than max_age
+  h.send("robot2", 104, 12.0, good);  // a teammate's frame: ignored, not dropped
+  for (unsigned long long k = 105; k < 115; ++k)
+    h.send("robot1", k, 11.0 + 0.01 * static_cast<double>(k), good);
+  ASSERT_TRUE(test::eventually([&] { return h.landmarks().back().frame_id() >= 114; }, 3s));
+  for (const auto& f : h.landmarks()) {
+    EXPECT_NE(f.frame_id(), 102u) << "a backwards frame was published";
+    EXPECT_NE(f.frame_id(), 103u) << "a stale frame was published";
+    EXPECT_NE(f.frame_id(), 104u) << "another robot's frame was published";
+    EXPECT_EQ(f.robot_id(), "robot1");
+    // With an identity camera the body frame is the camera frame.
+    ASSERT_EQ(f.landmarks().size(), 1u);
+    EXPECT_DOUBLE_EQ(f.landmarks()[0].x(), 2.0);
+  }
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        const auto health = h.health();
+        return health && parse_detail(health->detail().c_str())["stale"] == 1 && health->published() >= 11;
+      },
+      4s))
+      << detail_of(h);
+  const msg::Health health = *h.health();
+  EXPECT_EQ(parse_detail(health.detail().c_str())["backwards"], 1u) << health.detail().c_str();
+  EXPECT_EQ(health.dropped(), 2u) << health.detail().c_str();
+  EXPECT_EQ(health.received(), health.published() + 2) << "robot2's frame was counted";
+  EXPECT_TRUE(h.process().running()) << "ilm-perception died";
+}
+
+/// Frames and odometry in the log format, as a recorder writes them.
+std::string make_log(int frames, double rate, double t0) {
+  std::ostringstream out;
+  for (int k = 0; k < frames; ++k) {
+    const double t = t0 + k / rate;
+    log::FrameRecord f;
+    f.t = t;
+    f.landmarks = {{LandmarkType::X, {1.0 + 0.01 * k, -0.5}, 0.9}};
+    out << log::to_json(f).dump() << "\n";
+    out << log::to_json(log::OdometryRecord{t + 0.5 / rate, {0.3, 0.0, 0.1}}).dump() << "\n";
+  }
+  return out.str();
+}
+
+TEST(PerceptionService, ReplaysALogAtItsOwnPaceAndExits) {
+  const ScratchDir dir;
+  // A camera pose in the config must not move replayed (already body-frame) landmarks.
+  PerceptionHarness h(132, {"--replay", dir.write("short.jsonl", make_log(40, 20.0, 50.0)), "--config",
+                            dir.write("camera.yaml", kCameraConfig)});
+  const auto start = std::chrono::steady_clock::now();
+  expect_clean_exit(h.process(), 15s);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 1900ms) << "40 frames at 20 Hz played faster than 2 s";
+  const auto frames = h.landmarks();
+  EXPECT_GE(frames.size(), 36u) << "fewer than 90 % of the log's frames arrived";
+  for (const auto& f : frames) {
+    ASSERT_GE(f.frame_id(), 1u);
+    ASSERT_LE(f.frame_id(), 40u);
+    const int k = static_cast<int>(f.frame_id()) - 1;
+    EXPECT_NEAR(dds::to_seconds(f.stamp()), 50.0 + k / 20.0, 1e-6);
+    ASSERT_EQ(f.landmarks().size(), 1u);
+    EXPECT_EQ(f.landmarks()[0].type(), msg::LANDMARK_X);
+    EXPECT_NEAR(f.landmarks()[0].x(), 1.0 + 0.01 * k, 1e-9) << "the camera transform was applied";
+    EXPECT_NEAR(f.landmarks()[0].y(), -0.5, 1e-9);
+  }
+  EXPECT_GE(h.odometry_received(), 36) << "the log's odometry was not republished";
+}
+
+TEST(PerceptionService, ReplaysTheSampleLogAsFastAsPossible) {
+  const std::string path = std::string(ILM_SOURCE_DIR) + "/tests/data/sample_log.jsonl";
+  std::ifstream in(path);
+  unsigned long long log_frames = 0;
+  for (std::string line; std::getline(in, line);) {
+    log::Record r;
+    if (!log::parse_line(line, r) && r.kind == log::Record::Kind::Frame) ++log_frames;
+  }
+  ASSERT_GT(log_frames, 100u);
+  PerceptionHarness h(133, {"--replay", path, "--as-fast-as-possible"});
+  expect_clean_exit(h.process(), 20s);
+  // `landmarks` is best effort, so the count comes from the reliable final health sample.
+  ASSERT_TRUE(
+      test::eventually([&] { return h.health() && h.health()->state() == msg::HEALTH_STOPPING; }, 2s));
+  EXPECT_EQ(h.health()->published(), log_frames);
+  EXPECT_EQ(h.health()->dropped(), 0u) << h.health()->detail().c_str();
+  EXPECT_FALSE(h.landmarks().empty());
+}
+
+TEST(PerceptionService, SigtermInterruptsAReplayWithinTwoSeconds) {
+  const ScratchDir dir;
+  std::string log = make_log(2, 20.0, 0.0) + make_log(2, 20.0, 600.0);  // a 10-minute pause
+  PerceptionHarness h(134, {"--replay", dir.write("gap.jsonl", log)});
+  ASSERT_TRUE(test::eventually([&] { return h.landmarks().size() >= 1; }, 10s));
+  std::this_thread::sleep_for(200ms);
+  h.process().signal(SIGTERM);
+  expect_clean_exit(h.process(), 2s);
+}
+
+/// Runs the binary with `args`, returns (exit code, stderr + stdout).
+std::pair<int, std::string> run_capture(const std::string& args) {
+  FILE* pipe = popen((test::service_binary("ilm-perception") + " " + args + " 2>&1").c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(PerceptionService, BadConfigExitsNonZeroNamingFileAndKey) {
+  const ScratchDir dir;
+  const std::string bad = dir.write("bad.yaml", "camera:\n  yaw: 9.0\n");
+  const auto [code, output] = run_capture("--domain 135 --config " + bad);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(output.find(bad), std::string::npos) << output;
+  EXPECT_NE(output.find("camera.yaw"), std::string::npos) << output;
+  const auto [code2, output2] = run_capture("--domain 135 --config " + dir.write("u.yaml", "max_rnage: 3\n"));
+  EXPECT_NE(code2, 0);
+  EXPECT_NE(output2.find("max_rnage"), std::string::npos) << output2;
+}
+
+}  // namespace
+}  // namespace ilm
