@@ -1,0 +1,28 @@
+# The simulated robot, end to end on this machine (loopback DDS): ilm-sim stands in for the robot's
+# camera and state estimator, ilm-perception turns detections into landmarks, ilm-solver runs ILM
+# and ilm-fusion fuses its estimates with odometry. Run it with
+#   build/release/tools/ilm-launch config/deploy/sim.yaml --duration 60
+# Keys (see tools/ilm-launch and README.md, "DDS services"):
+#   name        the run folder's prefix (runs/<name>-<time>/)
+#   domain      DDS domain of every process (--domain overrides)
+#   duration    [s] stop after this; 0 = until Ctrl-C (--duration overrides)
+#   processes   each: command (a service of this build or a path), args, dds (pass --domain),
+#               pass_out_dir (pass --out <run folder>), may_exit, restart (never | on-failure),
+#               max_restarts, start_delay [s]
+name: sim
+domain: 0
+duration: 0
+processes:
+  # The consumers start first so that no early frame is lost to discovery.
+  - command: ilm-fusion
+    args: [--config, config/localizer/ilm.yaml]
+    restart: on-failure
+  - command: ilm-solver
+    args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml]
+    restart: on-failure
+  - command: ilm-perception
+    args: [--config, config/services/perception.yaml]
+    restart: on-failure
+  - command: ilm-sim
+    args: [--config, config/services/sim.yaml]
+    start_delay: 1.0

@@ -1,0 +1,66 @@
+// The whole simulated pipeline as real processes started by ilm-launch from config/deploy/sim.yaml:
+// ilm-sim -> ilm-perception -> ilm-solver -> ilm-fusion over loopback DDS. The fused pose must
+// follow the simulator's ground truth (paper, "Simulation": ILM fused with odometry).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "child_process.hpp"
+#include "ilm/core/accuracy.hpp"
+#include "ilm/dds/convert.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
+  constexpr int kDomain = 160;
+  const TempDir dir;
+  std::mutex mutex;
+  std::map<std::int64_t, Pose2> truth_by_ms;  // ground truth by stamp [ms]
+  std::vector<std::pair<std::int64_t, Pose2>> fused;
+  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_pipeline");
+  dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth(
+      participant, "sim/ground_truth", [&](const msg::GroundTruth& g, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        truth_by_ms[std::llround(dds::to_seconds(g.stamp()) * 1000.0)] = dds::from_msg(g.pose());
+      });
+  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_reader(
+      participant, "fused_state", [&](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
+        if (!f.localized()) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        fused.emplace_back(std::llround(dds::to_seconds(f.stamp()) * 1000.0), dds::from_msg(f.pose()));
+      });
+
+  test::ChildProcess launcher({test::tool_binary("ilm-launch"),
+                               std::string(ILM_SOURCE_DIR) + "/config/deploy/sim.yaml", "--duration", "25",
+                               "--domain", std::to_string(kDomain), "--out", dir.path("run")});
+  const auto status = launcher.wait_for_exit(60s);
+  ASSERT_TRUE(status.has_value()) << "ilm-launch did not end after its 25 s";
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "a process of the pipeline died";
+
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_GT(truth_by_ms.size(), 1000u) << "ground truth did not flow";
+  // Fused states at 100 Hz for most of the ~20 s the robot is simulated.
+  ASSERT_GT(fused.size(), 1000u) << "fused_state did not flow or never localized";
+  AccuracyStats error;
+  for (const auto& [ms, pose] : fused) {
+    const auto it = truth_by_ms.find(ms);  // the same 10 ms tick grid
+    if (it != truth_by_ms.end()) error.add(pose, it->second);
+  }
+  ASSERT_GT(error.count(), 500);
+  EXPECT_LT(error.position_rmse(), 0.25);
+  EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 5.0);
+  RecordProperty("position_rmse_m", std::to_string(error.position_rmse()));
+  std::cout << "pipeline: " << error.count() << " fused states, position RMSE " << error.position_rmse()
+            << " m, heading RMSE " << error.heading_rmse() * 180.0 / M_PI << " deg\n";
+}
+
+}  // namespace
+}  // namespace ilm
