@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -150,16 +151,8 @@ void FusionApp::publish_health(msg::HealthState state, const std::string& detail
   const std::string text = detail + ": applied " + std::to_string(applied_) + ", gated " +
                            std::to_string(gated_) + ", not ok " + std::to_string(ignored_) + ", too old " +
                            std::to_string(too_old_);
-  msg::Health h;
-  h.process(config_.process_name);
-  h.robot_id(config_.robot_id);
-  h.stamp(dds::to_stamp(dds::now_seconds()));
-  h.state(state);
-  h.detail(text.substr(0, 255));
-  h.received(received_);
-  h.published(published_);
-  h.dropped(dropped_);
-  health_.write(h);
+  health_.write(dds::make_health(config_.process_name, config_.robot_id, state, text,
+                                 {received_.load(), published_.load(), dropped_.load()}));
 }
 
 }  // namespace ilm

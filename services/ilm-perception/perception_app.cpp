@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -90,23 +91,16 @@ std::string PerceptionApp::detail_locked() const {
 }
 
 void PerceptionApp::publish_health(msg::HealthState state, const std::string& note) {
-  msg::Health h;
-  h.process(config_.process_name);
-  h.robot_id(config_.robot_id);
-  h.stamp(dds::to_stamp(dds::now_seconds()));
-  h.state(state);
-  unsigned long long dropped = 0;
+  dds::HealthCounters counters;
   std::string detail;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    dropped = filter_.totals().dropped_detections() + filter_.totals().dropped_frames();
+    counters.dropped = filter_.totals().dropped_detections() + filter_.totals().dropped_frames();
     detail = note + "; " + detail_locked();
   }
-  h.detail(detail.substr(0, 255));
-  h.received(received_);
-  h.published(published_);
-  h.dropped(dropped);
-  health_.write(h);
+  counters.received = received_;
+  counters.published = published_;
+  health_.write(dds::make_health(config_.process_name, config_.robot_id, state, detail, counters));
 }
 
 void PerceptionApp::flush_health(std::chrono::milliseconds timeout) {

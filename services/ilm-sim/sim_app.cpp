@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -164,16 +165,8 @@ void SimApp::publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth
 }
 
 void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
-  msg::Health h;
-  h.process(process_name_);
-  h.robot_id(config_.robot_id);
-  h.stamp(dds::to_stamp(dds::now_seconds()));
-  h.state(state);
-  h.detail(detail.substr(0, 255));
-  h.received(0);  // a simulator takes nothing in
-  h.published(published_);
-  h.dropped(failed_);  // samples the writers refused
-  health_.write(h);
+  // A simulator takes nothing in; `dropped` counts the samples its writers refused.
+  health_.write(dds::make_health(process_name_, config_.robot_id, state, detail, {0, published_, failed_}));
 }
 
 void SimApp::run(dds::ShutdownSignal& shutdown) {

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/health.hpp"
 
 namespace ilm {
 
@@ -53,16 +54,8 @@ void SolverApp::on_landmarks(const msg::Landmarks& sample) {
 }
 
 void SolverApp::publish_health(msg::HealthState state, const std::string& detail) {
-  msg::Health h;
-  h.process(config_.process_name);
-  h.robot_id(config_.robot_id);
-  h.stamp(dds::to_stamp(dds::now_seconds()));
-  h.state(state);
-  h.detail(detail.substr(0, 255));
-  h.received(received_);
-  h.published(published_);
-  h.dropped(dropped_);
-  health_.write(h);
+  health_.write(dds::make_health(config_.process_name, config_.robot_id, state, detail,
+                                 {received_.load(), published_.load(), dropped_.load()}));
 }
 
 }  // namespace ilm

@@ -15,24 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "ilm/core/assignment.hpp"
-
-// Counts global allocations so a test can check that solving is allocation-free. Not inlined, so
-// GCC does not flag the malloc/free pair inside them as a new/delete mismatch.
-namespace {
-long g_allocation_count = 0;
-}  // namespace
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  ++g_allocation_count;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ilm {
 namespace {
@@ -312,7 +296,7 @@ TEST_P(AssignmentCases, EveryShapeWithinCapacitySolvesWithoutAllocating) {
     std::vector<double> cost(static_cast<std::size_t>(max_rows * max_cols));
     for (double& c : cost) c = distance(rng);
     std::vector<int> row_to_col(static_cast<std::size_t>(max_rows));
-    const long before = g_allocation_count;
+    const long before = test::allocation_count;
     for (int rows = 1; rows <= max_rows; ++rows) {
       for (int cols = 1; cols <= max_cols; ++cols) {
         const CostMatrixView view{cost.data(), rows, cols};
@@ -320,7 +304,7 @@ TEST_P(AssignmentCases, EveryShapeWithinCapacitySolvesWithoutAllocating) {
         ASSERT_EQ(solver.solve_gated(view, 2.0, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
       }
     }
-    EXPECT_EQ(g_allocation_count, before) << "capacity " << max_rows << "x" << max_cols;
+    EXPECT_EQ(test::allocation_count, before) << "capacity " << max_rows << "x" << max_cols;
   }
 }
 

@@ -13,33 +13,9 @@
 #include <random>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "ilm/core/delayed_fusion.hpp"
 #include "test_helpers.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ilm {
 namespace {
@@ -302,12 +278,12 @@ TEST(DelayedFusion, SteadyStateAllocatesNothing) {
   const auto events = curving_walk();
   DelayedFusion fusion;
   deliver_late(fusion, events, 0.0);  // warm up; the buffer is full after 2 s
-  const long before = g_allocations.load();
+  const long before = test::allocation_count.load();
   for (int k = 301; k < 1000; ++k) {
     fusion.add_odometry(0.01 * k, {0.5, 0.0, 0.1});
     if (k % 10 == 0) fusion.add_estimate(0.01 * k - 0.3, fusion.pose(), kR);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocation_count.load() - before, 0);
 }
 
 }  // namespace

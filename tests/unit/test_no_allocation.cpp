@@ -9,34 +9,10 @@
 #include <new>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "ilm/core/iterative_solver.hpp"
 #include "ilm/core/tracker.hpp"
 #include "ilm/sim/camera.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ilm {
 namespace {
@@ -70,13 +46,13 @@ long allocations_while_solving(const IlmConfig& config) {
   result.matches.reserve(static_cast<std::size_t>(config.max_observations));
   solver.solve(frames[0].observations.data(), static_cast<int>(frames[0].observations.size()),
                frames[0].guess, result);
-  const long before = g_allocations.load();
+  const long before = test::allocation_count.load();
   int outlier_frames = 0;
   for (const Frame& f : frames) {
     solver.solve(f.observations.data(), static_cast<int>(f.observations.size()), f.guess, result);
     outlier_frames += result.outliers_dropped ? 1 : 0;
   }
-  const long after = g_allocations.load();
+  const long after = test::allocation_count.load();
   EXPECT_GT(outlier_frames, 0) << "the frames should exercise the RANSAC path";
   return after - before;
 }
@@ -111,20 +87,26 @@ TEST(NoAllocation, TrackerWhileTracking) {
   Tracker tracker(map, IlmConfig{}, TrackerConfig{});
   tracker.set_pose({-4.0, -1.0, 0.3}, 0.0);
   tracker.update(0.0, frames[0]);
-  const long before = g_allocations.load();
+  const long before = test::allocation_count.load();
   int accepted = 0;
   for (int k = 1; k < 300; ++k) accepted += tracker.update(0.05 * k, frames[k]).accepted ? 1 : 0;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocation_count.load() - before, 0);
   EXPECT_GT(accepted, 250);
   EXPECT_EQ(tracker.state(), TrackState::Tracking);
 }
 
 // The counter itself works (a test that could not fail would prove nothing).
 TEST(NoAllocation, CounterSeesAllocations) {
-  const long before = g_allocations.load();
-  auto* v = new std::vector<int>(100);
-  delete v;
-  EXPECT_GE(g_allocations.load() - before, 2);
+  const long before = test::allocation_count.load();
+  // A direct call (a new-expression whose result does not escape may be elided by the compiler).
+  void* volatile block = ::operator new(64);
+  ::operator delete(block);
+  EXPECT_EQ(test::allocation_count.load() - before, 1);
+  std::vector<int> grown;
+  grown.resize(1000);
+  volatile int sink = grown[999];
+  (void)sink;
+  EXPECT_GE(test::allocation_count.load() - before, 2) << "a growing vector allocates";
 }
 
 }  // namespace
