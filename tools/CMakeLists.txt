@@ -21,5 +21,6 @@ if(ILM_BUILD_SERVICES)
   target_compile_definitions(ilm-launch PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(ILM_BUILD_SERVICES)
-  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch)
+  # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings).
+  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize)
 endif()

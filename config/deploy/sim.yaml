@@ -13,7 +13,10 @@ name: sim
 domain: 0
 duration: 0
 processes:
-  # The consumers start first so that no early frame is lost to discovery.
+  # The consumers start first so that no early frame is lost to discovery. The monitor records
+  # the run and writes report.json, log.jsonl and trajectory.png into the run folder.
+  - command: ilm-monitor
+    pass_out_dir: true
   - command: ilm-fusion
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure

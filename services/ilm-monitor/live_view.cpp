@@ -1,0 +1,85 @@
+#include "live_view.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+
+#include "report.hpp"
+
+namespace ilm {
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, fmt, a, b, c);
+  return buffer;
+}
+
+const char* short_state(msg::HealthState state) {
+  switch (state) {
+    case msg::HEALTH_STARTING:
+      return "starting";
+    case msg::HEALTH_OK:
+      return "ok";
+    case msg::HEALTH_DEGRADED:
+      return "DEGRADED";
+    case msg::HEALTH_ERROR:
+      return "ERROR";
+    case msg::HEALTH_STOPPING:
+      return "stopping";
+  }
+  return "?";
+}
+
+}  // namespace
+
+LiveView::LiveView(std::FILE* out) : out_(out), terminal_(isatty(fileno(out)) != 0) {}
+
+std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double now) {
+  std::vector<std::string> out;
+  const double dt = last_time_ > 0.0 ? now - last_time_ : 0.0;
+  for (const auto& [name, p] : counters.processes) {
+    std::string line =
+        "  " + name + ": " + short_state(p.state) + (now - p.last_stamp < kAliveSeconds ? "" : " (silent)");
+    // Rates between two health samples, so that a stall shows within a few seconds.
+    if (auto it = last_processes_.find(name); it != last_processes_.end()) {
+      const double span = p.last_stamp - it->second.last_stamp;
+      if (span > 0.0 && p.received >= it->second.received && p.published >= it->second.published &&
+          p.dropped >= it->second.dropped)
+        line += format(" in %.0f/s out %.0f/s dropped %.0f/s",
+                       static_cast<double>(p.received - it->second.received) / span,
+                       static_cast<double>(p.published - it->second.published) / span,
+                       static_cast<double>(p.dropped - it->second.dropped) / span);
+    }
+    out.push_back(line);
+  }
+  std::string topics = "  topics [Hz]:";
+  for (const auto& [topic, n] : counters.counts) {
+    const auto it = last_counts_.find(topic);
+    const double r = dt > 0.0 && it != last_counts_.end() && n >= it->second
+                         ? static_cast<double>(n - it->second) / dt
+                         : 0.0;
+    topics += " " + topic + format(" %.0f", r);
+  }
+  out.push_back(topics);
+  last_time_ = now;
+  last_counts_ = counters.counts;
+  last_processes_ = counters.processes;
+  return out;
+}
+
+void LiveView::update(const MonitorSnapshot& counters, double now) {
+  const std::vector<std::string> text = lines(counters, now);
+  if (terminal_) {
+    // Back over the previous redraw and clear to the end of the screen.
+    if (printed_ > 0) std::fprintf(out_, "\033[%zuA\033[J", printed_);
+    printed_ = text.size() + 1;
+    std::fprintf(out_, "ilm-monitor\n");
+  } else {
+    std::fprintf(out_, "ilm-monitor status:\n");
+  }
+  for (const auto& line : text) std::fprintf(out_, "%s\n", line.c_str());
+  std::fflush(out_);
+}
+
+}  // namespace ilm

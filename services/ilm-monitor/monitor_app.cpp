@@ -1,0 +1,158 @@
+#include "monitor_app.hpp"
+
+#include <cmath>
+
+#include "ilm/dds/convert.hpp"
+#include "ilm/log/log_io.hpp"
+
+namespace ilm {
+
+const std::vector<std::string>& monitored_topics() {
+  static const std::vector<std::string> topics{"detections",  "landmarks",        "odometry", "pose_estimate",
+                                               "fused_state", "sim/ground_truth", "health"};
+  return topics;
+}
+
+MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& config)
+    : config_(config),
+      detections_(participant, "detections", [this](const msg::Detections& s) { on_detections(s); }),
+      landmarks_(participant, "landmarks", [this](const msg::Landmarks& s) { on_landmarks(s); }),
+      odometry_(participant, "odometry", [this](const msg::Odometry& s) { on_odometry(s); }),
+      estimates_(participant, "pose_estimate", [this](const msg::PoseEstimate& s) { on_estimate(s); }),
+      fused_(participant, "fused_state", [this](const msg::FusedState& s) { on_fused(s); }),
+      truth_(participant, "sim/ground_truth", [this](const msg::GroundTruth& s) { on_truth(s); }),
+      health_(participant, "health", [this](const msg::Health& s) { on_health(s); }) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& topic : monitored_topics()) state_.counts[topic] = 0;
+  // Opened after the readers exist but before any callback can write (they take the mutex).
+  if (!config_.log_path.empty()) {
+    log_.open(config_.log_path, std::ios::trunc);
+    if (!log_) throw std::runtime_error("cannot write " + config_.log_path);
+  }
+}
+
+MonitorApp::~MonitorApp() = default;
+
+void MonitorApp::count(const std::string& topic) {
+  ++state_.counts[topic];
+}
+
+void MonitorApp::on_detections(const msg::Detections& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("detections");
+}
+
+void MonitorApp::on_landmarks(const msg::Landmarks& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  const double arrival = dds::now_seconds(), t = dds::to_seconds(s.stamp());
+  log::FrameRecord frame;
+  frame.t = t;
+  bool ok = dds::from_msg(s, frame.landmarks);
+  for (const auto& o : frame.landmarks)
+    ok = ok && std::isfinite(o.p_body.x()) && std::isfinite(o.p_body.y()) && std::isfinite(o.confidence);
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("landmarks");
+  state_.stats.add_frame(s.frame_id(), t, arrival);
+  // A frame with an unknown type or a NaN would be a malformed line for every reader of the log.
+  if (!ok) {
+    ++state_.malformed;
+    return;
+  }
+  frame.ground_truth = state_.stats.truth_at_or_before(t);
+  if (log_.is_open()) {
+    log_ << log::to_json(frame).dump() << '\n';
+    ++state_.recorded_frames;
+  }
+}
+
+void MonitorApp::on_odometry(const msg::Odometry& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  log::OdometryRecord record{dds::to_seconds(s.stamp()), dds::from_msg(s)};
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("odometry");
+  if (!std::isfinite(record.t) || !record.odometry.is_finite()) {
+    ++state_.malformed;
+    return;
+  }
+  state_.odometry.emplace_back(record.t, record.odometry);
+  if (log_.is_open()) {
+    log_ << log::to_json(record).dump() << '\n';
+    ++state_.recorded_odometry;
+  }
+}
+
+void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("pose_estimate");
+  state_.stats.add_solve_time(s.solve_time_us());
+}
+
+void MonitorApp::on_fused(const msg::FusedState& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  const double arrival = dds::now_seconds();
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("fused_state");
+  if (!state_.stats.add_fused(dds::to_seconds(s.stamp()), dds::from_msg(s.pose()), s.localized(),
+                              s.last_frame_id(), arrival))
+    ++state_.malformed;
+}
+
+void MonitorApp::on_truth(const msg::GroundTruth& s) {
+  if (s.robot_id() != config_.robot_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("sim/ground_truth");
+  if (!state_.stats.add_truth(dds::to_seconds(s.stamp()), dds::from_msg(s.pose()))) ++state_.malformed;
+}
+
+void MonitorApp::on_health(const msg::Health& s) {
+  // Every process's health: the processes of a deployment are what the view shows.
+  const double stamp = dds::to_seconds(s.stamp());
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("health");
+  if (!std::isfinite(stamp)) {
+    ++state_.malformed;
+    return;
+  }
+  auto [it, fresh] = state_.processes.try_emplace(std::string(s.process()));
+  ProcessStatus& p = it->second;
+  // A restarted process starts its counters again: measure its rates from its new start.
+  if (fresh || s.received() < p.received || s.published() < p.published) {
+    p.first_stamp = stamp;
+    p.first_received = s.received();
+    p.first_published = s.published();
+    p.first_dropped = s.dropped();
+  }
+  p.state = s.state();
+  p.detail = s.detail();
+  p.last_stamp = stamp;
+  p.received = s.received();
+  p.published = s.published();
+  p.dropped = s.dropped();
+}
+
+MonitorSnapshot MonitorApp::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  MonitorSnapshot copy = state_;
+  copy.lost = {{"pose_estimate", estimates_.lost()},
+               {"fused_state", fused_.lost()},
+               {"sim/ground_truth", truth_.lost()},
+               {"health", health_.lost()}};
+  return copy;
+}
+
+MonitorSnapshot MonitorApp::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  MonitorSnapshot copy;
+  copy.counts = state_.counts;
+  copy.processes = state_.processes;
+  return copy;
+}
+
+void MonitorApp::close_log() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (log_.is_open()) log_.close();
+}
+
+}  // namespace ilm

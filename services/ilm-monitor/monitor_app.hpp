@@ -1,0 +1,86 @@
+#pragma once
+// ilm-monitor's DDS side: reads every topic of one robot (and every process's health), keeps the
+// run's statistics and records landmarks frames and odometry as a JSON-lines log that
+// ilm-localize and `ilm-perception --replay` read back. Callbacks run on Fast DDS threads; one
+// mutex guards the state, and snapshot() copies it out for the report, the figure and the view.
+
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/run_statistics.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "monitor_reader.hpp"
+
+namespace ilm {
+
+struct MonitorConfig {
+  std::string robot_id = "robot1";
+  std::string log_path;  ///< log.jsonl; empty: no recording
+};
+
+/// One process's latest health and the first one seen, for rates over the whole run.
+struct ProcessStatus {
+  msg::HealthState state = msg::HEALTH_STARTING;
+  std::string detail;
+  double first_stamp = 0.0, last_stamp = 0.0;  ///< [s] health stamps (system clock)
+  unsigned long long first_received = 0, first_published = 0, first_dropped = 0;
+  unsigned long long received = 0, published = 0, dropped = 0;
+};
+
+/// Everything the report, the figure and the live view need, copied under the mutex.
+struct MonitorSnapshot {
+  RunStatistics stats;
+  std::map<std::string, unsigned long long> counts;  ///< samples seen per topic
+  std::map<std::string, unsigned long long> lost;    ///< samples lost per reliable topic
+  std::map<std::string, ProcessStatus> processes;
+  std::vector<std::pair<double, Odometry>> odometry;  ///< (stamp [s], velocities) in arrival order
+  unsigned long long malformed = 0;                   ///< samples skipped as non-finite or unknown
+  unsigned long long recorded_frames = 0, recorded_odometry = 0;
+};
+
+/// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.
+const std::vector<std::string>& monitored_topics();
+
+class MonitorApp {
+ public:
+  MonitorApp(dds::Participant& participant, const MonitorConfig& config);
+  ~MonitorApp();
+  MonitorApp(const MonitorApp&) = delete;
+  MonitorApp& operator=(const MonitorApp&) = delete;
+
+  MonitorSnapshot snapshot() const;
+  /// Light copy for the once-a-second view: counts and processes only.
+  MonitorSnapshot counters() const;
+  /// Flushes and closes the recording (the report is written from a snapshot afterwards).
+  void close_log();
+
+ private:
+  void count(const std::string& topic);
+  void on_detections(const msg::Detections& s);
+  void on_landmarks(const msg::Landmarks& s);
+  void on_odometry(const msg::Odometry& s);
+  void on_estimate(const msg::PoseEstimate& s);
+  void on_fused(const msg::FusedState& s);
+  void on_truth(const msg::GroundTruth& s);
+  void on_health(const msg::Health& s);
+
+  MonitorConfig config_;
+  mutable std::mutex mutex_;
+  MonitorSnapshot state_;
+  std::ofstream log_;
+  // Readers last: destroyed first, so no callback runs into a half-destroyed app.
+  MonitorReader<msg::Detections, msg::DetectionsPubSubType> detections_;
+  MonitorReader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
+  MonitorReader<msg::Odometry, msg::OdometryPubSubType> odometry_;
+  MonitorReader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
+  MonitorReader<msg::FusedState, msg::FusedStatePubSubType> fused_;
+  MonitorReader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
+  MonitorReader<msg::Health, msg::HealthPubSubType> health_;
+};
+
+}  // namespace ilm

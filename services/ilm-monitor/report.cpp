@@ -1,0 +1,83 @@
+#include "report.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace ilm {
+namespace {
+
+const char* state_name(msg::HealthState state) {
+  switch (state) {
+    case msg::HEALTH_STARTING:
+      return "starting";
+    case msg::HEALTH_OK:
+      return "ok";
+    case msg::HEALTH_DEGRADED:
+      return "degraded";
+    case msg::HEALTH_ERROR:
+      return "error";
+    case msg::HEALTH_STOPPING:
+      return "stopping";
+  }
+  return "unknown";
+}
+
+double rate(unsigned long long first, unsigned long long last, double seconds) {
+  return seconds > 0.0 && last >= first ? static_cast<double>(last - first) / seconds : 0.0;
+}
+
+}  // namespace
+
+nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
+  using nlohmann::json;
+  const AccuracyStats accuracy = snapshot.stats.accuracy();
+  const PercentileSummary latency = snapshot.stats.latency_s(), solve = snapshot.stats.solve_time_us();
+  json report;
+  report["matched_states"] = accuracy.count();
+  report["position_rmse_m"] = accuracy.position_rmse();
+  report["orientation_rmse_deg"] = accuracy.heading_rmse() * 180.0 / M_PI;
+  report["max_position_error_m"] = accuracy.max_position();
+  report["latency_ms"] = {{"p50", latency.p50 * 1e3},
+                          {"p99", latency.p99 * 1e3},
+                          {"max", latency.max * 1e3},
+                          {"frames", latency.count}};
+  report["solver_time_us"] = {{"p50", solve.p50}, {"p99", solve.p99}, {"estimates", solve.count}};
+  report["counts"] = snapshot.counts;
+  unsigned long long lost_total = 0;
+  for (const auto& [topic, n] : snapshot.lost) lost_total += n;
+  report["lost_reliable_samples"] = lost_total;
+  report["lost_reliable_samples_by_topic"] = snapshot.lost;
+  report["fused_max_gap_ms"] = snapshot.stats.max_fused_gap_s() * 1e3;
+  report["malformed_samples"] = snapshot.malformed;
+  report["recorded"] = {{"frames", snapshot.recorded_frames}, {"odometry", snapshot.recorded_odometry}};
+  json processes = json::object();
+  for (const auto& [name, p] : snapshot.processes) {
+    const double span = p.last_stamp - p.first_stamp;
+    processes[name] = {{"alive", now - p.last_stamp < kAliveSeconds},
+                       {"state", state_name(p.state)},
+                       {"detail", p.detail},
+                       {"received", p.received},
+                       {"published", p.published},
+                       {"dropped", p.dropped},
+                       {"received_per_s", rate(p.first_received, p.received, span)},
+                       {"published_per_s", rate(p.first_published, p.published, span)},
+                       {"dropped_per_s", rate(p.first_dropped, p.dropped, span)}};
+  }
+  report["processes"] = processes;
+  return report;
+}
+
+void write_report(const std::string& path, const nlohmann::json& report) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    // NaN cannot occur in the statistics (non-finite samples are rejected), but dump() would
+    // throw on invalid UTF-8 in a process's detail string: replace it instead.
+    out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace ilm

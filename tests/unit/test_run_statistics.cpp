@@ -1,0 +1,88 @@
+// RunStatistics: the monitor's percentiles, stamp matching, latency and gap tracking.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "ilm/core/run_statistics.hpp"
+
+namespace ilm {
+namespace {
+
+TEST(RunStatistics, PercentilesInterpolate) {
+  EXPECT_DOUBLE_EQ(percentile({}, 0.5), 0.0);
+  EXPECT_DOUBLE_EQ(percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({1.0, 2.0, 3.0, 4.0}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({1.0, 2.0}, 1.0), 2.0);
+  const PercentileSummary s = summarize({5.0, 1.0, 3.0});
+  EXPECT_DOUBLE_EQ(s.max, 5.0);
+  EXPECT_EQ(s.count, 3u);
+}
+
+TEST(RunStatistics, MatchesFusedWithTruthAtTheSameStamp) {
+  RunStatistics stats;
+  stats.add_truth(10.000, Pose2{0.0, 0.0, 0.0});
+  stats.add_truth(10.010, Pose2{1.0, 0.0, 0.0});
+  // Float noise of the stamp conversion is absorbed by the millisecond rounding.
+  stats.add_fused(10.0100000001, Pose2{1.0, 0.3, 0.0}, true, 0, 10.02);
+  stats.add_fused(10.000, Pose2{0.0, 0.4, 0.0}, true, 0, 10.03);
+  stats.add_fused(10.020, Pose2{9.0, 9.0, 0.0}, true, 0, 10.04);   // no truth: not matched
+  stats.add_fused(10.000, Pose2{5.0, 5.0, 0.0}, false, 0, 10.05);  // not localized: ignored
+  const AccuracyStats acc = stats.accuracy();
+  ASSERT_EQ(acc.count(), 2);
+  EXPECT_NEAR(acc.position_rmse(), std::sqrt((0.09 + 0.16) / 2.0), 1e-12);
+  EXPECT_NEAR(acc.max_position(), 0.4, 1e-12);
+}
+
+TEST(RunStatistics, NonFiniteSamplesAreSkippedAndCounted) {
+  RunStatistics stats;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(stats.add_truth(1.0, Pose2{nan, 0.0, 0.0}));
+  EXPECT_FALSE(stats.add_fused(1.0, Pose2{0.0, nan, 0.0}, true, 0, 1.0));
+  stats.add_solve_time(nan);
+  EXPECT_EQ(stats.rejected(), 3u);
+  EXPECT_EQ(stats.accuracy().count(), 0);
+}
+
+TEST(RunStatistics, LatencyEndsAtTheFirstFusedStateCoveringTheFrame) {
+  RunStatistics stats;
+  stats.add_frame(1, 100.000, 100.005);
+  stats.add_frame(2, 100.050, 100.055);
+  stats.add_fused(100.06, Pose2{}, true, 0, 100.060);  // covers neither
+  stats.add_fused(100.07, Pose2{}, true, 2, 100.070);  // covers both
+  stats.add_frame(2, 100.050, 100.080);                // already covered: ends on arrival
+  const PercentileSummary s = stats.latency_s();
+  ASSERT_EQ(s.count, 3u);
+  EXPECT_NEAR(s.max, 0.070, 1e-9);
+  EXPECT_NEAR(s.p50, 0.030, 1e-9);
+}
+
+TEST(RunStatistics, TracksTheLongestGapBetweenFusedArrivals) {
+  RunStatistics stats;
+  stats.add_fused(1.0, Pose2{}, false, 0, 1.00);
+  stats.add_fused(1.0, Pose2{}, false, 0, 1.01);
+  stats.add_fused(1.0, Pose2{}, false, 0, 1.31);
+  stats.add_fused(1.0, Pose2{}, false, 0, 1.32);
+  EXPECT_NEAR(stats.max_fused_gap_s(), 0.30, 1e-9);
+}
+
+TEST(RunStatistics, TruthAtOrBefore) {
+  RunStatistics stats;
+  EXPECT_FALSE(stats.truth_at_or_before(5.0));
+  stats.add_truth(5.00, Pose2{1.0, 0.0, 0.0});
+  stats.add_truth(5.01, Pose2{2.0, 0.0, 0.0});
+  EXPECT_FALSE(stats.truth_at_or_before(4.99));
+  EXPECT_DOUBLE_EQ(stats.truth_at_or_before(5.005)->x, 1.0);
+  EXPECT_DOUBLE_EQ(stats.truth_at_or_before(5.01)->x, 2.0);
+  EXPECT_DOUBLE_EQ(stats.truth_at_or_before(9.0)->x, 2.0);
+}
+
+TEST(RunStatistics, PendingFramesAreBounded) {
+  RunStatistics stats;
+  for (unsigned long long id = 1; id <= RunStatistics::kMaxPendingFrames + 50; ++id)
+    stats.add_frame(id, 1.0, 1.0);
+  stats.add_fused(1.0, Pose2{}, true, RunStatistics::kMaxPendingFrames + 50, 2.0);
+  EXPECT_EQ(stats.latency_s().count, RunStatistics::kMaxPendingFrames);
+}
+
+}  // namespace
+}  // namespace ilm
