@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
+#include <string>
 
 #include "report.hpp"
 
@@ -15,20 +17,12 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   return buffer;
 }
 
-const char* short_state(msg::HealthState state) {
-  switch (state) {
-    case msg::HEALTH_STARTING:
-      return "starting";
-    case msg::HEALTH_OK:
-      return "ok";
-    case msg::HEALTH_DEGRADED:
-      return "DEGRADED";
-    case msg::HEALTH_ERROR:
-      return "ERROR";
-    case msg::HEALTH_STOPPING:
-      return "stopping";
-  }
-  return "?";
+/// The state, shouted when it needs attention.
+std::string short_state(msg::HealthState state) {
+  std::string name = state_name(state);
+  if (state == msg::HEALTH_DEGRADED || state == msg::HEALTH_ERROR)
+    for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return name;
 }
 
 }  // namespace

@@ -7,6 +7,12 @@
 namespace ilm {
 namespace {
 
+double rate(unsigned long long first, unsigned long long last, double seconds) {
+  return seconds > 0.0 && last >= first ? static_cast<double>(last - first) / seconds : 0.0;
+}
+
+}  // namespace
+
 const char* state_name(msg::HealthState state) {
   switch (state) {
     case msg::HEALTH_STARTING:
@@ -22,12 +28,6 @@ const char* state_name(msg::HealthState state) {
   }
   return "unknown";
 }
-
-double rate(unsigned long long first, unsigned long long last, double seconds) {
-  return seconds > 0.0 && last >= first ? static_cast<double>(last - first) / seconds : 0.0;
-}
-
-}  // namespace
 
 nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   using nlohmann::json;

@@ -13,6 +13,9 @@ namespace ilm {
 constexpr double kAliveSeconds = 3.0;
 
 /// The report for `snapshot` at system time `now` [s].
+/// "starting", "ok", "degraded", "error", "stopping" (the report's and the live view's spelling).
+const char* state_name(msg::HealthState state);
+
 nlohmann::json make_report(const MonitorSnapshot& snapshot, double now);
 /// Writes `report` to `path` (through a temporary file, so a reader never sees half of it).
 void write_report(const std::string& path, const nlohmann::json& report);
