@@ -155,3 +155,56 @@ ekf:
   reset_after_rejections: 10
   # Longer prediction gaps [s] are split into steps of this length. > 0.
   max_prediction_step: 0.5
+
+# Augmented Monte Carlo localization, the paper's baseline ("Field Test": aMCL with 200 particles),
+# as Probabilistic Robotics (Thrun, Burgard, Fox) Table 8.3 has it; used by `ilm-localize --solver
+# amcl` (ilm::AmclConfig, common/core/include/ilm/core/amcl.hpp). Not used by the ILM solver.
+amcl:
+  # Number of particles M; the paper's aMCL used 200. Integer in [1, 100000].
+  particles: 200
+  # Seed of the filter's random generator; fixed so a run always repeats. Integer in [0, 4294967295].
+  seed: 1
+  # Noise of the motion update (odometry v_forward, v_side, yaw rate over dt, the paper's model of
+  # "Filtering"). Variances grow linearly with the distance walked, the angle turned and the time,
+  # so the spread does not depend on the odometry rate. All >= 0; all 0 = the exact model.
+  motion:
+    # Variance per metre walked of each body-frame translation increment [m^2/m].
+    translation_per_metre: 0.01
+    # Heading variance per radian turned [rad^2/rad] and per metre walked [rad^2/m].
+    rotation_per_radian: 0.01
+    rotation_per_metre: 0.005
+    # Random walk per second, walking or standing: translation [m^2/s] per axis, heading [rad^2/s].
+    # The paper's simulated odometry (uniform +-0.02 m and +-0.02 rad per 10 ms) has 0.013.
+    translation_per_second: 0.015
+    rotation_per_second: 0.015
+  # Standard deviation [m] of the Gaussian on the x/y distance between an observed landmark (moved
+  # into the world by the particle) and the nearest map landmark of the same type. Uniform +-0.5 m
+  # detection noise has 0.29 m; a little more keeps the filter from overconfidence. > 0.
+  measurement_sigma: 0.35
+  # Added to each observation's likelihood exp(-d^2 / 2 sigma^2), which is at most 1, so that a false
+  # or misclassified detection scales a particle's weight by about this instead of zeroing it
+  # (Table 6.4's random-measurement term). In (0, 1].
+  likelihood_floor: 0.05
+  # Resample (low-variance, Table 4.4) when the effective sample size 1 / sum(w^2) falls below this
+  # fraction of M, or when random particles are due. In (0, 1].
+  resample_threshold: 0.5
+  # Averaging rates of the per-landmark likelihood, long-term (alpha_slow) and short-term
+  # (alpha_fast), 0 < alpha_slow < alpha_fast <= 1 (Table 8.3). When the fit drops (a kidnapped
+  # robot) each resampled particle is a random pose with probability max(0, 1 - w_fast / w_slow).
+  alpha_slow: 0.001
+  alpha_fast: 0.1
+  # Random particles cover the field plus this border [m] around the touch and goal lines. >= 0.
+  field_margin: 0.5
+  # Spread of an initial distribution [m] per axis and [rad]: around the own half's touch lines
+  # (the rules' start, facing the field; the default) or around --initial. >= 0.
+  initial_position_sigma: 0.3
+  initial_heading_sigma: 0.2
+  # The estimate is the weighted mean of the heaviest cluster: connected cells of a grid of this
+  # cell size [m] (> 0.01) and this many heading cells over 360 degrees (integer in [1, 360]).
+  cluster_cell_size: 0.5
+  cluster_heading_bins: 12
+  # A cluster with at least this weight is a hypothesis; two of them give the status ambiguous
+  # (for example a cloud split over the field's two mirrored halves). In (0, 0.5].
+  significant_cluster_weight: 0.2
+  # Below this weight of the best cluster the status is uncertain (no dominant hypothesis). In (0, 1].
+  converged_cluster_weight: 0.5

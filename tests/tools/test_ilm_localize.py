@@ -170,6 +170,28 @@ def case_icp_method(a):
     expect(sum(o["status"] == "ok" for o in out) > 0.8 * len(out), "ICP baseline does not track a noiseless log")
 
 
+def case_amcl_solver(a):
+    """--solver amcl on the paper's field-test shapes (C, X, zigzag) with odometry: from the rules'
+    start on the touch lines, the heaviest cluster tracks the robot within the paper's aMCL accuracy
+    (0.24-0.29 m), the summary reports it, and the same log gives the same output twice (seeded)."""
+    for shape, seed in (("c", 31), ("x", 32), ("zigzag", 33)):
+        log = os.path.join(a.work, f"{shape}.jsonl")
+        run([a.generate, "--shape", shape, "--seed", str(seed), "--out", log])
+        p = run([a.localize, log, "--solver", "amcl"])
+        outputs, frames = outputs_of(p.stdout), frames_of(log)
+        expect(len(outputs) == len(frames), f"{shape}: {len(outputs)} output lines for {len(frames)} frames")
+        expect(all(o["solver"] == "amcl" and "clusters" in o for o in outputs), f"{shape}: not aMCL output")
+        first_ok = next(i for i, o in enumerate(outputs) if o["status"] == "ok")
+        err, n = rmse([dict(o, status="ok") for o in outputs[first_ok:]], frames[first_ok:])
+        print(f"{shape}: aMCL position RMSE {err:.3f} m over {n}/{len(frames)} frames (first ok frame {first_ok})")
+        expect(first_ok < 60, f"{shape}: first ok frame {first_ok} (more than 3 s)")
+        expect(err < 0.35, f"{shape}: aMCL RMSE {err:.3f} m")
+        expect("aMCL" in p.stderr and "position RMSE" in p.stderr, f"{shape}: no aMCL accuracy summary")
+        expect(run([a.localize, log, "--solver", "amcl", "--quiet"]).stdout == p.stdout, f"{shape}: not repeatable")
+    p = run([a.localize, "--solver", "mcl"], check=False)
+    expect(p.returncode != 0, "unknown --solver accepted")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case")

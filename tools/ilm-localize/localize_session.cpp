@@ -39,6 +39,51 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
   return j;
 }
 
+/// Reads the log line by line: malformed lines are reported and counted, odometry and frames go to
+/// the callbacks, other records are skipped.
+template <typename OnOdometry, typename OnFrame>
+void read_log(std::istream& in, const std::string& source, SessionSummary& summary, OnOdometry on_odometry,
+              OnFrame on_frame) {
+  log::Record record;
+  std::string line;
+  long line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (const auto error = log::parse_line(line, record)) {
+      ++summary.malformed_lines;
+      spdlog::warn("{}:{}: skipped malformed line: {}", source, line_number, *error);
+      continue;
+    }
+    if (record.kind == log::Record::Kind::Odometry) {
+      ++summary.odometry_samples;
+      on_odometry(record.odometry);
+    } else if (record.kind == log::Record::Kind::Frame) {
+      ++summary.frames;
+      on_frame(record.frame);
+    }
+  }
+}
+
+nlohmann::json amcl_output(const AmclEstimate& e) {
+  const Eigen::Matrix3d& c = e.covariance;
+  return {{"t", e.time},
+          {"status", std::string(to_string(e.status))},
+          {"solver", "amcl"},
+          {"x", e.pose.x},
+          {"y", e.pose.y},
+          {"theta", e.pose.theta},
+          {"covariance", {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)}},
+          {"clusters", e.clusters},
+          {"best_cluster_weight", e.best_cluster_weight},
+          {"effective_sample_size", e.effective_sample_size},
+          {"resampled", e.resampled},
+          {"injected", e.injected}};
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
@@ -51,28 +96,12 @@ LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
 
 SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const std::string& source) {
   SessionSummary summary;
-  log::Record record;
-  std::string line;
-  long line_number = 0;
   double solve_seconds = 0.0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (const auto error = log::parse_line(line, record)) {
-      ++summary.malformed_lines;
-      spdlog::warn("{}:{}: skipped malformed line: {}", source, line_number, *error);
-      continue;
-    }
-    if (record.kind == log::Record::Kind::Odometry) {
-      ++summary.odometry_samples;
-      localizer_.add_odometry(record.odometry.t, record.odometry.odometry);
-      continue;
-    }
-    if (record.kind != log::Record::Kind::Frame) continue;
-    const log::FrameRecord& frame = record.frame;
-    ++summary.frames;
+  const auto on_odometry = [&](const log::OdometryRecord& r) { localizer_.add_odometry(r.t, r.odometry); };
+  const auto on_frame = [&](const log::FrameRecord& frame) {
     const auto start = std::chrono::steady_clock::now();
     const TrackUpdate& u = localizer_.add_frame(frame.t, frame.landmarks);
-    solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    solve_seconds += seconds_since(start);
 
     const std::optional<Pose2> fused = localizer_.fused_pose();
     nlohmann::json j = frame_output(frame.t, u, localizer_.tracker().pose());
@@ -84,9 +113,44 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
       if (u.accepted) summary.ilm.add(u.result.pose, *frame.ground_truth);
       if (fused) summary.fused.add(*fused, *frame.ground_truth);
     }
-  }
+  };
+  read_log(in, source, summary, on_odometry, on_frame);
   summary.fusion = localizer_.fusing();
   summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
+  return summary;
+}
+
+AmclSession::AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial)
+    : amcl_(map, config) {
+  if (initial) amcl_.initialize_around(*initial);  // otherwise the rules' start on the own touch lines
+}
+
+SessionSummary AmclSession::run(std::istream& in, std::ostream& out, const std::string& source) {
+  SessionSummary summary;
+  summary.amcl = true;
+  double frame_seconds = 0.0, motion_seconds = 0.0;
+  bool converged = false;
+  const auto on_odometry = [&](const log::OdometryRecord& r) {
+    const auto start = std::chrono::steady_clock::now();
+    amcl_.add_odometry(r.t, r.odometry);
+    motion_seconds += seconds_since(start);
+  };
+  const auto on_frame = [&](const log::FrameRecord& frame) {
+    // Time of the frame: the motion update up to its stamp, the measurement update, resampling and
+    // the cluster estimate.
+    const auto start = std::chrono::steady_clock::now();
+    const AmclEstimate& e = amcl_.add_frame(frame.t, frame.landmarks);
+    frame_seconds += seconds_since(start);
+    out << amcl_output(e).dump() << '\n';
+    ++summary.statuses[std::string(to_string(e.status))];
+    // Like the fused ILM pose, which exists from the first fix on: every frame from the first ok one.
+    converged = converged || e.status == AmclStatus::Ok;
+    if (frame.ground_truth && converged) summary.amcl_pose.add(e.pose, *frame.ground_truth);
+  };
+  read_log(in, source, summary, on_odometry, on_frame);
+  summary.mean_solve_us = summary.frames ? 1e6 * frame_seconds / static_cast<double>(summary.frames) : 0.0;
+  summary.mean_motion_us =
+      summary.odometry_samples ? 1e6 * motion_seconds / static_cast<double>(summary.odometry_samples) : 0.0;
   return summary;
 }
 
@@ -100,6 +164,7 @@ void print_summary(const SessionSummary& s, std::ostream& out) {
   out << "  statuses:";
   for (const auto& [status, n] : s.statuses) out << ' ' << status << '=' << n;
   out << "\n  mean time per frame: " << s.mean_solve_us << " us\n";
+  if (s.amcl) out << "  mean time per odometry sample (aMCL motion update): " << s.mean_motion_us << " us\n";
   const auto print_accuracy = [&](const char* name, const AccuracyStats& a) {
     if (a.count() == 0) return;
     out << "  " << name << " vs ground truth over " << a.count() << " frames: position RMSE "
@@ -107,6 +172,7 @@ void print_summary(const SessionSummary& s, std::ostream& out) {
         << a.heading_rmse() * 180.0 / M_PI << " deg (max " << a.max_heading() * 180.0 / M_PI << " deg)\n";
   };
   print_accuracy("ILM per frame", s.ilm);
+  if (s.amcl) print_accuracy("aMCL (heaviest cluster, from its first ok frame)", s.amcl_pose);
   if (s.fusion) print_accuracy("ILM + odometry EKF", s.fused);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The loop of ilm-localize: reads log records, feeds them to a FusedLocalizer (the paper's
-// framework, in the core) and writes one JSON line per frame.
+// framework, in the core) or to the aMCL baseline (--solver amcl) and writes one JSON line per frame.
 
 #include <iosfwd>
 #include <map>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ilm/core/accuracy.hpp"
+#include "ilm/core/amcl.hpp"
 #include "ilm/core/fused_localizer.hpp"
 
 namespace ilm {
@@ -20,7 +21,10 @@ struct SessionSummary {
   AccuracyStats ilm;                     ///< accepted ILM poses against ground truth
   AccuracyStats fused;                   ///< fused poses against ground truth (fusion on)
   bool fusion = false;
-  double mean_solve_us = 0.0;  ///< mean time per frame in the tracker [us]
+  double mean_solve_us = 0.0;   ///< mean time per frame in the tracker [us]
+  bool amcl = false;            ///< the aMCL baseline ran instead of ILM
+  AccuracyStats amcl_pose;      ///< aMCL estimates against ground truth, from its first ok frame on
+  double mean_motion_us = 0.0;  ///< aMCL: mean time per odometry sample (motion update) [us]
 };
 
 class LocalizeSession {
@@ -34,6 +38,17 @@ class LocalizeSession {
 
  private:
   FusedLocalizer localizer_;
+};
+
+/// The same loop with the augmented MCL baseline (paper, "Field Test"): odometry drives the motion
+/// update, every frame the measurement update; the estimate is the heaviest cluster's mean.
+class AmclSession {
+ public:
+  AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial);
+  SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
+
+ private:
+  Amcl amcl_;
 };
 
 void print_summary(const SessionSummary& summary, std::ostream& out);

@@ -5,6 +5,8 @@
 // Writes one JSON line per frame to standard output and an accuracy summary to standard error
 // (accuracy only where the log carries ground truth). When the log carries odometry, the frames are
 // also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
+// `--solver amcl` localizes the same log with the augmented Monte Carlo localization baseline
+// (paper, "Field Test"; the config file's amcl: section) fed by the log's odometry and frames.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -49,7 +51,7 @@ void print_map(const FieldMap& map) {
 int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
   std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator,
-                                                               fuse = "auto";
+                                                               fuse = "auto", solver = "ilm";
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -59,6 +61,9 @@ int main(int argc, char** argv) {
                  "solver YAML (config/localizer/ilm.yaml); default: built-in defaults");
   app.add_option("--initial", initial_text,
                  "initial pose X,Y,THETA [m, m, rad]; default: global localization");
+  app.add_option("--solver", solver,
+                 "ilm (the paper's framework) or amcl (augmented Monte Carlo localization baseline)")
+      ->check(CLI::IsMember({"ilm", "amcl"}));
   app.add_option("--method", method, "ilm (optimal assignment) or icp (nearest neighbour)")
       ->check(CLI::IsMember({"ilm", "icp"}));
   app.add_option("--max-iterations", max_iterations, "match-and-estimate steps per frame (1 = no iteration)")
@@ -115,8 +120,14 @@ int main(int argc, char** argv) {
     const FusionMode fusion = fuse == "on"    ? FusionMode::On
                               : fuse == "off" ? FusionMode::Off
                                               : FusionMode::Auto;
-    LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion);
-    const SessionSummary summary = session.run(in, std::cout, source);
+    SessionSummary summary;
+    if (solver == "amcl") {
+      AmclSession session(map, loaded.amcl, initial);
+      summary = session.run(in, std::cout, source);
+    } else {
+      LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion);
+      summary = session.run(in, std::cout, source);
+    }
     if (!quiet) print_summary(summary, std::cerr);
     return 0;
   } catch (const std::exception& e) {

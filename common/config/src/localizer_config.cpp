@@ -79,6 +79,47 @@ void read_ekf(const YamlMap& map, EkfConfig& out) {
   read_number(map, "max_prediction_step", 0.0, Bound::Above, out.max_prediction_step);
 }
 
+void read_amcl_motion(const YamlMap& map, AmclMotionNoise& out) {
+  map.reject_unknown_keys({"translation_per_metre", "rotation_per_radian", "rotation_per_metre",
+                           "translation_per_second", "rotation_per_second"});
+  read_number(map, "translation_per_metre", 0.0, Bound::AtLeast, out.translation_per_metre);
+  read_number(map, "rotation_per_radian", 0.0, Bound::AtLeast, out.rotation_per_radian);
+  read_number(map, "rotation_per_metre", 0.0, Bound::AtLeast, out.rotation_per_metre);
+  read_number(map, "translation_per_second", 0.0, Bound::AtLeast, out.translation_per_second);
+  read_number(map, "rotation_per_second", 0.0, Bound::AtLeast, out.rotation_per_second);
+}
+
+/// The aMCL baseline (Probabilistic Robotics Table 8.3; paper, "Field Test"). Types and lower
+/// bounds are checked per key; AmclConfig::check() then finds upper bounds and relations between
+/// keys, reported under the same dotted key.
+void read_amcl(const YamlMap& map, AmclConfig& out) {
+  map.reject_unknown_keys({"particles", "seed", "motion", "measurement_sigma", "likelihood_floor",
+                           "resample_threshold", "alpha_slow", "alpha_fast", "field_margin",
+                           "initial_position_sigma", "initial_heading_sigma", "cluster_cell_size",
+                           "cluster_heading_bins", "significant_cluster_weight", "converged_cluster_weight"});
+  read_integer(map, "particles", 1, 100000, out.particles);
+  read_integer(map, "seed", 0, std::numeric_limits<std::uint32_t>::max(), out.seed);
+  if (map.has("motion")) read_amcl_motion(map.map("motion"), out.motion);
+  read_number(map, "measurement_sigma", 0.0, Bound::Above, out.measurement_sigma);
+  read_number(map, "likelihood_floor", 0.0, Bound::Above, out.likelihood_floor);
+  read_number(map, "resample_threshold", 0.0, Bound::Above, out.resample_threshold);
+  read_number(map, "alpha_slow", 0.0, Bound::Above, out.alpha_slow);
+  read_number(map, "alpha_fast", 0.0, Bound::Above, out.alpha_fast);
+  read_number(map, "field_margin", 0.0, Bound::AtLeast, out.field_margin);
+  read_number(map, "initial_position_sigma", 0.0, Bound::AtLeast, out.initial_position_sigma);
+  read_number(map, "initial_heading_sigma", 0.0, Bound::AtLeast, out.initial_heading_sigma);
+  read_number(map, "cluster_cell_size", 0.01, Bound::Above, out.cluster_cell_size);
+  read_integer(map, "cluster_heading_bins", 1, 360, out.cluster_heading_bins);
+  read_number(map, "significant_cluster_weight", 0.0, Bound::Above, out.significant_cluster_weight);
+  read_number(map, "converged_cluster_weight", 0.0, Bound::Above, out.converged_cluster_weight);
+  // A nested field ("motion.x") or one the file leaves at its default has no node to point at.
+  if (const auto problem = out.check()) {
+    if (problem->first.find('.') == std::string::npos && map.has(problem->first))
+      map.fail(problem->first, problem->second);
+    throw ConfigError(map.file(), map.key_path(problem->first), problem->second);
+  }
+}
+
 }  // namespace
 
 LocalizerConfig load_localizer_config(const std::string& path) {
@@ -89,6 +130,7 @@ LocalizerConfig load_localizer_config(const std::string& path) {
   if (root.has("global")) read_global(root.map("global"), config.tracker.global);
   if (root.has("tracker")) read_tracker(root.map("tracker"), config.tracker);
   if (root.has("ekf")) read_ekf(root.map("ekf"), config.ekf);
+  if (root.has("amcl")) read_amcl(root.map("amcl"), config.amcl);
   return config;
 }
 

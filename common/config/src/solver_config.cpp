@@ -62,7 +62,8 @@ const std::vector<std::string> kTopKeys = {"association",
                                            "outliers",
                                            "global",
                                            "tracker",
-                                           "ekf"};  // the last three: localizer_config.cpp
+                                           "ekf",
+                                           "amcl"};  // the last four: localizer_config.cpp
 const std::vector<std::string> kOutlierKeys = {
     "enabled",          "mean_error_threshold", "max_residual", "min_landmarks_exclusive",
     "inlier_threshold", "ransac_iterations",    "seed"};

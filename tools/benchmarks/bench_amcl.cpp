@@ -1,0 +1,118 @@
+// Speed of the aMCL baseline against ILM (paper, "Field Test": aMCL with 200 particles took 11.4 ms,
+// about ten times ILM; the target is ILM at least 50x faster than one aMCL update).
+// Frames: the ones bench_localization.cpp times ILM on (AdultSize map, 8-12 visible landmarks with
+// the paper's +-0.5 m noise, seed 42), each with its own particle cloud around the guess 0.5 m off.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <memory>
+#include <random>
+
+#include "ilm/core/amcl.hpp"
+#include "ilm/core/iterative_solver.hpp"
+#include "ilm/sim/camera.hpp"
+
+namespace ilm {
+namespace {
+
+struct BenchFrame {
+  std::vector<Observation> observations;
+  Pose2 guess;
+};
+
+const FieldMap& adult_map() {
+  static const FieldMap map = FieldMap::from_dimensions(FieldDimensions::adult_size());
+  return map;
+}
+
+/// The 256 frames of bench_localization.cpp (same generator, seed and filter), made the same way.
+const std::vector<BenchFrame>& frames() {
+  static const std::vector<BenchFrame> cache = [] {
+    std::vector<BenchFrame> out;
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> ux(-6.5, 6.5), uy(-4.0, 4.0), ut(-M_PI, M_PI), dir(-M_PI, M_PI);
+    sim::CameraModel camera;
+    camera.max_range = 9.0;
+    while (out.size() < 256) {
+      const Pose2 truth{ux(rng), uy(rng), ut(rng)};
+      auto observations =
+          sim::observations_of(sim::observe(adult_map(), truth, camera, sim::DetectionNoise{}, rng));
+      if (observations.size() < 8 || observations.size() > 12) continue;
+      const double a = dir(rng);
+      out.push_back(
+          {std::move(observations), {truth.x + 0.5 * std::cos(a), truth.y + 0.5 * std::sin(a), truth.theta}});
+    }
+    return out;
+  }();
+  return cache;
+}
+
+/// One filter per frame, its 200 particles spread around the frame's guess (0.3 m, 0.2 rad).
+std::vector<std::unique_ptr<Amcl>> make_filters(const AmclConfig& config = {}) {
+  std::vector<std::unique_ptr<Amcl>> filters;
+  for (const BenchFrame& f : frames()) {
+    filters.push_back(std::make_unique<Amcl>(adult_map(), config));
+    filters.back()->initialize_around(f.guess);
+  }
+  return filters;
+}
+
+/// One measurement update: typed association and likelihood for 200 particles, w_slow / w_fast,
+/// resampling when due, and the cluster estimate.
+void BM_AmclUpdate_200(benchmark::State& state) {
+  auto filters = make_filters();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % frames().size();
+    const AmclEstimate& e = filters[k]->measurement_update(static_cast<double>(i), frames()[k].observations);
+    benchmark::DoNotOptimize(e.pose);
+  }
+}
+
+/// One odometry sample's motion update (200 particles, 10 ms, walking and turning).
+void BM_AmclMotion_200(benchmark::State& state) {
+  Amcl amcl(adult_map());
+  amcl.initialize_around({0.0, 0.0, 0.0});
+  for (auto _ : state) {
+    amcl.motion_update({0.5, 0.1, 0.3}, 0.01);
+    benchmark::DoNotOptimize(amcl.particles().data());
+  }
+}
+
+/// ILM frame time over aMCL update time on the same frames, timed side by side in one loop. Counters:
+/// ilm_us, amcl_us (per frame, averaged over the run) and ilm_speedup = amcl_us / ilm_us.
+void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
+  IlmConfig ilm_config;
+  ilm_config.max_iterations = 4;  // as BM_IlmFrame_Kabsch
+  IterativeSolver solver(adult_map(), ilm_config);
+  SolveResult result;
+  result.matches.reserve(64);
+  auto filters = make_filters();
+  using Clock = std::chrono::steady_clock;
+  double ilm_seconds = 0.0, amcl_seconds = 0.0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % frames().size();
+    const BenchFrame& f = frames()[k];
+    const auto t0 = Clock::now();
+    solver.solve(f.observations.data(), static_cast<int>(f.observations.size()), f.guess, result);
+    benchmark::DoNotOptimize(result.pose);
+    const auto t1 = Clock::now();
+    const AmclEstimate& e = filters[k]->measurement_update(static_cast<double>(i), f.observations);
+    benchmark::DoNotOptimize(e.pose);
+    const auto t2 = Clock::now();
+    ilm_seconds += std::chrono::duration<double>(t1 - t0).count();
+    amcl_seconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["ilm_us"] = 1e6 * ilm_seconds / n;
+  state.counters["amcl_us"] = 1e6 * amcl_seconds / n;
+  state.counters["ilm_speedup"] = ilm_seconds > 0.0 ? amcl_seconds / ilm_seconds : 0.0;
+}
+
+BENCHMARK(BM_AmclUpdate_200);
+BENCHMARK(BM_AmclMotion_200);
+BENCHMARK(BM_IlmVsAmcl_Ratio);
+
+}  // namespace
+}  // namespace ilm
