@@ -24,3 +24,12 @@ if(ILM_BUILD_SERVICES)
   # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings).
   set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize)
 endif()
+
+# The paper's experiments 1-6 with figures (OpenCV draws them; its headers are system headers so the
+# project's warnings stay on our code only).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+file(GLOB ILM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ilm-experiments/*.cpp)
+add_executable(ilm-experiments ${ILM_EXPERIMENTS_SOURCES})
+target_include_directories(ilm-experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ilm-experiments PRIVATE ilm_core ilm_sim opencv_core opencv_imgproc opencv_imgcodecs
+                                              CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json ilm_warnings)

@@ -10,3 +10,12 @@ foreach(case ${ILM_TOOL_CASES})
                    --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/${case})
   set_tests_properties(tools.ilm_localize.${case} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()
+
+# ilm-experiments --quick: files, results.json shapes, the paper's qualitative claims, REPORT.md.
+set(ILM_EXPERIMENTS_CASES files results_shape paper_claims report seeded progress_and_errors)
+foreach(case ${ILM_EXPERIMENTS_CASES})
+  add_test(NAME tools.ilm_experiments.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ilm_experiments.py ${case}
+                   --experiments $<TARGET_FILE:ilm-experiments> --work ${CMAKE_CURRENT_BINARY_DIR}/experiments_${case})
+  set_tests_properties(tools.ilm_experiments.${case} PROPERTIES LABELS tools TIMEOUT 300)
+endforeach()
