@@ -6,11 +6,15 @@
 # tools/evaluate_trajectories.sh --amcl [SEED] instead compares ILM + odometry EKF with the aMCL
 # baseline (ilm-localize --solver amcl, 200 particles) on the paper's field-test shapes C, X and
 # zigzag (paper, "Field Test"), paper and hard detections, with each one's time per frame.
+# tools/evaluate_trajectories.sh --fusion [SEED] compares the two PoseFusion filters behind the same
+# ILM tracker (ilm-localize --fusion ekf, DelayedFusion, and --fusion particle, ParticleFusion with
+# 200 particles) on C, X and zigzag, paper and hard detections, with each one's time per frame.
 # ILM_BIN=DIR takes the binaries from DIR instead of build/release/tools.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=ilm
 if [ "${1:-}" = "--amcl" ]; then mode=amcl; shift; fi
+if [ "${1:-}" = "--fusion" ]; then mode=fusion; shift; fi
 seed=${1:-3}
 bin=${ILM_BIN:-build/release/tools}
 tmp=$(mktemp -d)
@@ -32,6 +36,23 @@ if [ "$mode" = amcl ]; then
       printf "| %s | %s | %.3f m | %.2f deg | %.1f us | %.3f m | %.2f deg | %.1f us |\n" "$shape" "$noise" \
         "$(echo "$ilm" | rmse EKF)" "$(echo "$ilm" | heading EKF)" "$(echo "$ilm" | per_frame)" \
         "$(echo "$amcl" | rmse aMCL)" "$(echo "$amcl" | heading aMCL)" "$(echo "$amcl" | per_frame)"
+    done
+  done
+  exit 0
+fi
+if [ "$mode" = fusion ]; then
+  echo "| trajectory | detections | ILM + EKF (DelayedFusion) | EKF heading | time per frame | ILM + particle filter (200) | PF heading | time per frame |"
+  echo "|---|---|---|---|---|---|---|---|"
+  for shape in c x zigzag; do
+    for noise in paper hard; do
+      extra=""; [ "$noise" = hard ] && extra=$hard
+      # shellcheck disable=SC2086
+      "$bin/ilm-make-sample-log" --shape "$shape" --seed "$seed" $extra --out "$tmp/log.jsonl"
+      ekf=$("$bin/ilm-localize" "$tmp/log.jsonl" --fusion ekf 2>&1 >/dev/null)
+      pf=$("$bin/ilm-localize" "$tmp/log.jsonl" --fusion particle 2>&1 >/dev/null)
+      printf "| %s | %s | %.3f m | %.2f deg | %.1f us | %.3f m | %.2f deg | %.1f us |\n" "$shape" "$noise" \
+        "$(echo "$ekf" | rmse EKF)" "$(echo "$ekf" | heading EKF)" "$(echo "$ekf" | per_frame)" \
+        "$(echo "$pf" | rmse "particle filter")" "$(echo "$pf" | heading "particle filter")" "$(echo "$pf" | per_frame)"
     done
   done
   exit 0

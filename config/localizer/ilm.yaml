@@ -56,6 +56,10 @@ max_observations: 64
 # Same-type detections closer than this [m] are merged into one detection before matching. >= 0.
 duplicate_radius: 0.05
 
+# A frame with a landmark farther than this [m] from the robot is malformed and dropped
+# (InvalidInput, counted in the solver's health): no camera sees a landmark that far. > 0.
+max_observation_distance: 100.0
+
 # A final mean matching error above this [m] gives the status HighError: with the paper's +-0.5 m
 # detection noise a correct fit averages 0.2-0.35 m, a wrong matching that survives is usually above
 # 0.6 m. > 0.
@@ -155,6 +159,41 @@ ekf:
   reset_after_rejections: 10
   # Longer prediction gaps [s] are split into steps of this length. > 0.
   max_prediction_step: 0.5
+
+# Which filter fuses odometry with the solvers' pose estimates ("Filtering": EKF or particle
+# filter; the paper's team used a particle filter at RoboCup 2024). Both place an estimate that
+# arrives late at its frame's stamp and replay the later odometry (ilm::PoseFusion,
+# common/core/include/ilm/core/pose_fusion_factory.hpp).
+fusion:
+  # ekf:      DelayedFusion, the EKF of the ekf: section above
+  # particle: ParticleFusion, the particle filter of particle: below
+  filter: ekf
+  # The particle filter (ilm::ParticleFusionConfig, common/core/include/ilm/core/particle_fusion.hpp).
+  # Not used with filter: ekf. Its history keeps the particle set after every event of the late-
+  # estimate window: (window events + 1) * particles * 32 bytes, about 3.3 MB for 2 s and 200.
+  particle:
+    # Number of particles N. Integer in [2, 100000].
+    particles: 200
+    # Seed of the filter's random generator; fixed so a run always repeats. Integer in [0, 4294967295].
+    seed: 1
+    # Motion noise of every particle, as the EKF's process noise: variance added per second of
+    # prediction, position [m^2/s] per axis and heading [rad^2/s]. The defaults match the paper's
+    # simulated odometry (+-0.02 m, +-0.02 rad every 10 ms). > 0 (without it resampling collapses
+    # the cloud onto a few poses).
+    position_noise_density: 0.015
+    heading_noise_density: 0.015
+    # Longer prediction gaps [s] are split into steps of this length. > 0.
+    max_prediction_step: 0.5
+    # Systematic resampling when the effective sample size 1 / sum(w^2) falls below this fraction
+    # of the particles. In (0, 1].
+    resample_threshold: 0.5
+    # Chi-square gate on the Mahalanobis distance of an estimate to the cloud's weighted mean, with
+    # the cloud's covariance plus the estimate's (3 dof; 16.27 is the 0.999 quantile); 0 disables
+    # gating. >= 0.
+    mahalanobis_gate: 16.27
+    # After this many gated estimates in a row the next one re-draws the cloud around itself (the
+    # pose was lost). Integer >= 0 (0 = never reset).
+    reset_after_rejections: 10
 
 # Augmented Monte Carlo localization, the paper's baseline ("Field Test": aMCL with 200 particles),
 # as Probabilistic Robotics (Thrun, Burgard, Fox) Table 8.3 has it; used by `ilm-localize --solver

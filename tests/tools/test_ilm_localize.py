@@ -192,6 +192,40 @@ def case_amcl_solver(a):
     expect(p.returncode != 0, "unknown --solver accepted")
 
 
+
+def case_fusion_filters(a):
+    """--fusion ekf|particle fuses with the core's PoseFusion filters. On the sample log and on the
+    field-test shapes (C, X, zigzag), DelayedFusion reproduces the built-in EKF, the particle filter's
+    fused position RMSE is within 20 % of the EKF's, its runs repeat (seeded), and the config file's
+    fusion.filter: particle selects it without the option."""
+    logs = [("sample", os.path.join(a.source, "tests/data/sample_log.jsonl"))]
+    for shape, seed in (("c", 3), ("x", 3), ("zigzag", 3)):
+        log = os.path.join(a.work, f"{shape}.jsonl")
+        run([a.generate, "--shape", shape, "--seed", str(seed), "--out", log])
+        logs.append((shape, log))
+    for name, log in logs:
+        frames = frames_of(log)
+        builtin, _ = rmse(outputs_of(run([a.localize, log, "--quiet"]).stdout), frames, "fused")
+        ekf, _ = rmse(outputs_of(run([a.localize, log, "--quiet", "--fusion", "ekf"]).stdout), frames, "fused")
+        p = run([a.localize, log, "--fusion", "particle"])
+        pf, n = rmse(outputs_of(p.stdout), frames, "fused")
+        print(f"{name}: fused position RMSE built-in EKF {builtin:.4f} m, --fusion ekf {ekf:.4f} m, "
+              f"--fusion particle {pf:.4f} m over {n}/{len(frames)} frames")
+        expect(abs(ekf - builtin) < 0.005, f"{name}: DelayedFusion {ekf:.4f} m vs the built-in EKF {builtin:.4f} m")
+        expect(n >= 0.95 * len(frames), f"{name}: only {n} of {len(frames)} frames have a fused pose")
+        expect(pf < 1.2 * ekf, f"{name}: particle filter {pf:.4f} m vs EKF {ekf:.4f} m")
+        expect("ILM + odometry particle filter" in p.stderr, f"{name}: no particle filter summary")
+        expect(run([a.localize, log, "--quiet", "--fusion", "particle"]).stdout == p.stdout, f"{name}: not repeatable")
+    config = os.path.join(a.work, "particle.yaml")
+    with open(config, "w") as f:
+        f.write("fusion:\n  filter: particle\n  particle:\n    particles: 100\n")
+    p = run([a.localize, logs[0][1], "--config", config, "--quiet"])
+    q = run([a.localize, logs[0][1], "--config", config, "--quiet", "--fusion", "particle"])
+    expect(p.stdout == q.stdout, "fusion.filter: particle in the config file does not select the particle filter")
+    p = run([a.localize, logs[0][1], "--fusion", "ukf"], check=False)
+    expect(p.returncode != 0, "unknown --fusion accepted")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case")

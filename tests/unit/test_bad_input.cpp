@@ -36,6 +36,10 @@ std::vector<BadFrame> bad_frames() {
   };
   cases.push_back({"Empty", {}, {}, SolveStatus::TooFewLandmarks});
   cases.push_back({"OneLandmark", {{LandmarkType::X, {1.0, 0.0}, 1.0}}, {}, SolveStatus::TooFewLandmarks});
+  cases.push_back({"LandmarkAKilometreAway",
+                   with([&](auto& f) { f[1].p_body.y() = 1000.0; }),
+                   {},
+                   SolveStatus::InvalidInput});
   cases.push_back(
       {"NanCoordinate", with([&](auto& f) { f[2].p_body.x() = nan; }), {}, SolveStatus::InvalidInput});
   cases.push_back(

@@ -291,6 +291,7 @@ void expect_equal(const IlmConfig& actual, const IlmConfig& expected) {
   EXPECT_EQ(actual.min_landmarks, expected.min_landmarks);
   EXPECT_EQ(actual.max_observations, expected.max_observations);
   EXPECT_DOUBLE_EQ(actual.duplicate_radius, expected.duplicate_radius);
+  EXPECT_DOUBLE_EQ(actual.max_observation_distance, expected.max_observation_distance);
   EXPECT_DOUBLE_EQ(actual.max_mean_error, expected.max_mean_error);
   EXPECT_DOUBLE_EQ(actual.min_sigma, expected.min_sigma);
   EXPECT_EQ(actual.outliers.enabled, expected.outliers.enabled);
@@ -318,7 +319,8 @@ TEST(SolverConfig, EveryKeyIsApplied) {
                 "association: nearest_neighbour\nmatching: separate\nassignment: hungarian\n"
                 "estimator: dlt\nmax_iterations: 10\nconvergence_epsilon: 1e-6\n"
                 "max_match_distance: 1.5\nunmatched_cost: 2\nmin_landmarks: 3\n"
-                "max_observations: 128\nduplicate_radius: 0.1\nmax_mean_error: 0.8\n"
+                "max_observations: 128\nduplicate_radius: 0.1\nmax_observation_distance: 30\n"
+                "max_mean_error: 0.8\n"
                 "min_sigma: 0.02\noutliers:\n  enabled: false\n"
                 "  mean_error_threshold: 0.4\n  max_residual: 1.2\n  min_landmarks_exclusive: 6\n"
                 "  inlier_threshold: 0.3\n  ransac_iterations: 100\n  seed: 4294967295\n");
@@ -334,6 +336,7 @@ TEST(SolverConfig, EveryKeyIsApplied) {
   expected.min_landmarks = 3;
   expected.max_observations = 128;
   expected.duplicate_radius = 0.1;
+  expected.max_observation_distance = 30.0;
   expected.max_mean_error = 0.8;
   expected.min_sigma = 0.02;
   expected.outliers = {false, 0.4, 1.2, 6, 0.3, 100, 4294967295u};

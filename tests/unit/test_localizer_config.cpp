@@ -44,6 +44,48 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, e.mahalanobis_gate);
   EXPECT_EQ(c.ekf.reset_after_rejections, e.reset_after_rejections);
   EXPECT_DOUBLE_EQ(c.ekf.max_prediction_step, e.max_prediction_step);
+  const ParticleFusionConfig p;
+  EXPECT_EQ(c.fusion.filter, FusionFilter::Ekf);
+  EXPECT_EQ(c.fusion.particle.particles, p.particles);
+  EXPECT_EQ(c.fusion.particle.seed, p.seed);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.position_noise_density, p.position_noise_density);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.heading_noise_density, p.heading_noise_density);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.max_prediction_step, p.max_prediction_step);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.resample_threshold, p.resample_threshold);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.mahalanobis_gate, p.mahalanobis_gate);
+  EXPECT_EQ(c.fusion.particle.reset_after_rejections, p.reset_after_rejections);
+}
+
+TEST(LocalizerConfig, FusionSectionSelectsAndConfiguresTheParticleFilter) {
+  const TempDir dir;
+  const LocalizerConfig c = load_localizer_config(
+      dir.write("f.yaml",
+                "ekf:\n  mahalanobis_gate: 9\nfusion:\n  filter: particle\n  particle:\n    particles: 64\n"
+                "    seed: 7\n    position_noise_density: 0.02\n    heading_noise_density: 0.03\n"
+                "    max_prediction_step: 0.25\n    resample_threshold: 0.3\n    mahalanobis_gate: 0\n"
+                "    reset_after_rejections: 4\n"));
+  EXPECT_EQ(c.fusion.filter, FusionFilter::Particle);
+  EXPECT_EQ(c.fusion.particle.particles, 64);
+  EXPECT_EQ(c.fusion.particle.seed, 7u);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.position_noise_density, 0.02);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.heading_noise_density, 0.03);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.max_prediction_step, 0.25);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.resample_threshold, 0.3);
+  EXPECT_DOUBLE_EQ(c.fusion.particle.mahalanobis_gate, 0.0);
+  EXPECT_EQ(c.fusion.particle.reset_after_rejections, 4);
+  EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, 9.0);
+  // The factory builds what the file chose, with the process's history window.
+  DelayedFusionConfig history;
+  history.buffer_seconds = 1.0;
+  const PoseFusionConfig pc = pose_fusion_config(c, history);
+  EXPECT_EQ(pc.filter, FusionFilter::Particle);
+  EXPECT_DOUBLE_EQ(pc.history.buffer_seconds, 1.0);
+  EXPECT_DOUBLE_EQ(pc.ekf.mahalanobis_gate, 9.0);
+  const auto fusion = make_pose_fusion(c, history);
+  const auto* pf = dynamic_cast<const ParticleFusion*>(fusion.get());
+  ASSERT_NE(pf, nullptr);
+  EXPECT_EQ(pf->particle_count(), 64);
+  EXPECT_NE(dynamic_cast<const DelayedFusion*>(make_pose_fusion(LocalizerConfig{}).get()), nullptr);
 }
 
 TEST(LocalizerConfig, SectionKeysAreApplied) {
@@ -94,7 +136,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadSection{"NegativeSpeed", "tracker:\n  max_speed: -1\n", "tracker.max_speed"},
         BadSection{"NotABoolean", "tracker:\n  relocalize_anywhere: maybe\n", "tracker.relocalize_anywhere"},
         BadSection{"ZeroNoise", "ekf:\n  position_noise_density: 0\n", "ekf.position_noise_density"},
-        BadSection{"UnknownEkfKey", "ekf:\n  gate: 3\n", "ekf.gate"}),
+        BadSection{"UnknownEkfKey", "ekf:\n  gate: 3\n", "ekf.gate"},
+        BadSection{"UnknownFilter", "fusion:\n  filter: ukf\n", "fusion.filter"},
+        BadSection{"FilterNotAScalar", "fusion:\n  filter: [ekf]\n", "fusion.filter"},
+        BadSection{"UnknownFusionKey", "fusion:\n  particles: 200\n", "fusion.particles"},
+        BadSection{"TooFewParticles", "fusion:\n  particle:\n    particles: 1\n",
+                   "fusion.particle.particles"},
+        BadSection{"ParticlesNotAnInteger", "fusion:\n  particle:\n    particles: 2.5\n",
+                   "fusion.particle.particles"},
+        BadSection{"ZeroParticleNoise", "fusion:\n  particle:\n    heading_noise_density: 0\n",
+                   "fusion.particle.heading_noise_density"},
+        BadSection{"ResampleThresholdAboveOne", "fusion:\n  particle:\n    resample_threshold: 1.5\n",
+                   "fusion.particle.resample_threshold"},
+        BadSection{"NegativeGate", "fusion:\n  particle:\n    mahalanobis_gate: -1\n",
+                   "fusion.particle.mahalanobis_gate"},
+        BadSection{"UnknownParticleKey", "fusion:\n  particle:\n    particle: 3\n",
+                   "fusion.particle.particle"}),
     [](const auto& test_info) { return std::string(test_info.param.name); });
 
 }  // namespace

@@ -1,12 +1,15 @@
 #pragma once
 // The loop of ilm-localize: reads log records, feeds them to a FusedLocalizer (the paper's
-// framework, in the core) or to the aMCL baseline (--solver amcl) and writes one JSON line per frame.
+// framework, in the core), to the same framework with a PoseFusion filter (--fusion ekf|particle:
+// FilterLocalizer) or to the aMCL baseline (--solver amcl) and writes one JSON line per frame.
 
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "filter_localizer.hpp"
 #include "ilm/core/accuracy.hpp"
 #include "ilm/core/amcl.hpp"
 #include "ilm/core/fused_localizer.hpp"
@@ -21,23 +24,33 @@ struct SessionSummary {
   AccuracyStats ilm;                     ///< accepted ILM poses against ground truth
   AccuracyStats fused;                   ///< fused poses against ground truth (fusion on)
   bool fusion = false;
-  double mean_solve_us = 0.0;   ///< mean time per frame in the tracker [us]
-  bool amcl = false;            ///< the aMCL baseline ran instead of ILM
-  AccuracyStats amcl_pose;      ///< aMCL estimates against ground truth, from its first ok frame on
-  double mean_motion_us = 0.0;  ///< aMCL: mean time per odometry sample (motion update) [us]
+  std::string fusion_filter = "EKF";  ///< the filter's name in the summary
+  double mean_solve_us = 0.0;         ///< mean time per frame in the tracker [us]
+  bool amcl = false;                  ///< the aMCL baseline ran instead of ILM
+  AccuracyStats amcl_pose;            ///< aMCL estimates against ground truth, from its first ok frame on
+  double mean_motion_us = 0.0;        ///< aMCL: mean time per odometry sample (motion update) [us]
 };
 
 class LocalizeSession {
  public:
+  /// With `filter`, the frames are fused by that PoseFusion (FilterLocalizer); without it by the
+  /// FusedLocalizer's own EKF with `ekf_config`.
   LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
-                  const EkfConfig& ekf_config, std::optional<Pose2> initial, FusionMode fusion);
+                  const EkfConfig& ekf_config, std::optional<Pose2> initial, FusionMode fusion,
+                  const std::optional<PoseFusionConfig>& filter = std::nullopt);
 
   /// Reads the whole log; writes one JSON line per frame to `out`; reports malformed lines on the
   /// log with their line number.
   SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
 
  private:
-  FusedLocalizer localizer_;
+  template <typename Localizer>
+  SessionSummary run_with(Localizer& localizer, std::istream& in, std::ostream& out,
+                          const std::string& source);
+
+  std::unique_ptr<FusedLocalizer> fused_;
+  std::unique_ptr<FilterLocalizer> filtered_;
+  std::string filter_name_ = "EKF";
 };
 
 /// The same loop with the augmented MCL baseline (paper, "Field Test"): odometry drives the motion

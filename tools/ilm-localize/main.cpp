@@ -7,6 +7,8 @@
 // also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
 // `--solver amcl` localizes the same log with the augmented Monte Carlo localization baseline
 // (paper, "Field Test"; the config file's amcl: section) fed by the log's odometry and frames.
+// `--fusion ekf|particle` fuses with the core's PoseFusion filters instead of FusedLocalizer's EKF:
+// DelayedFusion or ParticleFusion (the config file's fusion: section), as the fusion service does.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -51,7 +53,7 @@ void print_map(const FieldMap& map) {
 int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
   std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator,
-                                                               fuse = "auto", solver = "ilm";
+                                                               fuse = "auto", solver = "ilm", fusion_filter;
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -75,6 +77,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--fuse", fuse, "fuse odometry in an EKF: auto (when the log has odometry), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--fusion", fusion_filter,
+                 "fuse with a PoseFusion filter: ekf (DelayedFusion) or particle (ParticleFusion, the config "
+                 "file's fusion.particle); default: the built-in EKF, or particle when the config file's "
+                 "fusion.filter says so")
+      ->check(CLI::IsMember({"ekf", "particle"}));
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
   CLI11_PARSE(app, argc, argv);
@@ -125,7 +132,14 @@ int main(int argc, char** argv) {
       AmclSession session(map, loaded.amcl, initial);
       summary = session.run(in, std::cout, source);
     } else {
-      LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion);
+      // The built-in EKF unless --fusion (or the config file's fusion.filter: particle) asks for a
+      // PoseFusion filter.
+      std::optional<PoseFusionConfig> filter;
+      if (!fusion_filter.empty() || loaded.fusion.filter == FusionFilter::Particle) {
+        filter = pose_fusion_config(loaded);
+        if (!fusion_filter.empty()) filter->filter = *fusion_filter_from_string(fusion_filter);
+      }
+      LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion, filter);
       summary = session.run(in, std::cout, source);
     }
     if (!quiet) print_summary(summary, std::cerr);

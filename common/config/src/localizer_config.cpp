@@ -89,6 +89,37 @@ void read_amcl_motion(const YamlMap& map, AmclMotionNoise& out) {
   read_number(map, "rotation_per_second", 0.0, Bound::AtLeast, out.rotation_per_second);
 }
 
+/// fusion.particle: ParticleFusionConfig. Types and lower bounds per key, then check() for the rest.
+void read_particle(const YamlMap& map, ParticleFusionConfig& out) {
+  map.reject_unknown_keys({"particles", "seed", "position_noise_density", "heading_noise_density",
+                           "max_prediction_step", "resample_threshold", "mahalanobis_gate",
+                           "reset_after_rejections"});
+  read_integer(map, "particles", 2, 100000, out.particles);
+  read_integer(map, "seed", 0, std::numeric_limits<std::uint32_t>::max(), out.seed);
+  read_number(map, "position_noise_density", 0.0, Bound::Above, out.position_noise_density);
+  read_number(map, "heading_noise_density", 0.0, Bound::Above, out.heading_noise_density);
+  read_number(map, "max_prediction_step", 0.0, Bound::Above, out.max_prediction_step);
+  read_number(map, "resample_threshold", 0.0, Bound::Above, out.resample_threshold);
+  read_number(map, "mahalanobis_gate", 0.0, Bound::AtLeast, out.mahalanobis_gate);
+  read_integer(map, "reset_after_rejections", 0, kIntMax, out.reset_after_rejections);
+  if (const auto problem = out.check()) {
+    if (map.has(problem->first)) map.fail(problem->first, problem->second);
+    throw ConfigError(map.file(), map.key_path(problem->first), problem->second);
+  }
+}
+
+/// fusion: which filter fuses odometry with the pose estimates (paper, "Filtering").
+void read_fusion(const YamlMap& map, FusionSelection& out) {
+  map.reject_unknown_keys({"filter", "particle"});
+  if (map.has("filter")) {
+    const std::string name = map.text("filter");
+    const auto filter = fusion_filter_from_string(name);
+    if (!filter) map.fail("filter", "must be ekf or particle, got '" + name + "'");
+    out.filter = *filter;
+  }
+  if (map.has("particle")) read_particle(map.map("particle"), out.particle);
+}
+
 /// The aMCL baseline (Probabilistic Robotics Table 8.3; paper, "Field Test"). Types and lower
 /// bounds are checked per key; AmclConfig::check() then finds upper bounds and relations between
 /// keys, reported under the same dotted key.
@@ -130,8 +161,23 @@ LocalizerConfig load_localizer_config(const std::string& path) {
   if (root.has("global")) read_global(root.map("global"), config.tracker.global);
   if (root.has("tracker")) read_tracker(root.map("tracker"), config.tracker);
   if (root.has("ekf")) read_ekf(root.map("ekf"), config.ekf);
+  if (root.has("fusion")) read_fusion(root.map("fusion"), config.fusion);
   if (root.has("amcl")) read_amcl(root.map("amcl"), config.amcl);
   return config;
+}
+
+PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const DelayedFusionConfig& history) {
+  PoseFusionConfig out;
+  out.filter = config.fusion.filter;
+  out.ekf = config.ekf;
+  out.particle = config.fusion.particle;
+  out.history = history;
+  return out;
+}
+
+std::unique_ptr<PoseFusion> make_pose_fusion(const LocalizerConfig& config,
+                                             const DelayedFusionConfig& history) {
+  return make_pose_fusion(pose_fusion_config(config, history));
 }
 
 }  // namespace ilm

@@ -57,13 +57,15 @@ const std::vector<std::string> kTopKeys = {"association",
                                            "min_landmarks",
                                            "max_observations",
                                            "duplicate_radius",
+                                           "max_observation_distance",
                                            "max_mean_error",
                                            "min_sigma",
                                            "outliers",
                                            "global",
                                            "tracker",
                                            "ekf",
-                                           "amcl"};  // the last four: localizer_config.cpp
+                                           "fusion",
+                                           "amcl"};  // the last five: localizer_config.cpp
 const std::vector<std::string> kOutlierKeys = {
     "enabled",          "mean_error_threshold", "max_residual", "min_landmarks_exclusive",
     "inlier_threshold", "ransac_iterations",    "seed"};
@@ -121,6 +123,7 @@ void read_solver_keys(const YamlMap& map, IlmConfig& out) {
   read_integer(map, "min_landmarks", 1, kMaxObservationsLimit, out.min_landmarks);
   read_integer(map, "max_observations", 1, kMaxObservationsLimit, out.max_observations);
   read_number(map, "duplicate_radius", 0.0, Bound::AtLeast, out.duplicate_radius);
+  read_number(map, "max_observation_distance", 0.0, Bound::Above, out.max_observation_distance);
   read_number(map, "max_mean_error", 0.0, Bound::Above, out.max_mean_error);
   read_number(map, "min_sigma", 0.0, Bound::Above, out.min_sigma);
   if (map.has("outliers")) read_outliers(map.map("outliers"), out.outliers);

@@ -88,7 +88,8 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
   if (count > config.max_observations) return SolveStatus::TooManyLandmarks;
   for (int i = 0; i < count; ++i) {
     const Observation& o = observations[i];
-    if (!is_valid(o.type) || !o.p_body.allFinite() || !std::isfinite(o.confidence) || o.confidence < 0.0)
+    if (!is_valid(o.type) || !o.p_body.allFinite() || !std::isfinite(o.confidence) || o.confidence < 0.0 ||
+        o.p_body.squaredNorm() > config.max_observation_distance * config.max_observation_distance)
       return SolveStatus::InvalidInput;
   }
   // A detector may report one landmark twice (no NMS, or two cameras): fold same-type detections

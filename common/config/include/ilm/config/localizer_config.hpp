@@ -1,27 +1,44 @@
 #pragma once
 // Everything that configures the localizer, from one YAML file (config/localizer/ilm.yaml): the
 // solver's keys at the top level, and the sections `global:` (global localization), `tracker:`
-// (frame-to-frame tracking and the lost state), `ekf:` (odometry fusion) and `amcl:` (the augmented
+// (frame-to-frame tracking and the lost state), `ekf:` (odometry fusion), `fusion:` (which fusion
+// filter, EKF or particle filter, and the particle filter's settings) and `amcl:` (the augmented
 // Monte Carlo localization baseline, ilm-localize --solver amcl). Every key is optional;
 // unknown keys and out-of-range values throw ConfigError naming the file and the key.
 
+#include <memory>
 #include <string>
 
 #include "ilm/config/config_error.hpp"
 #include "ilm/core/amcl.hpp"
 #include "ilm/core/ilm_config.hpp"
 #include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/pose_fusion_factory.hpp"
 #include "ilm/core/tracker.hpp"
 
 namespace ilm {
+
+/// The `fusion:` section: the filter that fuses odometry with the solvers' pose estimates.
+struct FusionSelection {
+  FusionFilter filter = FusionFilter::Ekf;  ///< `ekf` (settings in the ekf: section) or `particle`
+  ParticleFusionConfig particle;            ///< fusion.particle
+};
 
 struct LocalizerConfig {
   IlmConfig solver;
   TrackerConfig tracker;  ///< includes tracker.global
   EkfConfig ekf;
+  FusionSelection fusion;
   AmclConfig amcl;  ///< the aMCL baseline (Probabilistic Robotics Table 8.3)
 };
 
 LocalizerConfig load_localizer_config(const std::string& path);
+
+/// The core's fusion config of `config` with the history window `history` (the process's own
+/// setting: how late its estimates arrive).
+PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const DelayedFusionConfig& history = {});
+/// The fusion filter `config` selects: DelayedFusion or ParticleFusion.
+std::unique_ptr<PoseFusion> make_pose_fusion(const LocalizerConfig& config,
+                                             const DelayedFusionConfig& history = {});
 
 }  // namespace ilm

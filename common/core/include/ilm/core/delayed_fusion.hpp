@@ -16,6 +16,7 @@
 
 #include "ilm/core/pose2.hpp"
 #include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/pose_fusion.hpp"
 
 namespace ilm {
 
@@ -38,36 +39,25 @@ struct DelayedFusionConfig {
   int rebase_after = 100;
 };
 
-enum class FusionOutcome {
-  Predicted,  ///< odometry integrated
-  Applied,    ///< estimate fused (Mahalanobis gate passed)
-  Gated,      ///< estimate implausible for the filter: ignored
-  Reset,      ///< estimate (re)initialized the filter: the first one, or after repeated gating
-  TooOld,     ///< older than the history: cannot be placed, dropped
-  Backwards,  ///< odometry stamped before the previous odometry sample: dropped
-  Jumped,     ///< odometry stamped more than max_odometry_gap after the previous one: dropped
-  Invalid,    ///< NaN/inf, velocities out of range, covariance not positive definite: dropped
-};
-
-class DelayedFusion {
+class DelayedFusion : public PoseFusion {
  public:
   explicit DelayedFusion(const EkfConfig& ekf_config = {}, const DelayedFusionConfig& config = {});
 
   /// Odometry measured at time t [s].
-  FusionOutcome add_odometry(double t, const Odometry& odometry);
+  FusionOutcome add_odometry(double t, const Odometry& odometry) override;
   /// A pose measurement of time t [s] with covariance r; may be older than the newest odometry.
-  FusionOutcome add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r);
+  FusionOutcome add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r) override;
   /// The robot was at `pose` at time t (a previous fusion instance's state): placed in the history
   /// like an estimate, but taken as it is, and the later odometry is replayed from it.
-  FusionOutcome restore(double t, const Pose2& pose, const Eigen::Matrix3d& covariance);
+  FusionOutcome restore(double t, const Pose2& pose, const Eigen::Matrix3d& covariance) override;
   /// Forgets the history: the robot is at `pose` at time t.
-  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance, double t);
+  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance, double t) override;
 
-  bool initialized() const { return current().initialized; }
-  const Pose2& pose() const { return current().pose; }
-  const Eigen::Matrix3d& covariance() const { return current().covariance; }
+  bool initialized() const override { return current().initialized; }
+  const Pose2& pose() const override { return current().pose; }
+  const Eigen::Matrix3d& covariance() const override { return current().covariance; }
   /// [s] stamp of the newest event (the time pose() refers to); -inf before any event.
-  double time() const;
+  double time() const override;
   std::size_t buffered() const { return events_.size(); }
   /// Events re-processed by the last add_* call (1 when the event was the newest).
   std::size_t last_replayed() const { return last_replayed_; }

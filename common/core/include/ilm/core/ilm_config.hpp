@@ -49,8 +49,11 @@ struct IlmConfig {
   int min_landmarks = 3;           ///< fewer matched observations give TooFewLandmarks
   int max_observations = 64;       ///< larger frames give TooManyLandmarks (no allocation per frame)
   double duplicate_radius = 0.05;  ///< [m] same-type detections closer than this are one detection
-  double max_mean_error = 0.6;     ///< [m] a final mean error above this gives HighError
-  double min_sigma = 0.2;          ///< [m] floor of the residual sigma used for the covariance
+  /// [m] a frame with a landmark farther than this from the robot is malformed (InvalidInput): no
+  /// camera sees a field landmark 100 m away, and a corrupt sample must not be matched at all.
+  double max_observation_distance = 100.0;
+  double max_mean_error = 0.6;  ///< [m] a final mean error above this gives HighError
+  double min_sigma = 0.2;       ///< [m] floor of the residual sigma used for the covariance
   OutlierConfig outliers;
 };
 

@@ -1,0 +1,167 @@
+#pragma once
+// Odometry/pose fusion with a particle filter (paper, "Filtering": "Two commonly used filters are
+// [the] EKF and [the] Particle Filter"; the team used a particle filter at RoboCup 2024), the
+// alternative to DelayedFusion behind the same PoseFusion interface. State (x, y, theta), N
+// weighted particles:
+//   - motion update: every particle follows the paper's model X + R3(theta) U dt with its own
+//     Gaussian noise of the EKF's densities (variance q dt per axis), so the two filters share one
+//     model and the cloud spreads as the EKF's covariance grows;
+//   - measurement update from a pose estimate z with covariance R: w_i *= exp(-d_i^T R^-1 d_i / 2),
+//     d_i = z - x_i with the angle wrapped;
+//   - systematic (low-variance) resampling (Probabilistic Robotics Table 4.4) when the effective
+//     sample size 1 / sum(w^2) drops below resample_threshold * N;
+//   - Mahalanobis gating of z against the cloud's weighted mean and covariance plus R, and a reset
+//     to N(z, R) after reset_after_rejections gated estimates in a row (the EKF fusion's rule).
+// pose() is the weighted mean (circular mean of theta), covariance() the weighted covariance.
+//
+// Delayed estimates: the same bounded, time-ordered history of events as DelayedFusion (its
+// DelayedFusionConfig: window, capacity, odometry checks, rebase), holding after every event the
+// particle set and the random generator's state. A late estimate rolls back to the particles of its
+// stamp, is weighed there and the later odometry is replayed, drawing the same random numbers that a
+// filter fed in stamp order draws: the result is that filter's, exactly, and gating, the
+// rejection counter and TooOld behave as in DelayedFusion. Shifting the estimate forward by the
+// odometry integrated since its stamp would need no particle history, but it is an approximation:
+// R has to be inflated by the odometry noise of the interval (linearized), and each particle is
+// judged by where it is now rather than where it was at the stamp, so the result depends on the
+// delay. The cost is memory, (capacity + 1) * N * 32 bytes (3.3 MB for the service's 2 s window and
+// 200 particles), allocated once at construction, and time: a late estimate re-predicts every later
+// odometry sample (N particles each).
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/core/fast_rng.hpp"
+#include "ilm/core/pose_fusion.hpp"
+
+namespace ilm {
+
+struct ParticleFusionConfig {
+  int particles = 200;     ///< N; the paper's aMCL used 200
+  std::uint32_t seed = 1;  ///< fixed seed: a run always repeats
+  /// Motion noise as in EkfConfig: variance added per second of prediction. The defaults match the
+  /// paper's simulated odometry (+-0.02 m, +-0.02 rad every 10 ms).
+  double position_noise_density = 0.015;  ///< [m^2/s] per axis
+  double heading_noise_density = 0.015;   ///< [rad^2/s]
+  double max_prediction_step = 0.5;       ///< [s] longer gaps are split so the model stays accurate
+  /// Resample when the effective sample size falls below this fraction of N. In (0, 1].
+  double resample_threshold = 0.5;
+  /// Chi-square gate on the estimate's Mahalanobis distance to the cloud (3 dof, 0.999 quantile);
+  /// 0 disables gating.
+  double mahalanobis_gate = 16.27;
+  /// After this many gated estimates in a row the next one resets the cloud (0 = never).
+  int reset_after_rejections = 10;
+
+  /// The first problem found: {field name, reason}; nullopt when the config is usable.
+  std::optional<std::pair<std::string, std::string>> check() const;
+  /// Throws std::invalid_argument("ParticleFusionConfig.<field> <reason>") (while configuring only).
+  void validate() const;
+};
+
+struct FusionParticle {
+  Pose2 pose;           ///< T_world_body
+  double weight = 0.0;  ///< normalized over the set
+};
+
+class ParticleFusion final : public PoseFusion {
+ public:
+  /// Throws std::invalid_argument for an invalid config. Allocates every buffer.
+  explicit ParticleFusion(const ParticleFusionConfig& config = {}, const DelayedFusionConfig& history = {});
+
+  FusionOutcome add_odometry(double t, const Odometry& odometry) override;
+  FusionOutcome add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r) override;
+  FusionOutcome restore(double t, const Pose2& pose, const Eigen::Matrix3d& covariance) override;
+  void reset(const Pose2& pose, const Eigen::Matrix3d& covariance, double t) override;
+
+  bool initialized() const override { return current().initialized; }
+  const Pose2& pose() const override { return pose_; }
+  const Eigen::Matrix3d& covariance() const override { return covariance_; }
+  /// [s] the time pose() refers to: the stamp of the newest odometry sample or applied estimate
+  /// (a gated estimate stamped after all odometry does not move it); -inf before any event.
+  double time() const override { return current().time; }
+
+  std::size_t buffered() const { return events_.size(); }
+  /// Events re-processed by the last add_* call (1 when the event was the newest).
+  std::size_t last_replayed() const { return last_replayed_; }
+  /// The particles of the newest state (N of them; meaningless before initialized()).
+  const FusionParticle* particles() const { return slot(current().slot); }
+  int particle_count() const { return config_.particles; }
+  /// 1 / sum(w^2) of the newest state.
+  double effective_sample_size() const;
+  const ParticleFusionConfig& config() const { return config_; }
+
+ private:
+  struct State {
+    bool initialized = false;
+    int consecutive_rejections = 0;
+    bool have_odometry = false;
+    Odometry odometry;  ///< the velocity that holds after this event
+    FastRng rng;        ///< the generator as it is after this event
+    /// [s] time the particles refer to: this event's stamp, or the previous state's when the event
+    /// left the particles alone (a gated estimate does not split the odometry interval).
+    double time = -std::numeric_limits<double>::infinity();
+    std::size_t slot = 0;  ///< particles after this event: pool_[slot * N, (slot + 1) * N)
+  };
+  struct Event {
+    double t = 0.0;
+    bool is_estimate = false;
+    bool is_restore = false;  ///< an estimate taken without gating
+    Odometry odometry;
+    Pose2 z;
+    Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
+    FusionOutcome outcome = FusionOutcome::Predicted;
+    State after;
+  };
+
+  const State& current() const { return events_.empty() ? base_ : events_.back().after; }
+  FusionParticle* slot(std::size_t index) { return pool_.data() + index * n_; }
+  const FusionParticle* slot(std::size_t index) const { return pool_.data() + index * n_; }
+  double newest_stamp() const;
+  bool too_far_ahead(double t) const;
+  FusionOutcome insert(Event event);
+  void replay(std::size_t from);
+  void drop_oldest();
+  /// Every slot but `keep` is free again (the history was dropped).
+  void free_all_slots_except(std::size_t keep);
+  FusionOutcome apply(const Event& event, State& state);
+  FusionOutcome correct(const Event& event, State& state);
+  void update_moments();
+
+  // The filter steps (particle_fusion_filter.cpp), on the N particles at p.
+  void predict(FusionParticle* p, FastRng& rng, const Odometry& u, double dt) const;
+  void scatter(FusionParticle* p, FastRng& rng, const Pose2& centre, const Eigen::Matrix3d& covariance);
+  void weigh(FusionParticle* p, FastRng& rng, const Pose2& z, const Eigen::Matrix3d& r_inverse);
+  void resample(FusionParticle* p, FastRng& rng);
+
+  ParticleFusionConfig config_;
+  DelayedFusionConfig history_;
+  std::size_t n_ = 0;                 ///< particles per set
+  std::vector<FusionParticle> pool_;  ///< (capacity + 1) particle sets
+  std::vector<std::size_t> free_slots_;
+  std::vector<Event> events_;  ///< sorted by t; capacity reserved once
+  State base_;                 ///< state before events_.front()
+  double base_time_;           ///< [s] time of base_
+  double last_odometry_time_;  ///< [s] for the backwards check, survives trimming
+  int unplaceable_odometry_ = 0;
+  std::size_t last_replayed_ = 0;
+  // Scratch of the filter steps.
+  std::vector<double> weights_, log_likelihoods_;
+  std::vector<int> indices_;
+  std::vector<FusionParticle> scratch_;
+  // Moments of the newest state.
+  Pose2 pose_;
+  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Identity();
+};
+
+/// Weighted mean (circular mean of theta) and weighted covariance (angle deviations wrapped around
+/// the mean) of n particles whose weights sum to 1.
+void particle_moments(const FusionParticle* particles, std::size_t n, Pose2& mean,
+                      Eigen::Matrix3d& covariance);
+
+}  // namespace ilm
