@@ -1,5 +1,6 @@
 #include "fusion_app.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ilm/dds/convert.hpp"
@@ -33,7 +34,8 @@ DelayedFusionConfig fusion_config(const FusionAppConfig& config) {
 }  // namespace
 
 FusionApp::FusionApp(dds::Participant& participant, const EkfConfig& ekf_config,
-                     const FusionAppConfig& config)
+                     const FusionAppConfig& config, const std::optional<FusionCheckpoint>& checkpoint,
+                     double checkpoint_age)
     : config_(config),
       participant_(participant),
       fusion_(ekf_config, fusion_config(config)),
@@ -42,7 +44,14 @@ FusionApp::FusionApp(dds::Participant& participant, const EkfConfig& ekf_config,
                  [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); }),
       odometry_(participant, "odometry",
                 [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }) {
-  // fused_state is transient local: a late-joining reader gets the writer's last sample.
+  // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
+  // predicted from it, and the first sample's velocity bridges the time nobody fused.
+  if (checkpoint && checkpoint->robot_id == config_.robot_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    resume_from(*checkpoint, checkpoint_age);
+  }
+  // fused_state is transient local: a late-joining reader gets the writer's last sample; a newer
+  // state from a previous instance that is still running replaces the checkpoint's.
   previous_.emplace(participant, "fused_state",
                     [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_previous(s); });
 }
@@ -69,6 +78,41 @@ void FusionApp::close_resume_window() {
   previous_.reset();
 }
 
+void FusionApp::resume_from(const FusionCheckpoint& checkpoint, double age) {
+  const double grown = std::max(age, 0.0);
+  Eigen::Matrix3d covariance = checkpoint.covariance;
+  covariance(0, 0) += std::pow(config_.resume_speed * grown, 2);
+  covariance(1, 1) += std::pow(config_.resume_speed * grown, 2);
+  covariance(2, 2) += std::pow(config_.resume_yaw_rate * grown, 2);
+  // Placed now (in the stamps' clock: the checkpoint's stamp plus its age), not at its stamp, and
+  // not moved: nobody integrated the odometry in between, and the robot may have turned (the last
+  // velocity extrapolated over the outage was measured to do worse than none). Letting the EKF
+  // predict over the gap, under a heading variance this large, couples position and heading so
+  // much that the next correction pulls the position the wrong way; restored now, the grown
+  // covariance stays diagonal and the next estimate simply wins.
+  const double now = checkpoint.stamp + grown;
+  if (fusion_.restore(std::max(now, fusion_.time()), checkpoint.pose, covariance) != FusionOutcome::Reset)
+    return;  // a broken state: refused by the core
+  last_solver_ = checkpoint.last_solver;
+  last_frame_id_ = checkpoint.last_frame_id;
+  resumed_ = true;
+  resumed_from_ = "its checkpoint file";
+}
+
+std::optional<FusionCheckpoint> FusionApp::checkpoint() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!fusion_.initialized()) return std::nullopt;
+  FusionCheckpoint c;
+  c.robot_id = config_.robot_id;
+  c.stamp = fusion_.time();
+  c.written_at = dds::now_seconds();
+  c.pose = fusion_.pose();
+  c.covariance = fusion_.covariance();
+  c.last_solver = last_solver_;
+  c.last_frame_id = last_frame_id_;
+  return c;
+}
+
 void FusionApp::on_previous(const msg::FusedState& previous) {
   if (previous.robot_id() != config_.robot_id) return;  // a teammate's state
   const Pose2 pose = dds::from_msg(previous.pose());
@@ -83,6 +127,7 @@ void FusionApp::on_previous(const msg::FusedState& previous) {
   last_estimate_stamp_ = previous.last_estimate_stamp();
   last_frame_id_ = previous.last_frame_id();
   resumed_ = true;
+  resumed_from_ = "the previous instance";
 }
 
 msg::FusedState FusionApp::fused_state() const {
@@ -125,7 +170,20 @@ void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
     return;
   }
   const double t = dds::to_seconds(sample.stamp());
-  std::lock_guard<std::mutex> lock(mutex_);
+  msg::FusedState state;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!apply_estimate(t, sample) || resuming_) return;
+    state = fused_state();
+  }
+  // Published at once, not at the next odometry tick: a planner sees the correction (and the
+  // monitor measures the frame's latency) without waiting up to one odometry period. The state is
+  // stamped with the newest event, usually the odometry sample already published: the same
+  // instant, now corrected.
+  if (fused_->write(state)) ++published_;
+}
+
+bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
   switch (fusion_.add_estimate(t, dds::from_msg(sample.pose()), from_msg(sample.covariance()))) {
     case FusionOutcome::Applied:
     case FusionOutcome::Reset:
@@ -133,22 +191,27 @@ void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
       last_solver_ = sample.solver();
       last_estimate_stamp_ = sample.stamp();
       last_frame_id_ = sample.frame_id();
-      break;
+      return true;
     case FusionOutcome::Gated:  // implausible for the filter (Mahalanobis gate): not an error
       ++gated_;
-      break;
+      return false;
     case FusionOutcome::TooOld:
       ++too_old_;
       ++dropped_;
-      break;
+      return false;
     default:  // NaN pose, covariance not positive definite
       ++dropped_;
-      break;
+      return false;
   }
 }
 
 void FusionApp::publish_health(msg::HealthState state, const std::string& detail) {
-  const std::string text = detail + ": applied " + std::to_string(applied_) + ", gated " +
+  std::string resumed;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (resumed_) resumed = ", resumed from " + resumed_from_;
+  }
+  const std::string text = detail + resumed + ": applied " + std::to_string(applied_) + ", gated " +
                            std::to_string(gated_) + ", not ok " + std::to_string(ignored_) + ", too old " +
                            std::to_string(too_old_);
   health_.write(dds::make_health(config_.process_name, config_.robot_id, state, text,

@@ -1,8 +1,8 @@
 #pragma once
 // ilm-fusion's DDS side: `odometry` and `pose_estimate` in, through the core's DelayedFusion (EKF
 // on the paper's motion model, "Filtering", with replay of late estimates), `fused_state` out on
-// every odometry sample, `health` on request. Everything that arrives is checked by the core;
-// malformed, stale and out-of-buffer samples are dropped and counted, never fused.
+// every odometry sample and after every fused estimate, `health` on request. Everything that arrives is
+// checked by the core; malformed, stale and out-of-buffer samples are dropped and counted, never fused.
 
 #include <atomic>
 #include <mutex>
@@ -12,6 +12,7 @@
 #include "ilm/core/delayed_fusion.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "state_file.hpp"
 
 namespace ilm {
 
@@ -19,6 +20,11 @@ struct FusionAppConfig {
   std::string robot_id = "robot1";
   std::string process_name = "ilm-fusion";
   double buffer_seconds = 2.0;  ///< [s] odometry history for replaying late estimates
+  /// While a restarted instance was not running the robot may have walked: a checkpoint's
+  /// covariance grows by (speed * age)^2 and (yaw rate * age)^2 so that the solver's next estimate
+  /// passes the Mahalanobis gate. A humanoid walks below 0.5 m/s and turns below 1.5 rad/s.
+  double resume_speed = 0.5;     ///< [m/s]
+  double resume_yaw_rate = 1.5;  ///< [rad/s]
 };
 
 class FusionApp {
@@ -26,23 +32,33 @@ class FusionApp {
   /// Starts in the resume window: it reads the transient-local `fused_state` of its robot (the
   /// last sample of a previous instance, while that one's writer still holds it) and fuses
   /// odometry, but has no fused_state writer yet, so that it cannot read its own samples.
-  FusionApp(dds::Participant& participant, const EkfConfig& ekf_config, const FusionAppConfig& config);
+  /// `checkpoint`, the file a killed instance left (`checkpoint_age` seconds old), is the starting
+  /// state, its covariance grown for the time nobody fused; a newer state of a still-running
+  /// previous instance, if one arrives in the resume window, replaces it.
+  FusionApp(dds::Participant& participant, const EkfConfig& ekf_config, const FusionAppConfig& config,
+            const std::optional<FusionCheckpoint>& checkpoint = std::nullopt, double checkpoint_age = 0.0);
   /// True while the resume window should stay open: a fused_state writer (a previous instance) is
   /// matched, but its state has not arrived yet, or this process's odometry has not.
   bool previous_state_pending() const;
   /// Ends the resume window: from here on, fused_state is published and no longer read.
   void close_resume_window();
+  /// The current state for the checkpoint file; nullopt until the filter is localized.
+  std::optional<FusionCheckpoint> checkpoint() const;
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
 
+  /// True when the state came from a previous instance (its DDS sample or its checkpoint file).
   bool resumed() const;
   unsigned long long published() const { return published_; }
 
  private:
   void on_previous(const msg::FusedState& previous);
+  void resume_from(const FusionCheckpoint& checkpoint, double age);  // with mutex_ held
   void on_odometry(const msg::Odometry& sample);
   void on_estimate(const msg::PoseEstimate& sample);
+  /// Fuses one estimate and counts its outcome; true when the state changed. With mutex_ held.
+  bool apply_estimate(double t, const msg::PoseEstimate& sample);
   msg::FusedState fused_state() const;  // with mutex_ held
 
   FusionAppConfig config_;
@@ -54,6 +70,7 @@ class FusionApp {
   unsigned long long last_frame_id_ = 0;
   bool resuming_ = true;
   bool resumed_ = false;
+  std::string resumed_from_;  ///< where the resumed state came from, for health
   bool odometry_seen_ = false;
   std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
   std::atomic<unsigned long long> applied_{0}, gated_{0}, ignored_{0}, too_old_{0};

@@ -1,20 +1,54 @@
 // ilm-fusion: the odometry/pose fusion process. Reads `odometry` and `pose_estimate`, publishes
-// `fused_state` on every odometry sample and `health` every second (README, "Processes and topics").
-// On start it resumes from the transient-local `fused_state` of its robot when a previous
-// instance's writer still holds one.
+// `fused_state` on every odometry sample and after every fused estimate, and `health` every second
+// (README, "Processes and topics"). On start it resumes from the transient-local `fused_state` of
+// its robot when a previous instance's writer still holds one, else from the checkpoint file a
+// killed instance left behind (state_file.hpp); a clean stop removes the checkpoint.
 //
 //   ilm-fusion [--domain N] [--robot-id ID] [--config FILE] [--dds-profiles FILE]
-//              [--buffer-seconds S] [--duration S]
+//              [--buffer-seconds S] [--state-file PATH] [--state-max-age S] [--duration S]
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
+#include <optional>
 
 #include "fusion_app.hpp"
 #include "ilm/config/localizer_config.hpp"
+#include "ilm/dds/convert.hpp"
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/shutdown.hpp"
+#include "state_file.hpp"
+
+namespace {
+
+/// The checkpoint a killed instance left, when it is of this robot and at most `max_age` old.
+std::optional<ilm::FusionCheckpoint> load_recent_checkpoint(const std::string& path, double max_age) {
+  if (path.empty()) return std::nullopt;
+  std::string error;
+  std::optional<ilm::FusionCheckpoint> checkpoint = ilm::read_checkpoint(path, error);
+  if (!error.empty()) spdlog::warn("{}: ignored", error);
+  if (!checkpoint) return std::nullopt;
+  const double age = ilm::dds::now_seconds() - checkpoint->written_at;
+  if (age > max_age || age < -1.0) {
+    spdlog::info("{}: checkpoint {:.1f} s old, not resumed from", path, age);
+    return std::nullopt;
+  }
+  return checkpoint;
+}
+
+void save_checkpoint(const std::string& path, const std::optional<ilm::FusionCheckpoint>& checkpoint) {
+  if (path.empty() || !checkpoint) return;
+  std::string error;
+  static bool warned = false;  // a read-only directory: say it once, keep fusing
+  if (!ilm::write_checkpoint(path, *checkpoint, error) && !warned) {
+    spdlog::warn("{}; a restart will not resume from this instance's state", error);
+    warned = true;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ilm;
@@ -33,6 +67,13 @@ int main(int argc, char** argv) {
   cli.add_option("--buffer-seconds", app_config.buffer_seconds,
                  "odometry history [s] for replaying late pose estimates")
       ->check(CLI::Range(0.05, 30.0));
+  std::string state_file = "default";
+  double state_max_age = 10.0;
+  cli.add_option("--state-file", state_file,
+                 "checkpoint of the fused state for a restart after a crash ('default': "
+                 "$XDG_RUNTIME_DIR or /tmp/ilm-fusion-<robot>-domain<N>.json; '': none)");
+  cli.add_option("--state-max-age", state_max_age, "[s] an older checkpoint is ignored")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--duration", duration, "stop after S seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(cli, argc, argv);
@@ -41,8 +82,11 @@ int main(int argc, char** argv) {
   try {
     const LocalizerConfig config =
         config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
+    if (state_file == "default") state_file = default_checkpoint_path(app_config.robot_id, domain);
+    const std::optional<FusionCheckpoint> checkpoint = load_recent_checkpoint(state_file, state_max_age);
     ilm::dds::Participant participant(domain, profiles, app_config.process_name);
-    FusionApp app(participant, config.ekf, app_config);
+    FusionApp app(participant, config.ekf, app_config, checkpoint,
+                  checkpoint ? ilm::dds::now_seconds() - checkpoint->written_at : 0.0);
     // A previous instance's last fused_state, if its writer still holds one, arrives within about
     // 0.5 s (each newer one replaces it); longer, up to 2 s, only while such a writer is matched
     // but its sample or this process's odometry is not here yet.
@@ -59,13 +103,18 @@ int main(int argc, char** argv) {
                  app.resumed() ? ", resumed from the previous fused state" : "");
     const auto start = std::chrono::steady_clock::now();
     app.publish_health(msg::HEALTH_OK, "running");
-    while (!stop_early && !shutdown.wait_for(std::chrono::milliseconds(1000))) {
-      app.publish_health(msg::HEALTH_OK, "running");
+    // Checkpoint 10 times a second (a restart then misses at most 0.1 s of fusion on top of its
+    // own start-up), health once a second.
+    for (int tick = 1; !stop_early && !shutdown.wait_for(std::chrono::milliseconds(100)); ++tick) {
+      save_checkpoint(state_file, app.checkpoint());
+      if (tick % 10 == 0) app.publish_health(msg::HEALTH_OK, "running");
       if (duration > 0.0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
         break;
     }
     app.publish_health(msg::HEALTH_STOPPING, "stopping");
+    // A clean stop ends the run: the next start is a new one, not a resume.
+    if (!state_file.empty()) std::remove(state_file.c_str());
     spdlog::info("stopping after {} fused states", app.published());
     return 0;
   } catch (const std::exception& e) {

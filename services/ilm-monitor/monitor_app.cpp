@@ -39,8 +39,10 @@ void MonitorApp::count(const std::string& topic) {
 
 void MonitorApp::on_detections(const msg::Detections& s) {
   if (s.robot_id() != config_.robot_id) return;
+  const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("detections");
+  state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
 }
 
 void MonitorApp::on_landmarks(const msg::Landmarks& s) {
@@ -84,9 +86,11 @@ void MonitorApp::on_odometry(const msg::Odometry& s) {
 
 void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
   if (s.robot_id() != config_.robot_id) return;
+  const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("pose_estimate");
   state_.stats.add_solve_time(s.solve_time_us());
+  state_.stats.add_estimate_arrival(dds::to_seconds(s.stamp()), arrival);
 }
 
 void MonitorApp::on_fused(const msg::FusedState& s) {

@@ -41,7 +41,17 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   report["latency_ms"] = {{"p50", latency.p50 * 1e3},
                           {"p99", latency.p99 * 1e3},
                           {"max", latency.max * 1e3},
-                          {"frames", latency.count}};
+                          {"frames", latency.count},
+                          {"frames_not_fused", snapshot.stats.unfused_frames()}};
+  // Where the latency goes: the same frames' landmarks and pose_estimate samples at the monitor.
+  const PercentileSummary to_detections = snapshot.stats.detections_latency_s(),
+                          to_landmarks = snapshot.stats.landmarks_latency_s(),
+                          to_estimate = snapshot.stats.estimate_latency_s();
+  report["latency_breakdown_ms"] = {
+      {"detections", {{"p50", to_detections.p50 * 1e3}, {"p99", to_detections.p99 * 1e3}}},
+      {"landmarks", {{"p50", to_landmarks.p50 * 1e3}, {"p99", to_landmarks.p99 * 1e3}}},
+      {"pose_estimate", {{"p50", to_estimate.p50 * 1e3}, {"p99", to_estimate.p99 * 1e3}}},
+      {"fused_state", {{"p50", latency.p50 * 1e3}, {"p99", latency.p99 * 1e3}}}};
   report["solver_time_us"] = {{"p50", solve.p50}, {"p99", solve.p99}, {"estimates", solve.count}};
   report["counts"] = snapshot.counts;
   unsigned long long lost_total = 0;

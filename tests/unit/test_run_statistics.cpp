@@ -43,17 +43,30 @@ TEST(RunStatistics, NonFiniteSamplesAreSkippedAndCounted) {
   EXPECT_EQ(stats.accuracy().count(), 0);
 }
 
-TEST(RunStatistics, LatencyEndsAtTheFirstFusedStateCoveringTheFrame) {
+TEST(RunStatistics, LatencyEndsAtTheFirstFusedStateThatIncludesTheFrame) {
   RunStatistics stats;
   stats.add_frame(1, 100.000, 100.005);
   stats.add_frame(2, 100.050, 100.055);
-  stats.add_fused(100.06, Pose2{}, true, 0, 100.060);  // covers neither
-  stats.add_fused(100.07, Pose2{}, true, 2, 100.070);  // covers both
-  stats.add_frame(2, 100.050, 100.080);                // already covered: ends on arrival
+  stats.add_frame(3, 100.060, 100.065);
+  stats.add_fused(100.06, Pose2{}, true, 0, 100.060);  // includes none
+  stats.add_fused(100.07, Pose2{}, true, 2, 100.070);  // includes 2; 1 was never fused
+  stats.add_frame(2, 100.050, 100.080);                // 2 again, after its fused state: ends on arrival
+  stats.add_fused(100.08, Pose2{}, true, 3, 100.090);  // includes 3
   const PercentileSummary s = stats.latency_s();
   ASSERT_EQ(s.count, 3u);
-  EXPECT_NEAR(s.max, 0.070, 1e-9);
+  EXPECT_NEAR(s.max, 0.030, 1e-9);  // frame 3: 100.060 -> 100.090
   EXPECT_NEAR(s.p50, 0.030, 1e-9);
+  EXPECT_EQ(stats.unfused_frames(), 1u);
+}
+
+TEST(RunStatistics, AFrameArrivingAfterANewerFusedFrameWasNeverFused) {
+  RunStatistics stats;
+  stats.add_fused(1.0, Pose2{}, true, 5, 1.00);
+  stats.add_frame(4, 0.95, 1.01);  // overtaken: the fused state names frame 5
+  stats.add_frame(5, 0.98, 1.02);  // included, arrived late
+  EXPECT_EQ(stats.unfused_frames(), 1u);
+  ASSERT_EQ(stats.latency_s().count, 1u);
+  EXPECT_NEAR(stats.latency_s().max, 0.04, 1e-9);
 }
 
 TEST(RunStatistics, TracksTheLongestGapBetweenFusedArrivals) {
@@ -76,12 +89,13 @@ TEST(RunStatistics, TruthAtOrBefore) {
   EXPECT_DOUBLE_EQ(stats.truth_at_or_before(9.0)->x, 2.0);
 }
 
-TEST(RunStatistics, PendingFramesAreBounded) {
+TEST(RunStatistics, PendingFramesAreBoundedAndTheDroppedOnesCountAsUnfused) {
   RunStatistics stats;
   for (unsigned long long id = 1; id <= RunStatistics::kMaxPendingFrames + 50; ++id)
     stats.add_frame(id, 1.0, 1.0);
   stats.add_fused(1.0, Pose2{}, true, RunStatistics::kMaxPendingFrames + 50, 2.0);
-  EXPECT_EQ(stats.latency_s().count, RunStatistics::kMaxPendingFrames);
+  EXPECT_EQ(stats.latency_s().count, 1u);
+  EXPECT_EQ(stats.unfused_frames(), RunStatistics::kMaxPendingFrames + 49);
 }
 
 }  // namespace

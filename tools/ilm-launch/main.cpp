@@ -1,6 +1,7 @@
 // ilm-launch: starts the processes of a deployment (config/deploy/<name>.yaml), prefixes their
 // output with their names, forwards Ctrl-C, stops them all after --duration, keeps each one's log
 // in the run folder, and exits non-zero when a process ended that the deployment did not expect.
+// Before and after the run it removes the shared-memory files of killed Fast DDS processes.
 //
 //   ilm-launch config/deploy/<name>.yaml [--duration S] [--out DIR] [--domain N]
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <iostream>
 
 #include "ilm/config/deploy_config.hpp"
+#include "ilm/dds/shm_segments.hpp"
 #include "launcher.hpp"
 
 int main(int argc, char** argv) {
@@ -44,8 +46,18 @@ int main(int argc, char** argv) {
     options.build_dir = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
     // Relative paths in deployments (config/...) are relative to the repository root.
     fs::current_path(ILM_SOURCE_DIR);
+    // A process killed with SIGKILL (here or in an earlier run) leaves its Fast DDS shared-memory
+    // files behind; nobody else ever removes them (shm_segments.hpp).
+    const auto clean_shared_memory = [](const char* when) {
+      if (const std::size_t removed = ilm::dds::remove_orphaned_shm_segments())
+        std::cerr << "ilm-launch: removed " << removed << " orphaned Fast DDS shared-memory segment(s) "
+                  << when << '\n';
+    };
+    clean_shared_memory("left by an earlier run");
     ilm::launch::Launcher launcher(deployment, options);
-    return launcher.run(shutdown);
+    const int status = launcher.run(shutdown);
+    clean_shared_memory("left by a killed process");
+    return status;
   } catch (const std::exception& e) {
     std::cerr << "ilm-launch: " << e.what() << '\n';
     return 2;

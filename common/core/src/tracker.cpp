@@ -86,7 +86,8 @@ void Tracker::accept(double t) {
 void Tracker::track(double t, const std::vector<Observation>& observations, const Pose2* prior) {
   const Pose2& guess = prior && prior->is_finite() ? *prior : pose_;
   // A prior is current; the last accepted pose is as old as the last accepted frame.
-  const double dt = prior && prior->is_finite() ? 0.0 : t - pose_time_;
+  // Never negative: the caller may have moved to a new timeline (a restarted replay).
+  const double dt = prior && prior->is_finite() ? 0.0 : std::max(0.0, t - pose_time_);
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
   if (acceptable(update_.result, guess, dt)) {
     accept(t);

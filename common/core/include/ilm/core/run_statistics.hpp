@@ -68,10 +68,19 @@ class RunStatistics {
     last_arrival_ = arrival;
     if (!std::isfinite(t) || !is_finite(pose)) return reject();
     if (localized) fused_[to_ms(t)] = pose;
-    // The first fused state with last_frame_id >= a frame's id ends that frame's latency.
-    if (!max_frame_id_ || last_frame_id > *max_frame_id_) max_frame_id_ = last_frame_id;
+    // The first fused state whose last_frame_id is a frame's id ends that frame's latency; frames
+    // it passed over were never fused (the solver could not localize them, or fusion gated them):
+    // they have no latency and are counted apart.
+    if (!max_frame_id_ || last_frame_id > *max_frame_id_) {
+      max_frame_id_ = last_frame_id;
+      recent_fused_ids_.push_back(last_frame_id);
+      if (recent_fused_ids_.size() > kRecentFusedIds) recent_fused_ids_.pop_front();
+    }
     while (!pending_frames_.empty() && pending_frames_.front().first <= last_frame_id) {
-      latencies_.push_back(arrival - pending_frames_.front().second);
+      if (pending_frames_.front().first == last_frame_id)
+        latencies_.push_back(arrival - pending_frames_.front().second);
+      else
+        ++unfused_frames_;
       pending_frames_.pop_front();
     }
     return true;
@@ -83,17 +92,43 @@ class RunStatistics {
       reject();
       return;
     }
+    landmarks_latencies_.push_back(arrival - stamp);
     // A fused state already covering this frame can arrive before the frame itself (two topics,
     // two delivery paths): then the frame ends at its own arrival.
     if (max_frame_id_ && frame_id <= *max_frame_id_) {
-      latencies_.push_back(arrival - stamp);
+      const bool fused =
+          std::find(recent_fused_ids_.begin(), recent_fused_ids_.end(), frame_id) != recent_fused_ids_.end();
+      if (fused)
+        latencies_.push_back(arrival - stamp);
+      else
+        ++unfused_frames_;
       return;
     }
     // Frame ids only grow; a smaller one is a restarted producer: the old ones will never end.
     if (!pending_frames_.empty() && frame_id < pending_frames_.back().first) pending_frames_.clear();
     pending_frames_.emplace_back(frame_id, stamp);
     // Frames the solver never localizes would otherwise pile up forever.
-    if (pending_frames_.size() > kMaxPendingFrames) pending_frames_.pop_front();
+    if (pending_frames_.size() > kMaxPendingFrames) {
+      pending_frames_.pop_front();
+      ++unfused_frames_;
+    }
+  }
+
+  /// A pose estimate of a frame observed at `stamp` arrived at `arrival` (system clock [s]): the
+  /// middle point of the latency breakdown (landmarks, pose_estimate, fused_state).
+  void add_estimate_arrival(double stamp, double arrival) {
+    if (std::isfinite(stamp))
+      estimate_latencies_.push_back(arrival - stamp);
+    else
+      reject();
+  }
+
+  /// A `detections` sample (the camera's frame, before perception) arrived at `arrival`.
+  void add_detections_arrival(double stamp, double arrival) {
+    if (std::isfinite(stamp))
+      detections_latencies_.push_back(arrival - stamp);
+    else
+      reject();
   }
 
   void add_solve_time(double us) {
@@ -119,14 +154,24 @@ class RunStatistics {
   }
 
   PercentileSummary latency_s() const { return summarize(latencies_); }
+  /// Observation stamp to the camera's `detections` sample at the monitor.
+  PercentileSummary detections_latency_s() const { return summarize(detections_latencies_); }
+  /// Observation stamp to the frame's `landmarks` sample at the monitor.
+  PercentileSummary landmarks_latency_s() const { return summarize(landmarks_latencies_); }
+  /// Observation stamp to the frame's `pose_estimate` at the monitor.
+  PercentileSummary estimate_latency_s() const { return summarize(estimate_latencies_); }
   PercentileSummary solve_time_us() const { return summarize(solve_times_); }
   double max_fused_gap_s() const { return max_gap_; }
+  /// Frames no fused state ever included (not localized, gated, or overtaken by a newer frame).
+  unsigned long long unfused_frames() const { return unfused_frames_; }
   unsigned long long rejected() const { return rejected_; }
 
   const std::map<std::int64_t, Pose2>& truth() const { return truth_; }
   const std::map<std::int64_t, Pose2>& fused() const { return fused_; }
 
   static constexpr std::size_t kMaxPendingFrames = 1000;
+  /// Fused frame ids remembered for frames that arrive after the fused state including them.
+  static constexpr std::size_t kRecentFusedIds = 256;
 
  private:
   bool reject() {
@@ -137,10 +182,12 @@ class RunStatistics {
   std::map<std::int64_t, Pose2> truth_, fused_;                       // by stamp [ms]
   std::deque<std::pair<unsigned long long, double>> pending_frames_;  // (frame id, stamp)
   std::optional<unsigned long long> max_frame_id_;
+  std::deque<unsigned long long> recent_fused_ids_;  // ascending, the newest kRecentFusedIds
   std::optional<double> last_arrival_;
   double max_gap_ = 0.0;
-  std::vector<double> latencies_, solve_times_;
-  unsigned long long rejected_ = 0;
+  std::vector<double> latencies_, detections_latencies_, landmarks_latencies_, estimate_latencies_,
+      solve_times_;
+  unsigned long long rejected_ = 0, unfused_frames_ = 0;
 };
 
 }  // namespace ilm

@@ -1,0 +1,79 @@
+#include "state_file.hpp"
+
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace ilm {
+
+bool write_checkpoint(const std::string& path, const FusionCheckpoint& c, std::string& error) {
+  nlohmann::json j;
+  j["robot_id"] = c.robot_id;
+  j["stamp"] = c.stamp;
+  j["written_at"] = c.written_at;
+  j["pose"] = {c.pose.x, c.pose.y, c.pose.theta};
+  std::vector<double> covariance(c.covariance.data(), c.covariance.data() + 9);
+  j["covariance"] = covariance;  // symmetric: storage order does not matter
+  j["last_solver"] = c.last_solver;
+  j["last_frame_id"] = c.last_frame_id;
+  // Unique per process: two instances alive at once (a hand-over) never write one temporary file.
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!(out << j.dump() << '\n')) {
+      error = "cannot write " + temporary;
+      return false;
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    error = "cannot rename " + temporary + " to " + path + ": " + std::strerror(errno);
+    std::remove(temporary.c_str());
+    return false;
+  }
+  return true;
+}
+
+std::optional<FusionCheckpoint> read_checkpoint(const std::string& path, std::string& error) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;  // no checkpoint: a first start, not an error
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    FusionCheckpoint c;
+    c.robot_id = j.at("robot_id").get<std::string>();
+    c.stamp = j.at("stamp").get<double>();
+    c.written_at = j.at("written_at").get<double>();
+    const auto pose = j.at("pose").get<std::vector<double>>();
+    const auto covariance = j.at("covariance").get<std::vector<double>>();
+    if (pose.size() != 3 || covariance.size() != 9)
+      throw std::runtime_error("pose needs 3 values, covariance 9");
+    c.pose = Pose2{pose[0], pose[1], pose[2]};
+    for (int k = 0; k < 9; ++k) c.covariance.data()[k] = covariance[static_cast<std::size_t>(k)];
+    c.last_solver = j.value("last_solver", "");
+    c.last_frame_id = j.value("last_frame_id", 0ULL);
+    if (!std::isfinite(c.stamp) || !std::isfinite(c.written_at) || !c.pose.is_finite() ||
+        !c.covariance.allFinite())
+      throw std::runtime_error("non-finite value");
+    return c;
+  } catch (const std::exception& e) {
+    error = path + ": malformed fusion checkpoint (" + e.what() + ")";
+    return std::nullopt;
+  }
+}
+
+std::string default_checkpoint_path(const std::string& robot_id, int domain) {
+  const char* runtime_dir = std::getenv("XDG_RUNTIME_DIR");
+  const std::string dir = runtime_dir && *runtime_dir ? runtime_dir : "/tmp";
+  std::string name = robot_id;  // a robot id is free text: keep the file name one path element
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+  return dir + "/ilm-fusion-" + name + "-domain" + std::to_string(domain) + ".json";
+}
+
+}  // namespace ilm
