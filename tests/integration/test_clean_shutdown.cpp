@@ -1,0 +1,84 @@
+// Clean shutdown of every service (issue 3, "Robustness"): on SIGINT and on SIGTERM each process
+// of the simulated pipeline exits with status 0 within 2 s, leaves no Fast DDS shared-memory
+// segment behind, and no sample was lost on the reliable topics while it ran. This test runs
+// alone (RUN_SERIAL in tests/CMakeLists.txt): any other test's killed process would leave
+// orphaned segments that this one cannot tell from its own.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "ilm/dds/shm_segments.hpp"
+#include "pipeline_processes.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+
+class CleanShutdown : public ::testing::TestWithParam<int> {};
+
+TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) {
+  const int signal = GetParam();
+  const int domain = signal == SIGINT ? 185 : 186;
+  const TempDir dir;
+  const auto orphans = [] {
+    const auto names = dds::orphaned_shm_segments("/dev/shm", std::chrono::seconds(0));
+    return std::set<std::string>(names.begin(), names.end());
+  };
+  const std::set<std::string> orphans_before = orphans();
+  {
+    std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> processes;
+    processes.emplace_back(
+        "ilm-monitor", std::make_unique<ChildProcess>(std::vector<std::string>{
+                           test::service_binary("ilm-monitor"), "--domain", std::to_string(domain), "--out",
+                           dir.path("run"), "--no-live"}));
+    for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
+      processes.emplace_back(name, std::make_unique<ChildProcess>(
+                                       test::pipeline_command(name, domain, dir.path("fusion.json"))));
+    std::this_thread::sleep_for(6s);
+    // Producers first, as ilm-launch does, so that no consumer misses a sample in flight.
+    std::reverse(processes.begin(), processes.end());
+    for (auto& [name, process] : processes) {
+      ASSERT_TRUE(process->running()) << name << " died";
+      const auto start = std::chrono::steady_clock::now();
+      process->signal(signal);
+      const auto status = process->wait_for_exit(2s);
+      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ASSERT_TRUE(status.has_value()) << name << " still running 2 s after signal " << signal;
+      EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << name << " exit status " << *status;
+      std::cout << name << " stopped in " << took * 1e3 << " ms\n";
+    }
+  }
+  std::set<std::string> leftovers;
+  for (const std::string& name : orphans())
+    if (!orphans_before.count(name)) leftovers.insert(name);
+  EXPECT_TRUE(leftovers.empty()) << leftovers.size() << " shared-memory segment(s) left, e.g. "
+                                 << *leftovers.begin();
+
+  std::ifstream in(dir.path("run") + "/report.json");
+  ASSERT_TRUE(in) << "the monitor wrote no report";
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["lost_reliable_samples"].get<unsigned long long>(), 0u)
+      << report["lost_reliable_samples_by_topic"].dump();
+  const auto& counts = report["counts"];
+  EXPECT_GT(counts["fused_state"].get<unsigned long long>(), 300u);
+  // Every frame the solver got is answered on the reliable pose_estimate topic.
+  const auto frames = counts["landmarks"].get<unsigned long long>();
+  const auto estimates = counts["pose_estimate"].get<unsigned long long>();
+  EXPECT_GT(frames, 60u);
+  EXPECT_GE(estimates + 2, frames) << "pose estimates lost";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, CleanShutdown, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& param) {
+                           return std::string(param.param == SIGINT ? "Sigint" : "Sigterm");
+                         });
+
+}  // namespace
+}  // namespace ilm
