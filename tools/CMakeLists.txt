@@ -21,6 +21,12 @@ if(ILM_BUILD_SERVICES)
   target_compile_definitions(ilm-launch PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(ILM_BUILD_SERVICES)
+  # Drives a running solver with frames at a fixed rate (tools/bench_pipeline.sh).
+  add_executable(ilm-solver-load ilm-solver-load/main.cpp)
+  target_link_libraries(ilm-solver-load PRIVATE ilm_core ilm_sim ilm_dds CLI11::CLI11 nlohmann_json::nlohmann_json
+                                                ilm_warnings)
+endif()
+if(ILM_BUILD_SERVICES)
   # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings).
   set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize)
 endif()
