@@ -137,9 +137,12 @@ void SimApp::publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& tr
   o.v_side(u.v_side);
   o.yaw_rate(u.yaw_rate);
   count(odometry_.write(o));
+}
+
+void SimApp::publish_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) {
   msg::GroundTruth g;
   g.robot_id(config_.robot_id);
-  g.stamp(o.stamp());
+  g.stamp(stamp_of(t_ns));
   g.pose(dds::to_msg(truth.pose));
   count(ground_truth_.write(g));
 }
@@ -188,14 +191,17 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     max_lag_ns = std::max<std::int64_t>(
         max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
     const sim::TrajectorySample truth = trajectory_.at(seconds_of(t_ns));
-    // Ground truth first at a shared instant, so a reader has the true pose before the frame.
-    if (t_ns == t_odometry) {
-      publish_odometry(t_ns, truth);
-      ++odometry_k;
-    }
+    // At a shared instant: ground truth first, so that a reader has the true pose before the
+    // frame; then the frame, so that its way through perception, solver and fusion (the latency
+    // the monitor measures) starts before fusion gets busy with the odometry sample.
+    if (t_ns == t_odometry) publish_truth(t_ns, truth);
     if (t_ns == t_frame) {
       publish_frame(t_ns, truth);
       ++frame_k;
+    }
+    if (t_ns == t_odometry) {
+      publish_odometry(t_ns, truth);
+      ++odometry_k;
     }
     if (t_ns == t_health) {
       const std::string where =

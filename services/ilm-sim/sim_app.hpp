@@ -52,6 +52,7 @@ class SimApp {
   using Clock = std::chrono::steady_clock;
 
   void publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  void publish_truth(std::int64_t t_ns, const sim::TrajectorySample& truth);
   void publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth);
   void publish_health(msg::HealthState state, const std::string& detail);
   msg::TimeStamp stamp_of(std::int64_t t_ns) const;
