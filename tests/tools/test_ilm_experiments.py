@@ -5,6 +5,7 @@ REPORT.md promise. Usage: test_ilm_experiments.py CASE --experiments BIN --work 
 (ctest passes these; see tests/tools/CMakeLists.txt)."""
 import argparse
 import json
+import math
 import os
 import struct
 import subprocess
@@ -27,12 +28,18 @@ EXPECTED_PNGS = {
     "sim_position_error.png": LINE_PLOT,
     "sim_orientation_error.png": LINE_PLOT,
 }
+TRAJECTORIES = ("c", "x", "zigzag")
+for _shape in TRAJECTORIES:
+    EXPECTED_PNGS[f"field_test_{_shape}_trajectory.png"] = (1100, 800)
+    EXPECTED_PNGS[f"field_test_{_shape}_error.png"] = (900, 1200)  # position above orientation
 EXPECTED_CSVS = [
     "assignment_time_vs_landmarks.csv", "pose_estimation_error.csv", "ilm_frame_time_quantiles.csv",
     "heatmap_correct_fraction.csv", "heatmap_cells.csv", "matching_rate_vs_position_error.csv",
     "matching_rate_vs_orientation_error.csv", "sim_trajectory.csv",
-]
+] + [f"field_test_{shape}.csv" for shape in TRAJECTORIES]
 SOLVERS = ("hungarian", "jv_crouse", "jv_square_padded")
+TRAJECTORY_KEYS = ("position_rmse_m", "position_min_m", "position_max_m", "orientation_rmse_deg",
+                   "orientation_min_deg", "orientation_max_deg", "mean_time_ms")
 
 
 def expect(condition, message):
@@ -85,6 +92,31 @@ def is_fraction(v):
     return isinstance(v, (int, float)) and 0.0 <= v <= 1.0
 
 
+def is_positive(v):
+    return isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0
+
+
+def check_trajectories(r):
+    """results.json's `trajectories`: c, x, zigzag, each with ilm and amcl carrying the paper's table."""
+    t = r["trajectories"]
+    expect(sorted(t) == sorted(TRAJECTORIES), f"trajectories has keys {sorted(t)}")
+    for shape in TRAJECTORIES:
+        expect(sorted(t[shape]) == ["amcl", "ilm"], f"trajectories.{shape} has keys {sorted(t[shape])}")
+        for method in ("ilm", "amcl"):
+            m = t[shape][method]
+            for key in TRAJECTORY_KEYS:
+                expect(key in m and is_positive(m[key]), f"trajectories.{shape}.{method}.{key} = {m.get(key)}")
+            for what in ("position", "orientation"):
+                unit = "m" if what == "position" else "deg"
+                lo, rmse, hi = (m[f"{what}_{k}_{unit}"] for k in ("min", "rmse", "max"))
+                expect(lo <= rmse <= hi, f"trajectories.{shape}.{method}: {what} min {lo} rmse {rmse} max {hi}")
+            expect(m["position_rmse_m"] < 1.5 and m["orientation_rmse_deg"] < 30.0 and m["frames_over_1m"] >= 0,
+                   f"trajectories.{shape}.{method} lost the robot: {m}")
+            expect(m["frames_evaluated"] > 0.9 * m["frames"] > 100, f"trajectories.{shape}.{method} frames: {m}")
+            expect(m["mean_time_with_odometry_ms"] >= m["mean_time_ms"],
+                   f"trajectories.{shape}.{method}: time with odometry below the frame time")
+
+
 def case_files(a):
     """Every figure exists, is a PNG of the expected size and is not blank; every CSV has data."""
     out = output_dir(a)
@@ -126,7 +158,9 @@ def case_results_shape(a):
     sim = r["simulation"]
     expect(sim["frames"] > 100 and 0 < sim["fused"]["position_rmse_m"] < 1.0, f"simulation: {sim['fused']}")
     expect(r["machine"]["cores"] >= 1 and r["machine"]["cpu_model"], "machine info missing")
-    expect("pending" in r["experiments"]["amcl"], "experiment 7 (aMCL) not listed as pending")
+    amcl = r["experiments"]["amcl"]
+    expect("pending" not in amcl and amcl["seconds"] > 0, f"experiment 7 (aMCL) did not run: {amcl}")
+    check_trajectories(r)
 
 
 def case_paper_claims(a):
@@ -150,21 +184,31 @@ def case_paper_claims(a):
     sim = r["simulation"]
     expect(sim["fused"]["position_rmse_m"] < sim["odometry_only"]["position_rmse_m"],
            "fused track no better than odometry alone")
+    # The paper's speed claim (ILM faster per frame than aMCL). Its accuracy claim (ILM more accurate)
+    # does not hold in this simulator and is not asserted; REPORT.md says so.
+    for shape in TRAJECTORIES:
+        ilm, amcl = r["trajectories"][shape]["ilm"], r["trajectories"][shape]["amcl"]
+        expect(ilm["mean_time_ms"] < amcl["mean_time_ms"],
+               f"{shape}: ILM {ilm['mean_time_ms']} ms per frame not below aMCL {amcl['mean_time_ms']} ms")
 
 
 def case_report(a):
-    """REPORT.md: the machine, a section per experiment with the paper's values, 7 pending."""
+    """REPORT.md: the machine, a section per experiment with the paper's values, none pending."""
     out = output_dir(a)
     with open(os.path.join(out, "REPORT.md")) as f:
         report = f.read()
     r = load_results(out)
     expect(r["machine"]["cpu_model"] in report, "CPU model not in REPORT.md")
-    for paper_value in ("0.0537", "0.901", "1.132", "86.67 %", "52.78 %"):
+    for paper_value in ("0.0537", "0.901", "1.132", "86.67 %", "52.78 %", "11.4", "0.214", "0.241", "0.294",
+                        "3.189", "4.092", "16.050"):
         expect(paper_value in report, f"paper value {paper_value} not in REPORT.md")
     for n in range(1, 8):
         expect(f"\n## {n}. " in report, f"no section {n}")
-    expect(report.count("**Agreement.**") == 6, "not one agreement sentence per experiment")
-    expect("**Pending.**" in report, "experiment 7 not marked pending")
+    expect(report.count("**Agreement.**") == 7, "not one agreement sentence per experiment")
+    expect("**Pending.**" not in report, "an experiment is still marked pending")
+    section = report[report.index("\n## 7. "):]
+    for claim in ("aMCL", "ILM", "motion updates"):
+        expect(claim in section, f"section 7 does not mention {claim}")
     for name in EXPECTED_PNGS:
         expect(f"]({name})" in report, f"{name} not shown in REPORT.md")
 
@@ -181,6 +225,10 @@ def case_seeded(a):
             first[key]["dlt"].pop("time_ms"), second[key]["dlt"].pop("time_ms")
         expect(first[key] == second[key], f"{key} differs between two runs with seed 3")
     expect(first["field_matching_rate"] != other["field_matching_rate"], "seed 4 gives the same samples as seed 3")
+    accuracy = lambda r: {(s, m, k): v[m][k] for s, v in r["trajectories"].items() for m in ("ilm", "amcl")
+                          for k in TRAJECTORY_KEYS if k != "mean_time_ms"}
+    expect(accuracy(first) == accuracy(second), "trajectories' errors differ between two runs with seed 3")
+    expect(accuracy(first) != accuracy(other), "seed 4 gives the same trajectories' errors as seed 3")
 
 
 def case_progress_and_errors(a):

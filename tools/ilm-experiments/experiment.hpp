@@ -1,8 +1,8 @@
 #pragma once
 // The experiments of ilm-experiments (the paper's "Data Association", "Pose Estimation",
-// "Iterative Landmark Matching", "ILM vs ICP" and "Simulation" sections). Each experiment is one
-// function registered in experiments() (registry.cpp); it writes its figures and CSV files into
-// the output folder and returns its part of results.json and its section of REPORT.md.
+// "Iterative Landmark Matching", "ILM vs ICP", "Simulation" and "Field Test" sections). Each experiment is
+// one function registered in experiments() (registry.cpp); it writes its figures and CSV files into the
+// output folder and returns its part of results.json and its section of REPORT.md.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -46,7 +46,7 @@ struct Experiment {
   std::string pending_reason;
 };
 
-/// Experiments 1-7 in the paper's order; 7 (ILM vs aMCL) is pending until aMCL exists in the core.
+/// Experiments 1-7 in the paper's order (an entry with run == nullptr would be listed as pending).
 const std::vector<Experiment>& experiments();
 
 ExperimentOutput run_assignment_timing(const Context& context);     // 1, exp1_assignment.cpp
@@ -55,5 +55,6 @@ ExperimentOutput run_ilm_frame_time(const Context& context);        // 3, exp3_i
 ExperimentOutput run_heat_maps(const Context& context);             // 4, exp4_heat_maps.cpp
 ExperimentOutput run_field_matching_rates(const Context& context);  // 5, exp5_field_rates.cpp
 ExperimentOutput run_simulation(const Context& context);            // 6, exp6_simulation.cpp
+ExperimentOutput run_field_test(const Context& context);            // 7, exp7_field_test*.cpp
 
 }  // namespace ilm::experiments

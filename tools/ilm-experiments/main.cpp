@@ -1,4 +1,4 @@
-// ilm-experiments: reruns the paper's experiments 1-6 on this implementation and writes figures
+// ilm-experiments: reruns the paper's experiments 1-7 on this implementation and writes figures
 // (PNG), the data behind them (CSV), results.json and REPORT.md into --out.
 //
 //   ilm-experiments --out DIR [--quick] [--seed S] [--only KEY,KEY,...]
@@ -65,7 +65,7 @@ std::vector<ReportEntry> run_all(const Context& context, const std::set<std::str
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Reruns the ILM paper's experiments 1-6 and writes figures, CSV, results.json, REPORT.md."};
+  CLI::App app{"Reruns the ILM paper's experiments 1-7 and writes figures, CSV, results.json, REPORT.md."};
   Options options;
   std::string only_text;
   app.add_option("--out", options.out, "output folder (created)")->required();
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "random seed of every experiment");
   app.add_option("--only", only_text,
                  "comma-separated experiment keys (assignment, pose_estimation, ilm_time, "
-                 "heat_maps, field_rates, simulation)");
+                 "heat_maps, field_rates, simulation, amcl)");
   CLI11_PARSE(app, argc, argv);
   // Progress and messages go to stderr: stdout stays free for the caller.
   spdlog::set_default_logger(spdlog::stderr_color_mt("ilm-experiments"));

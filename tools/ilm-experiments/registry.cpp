@@ -1,5 +1,4 @@
-// The list of experiments, in the paper's order. Adding one is one function and one line here;
-// experiment 7 (ILM vs aMCL, paper "Field Test") waits for the aMCL solver of common/core.
+// The list of experiments, in the paper's order. Adding one is one function and one line here.
 #include "experiment.hpp"
 
 namespace ilm::experiments {
@@ -14,11 +13,7 @@ const std::vector<Experiment>& experiments() {
       {"field_rates", "Correct-matching rate over the whole field", "ILM vs ICP", run_field_matching_rates,
        ""},
       {"simulation", "Simulation: the goal-area rectangle", "Simulation", run_simulation, ""},
-      {"amcl", "ILM against aMCL", "Field Test", nullptr,
-       "The aMCL solver (Kim and Min's augmented MCL, 200 particles) is being written in common/core; "
-       "this experiment will compare its accuracy and time per frame with ILM (paper: aMCL 0.0114 s per "
-       "frame, about ten times slower than ILM, position RMSE 0.241-0.294 m against ILM's 0.185-0.214 m) "
-       "once it exists."},
+      {"amcl", "ILM against aMCL", "Field Test", run_field_test, ""},
   };
   return list;
 }
