@@ -27,8 +27,14 @@ if(ILM_BUILD_SERVICES)
                                                 ilm_warnings)
 endif()
 if(ILM_BUILD_SERVICES)
-  # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings).
-  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize)
+  # Operator commands on `control`: primary solver, relocalize, set pose (issue 4).
+  add_executable(ilm-ctl ilm-ctl/main.cpp)
+  target_link_libraries(ilm-ctl PRIVATE ilm_dds CLI11::CLI11 spdlog::spdlog ilm_warnings)
+endif()
+if(ILM_BUILD_SERVICES)
+  # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings;
+  # ilm-ctl swaps the solvers).
+  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize ilm-ctl)
 endif()
 
 # The paper's experiments 1-6 with figures (OpenCV draws them; its headers are system headers so the

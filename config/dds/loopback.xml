@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Default DDS profiles of the ILM service set: every participant keeps its traffic on this machine
-  (../shared/DESIGN.md, "Network rule"): Fast DDS's builtin transports are off, the only transports
-  are UDPv4 restricted to 127.0.0.1 and shared memory, discovery goes to initial peers on loopback
-  and never to multicast. The domain id is not here: each process takes it from its command line
+  (../shared/DESIGN.md, "Network rule"): Fast DDS's builtin transports are off, the only transport
+  is UDPv4 restricted to 127.0.0.1 (see the participant for why not shared memory too), discovery
+  goes to initial peers on loopback and never to multicast. The domain id is not here: each process takes it from its command line
   (-domain) so that every test runs on its own domain.
 
   QoS per topic follows the topic table of DESIGN.md; writers and readers state both sides (Fast DDS
@@ -22,17 +22,18 @@
              runs up to a dozen processes, so allow 32. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>ilm_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="ilm_participant" is_default_profile="true">
       <rtps>
+        <!-- UDP on 127.0.0.1 only. With the shared-memory transport beside it, Fast DDS 2.9 sends
+             every user sample on both transports to a reader on this host (measured: the UDP
+             packet count and the SHM dump both carry each sample), which made the pipeline's
+             end-to-end latency 25-30 % worse here (tools/bench_pipeline.sh: p50 1.66-1.76 ms with
+             both, 1.26-1.35 ms with UDP alone, other work on the machine). An SHM-only profile is
+             as fast but no other DDS vendor could then read the topics. -->
         <userTransports>
           <transport_id>ilm_udp_loopback</transport_id>
-          <transport_id>ilm_shm</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
@@ -81,16 +82,33 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
 
-    <!-- pose_estimate: reliable, keep last 1 -->
+    <!-- pose_estimate: reliable, keep last 1, EXCLUSIVE ownership with a 200 ms deadline on both
+         sides (hot swap between solvers, issue 4). Every solver publishes one estimate per frame
+         (20 Hz); readers take only the strongest writer's samples, and when that writer misses its
+         deadline (killed, stalled) the reader drops its ownership and takes the next writer's:
+         DESIGN.md measured 0.2 s this way, against 20 s with liveliness alone. The strength is
+         each solver's own (option strength, changed at run time by a CONTROL_SWAP_SOLVER command);
+         0 here is the strength of any other writer of this profile (tests). Ownership kind must be
+         the same on writer and reader or they do not match: every pose_estimate endpoint takes
+         this profile. -->
     <data_writer profile_name="pose_estimate">
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>0</value></ownershipStrength>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
            default 3 s heartbeat (NETWORK.md) -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="pose_estimate">
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
 

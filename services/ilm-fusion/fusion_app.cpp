@@ -33,12 +33,12 @@ DelayedFusionConfig fusion_config(const FusionAppConfig& config) {
 
 }  // namespace
 
-FusionApp::FusionApp(dds::Participant& participant, const EkfConfig& ekf_config,
+FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& localizer,
                      const FusionAppConfig& config, const std::optional<FusionCheckpoint>& checkpoint,
                      double checkpoint_age)
     : config_(config),
       participant_(participant),
-      fusion_(ekf_config, fusion_config(config)),
+      fusion_(make_pose_fusion(localizer, fusion_config(config))),
       health_(participant, "health"),
       estimates_(participant, "pose_estimate",
                  [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); }),
@@ -91,7 +91,7 @@ void FusionApp::resume_from(const FusionCheckpoint& checkpoint, double age) {
   // much that the next correction pulls the position the wrong way; restored now, the grown
   // covariance stays diagonal and the next estimate simply wins.
   const double now = checkpoint.stamp + grown;
-  if (fusion_.restore(std::max(now, fusion_.time()), checkpoint.pose, covariance) != FusionOutcome::Reset)
+  if (fusion_->restore(std::max(now, fusion_->time()), checkpoint.pose, covariance) != FusionOutcome::Reset)
     return;  // a broken state: refused by the core
   last_solver_ = checkpoint.last_solver;
   last_frame_id_ = checkpoint.last_frame_id;
@@ -101,13 +101,13 @@ void FusionApp::resume_from(const FusionCheckpoint& checkpoint, double age) {
 
 std::optional<FusionCheckpoint> FusionApp::checkpoint() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!fusion_.initialized()) return std::nullopt;
+  if (!fusion_->initialized()) return std::nullopt;
   FusionCheckpoint c;
   c.robot_id = config_.robot_id;
-  c.stamp = fusion_.time();
+  c.stamp = fusion_->time();
   c.written_at = dds::now_seconds();
-  c.pose = fusion_.pose();
-  c.covariance = fusion_.covariance();
+  c.pose = fusion_->pose();
+  c.covariance = fusion_->covariance();
   c.last_solver = last_solver_;
   c.last_frame_id = last_frame_id_;
   return c;
@@ -122,7 +122,7 @@ void FusionApp::on_previous(const msg::FusedState& previous) {
   std::lock_guard<std::mutex> lock(mutex_);
   // Placed at its stamp: the odometry fused since this process started is replayed from it. A
   // broken state (NaN, covariance not positive definite) is refused by the core.
-  if (!resuming_ || fusion_.restore(t, pose, covariance) != FusionOutcome::Reset) return;
+  if (!resuming_ || fusion_->restore(t, pose, covariance) != FusionOutcome::Reset) return;
   last_solver_ = previous.last_solver();
   last_estimate_stamp_ = previous.last_estimate_stamp();
   last_frame_id_ = previous.last_frame_id();
@@ -133,10 +133,10 @@ void FusionApp::on_previous(const msg::FusedState& previous) {
 msg::FusedState FusionApp::fused_state() const {
   msg::FusedState s;
   s.robot_id(config_.robot_id);
-  s.stamp(dds::to_stamp(fusion_.time()));
-  s.localized(fusion_.initialized());
-  s.pose(dds::to_msg(fusion_.pose()));
-  s.covariance(to_msg(fusion_.covariance()));
+  s.stamp(dds::to_stamp(fusion_->time()));
+  s.localized(fusion_->initialized());
+  s.pose(dds::to_msg(fusion_->pose()));
+  s.covariance(to_msg(fusion_->covariance()));
   s.last_solver(last_solver_);
   s.last_estimate_stamp(last_estimate_stamp_);
   s.last_frame_id(last_frame_id_);
@@ -150,7 +150,7 @@ void FusionApp::on_odometry(const msg::Odometry& sample) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // NaN, implausible velocities, a stamp before the previous sample: dropped, not integrated.
-    if (fusion_.add_odometry(dds::to_seconds(sample.stamp()), dds::from_msg(sample)) !=
+    if (fusion_->add_odometry(dds::to_seconds(sample.stamp()), dds::from_msg(sample)) !=
         FusionOutcome::Predicted) {
       ++dropped_;
       return;
@@ -184,10 +184,12 @@ void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
 }
 
 bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
-  switch (fusion_.add_estimate(t, dds::from_msg(sample.pose()), from_msg(sample.covariance()))) {
+  switch (fusion_->add_estimate(t, dds::from_msg(sample.pose()), from_msg(sample.covariance()))) {
     case FusionOutcome::Applied:
     case FusionOutcome::Reset:
       ++applied_;
+      // The solvers' hot swap (issue 4) shows here: which solver the fused state follows.
+      if (!last_solver_.empty() && last_solver_ != sample.solver().to_string()) ++solver_changes_;
       last_solver_ = sample.solver();
       last_estimate_stamp_ = sample.stamp();
       last_frame_id_ = sample.frame_id();
@@ -206,12 +208,14 @@ bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
 }
 
 void FusionApp::publish_health(msg::HealthState state, const std::string& detail) {
-  std::string resumed;
+  std::string resumed, solver;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (resumed_) resumed = ", resumed from " + resumed_from_;
+    solver = ", solver " + (last_solver_.empty() ? std::string("none") : last_solver_) + " (" +
+             std::to_string(solver_changes_) + " changes)";
   }
-  const std::string text = detail + resumed + ": applied " + std::to_string(applied_) + ", gated " +
+  const std::string text = detail + resumed + solver + ": applied " + std::to_string(applied_) + ", gated " +
                            std::to_string(gated_) + ", not ok " + std::to_string(ignored_) + ", too old " +
                            std::to_string(too_old_);
   health_.write(dds::make_health(config_.process_name, config_.robot_id, state, text,

@@ -1,15 +1,18 @@
 #pragma once
-// ilm-fusion's DDS side: `odometry` and `pose_estimate` in, through the core's DelayedFusion (EKF
-// on the paper's motion model, "Filtering", with replay of late estimates), `fused_state` out on
+// ilm-fusion's DDS side: `odometry` and `pose_estimate` in, through the core's PoseFusion that the
+// config's `fusion.filter` selects (DelayedFusion: the EKF on the paper's motion model, "Filtering";
+// ParticleFusion: the particle filter; both replay late estimates), `fused_state` out on
 // every odometry sample and after every fused estimate, `health` on request. Everything that arrives is
 // checked by the core; malformed, stale and out-of-buffer samples are dropped and counted, never fused.
 
 #include <atomic>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 
-#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/config/localizer_config.hpp"
+#include "ilm/core/pose_fusion.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "state_file.hpp"
@@ -35,7 +38,8 @@ class FusionApp {
   /// `checkpoint`, the file a killed instance left (`checkpoint_age` seconds old), is the starting
   /// state, its covariance grown for the time nobody fused; a newer state of a still-running
   /// previous instance, if one arrives in the resume window, replaces it.
-  FusionApp(dds::Participant& participant, const EkfConfig& ekf_config, const FusionAppConfig& config,
+  /// The filter is `localizer.fusion.filter` with its settings (ekf: or fusion.particle:).
+  FusionApp(dds::Participant& participant, const LocalizerConfig& localizer, const FusionAppConfig& config,
             const std::optional<FusionCheckpoint>& checkpoint = std::nullopt, double checkpoint_age = 0.0);
   /// True while the resume window should stay open: a fused_state writer (a previous instance) is
   /// matched, but its state has not arrived yet, or this process's odometry has not.
@@ -64,8 +68,9 @@ class FusionApp {
   FusionAppConfig config_;
   dds::Participant& participant_;
   mutable std::mutex mutex_;  // guards fusion_ and the last-estimate fields (two listener threads)
-  DelayedFusion fusion_;
-  std::string last_solver_;
+  std::unique_ptr<PoseFusion> fusion_;
+  std::string last_solver_;                ///< solver of the last applied estimate (pose_estimate.solver)
+  unsigned long long solver_changes_ = 0;  ///< times the applied estimates changed solver
   msg::TimeStamp last_estimate_stamp_;
   unsigned long long last_frame_id_ = 0;
   bool resuming_ = true;

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
   cli.add_option("--robot-id", app_config.robot_id, "robot whose samples to fuse")->envname("ILM_ROBOT_ID");
   cli.add_option("--config", config_path,
-                 "localizer YAML (config/localizer/ilm.yaml, `ekf:`); default built-in");
+                 "localizer YAML (config/localizer/ilm.yaml: `fusion.filter`, `ekf:`); default built-in");
   cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
       ->envname("ILM_DDS_PROFILES");
   cli.add_option("--buffer-seconds", app_config.buffer_seconds,
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     if (state_file == "default") state_file = default_checkpoint_path(app_config.robot_id, domain);
     const std::optional<FusionCheckpoint> checkpoint = load_recent_checkpoint(state_file, state_max_age);
     ilm::dds::Participant participant(domain, profiles, app_config.process_name);
-    FusionApp app(participant, config.ekf, app_config, checkpoint,
+    FusionApp app(participant, config, app_config, checkpoint,
                   checkpoint ? ilm::dds::now_seconds() - checkpoint->written_at : 0.0);
     // A previous instance's last fused_state, if its writer still holds one, arrives within about
     // 0.5 s (each newer one replaces it); longer, up to 2 s, only while such a writer is matched
@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
         break;
     }
     app.close_resume_window();
-    spdlog::info("fusing odometry and pose estimates of '{}' on domain {}{}", app_config.robot_id, domain,
+    spdlog::info("fusing odometry and pose estimates of '{}' on domain {} with the {} filter{}",
+                 app_config.robot_id, domain, to_string(config.fusion.filter),
                  app.resumed() ? ", resumed from the previous fused state" : "");
     const auto start = std::chrono::steady_clock::now();
     app.publish_health(msg::HEALTH_OK, "running");

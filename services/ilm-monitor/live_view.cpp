@@ -56,6 +56,13 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
     topics += " " + topic + format(" %.0f", r);
   }
   out.push_back(topics);
+  // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only).
+  if (!counters.source_changes.empty()) {
+    const double silent = now - counters.last_estimate_arrival;
+    out.push_back("  solver: " + counters.source_changes.back().second +
+                  (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
+                  format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
+  }
   last_time_ = now;
   last_counts_ = counters.counts;
   last_processes_ = counters.processes;

@@ -1,5 +1,6 @@
 #include "monitor_app.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ilm/dds/convert.hpp"
@@ -89,6 +90,11 @@ void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("pose_estimate");
+  if (state_.last_estimate_arrival > 0.0)
+    state_.max_estimate_gap_s = std::max(state_.max_estimate_gap_s, arrival - state_.last_estimate_arrival);
+  state_.last_estimate_arrival = arrival;
+  if (state_.source_changes.empty() || state_.source_changes.back().second != s.solver().to_string())
+    state_.source_changes.emplace_back(arrival, s.solver().to_string());
   state_.stats.add_solve_time(s.solve_time_us());
   state_.stats.add_estimate_arrival(dds::to_seconds(s.stamp()), arrival);
 }
@@ -151,6 +157,8 @@ MonitorSnapshot MonitorApp::counters() const {
   MonitorSnapshot copy;
   copy.counts = state_.counts;
   copy.processes = state_.processes;
+  copy.source_changes = state_.source_changes;
+  copy.last_estimate_arrival = state_.last_estimate_arrival;
   return copy;
 }
 

@@ -41,6 +41,14 @@ struct MonitorSnapshot {
   std::vector<std::pair<double, Odometry>> odometry;  ///< (stamp [s], velocities) in arrival order
   unsigned long long malformed = 0;                   ///< samples skipped as non-finite or unknown
   unsigned long long recorded_frames = 0, recorded_odometry = 0;
+  /// The solver of each run of pose_estimate samples (the first one included): (arrival [s]
+  /// system clock, solver). pose_estimate is EXCLUSIVE, so the monitor, like fusion, sees only the
+  /// primary solver's samples, and a change is a hot swap (a failover or a command).
+  std::vector<std::pair<double, std::string>> source_changes;
+  /// [s] the longest time between two pose_estimate arrivals at the monitor: what fusion, which
+  /// reads the same topic with the same QoS, went without an estimate (a failover's gap).
+  double max_estimate_gap_s = 0.0;
+  double last_estimate_arrival = 0.0;  ///< [s] system clock; 0 before the first
 };
 
 /// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.

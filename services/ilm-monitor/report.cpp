@@ -59,6 +59,12 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   report["lost_reliable_samples"] = lost_total;
   report["lost_reliable_samples_by_topic"] = snapshot.lost;
   report["fused_max_gap_ms"] = snapshot.stats.max_fused_gap_s() * 1e3;
+  // Hot swap between solvers (issue 4), from the pose_estimate arrivals at the monitor.
+  json changes = json::array();
+  for (const auto& [time, solver] : snapshot.source_changes)
+    changes.push_back({{"time", time}, {"solver", solver}});
+  report["pose_source_changes"] = changes;
+  report["failover_gap_ms"] = snapshot.max_estimate_gap_s * 1e3;
   report["malformed_samples"] = snapshot.malformed;
   report["recorded"] = {{"frames", snapshot.recorded_frames}, {"odometry", snapshot.recorded_odometry}};
   json processes = json::object();

@@ -2,7 +2,7 @@
 // `pose_estimate` and `health` (README, "Processes and topics").
 //
 //   ilm-solver [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
-//              [--solver-name NAME] [--process-name NAME] [--duration S]
+//              [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
       ->envname("ILM_DDS_PROFILES");
   cli.add_option("--solver-name", app_config.solver_name, "name in pose_estimate.solver");
   cli.add_option("--process-name", app_config.process_name, "name in health.process");
+  cli.add_option("--strength", app_config.strength,
+                 "pose_estimate ownership rank: the live solver with the highest is primary (ilm-amcl: 10)")
+      ->check(CLI::Range(0, 999));
   cli.add_option("--duration", duration, "stop after S seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(cli, argc, argv);
@@ -43,7 +46,8 @@ int main(int argc, char** argv) {
         config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
     ilm::dds::Participant participant(domain, profiles, app_config.process_name);
     SolverApp app(participant, map, config.solver, config.tracker, app_config);
-    spdlog::info("solving landmarks of '{}' on domain {}", app_config.robot_id, domain);
+    spdlog::info("solving landmarks of '{}' on domain {}, ownership strength {}", app_config.robot_id, domain,
+                 app.strength());
     const auto start = std::chrono::steady_clock::now();
     app.publish_health(msg::HEALTH_OK, "running");
     while (!shutdown.wait_for(std::chrono::milliseconds(1000))) {

@@ -1,5 +1,6 @@
 #include "ilm/dds/convert.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -109,6 +110,45 @@ msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robo
   e.mean_error(result.mean_error);
   e.inliers(static_cast<uint32_t>(result.inliers));
   e.iterations(static_cast<uint32_t>(result.iterations));
+  e.solve_time_us(solve_time_us);
+  return e;
+}
+
+msg::PoseEstimate to_estimate(const AmclEstimate& estimate, int observations, const std::string& robot_id,
+                              const msg::TimeStamp& stamp, unsigned long long frame_id,
+                              const std::string& solver, double solve_time_us, double min_sigma,
+                              double min_heading_sigma) {
+  msg::PoseEstimate e;
+  e.robot_id(robot_id);
+  e.stamp(stamp);
+  e.frame_id(frame_id);
+  e.solver(solver);
+  switch (estimate.status) {
+    case AmclStatus::Ok:
+      e.status(observations > 0 ? msg::POSE_OK : msg::POSE_TOO_FEW_LANDMARKS);
+      break;
+    case AmclStatus::Ambiguous:
+      e.status(msg::POSE_AMBIGUOUS);
+      break;
+    case AmclStatus::Uncertain:
+      e.status(msg::POSE_NOT_LOCALIZED);
+      break;
+    case AmclStatus::InvalidInput:
+      e.status(msg::POSE_INVALID_INPUT);
+      break;
+  }
+  if (observations == 0 && estimate.status != AmclStatus::InvalidInput) e.status(msg::POSE_TOO_FEW_LANDMARKS);
+  e.pose(to_msg(estimate.pose));
+  Eigen::Matrix3d c = estimate.covariance;
+  // Adding to the diagonal keeps the matrix positive definite.
+  const double floors[3] = {min_sigma * min_sigma, min_sigma * min_sigma,
+                            min_heading_sigma * min_heading_sigma};
+  for (int k = 0; k < 3; ++k) c(k, k) += std::max(0.0, floors[k] - c(k, k));
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) e.covariance()[static_cast<std::size_t>(3 * r + col)] = c(r, col);
+  e.mean_error(0.0);  // no matching error: a particle filter weighs, it does not fit
+  e.inliers(static_cast<uint32_t>(estimate.observations_used));
+  e.iterations(1);
   e.solve_time_us(solve_time_us);
   return e;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ilm/core/amcl.hpp"
 #include "ilm/core/landmark.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/solve_result.hpp"
@@ -34,6 +35,17 @@ bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out);
 msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robot_id,
                               const msg::TimeStamp& stamp, unsigned long long frame_id,
                               const std::string& solver, double solve_time_us);
+
+/// A `pose_estimate` sample for an aMCL update of the frame `frame_id` (`observations` landmarks):
+/// the same topic and meaning as ILM's, so that no reader can tell the solvers apart. Statuses:
+/// Ok -> POSE_OK, Ambiguous -> POSE_AMBIGUOUS, Uncertain -> POSE_NOT_LOCALIZED, InvalidInput ->
+/// POSE_INVALID_INPUT, and a frame without landmarks POSE_TOO_FEW_LANDMARKS (the cloud only moved:
+/// nothing new to fuse). The covariance is the cluster's, floored at `min_sigma` [m] and
+/// `min_heading_sigma` [rad] per axis so that a collapsed cloud does not claim millimetres.
+msg::PoseEstimate to_estimate(const AmclEstimate& estimate, int observations, const std::string& robot_id,
+                              const msg::TimeStamp& stamp, unsigned long long frame_id,
+                              const std::string& solver, double solve_time_us, double min_sigma,
+                              double min_heading_sigma);
 
 Odometry from_msg(const msg::Odometry& sample);
 

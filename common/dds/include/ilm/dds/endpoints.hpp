@@ -5,6 +5,7 @@
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -25,6 +26,19 @@ class Writer {
                                                          profile.empty() ? topic : profile);
     if (!writer_)
       throw std::runtime_error("cannot create a DataWriter for '" + topic + "' (profile missing?)");
+  }
+  /// With the profile's QoS changed by `adjust` before the writer exists, so that readers discover
+  /// it with its final QoS (a solver's ownership strength: see ownership.hpp).
+  Writer(Participant& participant, const std::string& topic,
+         const std::function<void(fdds::DataWriterQos&)>& adjust)
+      : publisher_(participant.publisher()) {
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(topic, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("no DataWriter profile '" + topic + "'");
+    adjust(qos);
+    writer_ = publisher_->create_datawriter(participant.topic<PubSubType>(topic), qos);
+    if (!writer_) throw std::runtime_error("cannot create a DataWriter for '" + topic + "'");
   }
   ~Writer() { publisher_->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;

@@ -1,0 +1,60 @@
+#pragma once
+// A backup solver's view of pose_estimate, for a faster failover (issue 4: readers switch to the
+// backup within 250 ms). When the primary dies, every EXCLUSIVE reader drops its ownership 200 ms
+// (the deadline) after the primary's last sample, and then takes the next sample of any writer.
+// Both solvers answer the same 20 Hz frames, so the backup's samples arrive in step with the
+// primary's: the backup's sample of the frame at which the deadline expires arrives just before
+// or just after it, and if before, is rejected, and the readers wait one more frame (up to 250 ms
+// after the kill, measured 245 ms under load). This reader, with the same profile as fusion's,
+// misses the same deadline at the same moment; the backup then publishes again its newest
+// estimate, which no reader has taken (they rejected it), so the readers switch at once.
+//
+// The callback runs on the watch's own thread: written from Fast DDS's event thread (where the
+// deadline is reported), a reliable sample deadlocked the process here.
+
+#include <condition_variable>
+#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "ilm/dds/participant.hpp"
+
+namespace ilm::dds {
+
+class PrimaryWatch : public fdds::DataReaderListener {
+ public:
+  /// `on_lost` runs on the watch's thread when the deadline of `robot_id`'s estimates is missed
+  /// after samples of a solver other than `self` (this process's own stall is not a failover).
+  PrimaryWatch(Participant& participant, std::string robot_id, std::string self,
+               std::function<void()> on_lost);
+  ~PrimaryWatch() override;
+  PrimaryWatch(const PrimaryWatch&) = delete;
+  PrimaryWatch& operator=(const PrimaryWatch&) = delete;
+
+  /// The solver whose estimates the readers took last ("" before any).
+  std::string primary() const;
+
+  void on_data_available(fdds::DataReader* reader) override;
+  void on_requested_deadline_missed(fdds::DataReader* reader,
+                                    const fdds::RequestedDeadlineMissedStatus& status) override;
+
+ private:
+  void run();
+  void stop();
+
+  fdds::Subscriber* subscriber_;
+  std::string robot_id_, self_;
+  std::function<void()> on_lost_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::string primary_;
+  bool lost_ = false, stop_ = false;
+  std::thread thread_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace ilm::dds

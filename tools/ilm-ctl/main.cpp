@@ -1,0 +1,82 @@
+// ilm-ctl: sends one operator command on `control` (issue 4) and exits once the solvers have it.
+//
+//   ilm-ctl [--domain N] [--robot-id ID] [--dds-profiles FILE] [--readers N] [--timeout S] COMMAND
+//     primary SOLVER       make SOLVER ("ilm", "amcl": pose_estimate.solver) the primary solver
+//     relocalize           the solvers forget the pose and localize globally
+//     set-pose X Y THETA   the robot is at (X, Y) [m] facing THETA [rad] (world frame)
+//
+// `control` is reliable and transient local: the command is written once at least --readers
+// readers (each solver has one) are matched, and the tool waits until they acknowledged it. Since
+// the sample dies with this process's writer, a solver started later does not see it (a restarted
+// ILM solver is primary again: the operator's choice does not outlive the tool).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <thread>
+
+#include "ilm/dds/control.hpp"
+#include "ilm/dds/convert.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/participant.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+
+int main(int argc, char** argv) {
+  using namespace ilm;
+  CLI::App cli{"Operator commands on the `control` topic: primary solver, relocalize, set pose."};
+  int domain = 0, readers = 1;
+  double timeout = 5.0;
+  std::string robot_id = "robot1", profiles = ilm::dds::default_profiles_path(), solver;
+  double x = 0.0, y = 0.0, theta = 0.0;
+  cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
+  cli.add_option("--robot-id", robot_id, "robot the command is for")->envname("ILM_ROBOT_ID");
+  cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
+      ->envname("ILM_DDS_PROFILES");
+  cli.add_option("--readers", readers, "wait for this many control readers (one per solver)")
+      ->check(CLI::Range(1, 64));
+  cli.add_option("--timeout", timeout, "[s] give up when the readers are not there by then")
+      ->check(CLI::PositiveNumber);
+  cli.require_subcommand(1);
+  CLI::App* primary = cli.add_subcommand("primary", "make SOLVER the primary solver");
+  primary->add_option("solver", solver, "pose_estimate.solver of the new primary (ilm, amcl)")->required();
+  CLI::App* relocalize = cli.add_subcommand("relocalize", "localize globally again");
+  CLI::App* set_pose = cli.add_subcommand("set-pose", "the robot is at X Y THETA (world frame, m, rad)");
+  set_pose->add_option("x", x, "[m]")->required();
+  set_pose->add_option("y", y, "[m]")->required();
+  set_pose->add_option("theta", theta, "[rad]")->required();
+  CLI11_PARSE(cli, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("ilm-ctl"));
+
+  try {
+    msg::Control command;
+    if (primary->parsed())
+      command = ilm::dds::make_control(robot_id, msg::CONTROL_SWAP_SOLVER, {}, solver);
+    else if (relocalize->parsed())
+      command = ilm::dds::make_control(robot_id, msg::CONTROL_RELOCALIZE);
+    else
+      command = ilm::dds::make_control(robot_id, msg::CONTROL_SET_POSE, Pose2{x, y, theta});
+    ilm::dds::Participant participant(domain, profiles, "ilm-ctl");
+    ilm::dds::Writer<msg::Control, msg::ControlPubSubType> writer(participant, "control");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    while (writer.matched() < readers && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (writer.matched() < readers) {
+      spdlog::error("{} of {} control readers on domain {} after {} s: command not sent", writer.matched(),
+                    readers, domain, timeout);
+      return 1;
+    }
+    command.stamp(ilm::dds::to_stamp(ilm::dds::now_seconds()));  // when it is sent, not when the tool started
+    if (!writer.write(command)) throw std::runtime_error("cannot write the control sample");
+    const eprosima::fastrtps::Duration_t wait(static_cast<int32_t>(timeout), 0);
+    if (writer.get()->wait_for_acknowledgments(wait) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      spdlog::error("the command was not acknowledged by every control reader within {} s", timeout);
+      return 1;
+    }
+    spdlog::info("sent to {} control readers on domain {}", writer.matched(), domain);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
