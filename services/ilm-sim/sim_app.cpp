@@ -36,26 +36,18 @@ sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
   return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
-/// Waits until `deadline` or a shutdown signal (true). Polls the signal when already late. The
-/// last half millisecond is spun, not slept: a sleeping thread wakes 0.1-0.3 ms late on this kind of
-/// machine, and a sample stamped with its tick but sent that late would charge the simulator's own
-/// wake-up to the latency the monitor measures. Spinning costs at most 0.5 ms per tick.
+/// Waits until `deadline` or a shutdown signal (true). Polls the signal when already late.
 bool wait_until(dds::ShutdownSignal& shutdown, std::chrono::steady_clock::time_point deadline) {
   using namespace std::chrono;
-  constexpr auto kSpin = microseconds(500);
   for (;;) {
     const auto remaining = deadline - steady_clock::now();
     if (remaining <= steady_clock::duration::zero()) return shutdown.wait_for(milliseconds(0));
-    if (remaining <= kSpin) {
-      while (steady_clock::now() < deadline) std::this_thread::yield();
+    const auto whole_ms = duration_cast<milliseconds>(remaining);
+    if (whole_ms.count() == 0) {
+      std::this_thread::sleep_until(deadline);
       return shutdown.wait_for(milliseconds(0));
     }
-    const auto sleep = duration_cast<milliseconds>(remaining - kSpin);
-    if (sleep.count() == 0) {
-      std::this_thread::sleep_until(deadline - kSpin);
-      continue;
-    }
-    if (shutdown.wait_for(sleep)) return true;
+    if (shutdown.wait_for(whole_ms)) return true;
   }
 }
 
