@@ -111,17 +111,13 @@ void SolverApp::on_control(const msg::Control& sample) {
 
 void SolverApp::publish(const msg::PoseEstimate& estimate) {
   if (estimates_.write(estimate)) ++published_;
-  last_estimate_ = estimate;
-  last_sent_at_ = std::chrono::steady_clock::now();
-  resent_ = false;
+  last_estimate_.sent(estimate);
 }
 
 void SolverApp::on_primary_lost() {
   std::lock_guard<std::mutex> lock(mutex_);
-  const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sent_at_).count();
-  if (!last_estimate_ || resent_ || age > kMaxResendAge) return;  // once, and only a current one
-  resent_ = true;
-  if (estimates_.write(*last_estimate_)) ++published_;
+  if (const msg::PoseEstimate* estimate = last_estimate_.take_for_resend())
+    if (estimates_.write(*estimate)) ++published_;
 }
 
 int SolverApp::strength() const {

@@ -71,11 +71,7 @@ class SolverApp {
   FrameTimeline timeline_;
   dds::SolverOwnership ownership_;
   std::vector<Observation> observations_;
-  std::optional<msg::PoseEstimate> last_estimate_;      ///< the newest one sent
-  std::chrono::steady_clock::time_point last_sent_at_;  ///< when
-  bool resent_ = false;                                 ///< last_estimate_ was sent again
-  /// [s] only an estimate this fresh (of the last frame or two) is sent again.
-  static constexpr double kMaxResendAge = 0.1;
+  dds::LastEstimate last_estimate_;  ///< the newest one sent, for on_primary_lost()
   std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
   dds::Writer<msg::Health, msg::HealthPubSubType> health_;

@@ -12,18 +12,47 @@
 // The callback runs on the watch's own thread: written from Fast DDS's event thread (where the
 // deadline is reported), a reliable sample deadlocked the process here.
 
+#include <chrono>
 #include <condition_variable>
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "ilm/dds/participant.hpp"
+#include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
+
+/// A solver's newest published estimate, kept for the one re-send when the primary is lost.
+class LastEstimate {
+ public:
+  /// [s] only an estimate this fresh (of the last frame or two) is sent again: the readers would
+  /// otherwise take a stale pose.
+  static constexpr double kMaxResendAge = 0.1;
+
+  void sent(const msg::PoseEstimate& estimate) {
+    last_ = estimate;
+    sent_at_ = std::chrono::steady_clock::now();
+    resent_ = false;
+  }
+  /// The estimate to send again now, once and only while current; nullptr otherwise.
+  const msg::PoseEstimate* take_for_resend() {
+    const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent_at_).count();
+    if (!last_ || resent_ || age > kMaxResendAge) return nullptr;
+    resent_ = true;
+    return &*last_;
+  }
+
+ private:
+  std::optional<msg::PoseEstimate> last_;
+  std::chrono::steady_clock::time_point sent_at_;
+  bool resent_ = false;
+};
 
 class PrimaryWatch : public fdds::DataReaderListener {
  public:
