@@ -45,7 +45,7 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       odometry_(participant, "odometry",
                 [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }) {
   // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
-  // predicted from it, and the first sample's velocity bridges the time nobody fused.
+  // predicted from it (resume_from says why it is placed now, not at its stamp).
   if (checkpoint && checkpoint->robot_id == config_.robot_id) {
     std::lock_guard<std::mutex> lock(mutex_);
     resume_from(*checkpoint, checkpoint_age);
