@@ -34,18 +34,9 @@ AmclApp::AmclApp(dds::Participant& participant, const FieldMap& map, const AmclC
 
 void AmclApp::on_fused_state(const msg::FusedState& sample) {
   if (sample.robot_id() != config_.robot_id) return;  // a teammate's state
-  const Pose2 pose = dds::from_msg(sample.pose());
-  const double t = dds::to_seconds(sample.stamp());
-  const auto& c = sample.covariance();  // row-major 3x3
-  const bool sharp = c[0] + c[4] <= 2.0 * kMaxPriorPositionSigma * kMaxPriorPositionSigma &&
-                     c[8] <= kMaxPriorHeadingSigma * kMaxPriorHeadingSigma;
+  const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (sample.localized() && sharp && pose.is_finite() && std::isfinite(t)) {
-    prior_ = pose;
-    prior_time_ = t;
-  } else {
-    prior_.reset();
-  }
+  prior_ = prior;
 }
 
 void AmclApp::on_odometry(const msg::Odometry& sample) {
@@ -71,10 +62,9 @@ void AmclApp::integrate_odometry_until(double t) {
 }
 
 void AmclApp::maybe_start_from_prior(double t) {
-  if (not_ok_in_a_row_ < kRestartAfterFrames || !prior_ || t - prior_time_ > kMaxPriorAge ||
-      t < ignore_prior_until_)
+  if (not_ok_in_a_row_ < kRestartAfterFrames || !prior_ || !prior_->current_at(t) || t < ignore_prior_until_)
     return;
-  amcl_.initialize_around(*prior_);
+  amcl_.initialize_around(prior_->pose);
   not_ok_in_a_row_ = 0;
 }
 

@@ -21,6 +21,7 @@
 #include "ilm/core/amcl.hpp"
 #include "ilm/core/frame_timeline.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/fused_prior.hpp"
 #include "ilm/dds/ownership.hpp"
 #include "ilm/dds/primary_watch.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -67,10 +68,7 @@ class AmclApp {
   /// backup started mid-run (or restarted) thus starts where fusion knows the robot is, instead of
   /// converging from the rules' start distribution on the touch lines.
   static constexpr int kRestartAfterFrames = 10;
-  /// The fused state's use as a start follows ilm-solver's rules for its guess: only a current
-  /// one ([s] against the frame's stamp) and a sharp one ([m], [rad] sigma).
-  static constexpr double kMaxPriorAge = 0.3;
-  static constexpr double kMaxPriorPositionSigma = 0.5, kMaxPriorHeadingSigma = 0.5;
+  /// The fused state's use as a start follows ilm-solver's rules for its guess (fused_prior.hpp).
   /// [s] after a CONTROL_RELOCALIZE or CONTROL_SET_POSE the fused state starts nothing for this long.
   static constexpr double kIgnorePriorAfterCommand = 2.0;
   /// Floors of the estimate's covariance ([m], [rad] sigma): the cloud's spread after resampling
@@ -84,8 +82,7 @@ class AmclApp {
   Amcl amcl_;
   std::deque<std::pair<double, Odometry>> odometry_;  ///< (stamp [s], velocities), not integrated yet
   double last_odometry_time_ = -1.0;                  ///< [s]
-  std::optional<Pose2> prior_;                        ///< the latest localized, sharp fused state
-  double prior_time_ = 0.0;                           ///< [s] its stamp
+  std::optional<dds::FusedPrior> prior_;              ///< the latest usable fused state
   double ignore_prior_until_ = 0.0;                   ///< [s] frame stamps
   double last_frame_stamp_ = 0.0;                     ///< [s]
   int not_ok_in_a_row_ = kRestartAfterFrames;         ///< frames without an ok estimate

@@ -35,22 +35,10 @@ SolverApp::SolverApp(dds::Participant& participant, const FieldMap& map, const I
 
 void SolverApp::on_fused_state(const msg::FusedState& sample) {
   if (sample.robot_id() != config_.robot_id) return;  // a teammate's state
-  const Pose2 pose = dds::from_msg(sample.pose());
-  const double t = dds::to_seconds(sample.stamp());
+  // Only a localized, sharp state is a guess (fused_prior.hpp says why).
+  const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample);
   std::lock_guard<std::mutex> lock(mutex_);
-  // A fused state is a guess for ILM only when it is sharp: ILM converges to the matching nearest
-  // its guess, and a vague state (a restarted fusion bridging its outage, a long odometry-only
-  // stretch) taken as certain would make the solver confirm it. The tracker's own pose, kept up to
-  // date by the frames themselves, is the better guess then.
-  const auto& c = sample.covariance();  // row-major 3x3
-  const bool sharp = c[0] + c[4] <= 2.0 * kMaxPriorPositionSigma * kMaxPriorPositionSigma &&
-                     c[8] <= kMaxPriorHeadingSigma * kMaxPriorHeadingSigma;
-  if (sample.localized() && sharp && pose.is_finite() && std::isfinite(t)) {
-    prior_ = pose;
-    prior_time_ = t;
-  } else {
-    prior_.reset();
-  }
+  prior_ = prior;
 }
 
 void SolverApp::on_landmarks(const msg::Landmarks& sample) {
@@ -67,8 +55,8 @@ void SolverApp::on_landmarks(const msg::Landmarks& sample) {
   const auto start = std::chrono::steady_clock::now();
   // A fused state is the guess only while it is current: when fusion stops (killed, restarting)
   // its last state falls behind the walking robot, and the tracker goes on from its own pose.
-  const bool prior_current = prior_ && t - prior_time_ <= kMaxPriorAge && t >= ignore_prior_until_;
-  const TrackUpdate& u = tracker_->update(t, observations_, prior_current ? &*prior_ : nullptr);
+  const bool prior_current = prior_ && prior_->current_at(t) && t >= ignore_prior_until_;
+  const TrackUpdate& u = tracker_->update(t, observations_, prior_current ? &prior_->pose : nullptr);
   const double solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   // Invalid frames are answered too (with their status) so that a reader can see why; only a

@@ -15,6 +15,7 @@
 #include "ilm/core/frame_timeline.hpp"
 #include "ilm/core/tracker.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/fused_prior.hpp"
 #include "ilm/dds/ownership.hpp"
 #include "ilm/dds/primary_watch.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -48,11 +49,6 @@ class SolverApp {
   void on_primary_lost();
   /// Sends `estimate` and keeps it for on_primary_lost(). With mutex_ held.
   void publish(const msg::PoseEstimate& estimate);
-  /// [s] a fused state older than this (against the frame's stamp) is not taken as the guess;
-  /// fusion publishes at 100 Hz, so only a stopped fusion falls this far behind.
-  static constexpr double kMaxPriorAge = 0.3;
-  /// [m], [rad] a fused state less certain than this is not taken as the guess either.
-  static constexpr double kMaxPriorPositionSigma = 0.5, kMaxPriorHeadingSigma = 0.5;
 
   /// [s] after a CONTROL_RELOCALIZE or CONTROL_SET_POSE the fused state is no guess for this
   /// long: it still holds the pose the operator does not trust.
@@ -62,12 +58,11 @@ class SolverApp {
   const FieldMap& map_;
   IlmConfig solver_config_;
   TrackerConfig tracker_config_;
-  mutable std::mutex mutex_;         // guards the tracker and the prior (listener threads)
-  std::optional<Tracker> tracker_;   ///< re-made by CONTROL_RELOCALIZE
-  std::optional<Pose2> prior_;       ///< the latest localized fused state of this robot
-  double prior_time_ = 0.0;          ///< [s] its stamp
-  double ignore_prior_until_ = 0.0;  ///< [s] frame stamps; see kIgnorePriorAfterRelocalize
-  double last_frame_stamp_ = 0.0;    ///< [s] stamp of the last frame taken (for a set pose)
+  mutable std::mutex mutex_;              // guards the tracker and the prior (listener threads)
+  std::optional<Tracker> tracker_;        ///< re-made by CONTROL_RELOCALIZE
+  std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot
+  double ignore_prior_until_ = 0.0;       ///< [s] frame stamps; see kIgnorePriorAfterRelocalize
+  double last_frame_stamp_ = 0.0;         ///< [s] stamp of the last frame taken (for a set pose)
   FrameTimeline timeline_;
   dds::SolverOwnership ownership_;
   std::vector<Observation> observations_;
