@@ -98,7 +98,11 @@
         <ownershipStrength><value>0</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- The writer keeps the last 10 (0.5 s at 20 Hz), so that a sample the reader has not yet
+           acknowledged can still be repaired when the next one is written; with depth 1 the writer
+           dropped it and readers counted it lost (seen once in a clean-clone test run). Readers keep
+           only the newest. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
            default 3 s heartbeat (NETWORK.md) -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
