@@ -8,7 +8,9 @@ set -euo pipefail
 #   config    -> yaml-cpp
 #   tools     -> nlohmann-json, CLI11, spdlog
 #   tests     -> GoogleTest/GoogleMock, Google Benchmark
-#   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures)
+#   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures),
+#                OpenSSL (DDS-Security file checks; openssl and python3-yaml for make-certs.sh)
+#   tests     -> iproute2 and iptables (the two-host tests' network namespaces and packet loss)
 PACKAGES=(
   cmake ninja-build g++
   libeigen3-dev
@@ -20,7 +22,9 @@ PACKAGES=(
   libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libopencv-dev
-  python3
+  libssl-dev openssl
+  python3 python3-yaml
+  iproute2 iptables
 )
 
 missing=()

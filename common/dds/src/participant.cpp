@@ -3,7 +3,10 @@
 #include <fastrtps/types/TypesBase.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
 #include <stdexcept>
+
+#include "ilm/dds/host_network.hpp"
 
 namespace ilm::dds {
 
@@ -13,14 +16,23 @@ std::string default_profiles_path() {
   return ILM_DEFAULT_DDS_PROFILES;
 }
 
+std::string topic_profiles_path(const std::string& profiles_path) {
+  const std::filesystem::path beside = std::filesystem::path(profiles_path).parent_path() / "topics.xml";
+  if (std::filesystem::exists(beside)) return beside.string();
+  return (std::filesystem::path(ILM_DEFAULT_DDS_PROFILES).parent_path() / "topics.xml").string();
+}
+
 Participant::Participant(int domain_id, const std::string& profiles_path, const std::string& name,
                          const std::string& participant_profile) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (factory->load_XML_profiles_file(profiles_path) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(profiles_path + ": cannot load the DDS XML profiles");
+  const std::string topics_path = topic_profiles_path(profiles_path);
+  for (const std::string& path : {topics_path, profiles_path})
+    if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(path + ": cannot load the DDS XML profiles");
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(profiles_path + ": no participant profile '" + participant_profile + "'");
+  apply_host_network(qos, host_network_from_environment(), profiles_path);
   qos.name(name);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (!participant_)

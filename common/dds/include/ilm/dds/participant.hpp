@@ -1,8 +1,10 @@
 #pragma once
 // One DomainParticipant per process (DESIGN.md: several participants in one process can deadlock
 // on delete), created from the XML profiles so that QoS and transports live in config/dds/, not in
-// code. The destructor deletes every contained entity and then the participant, without which a
-// Fast DDS process can hang at exit.
+// code: a participant file (loopback.xml by default; two_host.xml or two_host_discovery.xml for a
+// robot and a laptop, with the addresses from the environment: host_network.hpp) and the topic
+// QoS of topics.xml, which every deployment shares. The destructor deletes every contained entity and then
+// the participant, without which a Fast DDS process can hang at exit.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -21,11 +23,16 @@ namespace fdds = eprosima::fastdds::dds;
 /// The profile file of this checkout (config/dds/loopback.xml): loopback only, the default.
 std::string default_profiles_path();
 
+/// The topic QoS loaded with `profiles_path`: topics.xml beside it, or else this checkout's
+/// config/dds/topics.xml (a team's own participant file elsewhere keeps the product's topic QoS).
+std::string topic_profiles_path(const std::string& profiles_path);
+
 class Participant {
  public:
-  /// Loads `profiles_path` and creates a participant from its profile `participant_profile` on
-  /// `domain_id`. Throws std::runtime_error naming the file or the profile when that fails: a
-  /// process must never fall back to Fast DDS's defaults (multicast on every interface).
+  /// Loads `profiles_path` (and topic_profiles_path of it), binds the participant profile
+  /// `participant_profile` to the addresses of the environment (host_network.hpp) and creates
+  /// the participant on `domain_id`. Throws std::runtime_error naming the file or the profile when that
+  /// fails: a process must never fall back to Fast DDS's defaults (multicast on every interface).
   Participant(int domain_id, const std::string& profiles_path, const std::string& name,
               const std::string& participant_profile = "ilm_participant");
   ~Participant();

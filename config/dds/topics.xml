@@ -1,0 +1,127 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  QoS of every topic of the ILM service set, the same in every deployment: writers and readers
+  state both sides (Fast DDS defaults differ between them) and follow the topic table of
+  DESIGN.md. Profile names are the topic names. A participant loads this file beside its own
+  participant profile (loopback.xml, two_host.xml, two_host_discovery.xml: transports, discovery,
+  addresses), see common/dds/include/ilm/dds/participant.hpp.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <!-- detections: best effort, keep last 5 -->
+    <data_writer profile_name="detections">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="detections">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- odometry: best effort, keep last 10 -->
+    <data_writer profile_name="odometry">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="odometry">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- landmarks: best effort, keep last 1 (a solver wants the newest frame, never a backlog) -->
+    <data_writer profile_name="landmarks">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="landmarks">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- pose_estimate: reliable, keep last 1, EXCLUSIVE ownership with a 200 ms deadline on both
+         sides (hot swap between solvers, issue 4). Every solver publishes one estimate per frame
+         (20 Hz); readers take only the strongest writer's samples, and when that writer misses its
+         deadline (killed, stalled) the reader drops its ownership and takes the next writer's:
+         DESIGN.md measured 0.2 s this way, against 20 s with liveliness alone. The strength is
+         each solver's own (option strength, changed at run time by a CONTROL_SWAP_SOLVER command);
+         0 here is the strength of any other writer of this profile (tests). Ownership kind must be
+         the same on writer and reader or they do not match: every pose_estimate endpoint takes
+         this profile. -->
+    <data_writer profile_name="pose_estimate">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>0</value></ownershipStrength>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
+      <!-- The writer keeps the last 10 (0.5 s at 20 Hz), so that a sample the reader has not yet
+           acknowledged can still be repaired when the next one is written; with depth 1 the writer
+           dropped it and readers counted it lost (seen once in a clean-clone test run). Readers keep
+           only the newest. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat (NETWORK.md) -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="pose_estimate">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- fused_state: reliable, keep last 1, transient local (a late joiner gets the last state) -->
+    <data_writer profile_name="fused_state">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat (NETWORK.md) -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="fused_state">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- health: reliable, keep last 1 per process (keyed), transient local -->
+    <data_writer profile_name="health">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat (NETWORK.md) -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="health">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- sim/ground_truth: reliable, keep last 1 -->
+    <data_writer profile_name="sim/ground_truth">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat (NETWORK.md) -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="sim/ground_truth">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- control: reliable, transient local -->
+    <data_writer profile_name="control">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat (NETWORK.md) -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="control">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+  </profiles>
+</dds>
