@@ -36,6 +36,8 @@ std::string Launcher::resolve(const std::string& command) const {
 std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
   std::vector<std::string> argv{resolve(spec.command)};
   if (spec.dds) argv.insert(argv.end(), {"--domain", std::to_string(options_.domain)});
+  if (spec.dds && !deployment_.dds_profiles.empty())
+    argv.insert(argv.end(), {"--dds-profiles", deployment_.dds_profiles});
   if (spec.pass_out_dir) argv.insert(argv.end(), {"--out", options_.out_dir.string()});
   argv.insert(argv.end(), spec.args.begin(), spec.args.end());
   return argv;

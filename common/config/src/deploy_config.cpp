@@ -54,11 +54,16 @@ ProcessSpec read_process(const YamlMap& map) {
 
 DeployConfig load_deploy_config(const std::string& path) {
   const YamlMap root(config_detail::load_yaml_file(path), path, "");
-  root.reject_unknown_keys({"name", "domain", "duration", "processes"});
+  root.reject_unknown_keys({"name", "domain", "duration", "dds_profiles", "processes"});
   DeployConfig d;
   d.name = root.has("name") ? root.text("name") : std::filesystem::path(path).stem().string();
   read_integer(root, "domain", 0, 232, d.domain);
   read_number(root, "duration", 0.0, Bound::AtLeast, d.duration);
+  if (root.has("dds_profiles")) {
+    d.dds_profiles = root.text("dds_profiles");
+    if (d.dds_profiles.empty())
+      root.fail("dds_profiles", "is empty (leave the key out for the loopback default)");
+  }
   if (!root.has("processes") || !root.value("processes").IsSequence() || root.value("processes").size() == 0)
     root.fail("processes", "expected a non-empty list of processes");
   const YAML::Node list = root.value("processes");

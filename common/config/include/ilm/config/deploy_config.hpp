@@ -27,6 +27,9 @@ struct DeployConfig {
   std::string name;
   int domain = 0;
   double duration = 0.0;  ///< [s] stop everything after this; 0 = until Ctrl-C
+  /// Fast DDS participant file for every dds process (`--dds-profiles`); empty: the processes'
+  /// default (config/dds/loopback.xml, or ILM_DDS_PROFILES).
+  std::string dds_profiles;
   std::vector<ProcessSpec> processes;
 };
 

@@ -1,0 +1,39 @@
+# What runs on the robot when the primary solver runs offboard (issue 6; README, "Robot and
+# laptop"): perception, fusion, an onboard ILM solver as the backup, and, in simulation, ilm-sim in
+# place of the robot's camera and state estimator (on a real robot, delete the ilm-sim entry: the
+# vision and the walking engine publish detections and odometry). Run it on the robot with
+#   ILM_DDS_ADDRESS=<robot IP> ILM_DDS_PEERS=<laptop IP> build/release/tools/ilm-launch config/deploy/robot.yaml
+# and config/deploy/laptop.yaml on the laptop. pose_estimate has EXCLUSIVE ownership: fusion takes
+# the offboard solver's estimates (strength 20) while they arrive, falls back to the onboard
+# solver (strength 10) within 250 ms when they stop (link cut, laptop gone: the 200 ms deadline),
+# and returns to the offboard one when it is back. Keys as in config/deploy/sim.yaml, plus
+#   dds_profiles  the participant file every process gets (--dds-profiles); the addresses come
+#                 from ILM_DDS_ADDRESS and ILM_DDS_PEERS (or ILM_DDS_DISCOVERY_SERVER with
+#                 config/dds/two_host_discovery.xml), see config/dds/two_host.xml.
+name: robot
+domain: 0
+duration: 0
+dds_profiles: config/dds/two_host.xml
+processes:
+  # The onboard recorder: sees every topic of the robot, also while the link is down, so its
+  # report.json says which solver fed fusion when (pose_source_changes, with the gap of each).
+  - command: ilm-monitor
+    name: ilm-monitor-onboard
+    args: [--no-live]
+    pass_out_dir: true
+  - command: ilm-fusion
+    args: [--config, config/localizer/ilm.yaml]
+    restart: on-failure
+  # The backup: the same ILM solver, a lower strength, its own names in pose_estimate and health.
+  - command: ilm-solver
+    name: ilm-solver-onboard
+    args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --strength, "10",
+           --solver-name, ilm-onboard, --process-name, ilm-solver-onboard]
+    restart: on-failure
+    max_restarts: 10
+  - command: ilm-perception
+    args: [--config, config/services/perception.yaml]
+    restart: on-failure
+  - command: ilm-sim
+    args: [--config, config/services/sim.yaml]
+    start_delay: 1.0
