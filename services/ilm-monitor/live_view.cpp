@@ -56,10 +56,15 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
     topics += " " + topic + format(" %.0f", r);
   }
   out.push_back(topics);
+  if (counters.landmarks_gaps.missed() + counters.detections_gaps.missed() > 0)
+    out.push_back(format("  frames lost on the way: landmarks %.0f (%.1f %%), detections %.0f",
+                         static_cast<double>(counters.landmarks_gaps.missed()),
+                         100.0 * counters.landmarks_gaps.missed_fraction(),
+                         static_cast<double>(counters.detections_gaps.missed())));
   // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only).
   if (!counters.source_changes.empty()) {
     const double silent = now - counters.last_estimate_arrival;
-    out.push_back("  solver: " + counters.source_changes.back().second +
+    out.push_back("  solver: " + counters.source_changes.back().solver +
                   (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
                   format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
   }

@@ -43,6 +43,7 @@ void MonitorApp::on_detections(const msg::Detections& s) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("detections");
+  state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
 }
 
@@ -56,6 +57,7 @@ void MonitorApp::on_landmarks(const msg::Landmarks& s) {
     ok = ok && std::isfinite(o.p_body.x()) && std::isfinite(o.p_body.y()) && std::isfinite(o.confidence);
   std::lock_guard<std::mutex> lock(mutex_);
   count("landmarks");
+  state_.landmarks_gaps.add(s.frame_id());
   state_.stats.add_frame(s.frame_id(), t, arrival);
   // A frame with an unknown type or a NaN would be a malformed line for every reader of the log.
   if (!ok) {
@@ -90,11 +92,11 @@ void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("pose_estimate");
-  if (state_.last_estimate_arrival > 0.0)
-    state_.max_estimate_gap_s = std::max(state_.max_estimate_gap_s, arrival - state_.last_estimate_arrival);
+  const double gap = state_.last_estimate_arrival > 0.0 ? arrival - state_.last_estimate_arrival : 0.0;
+  state_.max_estimate_gap_s = std::max(state_.max_estimate_gap_s, gap);
   state_.last_estimate_arrival = arrival;
-  if (state_.source_changes.empty() || state_.source_changes.back().second != s.solver().to_string())
-    state_.source_changes.emplace_back(arrival, s.solver().to_string());
+  if (state_.source_changes.empty() || state_.source_changes.back().solver != s.solver().to_string())
+    state_.source_changes.push_back({arrival, s.solver().to_string(), gap});
   state_.stats.add_solve_time(s.solve_time_us());
   state_.stats.add_estimate_arrival(dds::to_seconds(s.stamp()), arrival);
 }
@@ -159,6 +161,8 @@ MonitorSnapshot MonitorApp::counters() const {
   copy.processes = state_.processes;
   copy.source_changes = state_.source_changes;
   copy.last_estimate_arrival = state_.last_estimate_arrival;
+  copy.detections_gaps = state_.detections_gaps;
+  copy.landmarks_gaps = state_.landmarks_gaps;
   return copy;
 }
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "frame_gaps.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/run_statistics.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -32,6 +33,13 @@ struct ProcessStatus {
   unsigned long long received = 0, published = 0, dropped = 0;
 };
 
+/// A hot swap seen at the monitor: the first estimate of another solver.
+struct PoseSourceChange {
+  double time = 0.0;  ///< [s] system clock, its arrival
+  std::string solver;
+  double gap_s = 0.0;  ///< [s] since the estimate before it (of any solver); 0 for the first
+};
+
 /// Everything the report, the figure and the live view need, copied under the mutex.
 struct MonitorSnapshot {
   RunStatistics stats;
@@ -44,11 +52,13 @@ struct MonitorSnapshot {
   /// The solver of each run of pose_estimate samples (the first one included): (arrival [s]
   /// system clock, solver). pose_estimate is EXCLUSIVE, so the monitor, like fusion, sees only the
   /// primary solver's samples, and a change is a hot swap (a failover or a command).
-  std::vector<std::pair<double, std::string>> source_changes;
+  std::vector<PoseSourceChange> source_changes;
   /// [s] the longest time between two pose_estimate arrivals at the monitor: what fusion, which
   /// reads the same topic with the same QoS, went without an estimate (a failover's gap).
   double max_estimate_gap_s = 0.0;
   double last_estimate_arrival = 0.0;  ///< [s] system clock; 0 before the first
+  /// Frames lost on the way to the monitor, per best-effort topic with a frame number.
+  FrameGaps detections_gaps, landmarks_gaps;
 };
 
 /// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.

@@ -61,11 +61,15 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   report["fused_max_gap_ms"] = snapshot.stats.max_fused_gap_s() * 1e3;
   // Hot swap between solvers (issue 4), from the pose_estimate arrivals at the monitor.
   json changes = json::array();
-  for (const auto& [time, solver] : snapshot.source_changes)
-    changes.push_back({{"time", time}, {"solver", solver}});
+  for (const PoseSourceChange& change : snapshot.source_changes)
+    changes.push_back({{"time", change.time}, {"solver", change.solver}, {"gap_ms", change.gap_s * 1e3}});
   report["pose_source_changes"] = changes;
   report["failover_gap_ms"] = snapshot.max_estimate_gap_s * 1e3;
   report["malformed_samples"] = snapshot.malformed;
+  // Best-effort loss on the way to the monitor (a lossy link), from gaps in frame_id.
+  report["missed_frames"] = {{"detections", snapshot.detections_gaps.missed()},
+                             {"landmarks", snapshot.landmarks_gaps.missed()},
+                             {"landmarks_fraction", snapshot.landmarks_gaps.missed_fraction()}};
   report["recorded"] = {{"frames", snapshot.recorded_frames}, {"odometry", snapshot.recorded_odometry}};
   json processes = json::object();
   for (const auto& [name, p] : snapshot.processes) {
