@@ -3,6 +3,10 @@ include(GoogleTest)
 
 # Every tests/unit/test_<name>.cpp is its own executable, registered with ctest per test case.
 file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+# test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL): services only.
+if(NOT ILM_BUILD_SERVICES)
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_security_files\\.cpp$")
+endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
@@ -12,6 +16,9 @@ foreach(test_source ${ILM_UNIT_TESTS})
   target_compile_definitions(${test_name} PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+if(ILM_BUILD_SERVICES)
+  target_link_libraries(test_security_files PRIVATE ilm_dds)
+endif()
 
 add_subdirectory(tools)
 
