@@ -50,8 +50,9 @@ if(ILM_BUILD_SERVICES)
     foreach(service ${ILM_SERVICE_TARGETS})
       add_dependencies(${test_name} ${service})
     endforeach()
-    # The shared-memory check must not see the segments of other tests' killed processes.
-    if(test_name STREQUAL "test_clean_shutdown")
+    # The shared-memory check must not see the segments of other tests' killed processes; the
+    # two-host tests run nine processes each and measure switch times in 100s of ms.
+    if(test_name STREQUAL "test_clean_shutdown" OR test_name STREQUAL "test_two_hosts")
       gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60 RUN_SERIAL TRUE)
     else()
       gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
