@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   ilm::dds::ShutdownSignal shutdown;  // before any thread: the output readers inherit the mask
   CLI::App cli{"Starts and supervises the processes of a deployment."};
-  std::string deploy_path, out_dir;
+  std::string deploy_path, out_dir, dds_profiles;
   double duration = -1.0;
   int domain = -1;
   cli.add_option("deployment", deploy_path, "deployment YAML (config/deploy/)")->required();
@@ -29,9 +29,13 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain for every process (default: the file's)")
       ->check(CLI::Range(0, 232))
       ->envname("ILM_DDS_DOMAIN");
+  cli.add_option("--dds-profiles", dds_profiles,
+                 "participant file for every DDS process (default: the file's dds_profiles); e.g. "
+                 "config/dds/two_host_discovery.xml for a robot.yaml on a team network");
   CLI11_PARSE(cli, argc, argv);
   try {
-    const ilm::DeployConfig deployment = ilm::load_deploy_config(deploy_path);
+    ilm::DeployConfig deployment = ilm::load_deploy_config(deploy_path);
+    if (!dds_profiles.empty()) deployment.dds_profiles = fs::absolute(dds_profiles).string();
     ilm::launch::LaunchOptions options;
     options.domain = domain >= 0 ? domain : deployment.domain;
     options.duration = duration >= 0.0 ? duration : deployment.duration;

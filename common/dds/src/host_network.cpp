@@ -137,6 +137,17 @@ const char* discovery_server_prefix() {
   return "44.53.00.5f.45.50.52.4f.53.49.4d.41";
 }
 
+void make_discovery_server(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& address,
+                           int port) {
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SERVER;
+  std::istringstream(discovery_server_prefix()) >> qos.wire_protocol().prefix;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address, static_cast<uint32_t>(port)));
+  builtin.initialPeersList.clear();
+  builtin.discovery_config.m_DiscoveryServers.clear();
+}
+
 void apply_host_network(eprosima::fastdds::dds::DomainParticipantQos& qos, const HostNetwork& network,
                         const std::string& profiles_path) {
   if (network.address.empty()) {

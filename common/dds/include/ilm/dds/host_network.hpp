@@ -60,6 +60,11 @@ HostNetwork host_network_from_environment();
 /// clients need only its address.
 const char* discovery_server_prefix();
 
+/// Turns a participant bound to `address` (apply_host_network) into the discovery server that
+/// clients reach at address:port, with discovery_server_prefix().
+void make_discovery_server(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& address,
+                           int port);
+
 /// Binds the participant of `profiles_path` (named in errors) to `network`: the UDPv4 transports
 /// get the address as their only interface, the unicast locators move to it, the initial peers
 /// become the address and the peers, and with a discovery server the participant becomes its
