@@ -5,7 +5,7 @@
 // topic of the robot, also while the link is down; its report.json is what the tests assert on:
 // which solver fed fusion when, the gap at each switch, fused_state's longest gap, accuracy.
 // Needs root: without it (or without namespace support) every test is reported as skipped, with
-// the reason. Domains 195-198, subnets 10.231.195-198.0/24.
+// the reason. Domains 194-198, subnets 10.231.194-198.0/24.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -30,11 +30,18 @@ double system_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+/// How the hosts discover each other: initial peers (config/dds/two_host.xml) or through
+/// ilm-discovery-server on the laptop (two_host_discovery.xml).
+enum class Discovery { Peers, Server };
+constexpr int kServerPort = 11811;
+
 /// Both deployments on their hosts, for `duration` seconds, with their run folders in `out`.
 class TwoHostRun {
  public:
-  TwoHostRun(HostPair& hosts, int domain, double duration, const TempDir& out)
-      : hosts_(hosts),
+  TwoHostRun(HostPair& hosts, int domain, double duration, const TempDir& out,
+             Discovery discovery = Discovery::Peers)
+      : discovery_(discovery),
+        hosts_(hosts),
         domain_(domain),
         robot_dir_(out.path("robot")),
         laptop_dir_(out.path("laptop")),
@@ -92,6 +99,7 @@ class TwoHostRun {
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
 
+  Discovery discovery_;
   HostPair& hosts_;
   int domain_;
   std::string robot_dir_, laptop_dir_;
@@ -251,6 +259,29 @@ TEST_F(TwoHosts, TenPercentLossKeepsLocalizingAndShowsInTheMonitor) {
   // The robot's own recorder is on the robot: it misses nothing.
   EXPECT_LT(robot["missed_frames"]["landmarks_fraction"].get<double>(), 0.01)
       << robot["missed_frames"].dump();
+}
+
+TEST_F(TwoHosts, DiscoveryServerVariantFeedsTheRobotsFusionFromTheLaptopsSolver) {
+  // The team-network profile: every process is a client of ilm-discovery-server on the laptop,
+  // bound to the laptop's address.
+  constexpr int kDomain = 194;
+  HostPair hosts(kDomain);
+  TempDir out;
+  ChildProcess server({test::ip_binary(), "netns", "exec", hosts.laptop(), "env",
+                       "ILM_DDS_ADDRESS=" + hosts.laptop_address(), test::tool_binary("ilm-discovery-server"),
+                       "--domain", std::to_string(kDomain), "--port", std::to_string(kServerPort)});
+  TwoHostRun run(hosts, kDomain, 12.0, out, Discovery::Server);
+  ASSERT_TRUE(run.finish()) << run.logs();
+  const json robot = run.robot_report();
+  const auto& changes = robot["pose_source_changes"];
+  ASSERT_FALSE(changes.empty()) << robot.dump(2);
+  EXPECT_EQ(changes.back()["solver"], "ilm-offboard") << changes.dump();
+  expect_fed_through(robot);
+  std::printf(
+      "two hosts through a discovery server: RMSE %.3f m; latency p50 %.2f ms p99 %.2f ms; %zu solver "
+      "switches\n",
+      robot["position_rmse_m"].get<double>(), robot["latency_ms"]["p50"].get<double>(),
+      robot["latency_ms"]["p99"].get<double>(), changes.size());
 }
 
 }  // namespace
