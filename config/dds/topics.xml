@@ -75,7 +75,10 @@
     <!-- fused_state: reliable, keep last 1, transient local (a late joiner gets the last state) -->
     <data_writer profile_name="fused_state">
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- The writer keeps the last 10 (0.1 s at 100 Hz) so that a sample not yet acknowledged can
+           be repaired after the next one is written; with depth 1 a busy machine's reader counted
+           one lost (clean-shutdown test under a parallel build). Readers keep only the newest. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
            default 3 s heartbeat (NETWORK.md) -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
@@ -121,6 +124,33 @@
     </data_writer>
     <data_reader profile_name="control">
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- team/pose (tracker issue 7): each robot's fusion publishes its pose for its teammates and
+         the bench at 10 Hz, in the DDS partition "team_<team>" (set on the Publisher and
+         Subscriber in code: common/dds/include/ilm/dds/team.hpp), so two teams on one domain never
+         match. Best effort and volatile: a lost sample is replaced 0.1 s later by a newer one, and
+         an old pose is worth nothing to a late joiner. KEEP_LAST 1 per instance: the type is keyed
+         by robot_id, so a reader holds the newest pose of every robot, never a backlog. Lifespan
+         0.5 s (five publication periods): a sample older than that is removed from the writer's
+         and the reader's history, so a robot that vanished (killed, out of the network) drops out
+         of its teammates' view within about half a second instead of at the 2 s participant
+         lease; TeammatePoses also drops a teammate whose stamp is older than 0.5 s. Lifespan is
+         measured from the source timestamp, so it assumes the robots' clocks agree to well under
+         0.5 s. -->
+    <data_writer profile_name="team/pose">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="team/pose">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
+      </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
   </profiles>
