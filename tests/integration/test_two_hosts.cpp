@@ -5,9 +5,10 @@
 // topic of the robot, also while the link is down; its report.json is what the tests assert on:
 // which solver fed fusion when, the gap at each switch, fused_state's longest gap, accuracy.
 // Needs root: without it (or without namespace support) every test is reported as skipped, with
-// the reason. Domains 194-198, subnets 10.231.194-198.0/24.
+// the reason. Domains 193-198, subnets 10.231.193-198.0/24.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
@@ -235,6 +236,35 @@ TEST_F(TwoHosts, DeadLaptopFallsBackToTheOnboardSolverAndBack) {
   EXPECT_LT(to_onboard->delay_s, 0.3);
   // The relaunch starts ilm-launch and the solver (about 0.3 s here) before the 1 s re-match.
   EXPECT_LT(to_offboard->delay_s, 2.0);
+  expect_fed_through(robot);
+}
+
+TEST_F(TwoHosts, KilledLaptopSolverLeavesFusionWithoutEstimatesForUnder300ms) {
+  // Only the laptop's solver is SIGKILLed: ilm-launch restarts it (restart: on-failure). Either
+  // the restart beats the 200 ms deadline, or the onboard solver fills in until it is back; in
+  // both cases fusion is never without an estimate for longer than the fallback's 300 ms.
+  constexpr int kDomain = 193;
+  HostPair hosts(kDomain);
+  TempDir out;
+  TwoHostRun run(hosts, kDomain, kSettle + 5.0, out);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
+  const auto solvers = hosts.pids(hosts.laptop(), "ilm-solver");
+  ASSERT_EQ(solvers.size(), 1u) << "the laptop runs one ilm-solver";
+  const double killed_at = system_now();
+  ASSERT_EQ(::kill(solvers[0], SIGKILL), 0);
+  ASSERT_TRUE(run.finish()) << run.logs();
+  const json robot = run.robot_report();
+  EXPECT_EQ(source_at(robot, killed_at), "ilm-offboard") << robot["pose_source_changes"].dump();
+  EXPECT_EQ(robot["pose_source_changes"].back()["solver"], "ilm-offboard")
+      << robot["pose_source_changes"].dump();
+  std::printf(
+      "two hosts, laptop solver SIGKILLed and restarted by ilm-launch: longest time without an estimate "
+      "%.0f ms, %zu solver switches after the kill\n",
+      robot["failover_gap_ms"].get<double>(),
+      static_cast<std::size_t>(
+          std::count_if(robot["pose_source_changes"].begin(), robot["pose_source_changes"].end(),
+                        [&](const json& change) { return change["time"].get<double>() >= killed_at; })));
+  EXPECT_LT(robot["failover_gap_ms"].get<double>(), 300.0);
   expect_fed_through(robot);
 }
 
