@@ -43,6 +43,16 @@ std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
   return argv;
 }
 
+std::vector<std::string> Launcher::environment_of(const ProcessSpec& spec) const {
+  const SecuritySpec& security = deployment_.security;
+  if (!spec.dds || !security.enabled) return {};
+  // The member's identity and permissions (security_environment.hpp); paths absolute, since
+  // the children's working directory is the repository root but a user's may not be.
+  return {"ILM_DDS_SECURITY_DIR=" + fs::absolute(security.dir).string(),
+          "ILM_DDS_SECURITY_MEMBER=" + (spec.member.empty() ? security.member : spec.member),
+          "ILM_DDS_SECURITY_SCOPE=" + security.scope, "ILM_TEAM=" + security.team};
+}
+
 void Launcher::say(const std::string& line) {
   std::lock_guard<std::mutex> lock(output_mutex_);
   std::cout << "[ilm-launch] " << line << '\n' << std::flush;
@@ -87,10 +97,16 @@ void Launcher::stop_all() {
 }
 
 int Launcher::run(dds::ShutdownSignal& shutdown) {
+  if (deployment_.security.enabled && !fs::is_directory(deployment_.security.dir))
+    throw std::runtime_error(
+        "security.dir '" + deployment_.security.dir +
+        "' is not a directory: create the team's files with deploy/security/make-certs.sh "
+        "TEAM.yaml");
   fs::create_directories(options_.out_dir);
   for (const ProcessSpec& spec : deployment_.processes)
     children_.push_back(std::make_unique<SupervisedProcess>(
-        spec.name, argv_of(spec), (options_.out_dir / (spec.name + ".log")).string(), output_mutex_));
+        spec.name, argv_of(spec), (options_.out_dir / (spec.name + ".log")).string(), output_mutex_,
+        environment_of(spec)));
   finished_.assign(children_.size(), false);
   say("deployment '" + deployment_.name + "' on DDS domain " + std::to_string(options_.domain) +
       ", run folder " + options_.out_dir.string());

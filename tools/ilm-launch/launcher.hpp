@@ -31,6 +31,8 @@ class Launcher {
  private:
   std::string resolve(const std::string& command) const;
   std::vector<std::string> argv_of(const ProcessSpec& spec) const;
+  /// The environment entries a process gets on top of the launcher's (DDS-Security identity).
+  std::vector<std::string> environment_of(const ProcessSpec& spec) const;
   void say(const std::string& line);
   /// Checks every child once; false when one failed for good.
   bool supervise();

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
@@ -14,11 +15,22 @@ extern char** environ;
 namespace ilm::launch {
 
 SupervisedProcess::SupervisedProcess(std::string name, std::vector<std::string> argv,
-                                     const std::string& log_path, std::mutex& output_mutex)
+                                     const std::string& log_path, std::mutex& output_mutex,
+                                     std::vector<std::string> environment)
     : name_(std::move(name)),
       argv_(std::move(argv)),
       log_(log_path, std::ios::app),
-      output_mutex_(output_mutex) {}
+      output_mutex_(output_mutex) {
+  const auto key = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
+  for (char** entry = environ; *entry; ++entry) {
+    const std::string inherited = *entry;
+    const bool overridden =
+        std::any_of(environment.begin(), environment.end(),
+                    [&](const std::string& extra) { return key(extra) == key(inherited); });
+    if (!overridden) environment_.push_back(inherited);
+  }
+  environment_.insert(environment_.end(), environment.begin(), environment.end());
+}
 
 SupervisedProcess::~SupervisedProcess() {
   if (running()) {
@@ -49,7 +61,10 @@ void SupervisedProcess::start() {
   std::vector<char*> args;
   for (auto& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
-  const int error = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), environ);
+  std::vector<char*> env;
+  for (auto& e : environment_) env.push_back(e.data());
+  env.push_back(nullptr);
+  const int error = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   close(pipe_fds[1]);

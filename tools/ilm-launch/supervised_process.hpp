@@ -16,8 +16,9 @@ namespace ilm::launch {
 
 class SupervisedProcess {
  public:
+  /// `environment`: "NAME=value" entries set on top of the launcher's own environment.
   SupervisedProcess(std::string name, std::vector<std::string> argv, const std::string& log_path,
-                    std::mutex& output_mutex);
+                    std::mutex& output_mutex, std::vector<std::string> environment = {});
   ~SupervisedProcess();
   SupervisedProcess(const SupervisedProcess&) = delete;
   SupervisedProcess& operator=(const SupervisedProcess&) = delete;
@@ -36,6 +37,7 @@ class SupervisedProcess {
 
   std::string name_;
   std::vector<std::string> argv_;
+  std::vector<std::string> environment_;  ///< the launcher's, overridden by the extra entries
   std::ofstream log_;
   std::mutex& output_mutex_;
   pid_t pid_ = -1;

@@ -27,7 +27,7 @@ std::vector<std::string> read_args(const YamlMap& map, const std::string& key) {
 
 ProcessSpec read_process(const YamlMap& map) {
   map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
-                           "max_restarts", "start_delay"});
+                           "max_restarts", "start_delay", "member"});
   ProcessSpec p;
   if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
   p.command = map.text("command");
@@ -47,14 +47,31 @@ ProcessSpec read_process(const YamlMap& map) {
   }
   read_integer(map, "max_restarts", 0, 1000, p.max_restarts);
   read_number(map, "start_delay", 0.0, Bound::AtLeast, p.start_delay);
+  if (map.has("member")) p.member = map.text("member");
   return p;
+}
+
+SecuritySpec read_security(const YamlMap& map) {
+  map.reject_unknown_keys({"enabled", "dir", "scope", "team", "member"});
+  SecuritySpec s;
+  if (map.has("enabled")) s.enabled = map.boolean("enabled");
+  if (map.has("dir")) s.dir = map.text("dir");
+  if (map.has("scope")) s.scope = map.text("scope");
+  if (map.has("team")) s.team = map.text("team");
+  if (map.has("member")) s.member = map.text("member");
+  if (s.scope != "team" && s.scope != "all")
+    map.fail("scope", "unknown value '" + s.scope + "', expected team or all");
+  if (!s.enabled) return s;
+  if (s.dir.empty()) map.fail("dir", "is required when enabled (deploy/security/make-certs.sh's output)");
+  if (s.team.empty()) map.fail("team", "is required when enabled (the team's partition)");
+  return s;
 }
 
 }  // namespace
 
 DeployConfig load_deploy_config(const std::string& path) {
   const YamlMap root(config_detail::load_yaml_file(path), path, "");
-  root.reject_unknown_keys({"name", "domain", "duration", "dds_profiles", "processes"});
+  root.reject_unknown_keys({"name", "domain", "duration", "dds_profiles", "security", "processes"});
   DeployConfig d;
   d.name = root.has("name") ? root.text("name") : std::filesystem::path(path).stem().string();
   read_integer(root, "domain", 0, 232, d.domain);
@@ -64,6 +81,7 @@ DeployConfig load_deploy_config(const std::string& path) {
     if (d.dds_profiles.empty())
       root.fail("dds_profiles", "is empty (leave the key out for the loopback default)");
   }
+  if (root.has("security")) d.security = read_security(root.map("security"));
   if (!root.has("processes") || !root.value("processes").IsSequence() || root.value("processes").size() == 0)
     root.fail("processes", "expected a non-empty list of processes");
   const YAML::Node list = root.value("processes");
@@ -72,6 +90,8 @@ DeployConfig load_deploy_config(const std::string& path) {
     const YamlMap entry(list[i], path, "processes[" + std::to_string(i) + "]");
     ProcessSpec p = read_process(entry);
     if (!names.insert(p.name).second) entry.fail("name", "'" + p.name + "' is used by another process");
+    if (d.security.enabled && p.dds && p.member.empty() && d.security.member.empty())
+      entry.fail("member", "is required with security enabled (or set security.member)");
     d.processes.push_back(std::move(p));
   }
   return d;

@@ -25,6 +25,7 @@ const std::vector<std::string> kKeys = {"robot_id",
                                         "speed",
                                         "turn_rate",
                                         "standing_time",
+                                        "start_x_fraction",
                                         "laps",
                                         "duration",
                                         "frame_rate",
@@ -76,6 +77,8 @@ void validate_sim_config(const SimConfig& c, const std::string& origin) {
   require(c.speed > 0.0, origin, "speed", "> 0", c.speed);
   require(c.turn_rate > 0.0, origin, "turn_rate", "> 0", c.turn_rate);
   require(c.standing_time >= 0.0, origin, "standing_time", ">= 0", c.standing_time);
+  require(c.start_x_fraction >= 0.0 && c.start_x_fraction <= 1.0, origin, "start_x_fraction", "in [0, 1]",
+          c.start_x_fraction);
   require(c.laps >= 0.0, origin, "laps", ">= 0", c.laps);
   require(c.duration >= 0.0, origin, "duration", ">= 0", c.duration);
   require(c.frame_rate > 0.0 && c.frame_rate <= kMaxRate, origin, "frame_rate", "in (0, 1000]", c.frame_rate);
@@ -108,6 +111,7 @@ SimConfig load_sim_config(const std::string& path) {
   read_double(map, "speed", c.speed);
   read_double(map, "turn_rate", c.turn_rate);
   read_double(map, "standing_time", c.standing_time);
+  read_double(map, "start_x_fraction", c.start_x_fraction);
   read_double(map, "laps", c.laps);
   read_double(map, "duration", c.duration);
   read_double(map, "frame_rate", c.frame_rate);

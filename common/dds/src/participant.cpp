@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "ilm/dds/host_network.hpp"
+#include "ilm/dds/security.hpp"
+#include "ilm/dds/security_environment.hpp"
 
 namespace ilm::dds {
 
@@ -33,13 +35,30 @@ Participant::Participant(int domain_id, const std::string& profiles_path, const 
   if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(profiles_path + ": no participant profile '" + participant_profile + "'");
   apply_host_network(qos, host_network_from_environment(), profiles_path);
+  const std::optional<SecuritySettings> security = security_from_environment();
+  if (security) {
+    const SecurityFiles files = security_files_for(security->dir, security->member, security->all_topics);
+    // Fast DDS names no file when one is wrong ("Cannot create participant due to initialization
+    // error"): check them first, so that the error says which file and why.
+    check_security_files(files);
+    apply_security(qos, files);
+  }
   qos.name(name);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (!participant_)
     throw std::runtime_error("cannot create the DDS participant on domain " + std::to_string(domain_id) +
                              " from " + profiles_path);
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  // Every topic protected: the permissions grant the team's partition only, so every endpoint
+  // lives there (an endpoint in the default partition is denied).
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (security && security->all_topics) {
+    const std::string partition = "team_" + security->team;  // as make-certs.sh grants
+    publisher_qos.partition().push_back(partition.c_str());
+    subscriber_qos.partition().push_back(partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create the DDS publisher or subscriber");
 }
 

@@ -21,6 +21,16 @@ struct ProcessSpec {
   RestartPolicy restart = RestartPolicy::Never;
   int max_restarts = 3;      ///< with restart: on-failure
   double start_delay = 0.0;  ///< [s] after the launcher starts
+  std::string member;        ///< DDS-Security identity (default: the deployment's security.member)
+};
+
+/// DDS-Security for every dds process of a deployment (issue 7), one switch: `enabled`.
+struct SecuritySpec {
+  bool enabled = false;
+  std::string dir;             ///< deploy/security/make-certs.sh's output for the team
+  std::string scope = "team";  ///< team (team/* topics protected) or all (every topic)
+  std::string team;            ///< the team (partition team_<team>)
+  std::string member;          ///< the identity of processes that name none
 };
 
 struct DeployConfig {
@@ -30,6 +40,7 @@ struct DeployConfig {
   /// Fast DDS participant file for every dds process (`--dds-profiles`); empty: the processes'
   /// default (config/dds/loopback.xml, or ILM_DDS_PROFILES).
   std::string dds_profiles;
+  SecuritySpec security;
   std::vector<ProcessSpec> processes;
 };
 

@@ -5,7 +5,7 @@
 // sim::DetectionNoise and sim::OdometryNoise itself.
 //
 // Keys (all optional, absent = the default below; the YAML key is the member name):
-//   robot_id, field, shape, speed, turn_rate, standing_time, laps, duration, frame_rate,
+//   robot_id, field, shape, speed, turn_rate, standing_time, start_x_fraction, laps, duration, frame_rate,
 //   odometry_rate, odometry_noise, seed, noise, misclassification, false_positives, miss_rate,
 //   range, min_range, fov
 // An unknown key, a value of the wrong type or out of range throws ilm::ConfigError naming the
@@ -30,6 +30,8 @@ struct SimConfig {
   double speed = 0.5;               ///< [m/s] walking speed, > 0
   double turn_rate = 1.0;           ///< [rad/s] turning in place, > 0
   double standing_time = 2.0;       ///< [s] standing on the touch line before walking in, >= 0
+  /// Start on the touch line at x = -start_x_fraction * field_length / 2, in [0, 1].
+  double start_x_fraction = 0.5;
 
   // When to stop: the earlier of the two limits that are set (0 = no limit; both 0 = run until
   // SIGINT/SIGTERM). `laps` counts laps after the walk in from the touch line.
