@@ -1,0 +1,254 @@
+// DDS-Security with real processes over loopback (issue 7): a team's files from
+// deploy/security/make-certs.sh, the services secured through the environment (what ilm-launch's
+// `security:` section sets), and participants of this test as the intruders: one without
+// security, one with a certificate from another CA (same team name, same subjects). They read
+// nothing and inject nothing; a legitimate member, the control case, does both. A capture of the
+// loopback interface shows that a marker value written in a pose never crosses it in clear, while
+// it does with security off. A service with expired or unsigned permissions refuses to start and
+// names the file. Every topic is protected here (scope all). Domains 187-189.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "child_process.hpp"
+#include "ilm/dds/convert.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/participant.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "loopback_capture.hpp"
+#include "pipeline_processes.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+
+constexpr const char* kTeam = "bitbots";  // deploy/security/team.example.yaml
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The team's files (and another CA's, and an expired set), made once for the suite.
+class Security : public ::testing::Test {
+ public:
+  static void SetUpTestSuite() {
+    dirs_ = new TempDir;
+    make_certs(team_dir(), "");
+    make_certs(other_ca_dir(), "");
+    make_certs(expired_dir(), " --not-before 20200101000000 --not-after 20210101000000");
+  }
+  static void TearDownTestSuite() {
+    delete dirs_;
+    dirs_ = nullptr;
+  }
+  static void make_certs(const std::string& dir, const std::string& options) {
+    const std::string command = test::source_path("deploy/security/make-certs.sh") + " " +
+                                test::source_path("deploy/security/team.example.yaml") + " --out " + dir +
+                                options + " > " + dir + ".log 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << text_of(dir + ".log");
+  }
+  static std::string team_dir() { return dirs_->path("team"); }
+  static std::string other_ca_dir() { return dirs_->path("other_ca"); }
+  static std::string expired_dir() { return dirs_->path("expired"); }
+
+  /// The environment of a secured member (empty `dir`: security off).
+  static std::vector<std::string> member_env(const std::string& dir, const std::string& member) {
+    if (dir.empty()) return {};
+    return {"ILM_DDS_SECURITY_DIR=" + dir, "ILM_DDS_SECURITY_MEMBER=" + member, "ILM_DDS_SECURITY_SCOPE=all",
+            std::string("ILM_TEAM=") + kTeam};
+  }
+  /// `argv` run with `env` set, its stderr in `log`.
+  static std::vector<std::string> with_env(const std::vector<std::string>& env,
+                                           const std::vector<std::string>& argv, const std::string& log) {
+    std::string command = "exec env";
+    for (const auto& e : env) command += " " + e;
+    for (const auto& a : argv) command += " " + a;
+    return {"/bin/sh", "-c", command + " > " + log + " 2>&1"};
+  }
+  /// This process's participant as member `member` of `dir` (or unsecured with an empty dir).
+  static std::unique_ptr<dds::Participant> participant_as(const std::string& dir, const std::string& member,
+                                                          int domain) {
+    for (const char* name :
+         {"ILM_DDS_SECURITY_DIR", "ILM_DDS_SECURITY_MEMBER", "ILM_DDS_SECURITY_SCOPE", "ILM_TEAM"})
+      unsetenv(name);
+    for (const std::string& entry : member_env(dir, member)) {
+      const auto eq = entry.find('=');
+      setenv(entry.substr(0, eq).c_str(), entry.substr(eq + 1).c_str(), 1);
+    }
+    auto participant =
+        std::make_unique<dds::Participant>(domain, dds::default_profiles_path(), "test_security");
+    for (const char* name :
+         {"ILM_DDS_SECURITY_DIR", "ILM_DDS_SECURITY_MEMBER", "ILM_DDS_SECURITY_SCOPE", "ILM_TEAM"})
+      unsetenv(name);
+    return participant;
+  }
+
+  static TempDir* dirs_;
+};
+TempDir* Security::dirs_ = nullptr;
+
+TEST_F(Security, ServiceWithExpiredOrUnsignedPermissionsRefusesToStartNamingTheFile) {
+  TempDir logs;
+  // Expired: the window of make-certs.sh --not-after in the past.
+  {
+    ChildProcess fusion(with_env(member_env(expired_dir(), "robot1"),
+                                 {test::service_binary("ilm-fusion"), "--domain", "187", "--duration", "5"},
+                                 logs.path("expired.log")));
+    const auto status = fusion.wait_for_exit(5000ms);
+    ASSERT_TRUE(status.has_value()) << "ilm-fusion started with expired permissions";
+    EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1);
+    const std::string log = text_of(logs.path("expired.log"));
+    EXPECT_NE(log.find(expired_dir() + "/permissions_robot1.all.smime"), std::string::npos) << log;
+    EXPECT_NE(log.find("expired"), std::string::npos) << log;
+  }
+  // Unsigned: the plain XML in place of the S/MIME document.
+  TempDir unsigned_dir;
+  std::filesystem::copy(team_dir(), unsigned_dir.path("team"), std::filesystem::copy_options::recursive);
+  const std::string dir = unsigned_dir.path("team");
+  std::filesystem::copy_file(dir + "/permissions_robot1.all.xml", dir + "/permissions_robot1.all.smime",
+                             std::filesystem::copy_options::overwrite_existing);
+  ChildProcess solver(with_env(member_env(dir, "robot1"),
+                               {test::service_binary("ilm-solver"), "--domain", "187", "--duration", "5"},
+                               logs.path("unsigned.log")));
+  const auto status = solver.wait_for_exit(5000ms);
+  ASSERT_TRUE(status.has_value()) << "ilm-solver started with unsigned permissions";
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1);
+  const std::string log = text_of(logs.path("unsigned.log"));
+  EXPECT_NE(log.find(dir + "/permissions_robot1.all.smime"), std::string::npos) << log;
+  EXPECT_NE(log.find("unsigned"), std::string::npos) << log;
+}
+
+/// Ground truth samples of a secured ilm-sim that a participant of this process takes in `window`.
+int ground_truth_read(dds::Participant& participant, std::chrono::milliseconds window) {
+  std::atomic<int> samples{0};
+  {
+    dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> reader(
+        participant, "sim/ground_truth",
+        [&](const msg::GroundTruth&, const dds::fdds::SampleInfo&) { ++samples; });
+    std::this_thread::sleep_for(window);
+  }
+  return samples;
+}
+
+TEST_F(Security, IntrudersReadNothingAMemberReadsEverything) {
+  constexpr int kDomain = 188;
+  TempDir logs;
+  ChildProcess sim(
+      with_env(member_env(team_dir(), "robot1"),
+               {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
+                "--domain", std::to_string(kDomain), "--duration", "30"},
+               logs.path("sim.log")));
+  std::this_thread::sleep_for(1s);
+  int unsecured = 0, other_ca = 0, member = 0;
+  {
+    auto intruder = participant_as("", "", kDomain);
+    unsecured = ground_truth_read(*intruder, 2500ms);
+  }
+  {
+    auto intruder = participant_as(other_ca_dir(), "robot1", kDomain);
+    other_ca = ground_truth_read(*intruder, 2500ms);
+  }
+  {
+    auto teammate = participant_as(team_dir(), "robot2", kDomain);
+    member = ground_truth_read(*teammate, 2500ms);
+  }
+  EXPECT_EQ(unsecured, 0);
+  EXPECT_EQ(other_ca, 0);
+  EXPECT_GT(member, 100) << text_of(logs.path("sim.log"));  // 100 Hz for 2.5 s, after the handshake
+  std::printf("ground truth read in 2.5 s: no certificate %d, another CA %d, a team member %d\n", unsecured,
+              other_ca, member);
+}
+
+/// Runs ilm-monitor as the bench laptop for `seconds` while `write` runs in this process, and
+/// returns how many ground truth samples the monitor took.
+template <class Write>
+int monitor_ground_truth(const std::string& dir, int domain, const TempDir& logs, const std::string& name,
+                         Write write) {
+  const std::string out = logs.path(name);
+  {
+    ChildProcess monitor(
+        Security::with_env(Security::member_env(dir, "bench"),
+                           {test::service_binary("ilm-monitor"), "--domain", std::to_string(domain),
+                            "--no-live", "--out", out, "--duration", "30"},
+                           out + ".log"));
+    std::this_thread::sleep_for(1s);
+    write();
+    monitor.signal(SIGTERM);
+    if (!monitor.wait_for_exit(5000ms)) ADD_FAILURE() << "the monitor did not stop";
+  }
+  std::ifstream report(out + "/report.json");
+  if (!report) {
+    ADD_FAILURE() << "no report: " << text_of(out + ".log");
+    return -1;
+  }
+  return nlohmann::json::parse(report)["counts"]["sim/ground_truth"].get<int>();
+}
+
+/// Writes ground truth of robot1 at 100 Hz for `duration` with the marker as its x.
+void write_ground_truth(dds::Participant& participant, double marker, std::chrono::milliseconds duration) {
+  dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> writer(participant, "sim/ground_truth");
+  const auto end = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < end) {
+    msg::GroundTruth truth;
+    truth.robot_id("robot1");
+    truth.stamp(dds::to_stamp(dds::now_seconds()));
+    truth.pose(dds::to_msg(Pose2{marker, 1.0, 0.5}));
+    writer.write(truth);
+    std::this_thread::sleep_for(10ms);
+  }
+}
+
+TEST_F(Security, IntrudersInjectNothingAndNoPoseCrossesTheWireInClear) {
+  if (geteuid() != 0) GTEST_SKIP() << "the capture of the loopback interface needs root";
+  constexpr int kDomain = 189;
+  constexpr double kMarker = 3.1415926535897931;  // bytes that no other sample carries
+  TempDir logs;
+  const int from_unsecured = monitor_ground_truth(team_dir(), kDomain, logs, "unsecured", [&] {
+    auto intruder = participant_as("", "", kDomain);
+    write_ground_truth(*intruder, kMarker, 2000ms);
+  });
+  const int from_other_ca = monitor_ground_truth(team_dir(), kDomain, logs, "other_ca", [&] {
+    auto intruder = participant_as(other_ca_dir(), "robot1", kDomain);
+    write_ground_truth(*intruder, kMarker, 2000ms);
+  });
+  EXPECT_EQ(from_unsecured, 0);
+  EXPECT_EQ(from_other_ca, 0);
+
+  // A member's samples arrive, and the marker never crosses lo in clear...
+  bool secured_in_clear = true;
+  const int from_member = monitor_ground_truth(team_dir(), kDomain, logs, "member", [&] {
+    auto teammate = participant_as(team_dir(), "robot2", kDomain);
+    test::LoopbackCapture capture;
+    write_ground_truth(*teammate, kMarker, 2000ms);
+    secured_in_clear = capture.contains(test::bytes_of(kMarker));
+  });
+  EXPECT_GT(from_member, 50);
+  EXPECT_FALSE(secured_in_clear) << "an encrypted pose crossed the loopback interface in clear";
+  // ...while without security it does (the capture sees what it should).
+  bool plain_in_clear = false;
+  const int plain = monitor_ground_truth("", kDomain, logs, "plain", [&] {
+    auto writer = participant_as("", "", kDomain);
+    test::LoopbackCapture capture;
+    write_ground_truth(*writer, kMarker, 2000ms);
+    plain_in_clear = capture.contains(test::bytes_of(kMarker));
+  });
+  EXPECT_GT(plain, 50);
+  EXPECT_TRUE(plain_in_clear) << "the capture missed a plain sample: it proves nothing";
+  std::printf(
+      "ground truth injected into a secured monitor: no certificate %d, another CA %d, a member %d; "
+      "marker in clear on lo: secured %s, plain %s\n",
+      from_unsecured, from_other_ca, from_member, secured_in_clear ? "yes" : "no",
+      plain_in_clear ? "yes" : "no");
+}
+
+}  // namespace
+}  // namespace ilm
