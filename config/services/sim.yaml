@@ -39,6 +39,11 @@ turn_rate: 1.0
 # Time standing on the touch line before walking in [s] (waiting for kick-off). >= 0.
 standing_time: 2.0
 
+# Where on the own touch line the robot starts: x = -start_x_fraction * field_length / 2 (0 the
+# halfway line, 1 the goal line; the side, left or right, is that of the first waypoint). Simulated
+# teammates start apart with different values (config/deploy/sim_team.yaml). In [0, 1].
+start_x_fraction: 0.5
+
 # --- When to stop ------------------------------------------------------------------------------
 # The run ends at the earlier of the two limits that are set; 0 is no limit, and with both 0 it
 # runs until SIGINT or SIGTERM. On the command line, --laps or --duration replaces both keys.

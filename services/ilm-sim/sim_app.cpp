@@ -60,6 +60,7 @@ sim::TrajectoryConfig trajectory_config_of(const SimConfig& config) {
   out.seed = config.seed;
   out.enter_from_touch_line = true;  // the rules' start position
   out.standing_time = config.standing_time;
+  out.entry_x_fraction = config.start_x_fraction;
   return out;
 }
 

@@ -42,6 +42,9 @@ void add_sim_options(CLI::App& cli, SimOptions& o) {
       ->check(CLI::PositiveNumber);
   add_setting(cli, o, "--standing-time", &SimConfig::standing_time, "standing on the touch line first [s]")
       ->check(CLI::NonNegativeNumber);
+  add_setting(cli, o, "--start-x-fraction", &SimConfig::start_x_fraction,
+              "start on the touch line at x = -F * field_length / 2")
+      ->check(CLI::Range(0.0, 1.0));
   CLI::Option* laps =
       add_setting(cli, o, "--laps", &SimConfig::laps, "stop after N laps (after the walk in; 0: no limit)")
           ->check(CLI::NonNegativeNumber);

@@ -235,6 +235,17 @@ TEST_P(TrajectoryShapes, EntersFromTheOwnTouchLineFacingTheField) {
   }
 }
 
+TEST(Trajectory, EntryXFractionPlacesTheStartOnTheTouchLine) {
+  const FieldDimensions field = FieldDimensions::adult_size();
+  for (const double fraction : {0.0, 0.25, 0.5, 0.7, 1.0}) {
+    TrajectoryConfig config;
+    config.entry_x_fraction = fraction;
+    const Pose2 start = Trajectory::make(TrajectoryShape::X, field, config).at(0.0).pose;
+    EXPECT_NEAR(start.x, -fraction * field.field_length / 2.0, 1e-12) << fraction;
+    EXPECT_NEAR(std::abs(start.y), field.field_width / 2.0, 1e-12) << fraction;
+  }
+}
+
 TEST_P(TrajectoryShapes, WithoutEntryStartsAtTheFirstWaypoint) {
   const Trajectory trajectory = make(FieldDimensions::adult_size(), false);
   EXPECT_EQ(trajectory.entry_duration(), 0.0);

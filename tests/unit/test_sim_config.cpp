@@ -28,6 +28,7 @@ void expect_same(const SimConfig& a, const SimConfig& b) {
   EXPECT_DOUBLE_EQ(a.speed, b.speed);
   EXPECT_DOUBLE_EQ(a.turn_rate, b.turn_rate);
   EXPECT_DOUBLE_EQ(a.standing_time, b.standing_time);
+  EXPECT_DOUBLE_EQ(a.start_x_fraction, b.start_x_fraction);
   EXPECT_DOUBLE_EQ(a.laps, b.laps);
   EXPECT_DOUBLE_EQ(a.duration, b.duration);
   EXPECT_DOUBLE_EQ(a.frame_rate, b.frame_rate);
@@ -51,9 +52,26 @@ TEST(SimConfig, ShippedFileDocumentsEveryKey) {
   std::ifstream file(kShipped);
   std::stringstream text;
   text << file.rdbuf();
-  for (const char* key : {"robot_id", "field", "shape", "speed", "turn_rate", "standing_time", "laps",
-                          "duration", "frame_rate", "odometry_rate", "odometry_noise", "seed", "noise",
-                          "misclassification", "false_positives", "miss_rate", "range", "min_range", "fov"}) {
+  for (const char* key : {"robot_id",
+                          "field",
+                          "shape",
+                          "speed",
+                          "turn_rate",
+                          "standing_time",
+                          "start_x_fraction",
+                          "laps",
+                          "duration",
+                          "frame_rate",
+                          "odometry_rate",
+                          "odometry_noise",
+                          "seed",
+                          "noise",
+                          "misclassification",
+                          "false_positives",
+                          "miss_rate",
+                          "range",
+                          "min_range",
+                          "fov"}) {
     // Set, or shown commented out, at the start of a line.
     EXPECT_TRUE(std::regex_search(text.str(), std::regex(std::string("(^|\n)(# )?") + key + ":")))
         << key << " is not in " << kShipped;
@@ -76,6 +94,7 @@ TEST(SimConfig, DefaultsAreTheSimLibrarysAndThePapers) {
   EXPECT_DOUBLE_EQ(c.speed, trajectory.speed);
   EXPECT_DOUBLE_EQ(c.turn_rate, trajectory.turn_rate);
   EXPECT_DOUBLE_EQ(c.standing_time, trajectory.standing_time);
+  EXPECT_DOUBLE_EQ(c.start_x_fraction, trajectory.entry_x_fraction);
   EXPECT_DOUBLE_EQ(c.odometry_noise, odometry.increment);
   EXPECT_DOUBLE_EQ(c.fov, 110.0);
   EXPECT_DOUBLE_EQ(c.noise, 0.5);

@@ -52,7 +52,7 @@ Trajectory Trajectory::make(TrajectoryShape shape, const FieldDimensions& f, con
   const std::vector<Eigen::Vector2d> path = waypoints_of(shape, f, config);
   std::optional<Eigen::Vector2d> entry;
   if (config.enter_from_touch_line) {
-    entry = Eigen::Vector2d(-f.field_length / 4.0,
+    entry = Eigen::Vector2d(-std::clamp(config.entry_x_fraction, 0.0, 1.0) * f.field_length / 2.0,
                             path[0].y() >= 0.0 ? f.field_width / 2.0 : -f.field_width / 2.0);
   }
   return Trajectory(path, config, entry);

@@ -25,10 +25,15 @@ struct TrajectoryConfig {
   unsigned seed = 1;       ///< random walk only
   int random_waypoints = 12;
   /// Start as the rules require (paper, "Global Localization"): on the own half's touch line
-  /// (halfway between the centre and the goal line, on the side of the first waypoint), facing the
+  /// (at entry_x_fraction, by default halfway between the centre and the goal line, on the side of
+  /// the first waypoint), facing the
   /// field, standing for `standing_time` (the robot waits for the game to start), then walk onto the lap.
   bool enter_from_touch_line = true;
   double standing_time = 2.0;  ///< [s]
+  /// Where on the touch line it starts: x = -entry_x_fraction * field_length / 2 (0 the halfway
+  /// line, 1 the goal line; 0.5, the default, halfway between). Several simulated robots of a
+  /// team start apart with different values. In [0, 1].
+  double entry_x_fraction = 0.5;
 };
 
 /// The true state at one instant.
