@@ -98,7 +98,16 @@
     </data_writer>
     <data_reader profile_name="health">
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- One instance per process: Fast DDS's default max_instances is 10, and a reader silently
+           ignored the eleventh process and beyond (seen with the 13 processes of sim_team.yaml:
+           the monitor never listed three of them). 64 processes per domain. -->
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples><max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
     </data_reader>
 
     <!-- sim/ground_truth: reliable, keep last 1 -->
@@ -151,7 +160,15 @@
         <reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability>
         <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- One instance per robot; Fast DDS's default max_instances (10) would silently ignore an
+           eleventh robot of a bench reader. -->
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples><max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
     </data_reader>
   </profiles>
 </dds>

@@ -113,6 +113,20 @@ std::optional<FusionCheckpoint> FusionApp::checkpoint() const {
   return c;
 }
 
+std::optional<TeamPoseState> FusionApp::team_state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (resuming_ || !std::isfinite(fusion_->time())) return std::nullopt;
+  TeamPoseState s;
+  s.stamp = fusion_->time();
+  s.localized = fusion_->initialized();
+  if (s.localized) {  // before, pose and covariance carry no meaning
+    s.pose = fusion_->pose();
+    s.covariance = fusion_->covariance();
+  }
+  s.active_solver = last_solver_;
+  return s;
+}
+
 void FusionApp::on_previous(const msg::FusedState& previous) {
   if (previous.robot_id() != config_.robot_id) return;  // a teammate's state
   const Pose2 pose = dds::from_msg(previous.pose());

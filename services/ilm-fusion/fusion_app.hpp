@@ -16,6 +16,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "state_file.hpp"
+#include "team_sharing.hpp"
 
 namespace ilm {
 
@@ -48,6 +49,9 @@ class FusionApp {
   void close_resume_window();
   /// The current state for the checkpoint file; nullopt until the filter is localized.
   std::optional<FusionCheckpoint> checkpoint() const;
+  /// The state of the last fused_state (team/pose, team_sharing.hpp); nullopt in the resume
+  /// window and before the first odometry. Not localized yet: `localized` false.
+  std::optional<TeamPoseState> team_state() const;
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);

@@ -2,10 +2,12 @@
 // `fused_state` on every odometry sample and after every fused estimate, and `health` every second
 // (README, "Processes and topics"). On start it resumes from the transient-local `fused_state` of
 // its robot when a previous instance's writer still holds one, else from the checkpoint file a
-// killed instance left behind (state_file.hpp); a clean stop removes the checkpoint.
+// killed instance left behind (state_file.hpp); a clean stop removes the checkpoint. It shares the
+// fused state with the team on `team/pose` (partition team_<team>) at --team-rate (team_sharing.hpp).
 //
 //   ilm-fusion [--domain N] [--robot-id ID] [--config FILE] [--dds-profiles FILE]
 //              [--buffer-seconds S] [--state-file PATH] [--state-max-age S] [--duration S]
+//              [--process-name NAME] [--team NAME] [--team-rate HZ]
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -13,13 +15,16 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
 
 #include "fusion_app.hpp"
 #include "ilm/config/localizer_config.hpp"
+#include "ilm/core/teammate_table.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/shutdown.hpp"
 #include "state_file.hpp"
+#include "team_sharing.hpp"
 
 namespace {
 
@@ -76,10 +81,24 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--duration", duration, "stop after S seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--process-name", app_config.process_name, "name in health.process (one per robot)")
+      ->capture_default_str();
+  // Team sharing (tracker issue 7): team/pose in the DDS partition team_<team>; every robot of a
+  // team must use the same name (and the security permissions grant that partition).
+  std::string team = "team1";
+  double team_rate = 10.0;
+  cli.add_option("--team", team, "team whose team/pose partition (team_<NAME>) to publish in")
+      ->capture_default_str()
+      ->envname("ILM_TEAM");
+  cli.add_option("--team-rate", team_rate, "team/pose publications per second (0: do not share)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt(app_config.process_name));
 
   try {
+    if (team_rate > 0.0 && !valid_team_name(team))
+      throw std::invalid_argument("--team '" + team + "': expected 1 to 32 characters of A-Z a-z 0-9 _ -");
     const LocalizerConfig config =
         config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
     if (state_file == "default") state_file = default_checkpoint_path(app_config.robot_id, domain);
@@ -99,6 +118,13 @@ int main(int argc, char** argv) {
         break;
     }
     app.close_resume_window();
+    // After the app (destroyed first: its thread reads the app's state).
+    std::optional<TeamSharing> team_sharing;
+    if (team_rate > 0.0) {
+      team_sharing.emplace(participant, team, app_config.robot_id, team_rate,
+                           [&app] { return app.team_state(); });
+      spdlog::info("sharing team/pose in partition {} at {} Hz", ilm::dds::team_partition(team), team_rate);
+    }
     spdlog::info("fusing odometry and pose estimates of '{}' on domain {} with the {} filter{}",
                  app_config.robot_id, domain, to_string(config.fusion.filter),
                  app.resumed() ? ", resumed from the previous fused state" : "");

@@ -3,6 +3,7 @@
 // frame) and `health` (README, "Processes and topics").
 //
 //   ilm-perception [--domain N] [--robot-id ID] [--config FILE] [--dds-profiles FILE] [--duration S]
+//                  [--process-name NAME]
 //                  [--min-confidence C] [--min-range M] [--max-range M] [--max-age S]
 //                  [--replay FILE [--as-fast-as-possible] [--wait-for-subscriber S]]
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
       ->envname("ILM_DDS_PROFILES");
   cli.add_option("--duration", duration, "stop after S seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--process-name", app_config.process_name, "name in health.process (one per robot)")
+      ->capture_default_str();
   cli.add_option("--min-confidence", min_confidence, "overrides min_confidence of --config");
   cli.add_option("--min-range", min_range, "overrides min_range of --config [m]");
   cli.add_option("--max-range", max_range, "overrides max_range of --config [m]");

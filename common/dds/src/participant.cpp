@@ -9,6 +9,7 @@
 #include "ilm/dds/host_network.hpp"
 #include "ilm/dds/security.hpp"
 #include "ilm/dds/security_environment.hpp"
+#include "ilm/dds/team.hpp"
 
 namespace ilm::dds {
 
@@ -53,7 +54,7 @@ Participant::Participant(int domain_id, const std::string& profiles_path, const 
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
   if (security && security->all_topics) {
-    const std::string partition = "team_" + security->team;  // as make-certs.sh grants
+    const std::string partition = team_partition(security->team);  // as make-certs.sh grants
     publisher_qos.partition().push_back(partition.c_str());
     subscriber_qos.partition().push_back(partition.c_str());
   }

@@ -1,0 +1,174 @@
+#include "ilm/dds/team.hpp"
+
+#include <fastrtps/types/TypesBase.h>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <stdexcept>
+
+#include "ilm/dds/convert.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+
+namespace ilm::dds {
+namespace {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+void check_names(const std::string& team, const std::string& robot_id, bool robot_required) {
+  if (!valid_team_name(team))
+    throw std::invalid_argument("team name '" + team + "': expected 1 to 32 characters of A-Z a-z 0-9 _ -");
+  if (robot_id.size() > 32 || (robot_required && robot_id.empty()))
+    throw std::invalid_argument("robot id '" + robot_id + "': expected 1 to 32 characters");
+}
+
+}  // namespace
+
+std::string team_partition(const std::string& team) {
+  check_names(team, "", false);
+  return "team_" + team;
+}
+
+msg::TeamPose to_msg(const TeammateSample& s) {
+  msg::TeamPose out;
+  out.robot_id(s.robot_id);
+  out.team(s.team);
+  out.stamp(to_stamp(s.stamp));
+  out.pose(to_msg(s.pose));
+  std::array<double, 9> covariance{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) covariance[static_cast<std::size_t>(3 * r + c)] = s.covariance(r, c);
+  out.covariance(covariance);
+  out.quality(s.quality);
+  out.localized(s.localized);
+  out.active_solver(s.active_solver);
+  return out;
+}
+
+TeammateSample from_msg(const msg::TeamPose& s) {
+  TeammateSample out;
+  out.robot_id = s.robot_id().to_string();
+  out.team = s.team().to_string();
+  out.stamp = to_seconds(s.stamp());
+  out.pose = from_msg(s.pose());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.covariance(r, c) = s.covariance()[static_cast<std::size_t>(3 * r + c)];
+  out.quality = s.quality();
+  out.localized = s.localized();
+  out.active_solver = s.active_solver().to_string();
+  return out;
+}
+
+TeamPosePublisher::TeamPosePublisher(Participant& participant, const std::string& team,
+                                     const std::string& robot_id)
+    : team_(team), robot_id_(robot_id), participant_(participant.get()) {
+  check_names(team, robot_id, true);
+  fdds::Topic* topic = participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic);
+  fdds::PublisherQos qos = participant_->get_default_publisher_qos();
+  qos.partition().push_back(team_partition(team).c_str());
+  publisher_ = participant_->create_publisher(qos);
+  if (!publisher_)
+    throw std::runtime_error("cannot create the DDS publisher of partition " + team_partition(team));
+  writer_ = publisher_->create_datawriter_with_profile(topic, kTeamPoseTopic);
+  if (!writer_) {
+    participant_->delete_publisher(publisher_);
+    throw std::runtime_error("cannot create a DataWriter for 'team/pose' (profile missing?)");
+  }
+}
+
+TeamPosePublisher::~TeamPosePublisher() {
+  publisher_->delete_datawriter(writer_);
+  participant_->delete_publisher(publisher_);
+}
+
+bool TeamPosePublisher::publish(double stamp, const Pose2& pose, const Eigen::Matrix3d& covariance,
+                                bool localized, const std::string& active_solver) {
+  TeammateSample s;
+  s.robot_id = robot_id_;
+  s.team = team_;
+  s.stamp = stamp;
+  s.pose = pose;
+  s.covariance = covariance;
+  s.quality = team_pose_quality(covariance, localized);
+  s.localized = localized;
+  s.active_solver = active_solver.substr(0, 32);
+  return write(to_msg(s));
+}
+
+bool TeamPosePublisher::write(const msg::TeamPose& sample) {
+  return writer_->write(const_cast<msg::TeamPose*>(&sample));
+}
+
+int TeamPosePublisher::matched() const {
+  fdds::PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+TeammatePoses::TeammatePoses(Participant& participant, const std::string& team,
+                             const std::string& own_robot_id, TeammateTableConfig config)
+    : team_(team), table_(team, own_robot_id, config), participant_(participant.get()) {
+  check_names(team, own_robot_id, false);
+  fdds::Topic* topic = participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic);
+  fdds::SubscriberQos qos = participant_->get_default_subscriber_qos();
+  qos.partition().push_back(team_partition(team).c_str());
+  subscriber_ = participant_->create_subscriber(qos);
+  if (!subscriber_)
+    throw std::runtime_error("cannot create the DDS subscriber of partition " + team_partition(team));
+  reader_ = subscriber_->create_datareader_with_profile(topic, kTeamPoseTopic, &listener_);
+  if (!reader_) {
+    participant_->delete_subscriber(subscriber_);
+    throw std::runtime_error("cannot create a DataReader for 'team/pose' (profile missing?)");
+  }
+}
+
+TeammatePoses::~TeammatePoses() {
+  reader_->set_listener(nullptr);
+  subscriber_->delete_datareader(reader_);
+  participant_->delete_subscriber(subscriber_);
+}
+
+void TeammatePoses::Listener::on_data_available(fdds::DataReader* reader) {
+  msg::TeamPose sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;  // an instance disposed or without writers: the age drops it
+    const TeammateSample s = from_msg(sample);
+    const double now = now_seconds();
+    std::lock_guard<std::mutex> lock(owner_.mutex_);
+    ++owner_.received_;
+    owner_.table_.offer(s, now);
+  }
+}
+
+std::vector<Teammate> TeammatePoses::latest(double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return table_.latest(now);
+}
+
+std::vector<Teammate> TeammatePoses::latest() {
+  return latest(now_seconds());
+}
+
+TeammatePoses::Counts TeammatePoses::counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Counts c;
+  c.received = received_;
+  c.taken = table_.count(TeammateOffer::Taken);
+  c.own = table_.count(TeammateOffer::Own);
+  c.malformed = table_.count(TeammateOffer::Malformed);
+  c.other_team = table_.count(TeammateOffer::OtherTeam);
+  c.stale = table_.count(TeammateOffer::Stale);
+  c.older = table_.count(TeammateOffer::Older);
+  return c;
+}
+
+int TeammatePoses::matched() const {
+  fdds::SubscriptionMatchedStatus status;
+  reader_->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace ilm::dds
