@@ -5,7 +5,7 @@
 // nothing and inject nothing; a legitimate member, the control case, does both. A capture of the
 // loopback interface shows that a marker value written in a pose never crosses it in clear, while
 // it does with security off. A service with expired or unsigned permissions refuses to start and
-// names the file. Every topic is protected here (scope all). Domains 187-189.
+// names the file. Scope team (team/pose protected) and scope all (every topic). Domains 187-189.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -19,6 +19,7 @@
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "loopback_capture.hpp"
 #include "pipeline_processes.hpp"
@@ -61,10 +62,11 @@ class Security : public ::testing::Test {
   static std::string expired_dir() { return dirs_->path("expired"); }
 
   /// The environment of a secured member (empty `dir`: security off).
-  static std::vector<std::string> member_env(const std::string& dir, const std::string& member) {
+  static std::vector<std::string> member_env(const std::string& dir, const std::string& member,
+                                             const std::string& scope = "all") {
     if (dir.empty()) return {};
-    return {"ILM_DDS_SECURITY_DIR=" + dir, "ILM_DDS_SECURITY_MEMBER=" + member, "ILM_DDS_SECURITY_SCOPE=all",
-            std::string("ILM_TEAM=") + kTeam};
+    return {"ILM_DDS_SECURITY_DIR=" + dir, "ILM_DDS_SECURITY_MEMBER=" + member,
+            "ILM_DDS_SECURITY_SCOPE=" + scope, std::string("ILM_TEAM=") + kTeam};
   }
   /// `argv` run with `env` set, its stderr in `log`.
   static std::vector<std::string> with_env(const std::vector<std::string>& env,
@@ -76,11 +78,11 @@ class Security : public ::testing::Test {
   }
   /// This process's participant as member `member` of `dir` (or unsecured with an empty dir).
   static std::unique_ptr<dds::Participant> participant_as(const std::string& dir, const std::string& member,
-                                                          int domain) {
+                                                          int domain, const std::string& scope = "all") {
     for (const char* name :
          {"ILM_DDS_SECURITY_DIR", "ILM_DDS_SECURITY_MEMBER", "ILM_DDS_SECURITY_SCOPE", "ILM_TEAM"})
       unsetenv(name);
-    for (const std::string& entry : member_env(dir, member)) {
+    for (const std::string& entry : member_env(dir, member, scope)) {
       const auto eq = entry.find('=');
       setenv(entry.substr(0, eq).c_str(), entry.substr(eq + 1).c_str(), 1);
     }
@@ -166,6 +168,49 @@ TEST_F(Security, IntrudersReadNothingAMemberReadsEverything) {
   EXPECT_GT(member, 100) << text_of(logs.path("sim.log"));  // 100 Hz for 2.5 s, after the handshake
   std::printf("ground truth read in 2.5 s: no certificate %d, another CA %d, a team member %d\n", unsecured,
               other_ca, member);
+}
+
+/// How many samples of robot1's team/pose a TeammatePoses reader of this process took in `window`.
+std::size_t team_poses_read(dds::Participant& participant, std::chrono::milliseconds window) {
+  dds::TeammatePoses teammates(participant, kTeam, "robot2");
+  std::this_thread::sleep_for(window);
+  return teammates.counts().received;
+}
+
+TEST_F(Security, TeamPoseOfASecuredTeamReachesItsMembersOnly) {
+  // The default scope: only team/* is protected; the robot's own pipeline stays plain (and cheap).
+  constexpr int kDomain = 187;
+  TempDir logs;
+  const auto robot1 = member_env(team_dir(), "robot1", "team");
+  ChildProcess fusion(
+      with_env(robot1,
+               {test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--team", kTeam,
+                "--state-file", logs.path("fusion_state.json"), "--duration", "30"},
+               logs.path("fusion.log")));
+  ChildProcess sim(
+      with_env(robot1,
+               {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
+                "--domain", std::to_string(kDomain), "--duration", "30"},
+               logs.path("sim.log")));
+  std::this_thread::sleep_for(1500ms);
+  std::size_t unsecured = 0, other_ca = 0, member = 0;
+  {
+    auto intruder = participant_as("", "", kDomain, "team");
+    unsecured = team_poses_read(*intruder, 2500ms);
+  }
+  {
+    auto intruder = participant_as(other_ca_dir(), "robot2", kDomain, "team");
+    other_ca = team_poses_read(*intruder, 2500ms);
+  }
+  {
+    auto teammate = participant_as(team_dir(), "robot2", kDomain, "team");
+    member = team_poses_read(*teammate, 2500ms);
+  }
+  EXPECT_EQ(unsecured, 0u);
+  EXPECT_EQ(other_ca, 0u);
+  EXPECT_GT(member, 10u) << text_of(logs.path("fusion.log"));  // 10 Hz for 2.5 s, after the handshake
+  std::printf("robot1's team/pose read in 2.5 s: no certificate %zu, another CA %zu, teammate robot2 %zu\n",
+              unsecured, other_ca, member);
 }
 
 /// Runs ilm-monitor as the bench laptop for `seconds` while `write` runs in this process, and
