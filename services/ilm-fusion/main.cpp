@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "fusion_app.hpp"
 #include "ilm/config/localizer_config.hpp"
@@ -51,6 +53,23 @@ void save_checkpoint(const std::string& path, const std::optional<ilm::FusionChe
     spdlog::warn("{}; a restart will not resume from this instance's state", error);
     warned = true;
   }
+}
+
+}  // namespace
+
+namespace {
+
+/// "running", and with team sharing the teammates this robot holds with their ages.
+std::string running_detail(std::optional<ilm::TeamSharing>& team_sharing) {
+  if (!team_sharing) return "running";
+  std::string detail = "running; teammates:";
+  const std::vector<ilm::Teammate> mates = team_sharing->teammates();
+  if (mates.empty()) detail += " none";
+  for (const ilm::Teammate& mate : mates)
+    detail += " " + mate.sample.robot_id + " " + std::to_string(static_cast<int>(mate.age * 1000.0)) + " ms";
+  constexpr std::size_t kMaxDetail = 250;  // health.detail is a string<256>
+  if (detail.size() > kMaxDetail) detail = detail.substr(0, kMaxDetail - 3) + "...";
+  return detail;
 }
 
 }  // namespace
@@ -134,7 +153,7 @@ int main(int argc, char** argv) {
     // own start-up), health once a second.
     for (int tick = 1; !stop_early && !shutdown.wait_for(std::chrono::milliseconds(100)); ++tick) {
       save_checkpoint(state_file, app.checkpoint());
-      if (tick % 10 == 0) app.publish_health(msg::HEALTH_OK, "running");
+      if (tick % 10 == 0) app.publish_health(msg::HEALTH_OK, running_detail(team_sharing));
       if (duration > 0.0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
         break;

@@ -1,5 +1,6 @@
 #include "team_sharing.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -8,6 +9,7 @@ namespace ilm {
 TeamSharing::TeamSharing(dds::Participant& participant, const std::string& team, const std::string& robot_id,
                          double rate_hz, std::function<std::optional<TeamPoseState>()> state)
     : publisher_(participant, team, robot_id),
+      view_(participant, team, robot_id),
       period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))),
       state_(std::move(state)),
       thread_([this] { run(); }) {}
@@ -21,6 +23,10 @@ TeamSharing::~TeamSharing() {
   thread_.join();
 }
 
+std::vector<Teammate> TeamSharing::teammates() {
+  return view_.latest();
+}
+
 unsigned long long TeamSharing::published() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return published_;
@@ -32,8 +38,13 @@ void TeamSharing::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     lock.unlock();
+    dds::TeamView view;
+    for (const Teammate& mate : view_.latest()) {
+      ++view.teammates;
+      view.oldest_age = std::max(view.oldest_age, mate.age);
+    }
     if (const std::optional<TeamPoseState> s = state_())
-      if (publisher_.publish(s->stamp, s->pose, s->covariance, s->localized, s->active_solver)) {
+      if (publisher_.publish(s->stamp, s->pose, s->covariance, s->localized, s->active_solver, view)) {
         lock.lock();
         ++published_;
         lock.unlock();

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "ilm/core/pose2.hpp"
 #include "ilm/dds/team.hpp"
@@ -37,11 +38,16 @@ class TeamSharing {
   TeamSharing& operator=(const TeamSharing&) = delete;
 
   unsigned long long published() const;
+  /// The robot's own view of its team: every teammate's newest pose and its age (health detail).
+  std::vector<Teammate> teammates();
 
  private:
   void run();
 
   dds::TeamPosePublisher publisher_;
+  /// Teammates' poses as this robot holds them (what a behaviour process on it would read); their
+  /// count and oldest age go out in every team/pose, so the bench sees each robot's view.
+  dds::TeammatePoses view_;
   std::chrono::nanoseconds period_;
   std::function<std::optional<TeamPoseState>()> state_;
   mutable std::mutex mutex_;

@@ -11,7 +11,8 @@ constexpr std::size_t kMaxNameLength = 32;  // string<32> in idl/ilm_msgs.idl
 
 bool malformed(const TeammateSample& s, double now, double max_future) {
   return s.robot_id.empty() || !s.pose.is_finite() || !std::isfinite(s.stamp) || !s.covariance.allFinite() ||
-         !(s.quality >= 0.0 && s.quality <= 1.0) || !(s.stamp - now <= max_future);
+         !(s.quality >= 0.0 && s.quality <= 1.0) || !(s.stamp - now <= max_future) || s.teammates < 0 ||
+         !(s.oldest_teammate_age >= 0.0 && std::isfinite(s.oldest_teammate_age));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <fastrtps/types/TypesBase.h>
 
+#include <algorithm>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -44,6 +45,8 @@ msg::TeamPose to_msg(const TeammateSample& s) {
   out.quality(s.quality);
   out.localized(s.localized);
   out.active_solver(s.active_solver);
+  out.teammates(static_cast<uint16_t>(std::clamp(s.teammates, 0, 65535)));
+  out.oldest_teammate_age(s.oldest_teammate_age);
   return out;
 }
 
@@ -58,6 +61,8 @@ TeammateSample from_msg(const msg::TeamPose& s) {
   out.quality = s.quality();
   out.localized = s.localized();
   out.active_solver = s.active_solver().to_string();
+  out.teammates = s.teammates();
+  out.oldest_teammate_age = s.oldest_teammate_age();
   return out;
 }
 
@@ -84,7 +89,7 @@ TeamPosePublisher::~TeamPosePublisher() {
 }
 
 bool TeamPosePublisher::publish(double stamp, const Pose2& pose, const Eigen::Matrix3d& covariance,
-                                bool localized, const std::string& active_solver) {
+                                bool localized, const std::string& active_solver, const TeamView& view) {
   TeammateSample s;
   s.robot_id = robot_id_;
   s.team = team_;
@@ -94,6 +99,8 @@ bool TeamPosePublisher::publish(double stamp, const Pose2& pose, const Eigen::Ma
   s.quality = team_pose_quality(covariance, localized);
   s.localized = localized;
   s.active_solver = active_solver.substr(0, 32);
+  s.teammates = view.teammates;
+  s.oldest_teammate_age = view.oldest_age;
   return write(to_msg(s));
 }
 

@@ -24,6 +24,10 @@ struct TeammateSample {
   double quality = 0.0;                                  ///< (0, 1]; 0 when not localized
   bool localized = false;
   std::string active_solver;  ///< solver of the last applied estimate, "" before the first
+  /// This robot's own view of its team when it sent the sample: how many teammates' poses it
+  /// held, and the age of the oldest [s] (0 when none), so that the bench sees every robot's view.
+  int teammates = 0;
+  double oldest_teammate_age = 0.0;
 };
 
 /// A teammate as a consumer sees it: its newest sample and how old that is.

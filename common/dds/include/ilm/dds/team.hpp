@@ -36,6 +36,13 @@ std::string team_partition(const std::string& team);
 msg::TeamPose to_msg(const TeammateSample& sample);
 TeammateSample from_msg(const msg::TeamPose& sample);
 
+/// What a robot itself holds of its team when it publishes (TeamPose.teammates and
+/// oldest_teammate_age).
+struct TeamView {
+  int teammates = 0;
+  double oldest_age = 0.0;  ///< [s]
+};
+
 /// Writes this robot's `team/pose` in its team's partition.
 class TeamPosePublisher {
  public:
@@ -48,7 +55,7 @@ class TeamPosePublisher {
 
   /// Publishes the robot's state at `stamp` [s]; quality is team_pose_quality(covariance, localized).
   bool publish(double stamp, const Pose2& pose, const Eigen::Matrix3d& covariance, bool localized,
-               const std::string& active_solver);
+               const std::string& active_solver, const TeamView& view = {});
   /// Publishes `sample` as it is (robot_id and team included: tests write other robots' samples).
   bool write(const msg::TeamPose& sample);
   int matched() const;
