@@ -32,7 +32,8 @@
 #           poses or swap solvers, and those run on a laptop; a robot with a stolen key then cannot
 #           relocalize its teammates.
 #   laptop, all variant:  subscribe team/pose and every robot-local topic (monitoring) and publish
-#           control only: a laptop never forges sensor data, estimates or health.
+#           control, pose_estimate and health: a laptop may run the offboard solver
+#           (config/deploy/laptop.yaml), but never forges sensor data or fused states.
 #
 # Validity and rerunning:
 #   * Permissions are valid from now to now + validity_days, in UTC (the DDS-Security spec). Fast
@@ -337,7 +338,9 @@ grants() { # <name> <kind> <team|all>: the publish and subscribe elements of the
   [ "$2" = robot ] && pub+=(team/pose)
   if [ "$3" = all ]; then
     sub+=("${LOCAL_TOPICS[@]}" control)
-    if [ "$2" = robot ]; then pub+=("${LOCAL_TOPICS[@]}"); else pub+=(control); fi
+    # A laptop may run the offboard (primary) solver of config/deploy/laptop.yaml: its estimates
+    # and its solver's health, besides the operator's control.
+    if [ "$2" = robot ]; then pub+=("${LOCAL_TOPICS[@]}"); else pub+=(control pose_estimate health); fi
   fi
   criteria publish ${pub[@]+"${pub[@]}"}
   criteria subscribe "${sub[@]}"
