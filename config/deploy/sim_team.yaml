@@ -4,7 +4,9 @@
 # only its own robot's samples). Each fusion shares its fused pose on `team/pose` in the DDS
 # partition team_<team> (--team, default team1; --team-rate, default 10 Hz), where every teammate
 # reads it (ilm::dds::TeammatePoses, common/dds/include/ilm/dds/team.hpp). The monitor records
-# robot1. Run it with
+# robot1's topics and, with --team, watches the whole team on team/pose: per robot the accuracy of
+# its team/pose against its ground truth and the age of its newest pose (report.json `team`), one
+# line per robot in the live view, and every robot's tracks in trajectory.png. Run it with
 #   build/release/tools/ilm-launch config/deploy/sim_team.yaml --duration 60
 # Keys as in config/deploy/sim.yaml; `name` gives each entry its own prefix and log file (the
 # command is the same service three times). Health samples are keyed by the process name, so each
@@ -19,7 +21,7 @@ domain: 0
 duration: 0
 processes:
   - command: ilm-monitor
-    args: [--robot-id, robot1]
+    args: [--robot-id, robot1, --team, team1]
     pass_out_dir: true
 
   # --- robot1 ---

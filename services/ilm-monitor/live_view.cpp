@@ -25,6 +25,26 @@ std::string short_state(msg::HealthState state) {
   return name;
 }
 
+/// One line per robot of the team: as the reader holds it, or that it holds none.
+void team_lines(const MonitorSnapshot& counters, std::vector<std::string>& out) {
+  if (counters.team.empty()) return;
+  if (counters.team_members.empty()) out.push_back("  team " + counters.team + ": no team/pose yet");
+  for (const std::string& robot : counters.team_members) {
+    const Teammate* held = nullptr;
+    for (const Teammate& mate : counters.teammates)
+      if (mate.sample.robot_id == robot) held = &mate;
+    std::string line = "  " + counters.team + "/" + robot + ": ";
+    if (!held) {
+      out.push_back(line + "NOT HELD (no team/pose within its max age)");
+      continue;
+    }
+    const TeammateSample& s = held->sample;
+    line += s.localized ? "localized" : "NOT LOCALIZED";
+    line += format(", quality %.2f, age %.3f s", s.quality, held->age);
+    out.push_back(line + ", solver " + (s.active_solver.empty() ? "none" : s.active_solver));
+  }
+}
+
 }  // namespace
 
 LiveView::LiveView(std::FILE* out) : out_(out), terminal_(isatty(fileno(out)) != 0) {}
@@ -68,6 +88,7 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
                   (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
                   format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
   }
+  team_lines(counters, out);
   last_time_ = now;
   last_counts_ = counters.counts;
   last_processes_ = counters.processes;

@@ -1,5 +1,6 @@
 #pragma once
-// The once-a-second status: one line per process (state, alive, rates) and the topics' rates. On
+// The once-a-second status: one line per process (state, alive, rates), the topics' rates and,
+// with a team, one line per robot of the team (localized, quality, age, active solver). On
 // a terminal it redraws in place with ANSI escapes; otherwise (under ilm-launch, in a pipe) it
 // prints plain lines, since escapes would only garble a log.
 

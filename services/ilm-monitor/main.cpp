@@ -1,14 +1,17 @@
 // ilm-monitor: watches one robot's topics and every process's health (README, "DDS services"),
 // records landmarks frames and odometry as log.jsonl (readable by ilm-localize and
-// `ilm-perception --replay`), and at exit writes report.json and trajectory.png into --out.
+// `ilm-perception --replay`), and at exit writes report.json and trajectory.png into --out. With
+// --team it also watches every robot of that team on team/pose (tracker issue 7): their accuracy
+// against ground truth and the age of their newest pose, in the view, the report and the figure.
 //
-//   ilm-monitor [--domain N] [--robot-id ID] [--out DIR] [--field FILE] [--dds-profiles FILE]
-//               [--duration S] [--no-live]
+//   ilm-monitor [--domain N] [--robot-id ID] [--team NAME] [--out DIR] [--field FILE]
+//               [--dds-profiles FILE] [--duration S] [--no-live]
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -17,6 +20,7 @@
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/shutdown.hpp"
+#include "ilm/dds/team.hpp"
 #include "live_view.hpp"
 #include "monitor_app.hpp"
 #include "report.hpp"
@@ -33,6 +37,8 @@ int main(int argc, char** argv) {
   MonitorConfig config;
   cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
   cli.add_option("--robot-id", config.robot_id, "robot whose topics to watch")->envname("ILM_ROBOT_ID");
+  cli.add_option("--team", config.team, "team whose robots to watch on team/pose (default: none)")
+      ->envname("ILM_TEAM");
   cli.add_option("--out", out_dir, "run folder for report.json, log.jsonl, trajectory.png");
   cli.add_option("--field", field_path, "field YAML for the figure; default RoboCup AdultSize");
   cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
@@ -54,20 +60,28 @@ int main(int argc, char** argv) {
     ilm::dds::Participant participant(domain, profiles, "ilm-monitor");
     MonitorApp app(participant, config);
     spdlog::info("monitoring '{}' on domain {}, recording to {}", config.robot_id, domain, log_path);
+    if (!config.team.empty())
+      spdlog::info("watching team '{}' on team/pose ({})", config.team,
+                   ilm::dds::team_partition(config.team));
     LiveView view(stdout);
     const auto start = std::chrono::steady_clock::now();
     while (!shutdown.wait_for(std::chrono::milliseconds(1000))) {
-      if (!no_live) view.update(app.counters(), ilm::dds::now_seconds());
+      const double now = ilm::dds::now_seconds();
+      app.sample_team(now);  // the teammates' ages once a second, for the view and max_age_s
+      if (!no_live) view.update(app.counters(), now);
       if (duration > 0.0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
         break;
     }
     // The report first: it is what a SIGTERM within 2 s must still leave behind.
     app.close_log();
+    const double end = ilm::dds::now_seconds();
+    app.sample_team(end);  // the newest team/pose of each robot as the reader holds it at the end
     const MonitorSnapshot snapshot = app.snapshot();
-    const nlohmann::json report = make_report(snapshot, ilm::dds::now_seconds());
+    const nlohmann::json report = make_report(snapshot, end);
     write_report(report_path, report);
-    if (!write_trajectory_figure(figure_path, field, snapshot)) spdlog::warn("cannot write {}", figure_path);
+    if (!write_trajectory_figure(figure_path, field, snapshot, config.robot_id))
+      spdlog::warn("cannot write {}", figure_path);
     std::printf(
         "ilm-monitor: %lld fused states vs ground truth: position RMSE %.3f m (max %.3f m), heading RMSE "
         "%.2f "
@@ -76,6 +90,13 @@ int main(int argc, char** argv) {
         report["max_position_error_m"].get<double>(), report["orientation_rmse_deg"].get<double>(),
         report["latency_ms"]["p50"].get<double>(), report["latency_ms"]["p99"].get<double>(),
         report_path.c_str(), log_path.c_str(), figure_path.c_str());
+    const auto figure3 = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+    if (!config.team.empty())
+      for (const auto& [robot, r] : report["team"]["robots"].items())
+        std::printf("  team %s/%s: %lld team/pose vs ground truth, position RMSE %.3f m, latest age %.3f s\n",
+                    config.team.c_str(), robot.c_str(),
+                    static_cast<long long>(r["matched_poses"].get<long>()), figure3(r["position_rmse_m"]),
+                    figure3(r["latest_age_s"]));
     std::fflush(stdout);
     return 0;
   } catch (const std::exception& e) {

@@ -30,9 +30,56 @@ MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& confi
     log_.open(config_.log_path, std::ios::trunc);
     if (!log_) throw std::runtime_error("cannot write " + config_.log_path);
   }
+  if (config_.team.empty()) return;
+  state_.team = config_.team;
+  state_.counts["team/pose"] = 0;
+  // Own robot "": every robot of the team, the monitored one included (a bench monitor).
+  team_ = std::make_unique<dds::TeammatePoses>(participant, config_.team, "");
+  poll_thread_ = std::thread([this] { poll_team(); });
 }
 
-MonitorApp::~MonitorApp() = default;
+MonitorApp::~MonitorApp() {
+  if (poll_thread_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(poll_mutex_);
+      poll_stop_ = true;
+    }
+    poll_wake_.notify_all();
+    poll_thread_.join();
+  }
+  team_.reset();  // before the other readers and the state its samples go into
+}
+
+void MonitorApp::poll_team() {
+  std::unique_lock<std::mutex> lock(poll_mutex_);
+  while (!poll_wake_.wait_for(lock, kTeamPollPeriod, [this] { return poll_stop_; })) {
+    lock.unlock();
+    take_team(team_->latest(), /*snapshot=*/false);
+    lock.lock();
+  }
+}
+
+void MonitorApp::take_team(const std::vector<Teammate>& held, bool snapshot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const Teammate& mate : held)
+    if (team_tracks_.add_team_pose(mate.sample)) {
+      count("team/pose");
+      if (std::find(state_.team_members.begin(), state_.team_members.end(), mate.sample.robot_id) ==
+          state_.team_members.end()) {
+        state_.team_members.push_back(mate.sample.robot_id);
+        std::sort(state_.team_members.begin(), state_.team_members.end());
+      }
+    }
+  team_tracks_.note_held(held, snapshot);
+  if (snapshot) state_.teammates = held;
+}
+
+std::vector<Teammate> MonitorApp::sample_team(double now) {
+  if (!team_) return {};
+  std::vector<Teammate> held = team_->latest(now);
+  take_team(held, /*snapshot=*/true);
+  return held;
+}
 
 void MonitorApp::count(const std::string& topic) {
   ++state_.counts[topic];
@@ -112,6 +159,11 @@ void MonitorApp::on_fused(const msg::FusedState& s) {
 }
 
 void MonitorApp::on_truth(const msg::GroundTruth& s) {
+  // With a team, every robot's truth (keyed by robot_id) for its team/pose track's accuracy.
+  if (!config_.team.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    team_tracks_.add_truth(s.robot_id().to_string(), dds::to_seconds(s.stamp()), dds::from_msg(s.pose()));
+  }
   if (s.robot_id() != config_.robot_id) return;
   std::lock_guard<std::mutex> lock(mutex_);
   count("sim/ground_truth");
@@ -151,6 +203,10 @@ MonitorSnapshot MonitorApp::snapshot() const {
                {"fused_state", fused_.lost()},
                {"sim/ground_truth", truth_.lost()},
                {"health", health_.lost()}};
+  // The samples still waiting for their truth are matched with what there is (the end of a run).
+  TeamTracks tracks = team_tracks_;
+  tracks.flush();
+  copy.team_robots = tracks.team_robots();
   return copy;
 }
 
@@ -163,6 +219,9 @@ MonitorSnapshot MonitorApp::counters() const {
   copy.last_estimate_arrival = state_.last_estimate_arrival;
   copy.detections_gaps = state_.detections_gaps;
   copy.landmarks_gaps = state_.landmarks_gaps;
+  copy.team = state_.team;
+  copy.team_members = state_.team_members;
+  copy.teammates = state_.teammates;
   return copy;
 }
 

@@ -3,25 +3,37 @@
 // run's statistics and records landmarks frames and odometry as a JSON-lines log that
 // ilm-localize and `ilm-perception --replay` read back. Callbacks run on Fast DDS threads; one
 // mutex guards the state, and snapshot() copies it out for the report, the figure and the view.
+//
+// With a team (MonitorConfig::team, `--team`), it also holds an ilm::dds::TeammatePoses reader of
+// every robot of that team and keeps per robot its ground truth, its team/pose track and that
+// track's accuracy (team_tracks.hpp). TeammatePoses is polled (it has no callback): a thread takes
+// each robot's newest sample every kTeamPollPeriod, well within team/pose's 10 Hz.
 
+#include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "frame_gaps.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/run_statistics.hpp"
+#include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "monitor_reader.hpp"
+#include "team_tracks.hpp"
 
 namespace ilm {
 
 struct MonitorConfig {
   std::string robot_id = "robot1";
   std::string log_path;  ///< log.jsonl; empty: no recording
+  std::string team;      ///< team whose team/pose to watch (all its robots); empty: no team reader
 };
 
 /// One process's latest health and the first one seen, for rates over the whole run.
@@ -59,6 +71,12 @@ struct MonitorSnapshot {
   double last_estimate_arrival = 0.0;  ///< [s] system clock; 0 before the first
   /// Frames lost on the way to the monitor, per best-effort topic with a frame number.
   FrameGaps detections_gaps, landmarks_gaps;
+  /// The team (empty: none watched), its robots that sent team/pose (snapshot() only), and the
+  /// teammates the reader held at the last MonitorApp::sample_team() with their ages.
+  std::string team;
+  std::map<std::string, TeamRobotTrack> team_robots;
+  std::vector<std::string> team_members;  ///< robot ids that sent team/pose (counters() too)
+  std::vector<Teammate> teammates;
 };
 
 /// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.
@@ -76,6 +94,11 @@ class MonitorApp {
   MonitorSnapshot counters() const;
   /// Flushes and closes the recording (the report is written from a snapshot afterwards).
   void close_log();
+  /// The teammates the team reader holds at `now` [s, system clock] (none without a team), kept
+  /// for the snapshots; their ages count for each robot's max_age_s. Called once a second.
+  std::vector<Teammate> sample_team(double now);
+
+  static constexpr std::chrono::milliseconds kTeamPollPeriod{20};
 
  private:
   void count(const std::string& topic);
@@ -86,10 +109,13 @@ class MonitorApp {
   void on_fused(const msg::FusedState& s);
   void on_truth(const msg::GroundTruth& s);
   void on_health(const msg::Health& s);
+  void take_team(const std::vector<Teammate>& held, bool snapshot);
+  void poll_team();
 
   MonitorConfig config_;
   mutable std::mutex mutex_;
   MonitorSnapshot state_;
+  TeamTracks team_tracks_;
   std::ofstream log_;
   // Readers last: destroyed first, so no callback runs into a half-destroyed app.
   MonitorReader<msg::Detections, msg::DetectionsPubSubType> detections_;
@@ -99,6 +125,12 @@ class MonitorApp {
   MonitorReader<msg::FusedState, msg::FusedStatePubSubType> fused_;
   MonitorReader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
   MonitorReader<msg::Health, msg::HealthPubSubType> health_;
+  // The team reader and its poller: stopped and destroyed first, in the destructor.
+  std::unique_ptr<dds::TeammatePoses> team_;
+  std::mutex poll_mutex_;
+  std::condition_variable poll_wake_;
+  bool poll_stop_ = false;  // guarded by poll_mutex_
+  std::thread poll_thread_;
 };
 
 }  // namespace ilm

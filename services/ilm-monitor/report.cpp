@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 namespace ilm {
@@ -9,6 +10,42 @@ namespace {
 
 double rate(unsigned long long first, unsigned long long last, double seconds) {
   return seconds > 0.0 && last >= first ? static_cast<double>(last - first) / seconds : 0.0;
+}
+
+/// null for an empty optional.
+nlohmann::json value_or_null(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// The team block (tracker issue 7): per robot the accuracy of its team/pose against its ground
+/// truth and the age of its newest team/pose. The ages are those the bench monitor's reader holds:
+/// robots run no teammate reader of their own yet, so this is what "the age of the latest teammate
+/// pose each robot holds" is measured as.
+nlohmann::json team_report(const MonitorSnapshot& snapshot) {
+  using nlohmann::json;
+  if (snapshot.team.empty()) return nullptr;
+  json robots = json::object();
+  for (const auto& [robot, track] : snapshot.team_robots) {
+    std::optional<double> latest_age;
+    for (const Teammate& mate : snapshot.teammates)
+      if (mate.sample.robot_id == robot) latest_age = mate.age;
+    const AccuracyStats& a = track.accuracy;
+    const bool matched = a.count() > 0;
+    json entry = {{"position_rmse_m", matched ? json(a.position_rmse()) : json(nullptr)},
+                  {"orientation_rmse_deg", matched ? json(a.heading_rmse() * 180.0 / M_PI) : json(nullptr)},
+                  {"max_position_error_m", matched ? json(a.max_position()) : json(nullptr)},
+                  {"matched_poses", a.count()},
+                  {"unmatched_poses", track.unmatched},
+                  {"poses", track.poses},
+                  {"latest_age_s", value_or_null(latest_age)},
+                  {"max_age_s", value_or_null(track.max_age_s)},
+                  {"max_polled_age_s", value_or_null(track.max_polled_age_s)}};
+    entry["localized"] = track.newest && track.newest->localized;
+    entry["active_solver"] = track.newest ? track.newest->active_solver : std::string();
+    entry["quality"] = track.newest ? track.newest->quality : 0.0;
+    robots[robot] = entry;
+  }
+  return {{"name", snapshot.team}, {"robots", robots}};
 }
 
 }  // namespace
@@ -85,6 +122,7 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
                        {"dropped_per_s", rate(p.first_dropped, p.dropped, span)}};
   }
   report["processes"] = processes;
+  report["team"] = team_report(snapshot);
   return report;
 }
 

@@ -1,0 +1,143 @@
+// The bench monitor watching a whole team (tracker issue 7): three simulated robots, each its own
+// ilm-sim, ilm-perception, ilm-solver and ilm-fusion sharing team/pose in team1's partition, as
+// real processes on one domain (176), and `ilm-monitor --team team1`. Its report.json must hold
+// every robot of the team with the accuracy of its team/pose against its ground truth and the age
+// of its newest pose as the monitor's reader holds it, and its figure must be written. A second
+// monitor without --team on the same domain is the control that the team view is off by default.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "pipeline_processes.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+
+constexpr int kDomain = 176;
+const std::array<std::string, 3> kRobots = {"robot1", "robot2", "robot3"};
+
+/// As in test_team_sharing.cpp and config/deploy/sim_team.yaml: each robot its own track and seed.
+std::vector<std::string> robot_command(const std::string& service, const std::string& robot) {
+  std::vector<std::string> argv = test::pipeline_command(service, kDomain, /*fusion_state_file=*/"");
+  argv.insert(argv.end(), {"--robot-id", robot, "--process-name", service + "-" + robot});
+  if (service == "ilm-fusion") argv.insert(argv.end(), {"--team", "team1"});
+  if (service == "ilm-sim") {
+    const int k = static_cast<int>(robot.back() - '0');
+    const char* shapes[] = {"rectangle", "c", "x"};
+    argv.insert(argv.end(), {"--shape", shapes[k - 1], "--seed", std::to_string(k), "--start-x-fraction",
+                             k == 3 ? "0.7" : "0.5"});
+  }
+  return argv;
+}
+
+std::vector<std::string> monitor_command(const std::string& out, bool team) {
+  std::vector<std::string> argv{test::service_binary("ilm-monitor"),
+                                "--domain",
+                                std::to_string(kDomain),
+                                "--robot-id",
+                                "robot1",
+                                "--no-live",
+                                "--out",
+                                out};
+  if (team) argv.insert(argv.end(), {"--team", "team1"});
+  return argv;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  return nlohmann::json::parse(in);
+}
+
+TEST(TeamMonitor, ReportHasEveryRobotsAccuracyAndPoseAgeAndTheFigureIsDrawn) {
+  const TempDir dir;
+  const std::string team_run = dir.path("team"), plain_run = dir.path("plain");
+  auto monitor = std::make_unique<ChildProcess>(monitor_command(team_run, true));
+  auto plain_monitor = std::make_unique<ChildProcess>(monitor_command(plain_run, false));
+  std::vector<std::unique_ptr<ChildProcess>> robots;
+  for (const char* service : {"ilm-fusion", "ilm-solver", "ilm-perception"})
+    for (const std::string& robot : kRobots)
+      robots.push_back(std::make_unique<ChildProcess>(robot_command(service, robot)));
+  std::this_thread::sleep_for(1500ms);  // consumers discovered before the first frame
+  for (const std::string& robot : kRobots)
+    robots.push_back(std::make_unique<ChildProcess>(robot_command("ilm-sim", robot)));
+  std::this_thread::sleep_for(18s);
+
+  // The monitors stop while the robots still share: the newest poses they hold are fresh.
+  for (ChildProcess* m : {monitor.get(), plain_monitor.get()}) {
+    ASSERT_TRUE(m->running()) << "a monitor died";
+    m->signal(SIGTERM);
+  }
+  for (ChildProcess* m : {monitor.get(), plain_monitor.get()}) {
+    const auto status = m->wait_for_exit(5s);
+    ASSERT_TRUE(status.has_value()) << "a monitor did not stop on SIGTERM";
+    EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "monitor exit status " << *status;
+  }
+  for (auto& robot : robots) EXPECT_TRUE(robot->running()) << "a robot's process died during the run";
+  robots.clear();
+
+  const nlohmann::json report = read_json(team_run + "/report.json");
+  ASSERT_FALSE(report.is_null()) << "no report.json in " << team_run;
+  // The single-robot keys are still there (robot1, the --robot-id).
+  EXPECT_GT(report["matched_states"].get<long>(), 500);
+  EXPECT_LT(report["position_rmse_m"].get<double>(), 0.25);
+  ASSERT_TRUE(report["team"].is_object()) << report["team"].dump();
+  EXPECT_EQ(report["team"]["name"], "team1");
+  const nlohmann::json& robots_report = report["team"]["robots"];
+  ASSERT_EQ(robots_report.size(), kRobots.size()) << robots_report.dump();
+  for (const std::string& robot : kRobots) {
+    ASSERT_TRUE(robots_report.contains(robot)) << robot << " missing: " << robots_report.dump();
+    const nlohmann::json& r = robots_report[robot];
+    ASSERT_TRUE(r["position_rmse_m"].is_number()) << robot << ": " << r.dump();
+    ASSERT_TRUE(r["latest_age_s"].is_number()) << robot << ": no pose held at the end: " << r.dump();
+    ASSERT_TRUE(r["max_age_s"].is_number()) << robot << ": " << r.dump();
+    EXPECT_LT(r["position_rmse_m"].get<double>(), 0.3) << robot;
+    EXPECT_LT(r["max_position_error_m"].get<double>(), 1.5) << robot;
+    EXPECT_TRUE(r["orientation_rmse_deg"].is_number()) << robot;
+    EXPECT_LT(r["latest_age_s"].get<double>(), 0.3) << robot;
+    EXPECT_GE(r["latest_age_s"].get<double>(), 0.0) << robot;
+    EXPECT_LT(r["max_age_s"].get<double>(), 0.5) << robot;  // the reader forgets older ones
+    // 10 Hz for about 16 s once localized; most of them with a truth at their stamp.
+    EXPECT_GT(r["matched_poses"].get<long>(), 100) << robot;
+    EXPECT_LT(r["unmatched_poses"].get<long>(), r["matched_poses"].get<long>() / 10) << robot;
+    EXPECT_TRUE(r["localized"].get<bool>()) << robot;
+    EXPECT_EQ(r["active_solver"], "ilm") << robot;
+    EXPECT_GT(r["quality"].get<double>(), 0.0) << robot;
+    EXPECT_LE(r["quality"].get<double>(), 1.0) << robot;
+    std::printf(
+        "%s: %ld team/pose matched, RMSE %.3f m (max %.3f m), heading RMSE %.2f deg, latest age %.3f s, "
+        "max age %.3f s, quality %.2f\n",
+        robot.c_str(), r["matched_poses"].get<long>(), r["position_rmse_m"].get<double>(),
+        r["max_position_error_m"].get<double>(), r["orientation_rmse_deg"].get<double>(),
+        r["latest_age_s"].get<double>(), r["max_age_s"].get<double>(), r["quality"].get<double>());
+  }
+  EXPECT_GT(report["counts"].value("team/pose", 0), 300);
+
+  const std::string figure = team_run + "/trajectory.png";
+  ASSERT_TRUE(std::filesystem::exists(figure)) << figure;
+  EXPECT_GT(std::filesystem::file_size(figure), 0u);
+  std::ifstream png(figure, std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+
+  // Without --team: no team reader, and the single-robot report as before.
+  const nlohmann::json plain = read_json(plain_run + "/report.json");
+  ASSERT_FALSE(plain.is_null()) << "no report.json in " << plain_run;
+  EXPECT_TRUE(plain["team"].is_null()) << plain["team"].dump();
+  EXPECT_FALSE(plain["counts"].contains("team/pose"));
+  EXPECT_GT(plain["matched_states"].get<long>(), 500);
+}
+
+}  // namespace
+}  // namespace ilm
