@@ -18,9 +18,9 @@ nlohmann::json value_or_null(const std::optional<double>& v) {
 }
 
 /// The team block (tracker issue 7): per robot the accuracy of its team/pose against its ground
-/// truth and the age of its newest team/pose. The ages are those the bench monitor's reader holds:
-/// robots run no teammate reader of their own yet, so this is what "the age of the latest teammate
-/// pose each robot holds" is measured as.
+/// truth, the age of its newest team/pose as the bench monitor's reader holds it (latest_age_s,
+/// max_age_s), and the robot's own view of its teammates as its fusion reports it in team/pose
+/// (teammates_held, oldest_teammate_age_s: the age of the oldest teammate pose the robot holds).
 nlohmann::json team_report(const MonitorSnapshot& snapshot) {
   using nlohmann::json;
   if (snapshot.team.empty()) return nullptr;
@@ -43,6 +43,10 @@ nlohmann::json team_report(const MonitorSnapshot& snapshot) {
     entry["localized"] = track.newest && track.newest->localized;
     entry["active_solver"] = track.newest ? track.newest->active_solver : std::string();
     entry["quality"] = track.newest ? track.newest->quality : 0.0;
+    entry["teammates_held"] = track.newest ? track.newest->teammates : 0;
+    entry["oldest_teammate_age_s"] = track.newest ? track.newest->oldest_teammate_age : 0.0;
+    entry["max_teammates_held"] = track.max_teammates_held;
+    entry["max_oldest_teammate_age_s"] = track.max_oldest_teammate_age_s;
     robots[robot] = entry;
   }
   return {{"name", snapshot.team}, {"robots", robots}};

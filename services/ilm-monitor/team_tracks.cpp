@@ -48,6 +48,9 @@ bool TeamTracks::add_team_pose(const TeammateSample& sample) {
   if (track.newest && sample.stamp <= track.newest->stamp) return false;
   track.newest = sample;
   ++track.poses;
+  // The robot's own view of its team, as its fusion reports it in every team/pose.
+  track.max_teammates_held = std::max(track.max_teammates_held, sample.teammates);
+  track.max_oldest_teammate_age_s = std::max(track.max_oldest_teammate_age_s, sample.oldest_teammate_age);
   if (!sample.localized) return true;  // its pose means nothing before the first estimate
   track.team_track.emplace_back(sample.stamp, sample.pose);
   if (track.team_track.size() > kMaxTrackPoints) {

@@ -40,6 +40,10 @@ struct TeamRobotTrack {
   /// [s] largest age at any poll (every MonitorApp::kTeamPollPeriod): the once-a-second snapshots
   /// alias with the 10 Hz publications (they see about the same phase every time), the polls do not.
   std::optional<double> max_polled_age_s;
+  /// The robot's own view (TeamPose.teammates, oldest_teammate_age): the most teammates it held,
+  /// and the oldest teammate pose it held [s], over the run.
+  int max_teammates_held = 0;
+  double max_oldest_teammate_age_s = 0.0;
 };
 
 class TeamTracks {

@@ -114,6 +114,13 @@ TEST(TeamMonitor, ReportHasEveryRobotsAccuracyAndPoseAgeAndTheFigureIsDrawn) {
     EXPECT_EQ(r["active_solver"], "ilm") << robot;
     EXPECT_GT(r["quality"].get<double>(), 0.0) << robot;
     EXPECT_LE(r["quality"].get<double>(), 1.0) << robot;
+    // The robot's own view, as its fusion reports it: both teammates held at the end, and no
+    // teammate pose it held during the run older than 0.3 s.
+    EXPECT_EQ(r["teammates_held"].get<int>(), static_cast<int>(kRobots.size()) - 1)
+        << robot << ": " << r.dump();
+    EXPECT_LT(r["max_oldest_teammate_age_s"].get<double>(), 0.3) << robot << ": " << r.dump();
+    std::printf("%s holds %d teammates, the oldest pose it held in the run %.3f s old\n", robot.c_str(),
+                r["teammates_held"].get<int>(), r["max_oldest_teammate_age_s"].get<double>());
     std::printf(
         "%s: %ld team/pose matched, RMSE %.3f m (max %.3f m), heading RMSE %.2f deg, latest age %.3f s, "
         "max age %.3f s, quality %.2f\n",
