@@ -213,18 +213,24 @@ TEST_F(Security, TeamPoseOfASecuredTeamReachesItsMembersOnly) {
               unsecured, other_ca, member);
 }
 
-/// Runs ilm-monitor as the bench laptop for `seconds` while `write` runs in this process, and
-/// returns how many ground truth samples the monitor took.
+/// Runs ilm-monitor as the bench laptop (with `args`, scope `scope`) while `write` runs in this
+/// process, and returns its report (null when it wrote none).
 template <class Write>
-int monitor_ground_truth(const std::string& dir, int domain, const TempDir& logs, const std::string& name,
-                         Write write) {
+nlohmann::json monitor_report(const std::string& dir, int domain, const TempDir& logs,
+                              const std::string& name, const std::vector<std::string>& args,
+                              const std::string& scope, Write write) {
   const std::string out = logs.path(name);
   {
-    ChildProcess monitor(
-        Security::with_env(Security::member_env(dir, "bench"),
-                           {test::service_binary("ilm-monitor"), "--domain", std::to_string(domain),
-                            "--no-live", "--out", out, "--duration", "30"},
-                           out + ".log"));
+    std::vector<std::string> argv = {test::service_binary("ilm-monitor"),
+                                     "--domain",
+                                     std::to_string(domain),
+                                     "--no-live",
+                                     "--out",
+                                     out,
+                                     "--duration",
+                                     "30"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    ChildProcess monitor(Security::with_env(Security::member_env(dir, "bench", scope), argv, out + ".log"));
     std::this_thread::sleep_for(1s);
     write();
     monitor.signal(SIGTERM);
@@ -233,9 +239,17 @@ int monitor_ground_truth(const std::string& dir, int domain, const TempDir& logs
   std::ifstream report(out + "/report.json");
   if (!report) {
     ADD_FAILURE() << "no report: " << text_of(out + ".log");
-    return -1;
+    return nullptr;
   }
-  return nlohmann::json::parse(report)["counts"]["sim/ground_truth"].get<int>();
+  return nlohmann::json::parse(report);
+}
+
+/// How many ground truth samples a secured monitor took while `write` ran.
+template <class Write>
+int monitor_ground_truth(const std::string& dir, int domain, const TempDir& logs, const std::string& name,
+                         Write write) {
+  const nlohmann::json report = monitor_report(dir, domain, logs, name, {}, "all", write);
+  return report.is_null() ? -1 : report["counts"]["sim/ground_truth"].get<int>();
 }
 
 /// Writes ground truth of robot1 at 100 Hz for `duration` with the marker as its x.
@@ -293,6 +307,76 @@ TEST_F(Security, IntrudersInjectNothingAndNoPoseCrossesTheWireInClear) {
       "marker in clear on lo: secured %s, plain %s\n",
       from_unsecured, from_other_ca, from_member, secured_in_clear ? "yes" : "no",
       plain_in_clear ? "yes" : "no");
+}
+
+/// Writes team/pose of `robot` at 20 Hz for `duration`, with the marker as its x.
+void write_team_pose(dds::Participant& participant, const std::string& robot, double marker,
+                     std::chrono::milliseconds duration) {
+  dds::TeamPosePublisher writer(participant, kTeam, robot);
+  const auto end = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < end) {
+    writer.publish(dds::now_seconds(), Pose2{marker, -1.0, 0.25}, Eigen::Matrix3d::Identity() * 0.01, true,
+                   "ilm");
+    std::this_thread::sleep_for(50ms);
+  }
+}
+
+TEST_F(Security, NoIntruderInjectsATeammatePoseAndTeamPosesNeverCrossTheWireInClear) {
+  if (geteuid() != 0) GTEST_SKIP() << "the capture of the loopback interface needs root";
+  constexpr int kDomain = 187;
+  constexpr double kMarker = 2.7182818284590451;
+  TempDir logs;
+  // robot1 (scope team): its fusion holds its teammates' team/pose and reports how many.
+  const auto robot1 = member_env(team_dir(), "robot1", "team");
+  ChildProcess fusion(
+      with_env(robot1,
+               {test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--team", kTeam,
+                "--state-file", logs.path("fusion_state.json"), "--duration", "60"},
+               logs.path("fusion.log")));
+  ChildProcess sim(
+      with_env(robot1,
+               {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
+                "--domain", std::to_string(kDomain), "--duration", "60"},
+               logs.path("sim.log")));
+  const std::vector<std::string> team_args = {"--team", kTeam};
+  // Intruders write a fake teammate "robot9" while a secured bench monitor watches the team.
+  const nlohmann::json attacked =
+      monitor_report(team_dir(), kDomain, logs, "attacked", team_args, "team", [&] {
+        {
+          auto intruder = participant_as("", "", kDomain, "team");
+          write_team_pose(*intruder, "robot9", kMarker, 2000ms);
+        }
+        auto intruder = participant_as(other_ca_dir(), "robot2", kDomain, "team");
+        write_team_pose(*intruder, "robot9", kMarker, 2000ms);
+      });
+  // A real teammate, robot3, writes with the same marker while lo is captured.
+  bool in_clear = true;
+  const nlohmann::json joined = monitor_report(team_dir(), kDomain, logs, "joined", team_args, "team", [&] {
+    auto teammate = participant_as(team_dir(), "robot3", kDomain, "team");
+    test::LoopbackCapture capture;
+    write_team_pose(*teammate, "robot3", kMarker, 2000ms);
+    in_clear = capture.contains(test::bytes_of(kMarker));
+  });
+  ASSERT_FALSE(attacked.is_null());
+  ASSERT_FALSE(joined.is_null());
+  const auto& attacked_robots = attacked["team"]["robots"];
+  EXPECT_FALSE(attacked_robots.contains("robot9"))
+      << "the bench holds a fake teammate: " << attacked_robots.dump();
+  ASSERT_TRUE(attacked_robots.contains("robot1")) << attacked_robots.dump();
+  EXPECT_EQ(attacked_robots["robot1"]["max_teammates_held"].get<int>(), 0)
+      << "robot1 held a fake teammate: " << attacked_robots["robot1"].dump();
+  // The control: the member's pose reached both robot1 and the bench, and only encrypted.
+  const auto& joined_robots = joined["team"]["robots"];
+  ASSERT_TRUE(joined_robots.contains("robot3")) << joined_robots.dump();
+  ASSERT_TRUE(joined_robots.contains("robot1")) << joined_robots.dump();
+  EXPECT_EQ(joined_robots["robot1"]["max_teammates_held"].get<int>(), 1) << joined_robots["robot1"].dump();
+  EXPECT_FALSE(in_clear) << "a team/pose crossed the loopback interface in clear";
+  std::printf(
+      "fake teammate injected by intruders: held by the bench %s, by robot1 %d; a real teammate: held by "
+      "robot1 %d; marker in clear on lo: %s\n",
+      attacked_robots.contains("robot9") ? "yes" : "no",
+      attacked_robots["robot1"]["max_teammates_held"].get<int>(),
+      joined_robots["robot1"]["max_teammates_held"].get<int>(), in_clear ? "yes" : "no");
 }
 
 }  // namespace
