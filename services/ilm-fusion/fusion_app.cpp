@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/health.hpp"
 
@@ -21,6 +22,11 @@ std::array<double, 9> to_msg(const Eigen::Matrix3d& m) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) row_major[static_cast<std::size_t>(3 * r + c)] = m(r, c);
   return row_major;
+}
+
+/// diag(sigma_xy^2, sigma_xy^2, sigma_theta^2)
+Eigen::Matrix3d pose_covariance(double sigma_xy, double sigma_theta) {
+  return Eigen::Vector3d(sigma_xy * sigma_xy, sigma_xy * sigma_xy, sigma_theta * sigma_theta).asDiagonal();
 }
 
 DelayedFusionConfig fusion_config(const FusionAppConfig& config) {
@@ -43,7 +49,9 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       estimates_(participant, "pose_estimate",
                  [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); }),
       odometry_(participant, "odometry",
-                [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }) {
+                [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }),
+      control_(participant, "control",
+               [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); }) {
   // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
   // predicted from it (resume_from says why it is placed now, not at its stamp).
   if (checkpoint && checkpoint->robot_id == config_.robot_id) {
@@ -54,6 +62,37 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
   // state from a previous instance that is still running replaces the checkpoint's.
   previous_.emplace(participant, "fused_state",
                     [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_previous(s); });
+}
+
+void FusionApp::on_control(const msg::Control& sample) {
+  if (sample.robot_id() != config_.robot_id || !dds::control_is_current(sample, dds::now_seconds())) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!fusion_->initialized() || !std::isfinite(fusion_->time())) return;  // nothing to correct yet
+  switch (sample.command()) {
+    case msg::CONTROL_SET_POSE: {
+      const Pose2 pose = dds::from_msg(sample.pose());
+      if (!pose.is_finite()) {
+        ++dropped_;
+        return;
+      }
+      // The operator knows the pose to a few centimetres (placement by hand): the solver's next
+      // estimates, made from the same pose, pass the gate.
+      fusion_->reset(pose, pose_covariance(kSetPoseSigma, kSetPoseHeadingSigma), fusion_->time());
+      last_solver_ = "set-pose";
+      break;
+    }
+    case msg::CONTROL_RELOCALIZE: {
+      // Forget the pose without leaving it: a covariance this wide is no guess for any solver
+      // (dds::usable_prior) and gates no estimate out, so the first global fix is taken.
+      const Pose2 pose = fusion_->pose();  // a copy: reset() replaces the state it refers to
+      fusion_->reset(pose, pose_covariance(kRelocalizeSigma, M_PI), fusion_->time());
+      last_solver_ = "relocalize";
+      break;
+    }
+    case msg::CONTROL_SWAP_SOLVER:
+      return;  // the solvers' business (ownership.hpp)
+  }
+  ++received_;
 }
 
 bool FusionApp::resumed() const {

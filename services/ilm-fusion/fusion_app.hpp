@@ -65,9 +65,17 @@ class FusionApp {
   void resume_from(const FusionCheckpoint& checkpoint, double age);  // with mutex_ held
   void on_odometry(const msg::Odometry& sample);
   void on_estimate(const msg::PoseEstimate& sample);
+  /// CONTROL_SET_POSE and CONTROL_RELOCALIZE act on fusion as on the solvers (issue 4), or the
+  /// fused state would undo them: a set pose far from it would be gated out as implausible, and a
+  /// relocalizing solver would take the old, sharp fused state as its guess again.
+  void on_control(const msg::Control& sample);
   /// Fuses one estimate and counts its outcome; true when the state changed. With mutex_ held.
   bool apply_estimate(double t, const msg::PoseEstimate& sample);
   msg::FusedState fused_state() const;  // with mutex_ held
+
+  static constexpr double kSetPoseSigma = 0.1;         ///< [m]
+  static constexpr double kSetPoseHeadingSigma = 0.1;  ///< [rad]
+  static constexpr double kRelocalizeSigma = 5.0;      ///< [m]
 
   FusionAppConfig config_;
   dds::Participant& participant_;
@@ -90,6 +98,7 @@ class FusionApp {
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
   std::optional<dds::Reader<msg::FusedState, msg::FusedStatePubSubType>> previous_;
+  dds::Reader<msg::Control, msg::ControlPubSubType> control_;
 };
 
 }  // namespace ilm
