@@ -6,7 +6,7 @@
 #   build/release/tools/ilm-launch config/deploy/sim_failover.yaml --duration 60
 # and, from another terminal, try
 #   pkill -KILL -x ilm-solver                                  (a crash: amcl takes over)
-#   build/release/tools/ilm-ctl --readers 2 primary amcl       (on purpose; `primary ilm` back)
+#   build/release/tools/ilm-ctl --readers 3 primary amcl       (on purpose; `primary ilm` back)
 # Keys as in config/deploy/sim.yaml.
 name: sim_failover
 domain: 0

@@ -6,7 +6,7 @@
 //     set-pose X Y THETA   the robot is at (X, Y) [m] facing THETA [rad] (world frame)
 //
 // `control` is reliable and transient local: the command is written once at least --readers
-// readers (each solver has one) are matched, and the tool waits until they acknowledged it. Since
+// readers (each solver and fusion has one) are matched, and the tool waits until they acknowledged it. Since
 // the sample dies with this process's writer, a solver started later does not see it (a restarted
 // ILM solver is primary again: the operator's choice does not outlive the tool).
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   cli.add_option("--robot-id", robot_id, "robot the command is for")->envname("ILM_ROBOT_ID");
   cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
       ->envname("ILM_DDS_PROFILES");
-  cli.add_option("--readers", readers, "wait for this many control readers (one per solver)")
+  cli.add_option("--readers", readers, "wait for this many control readers (one per solver, one in fusion)")
       ->check(CLI::Range(1, 64));
   cli.add_option("--timeout", timeout, "[s] give up when the readers are not there by then")
       ->check(CLI::PositiveNumber);
