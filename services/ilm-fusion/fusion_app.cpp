@@ -46,6 +46,7 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       participant_(participant),
       fusion_(make_pose_fusion(localizer, fusion_config(config))),
       health_(participant, "health"),
+      swap_keeper_(participant, "control"),
       estimates_(participant, "pose_estimate",
                  [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); }),
       odometry_(participant, "odometry",
@@ -66,6 +67,10 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
 
 void FusionApp::on_control(const msg::Control& sample) {
   if (sample.robot_id() != config_.robot_id || !dds::control_is_current(sample, dds::now_seconds())) return;
+  if (sample.command() == msg::CONTROL_SWAP_SOLVER) {
+    keep_swap(sample);
+    return;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!fusion_->initialized() || !std::isfinite(fusion_->time())) return;  // nothing to correct yet
   switch (sample.command()) {
@@ -90,9 +95,21 @@ void FusionApp::on_control(const msg::Control& sample) {
       break;
     }
     case msg::CONTROL_SWAP_SOLVER:
-      return;  // the solvers' business (ownership.hpp)
+      return;  // keep_swap()
   }
   ++received_;
+}
+
+void FusionApp::keep_swap(const msg::Control& sample) {
+  {
+    std::lock_guard<std::mutex> lock(swap_mutex_);
+    // This writer's own copy comes back to this reader: the same stamp and solver.
+    if (last_swap_ && last_swap_->stamp() == sample.stamp() && last_swap_->solver() == sample.solver())
+      return;
+    last_swap_ = sample;
+  }
+  // Outside the lock: a reader of this process may get the sample on this thread.
+  swap_keeper_.write(sample);
 }
 
 bool FusionApp::resumed() const {

@@ -69,6 +69,8 @@ class FusionApp {
   /// fused state would undo them: a set pose far from it would be gated out as implausible, and a
   /// relocalizing solver would take the old, sharp fused state as its guess again.
   void on_control(const msg::Control& sample);
+  /// Writes a new swap command again as this process's own, durable sample (swap_keeper_).
+  void keep_swap(const msg::Control& sample);
   /// Fuses one estimate and counts its outcome; true when the state changed. With mutex_ held.
   bool apply_estimate(double t, const msg::PoseEstimate& sample);
   msg::FusedState fused_state() const;  // with mutex_ held
@@ -94,6 +96,12 @@ class FusionApp {
   // Created when the resume window closes, so that the window's reader only matches other writers.
   std::optional<dds::Writer<msg::FusedState, msg::FusedStatePubSubType>> fused_;
   dds::Writer<msg::Health, msg::HealthPubSubType> health_;
+  /// The operator's last CONTROL_SWAP_SOLVER, kept on `control` (transient local) by this
+  /// long-lived process: the command's own sample dies with ilm-ctl, so a solver started later
+  /// would not know it, and a restarted ILM solver would take over against the operator's choice.
+  dds::Writer<msg::Control, msg::ControlPubSubType> swap_keeper_;
+  std::mutex swap_mutex_;
+  std::optional<msg::Control> last_swap_;
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed app.
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;

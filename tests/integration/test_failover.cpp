@@ -2,13 +2,15 @@
 // (strength 20) and ilm-amcl (strength 10) both answer every frame; pose_estimate's EXCLUSIVE
 // ownership with a 200 ms deadline lets the readers follow the strongest live one. Killed with
 // SIGKILL, the ILM solver is replaced by aMCL within 250 ms and takes over again when restarted;
-// `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout. Domains 190-191.
+// `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl and
+// a solver restart. Domains 190-192.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "pipeline_processes.hpp"
@@ -214,13 +216,15 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
-  // When the command reached a control reader like the solvers': the swap's own latency.
+  // When the command reached a control reader like the solvers': the swap's own latency. Each
+  // command arrives twice: from ilm-ctl and from fusion, which keeps the last one (durable).
   std::mutex mutex;
   std::vector<double> commands_seen;
+  std::set<std::int64_t> stamps_seen;
   dds::Reader<msg::Control, msg::ControlPubSubType> control(
-      participant, "control", [&](const msg::Control&, const dds::fdds::SampleInfo&) {
+      participant, "control", [&](const msg::Control& c, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
-        commands_seen.push_back(dds::now_seconds());
+        if (stamps_seen.insert(test::stamp_ms(c.stamp())).second) commands_seen.push_back(dds::now_seconds());
       });
   FailoverPipeline pipeline(kDomain, dir);
   ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
@@ -261,6 +265,39 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   EXPECT_TRUE(pipeline.fusion->running()) << "fusion stopped";
   EXPECT_LT(observer.max_fused_gap(run_start), kMaxFusedGap);
   EXPECT_LT(observer.accuracy(run_start).position_rmse(), 0.25);
+}
+
+TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
+  // ilm-ctl's sample dies with it; fusion keeps the last swap on `control` (transient local), so
+  // a restarted ILM solver starts demoted instead of taking over against the operator's choice.
+  constexpr int kDomain = 192;
+  const TempDir dir;
+  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
+  SwapObserver observer(participant);
+  FailoverPipeline pipeline(kDomain, dir);
+  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  std::this_thread::sleep_for(2s);
+  ASSERT_EQ(run_ctl_primary(kDomain, "amcl"), 0);
+  std::this_thread::sleep_for(1s);
+  pipeline.ilm->signal(SIGKILL);
+  ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
+  std::this_thread::sleep_for(1s);
+  const double restart_time = dds::now_seconds();
+  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
+  std::this_thread::sleep_for(4s);
+  EXPECT_FALSE(observer.any_from("ilm", restart_time, dds::now_seconds()))
+      << "the restarted ILM solver took over although the operator made aMCL primary";
+  EXPECT_TRUE(observer.only_from("amcl", restart_time)) << "aMCL did not stay primary";
+  // And the operator can still hand over to the restarted solver.
+  const double back_sent = dds::now_seconds();
+  ASSERT_EQ(run_ctl_primary(kDomain, "ilm"), 0);
+  std::this_thread::sleep_for(1s);
+  const std::optional<double> ilm_from = observer.first_from("ilm", back_sent);
+  ASSERT_TRUE(ilm_from) << "the restarted ILM solver never became primary on command";
+  std::printf(
+      "after a swap to amcl and a restart of ilm-solver, amcl stayed primary; `primary ilm` switched "
+      "%.0f ms after it was sent\n",
+      1e3 * (*ilm_from - back_sent));
 }
 
 }  // namespace

@@ -2,13 +2,14 @@
 //
 //   ilm-ctl [--domain N] [--robot-id ID] [--dds-profiles FILE] [--readers N] [--timeout S] COMMAND
 //     primary SOLVER       make SOLVER ("ilm", "amcl": pose_estimate.solver) the primary solver
-//     relocalize           the solvers forget the pose and localize globally
+//     relocalize           the solvers and fusion forget the pose; the solvers localize globally
 //     set-pose X Y THETA   the robot is at (X, Y) [m] facing THETA [rad] (world frame)
 //
 // `control` is reliable and transient local: the command is written once at least --readers
-// readers (each solver and fusion has one) are matched, and the tool waits until they acknowledged it. Since
-// the sample dies with this process's writer, a solver started later does not see it (a restarted
-// ILM solver is primary again: the operator's choice does not outlive the tool).
+// readers (each solver and fusion has one) are matched, and the tool waits until they acknowledged
+// it. The sample dies with this process's writer, but fusion writes the last swap command again as
+// its own durable sample, so a solver started later (a restarted ILM solver) still learns who is
+// primary; set-pose and relocalize are events, not kept.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
