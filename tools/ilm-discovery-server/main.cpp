@@ -8,7 +8,6 @@
 // of its own host on 127.0.0.1, and that client never discovers it (NETWORK.md). Why not
 // `fastdds discovery`: that is a Python wrapper whose pid is not the server's, and it cannot bind
 // the server to one interface without an XML file of its own.
-#include <fastrtps/types/TypesBase.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -38,16 +37,11 @@ int main(int argc, char** argv) {
     if (network.address.empty()) throw std::runtime_error("set ILM_DDS_ADDRESS to the address to serve on");
     network.peers.clear();
     network.discovery_server.reset();
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    if (factory->load_XML_profiles_file(profiles) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(profiles + ": cannot load the DDS XML profiles");
-    fdds::DomainParticipantQos qos;
-    if (factory->get_participant_qos_from_profile("ilm_participant", qos) !=
-        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(profiles + ": no participant profile 'ilm_participant'");
+    fdds::DomainParticipantQos qos = ilm::dds::load_participant_qos(profiles);
     ilm::dds::apply_host_network(qos, network, profiles);
     ilm::dds::make_discovery_server(qos, network.address, port);
     qos.name("ilm-discovery-server");
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipant* server = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
     if (!server) throw std::runtime_error("cannot create the discovery server on " + network.address);
     spdlog::info("discovery server on {}:{} (domain {})", network.address, port, domain);

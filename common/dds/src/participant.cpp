@@ -25,8 +25,8 @@ std::string topic_profiles_path(const std::string& profiles_path) {
   return (std::filesystem::path(ILM_DEFAULT_DDS_PROFILES).parent_path() / "topics.xml").string();
 }
 
-Participant::Participant(int domain_id, const std::string& profiles_path, const std::string& name,
-                         const std::string& participant_profile) {
+fdds::DomainParticipantQos load_participant_qos(const std::string& profiles_path,
+                                                const std::string& participant_profile) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   const std::string topics_path = topic_profiles_path(profiles_path);
   for (const std::string& path : {topics_path, profiles_path})
@@ -35,6 +35,13 @@ Participant::Participant(int domain_id, const std::string& profiles_path, const 
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(profiles_path + ": no participant profile '" + participant_profile + "'");
+  return qos;
+}
+
+Participant::Participant(int domain_id, const std::string& profiles_path, const std::string& name,
+                         const std::string& participant_profile) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = load_participant_qos(profiles_path, participant_profile);
   apply_host_network(qos, host_network_from_environment(), profiles_path);
   const std::optional<SecuritySettings> security = security_from_environment();
   if (security) {

@@ -27,6 +27,12 @@ std::string default_profiles_path();
 /// config/dds/topics.xml (a team's own participant file elsewhere keeps the product's topic QoS).
 std::string topic_profiles_path(const std::string& profiles_path);
 
+/// Loads `profiles_path` and topic_profiles_path of it, and returns the QoS of its participant
+/// profile as the file states it (no addresses or security from the environment yet). Throws
+/// std::runtime_error naming the file or the profile.
+fdds::DomainParticipantQos load_participant_qos(const std::string& profiles_path,
+                                                const std::string& participant_profile = "ilm_participant");
+
 class Participant {
  public:
   /// Loads `profiles_path` (and topic_profiles_path of it), binds the participant profile
