@@ -63,14 +63,17 @@ void PrimaryWatch::on_data_available(fdds::DataReader* reader) {
     if (!info.valid_data || sample.robot_id() != robot_id_) continue;
     std::lock_guard<std::mutex> lock(mutex_);
     primary_ = sample.solver().to_string();
+    own_instance_ = info.instance_handle;
   }
 }
 
 void PrimaryWatch::on_requested_deadline_missed(fdds::DataReader*,
-                                                const fdds::RequestedDeadlineMissedStatus&) {
+                                                const fdds::RequestedDeadlineMissedStatus& status) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (primary_.empty() || primary_ == self_) return;
+    // The deadline is per instance: in a team on one domain, another robot's silent primary is
+    // not this robot's failover.
+    if (primary_.empty() || primary_ == self_ || status.last_instance_handle != own_instance_) return;
     lost_ = true;
   }
   wake_.notify_one();

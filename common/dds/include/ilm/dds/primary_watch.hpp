@@ -81,6 +81,7 @@ class PrimaryWatch : public fdds::DataReaderListener {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::string primary_;
+  fdds::InstanceHandle_t own_instance_;  ///< this robot's pose_estimate instance, once seen
   bool lost_ = false, stop_ = false;
   std::thread thread_;
   fdds::DataReader* reader_ = nullptr;
