@@ -36,7 +36,12 @@ double system_now() {
 enum class Discovery { Peers, Server };
 constexpr int kServerPort = 11811;
 
-/// Both deployments on their hosts, for `duration` seconds, with their run folders in `out`.
+/// [s] the laptop's deployment outlives the robot's by this much: otherwise the laptop's solver
+/// stops first at the end of the run, and the robot's recorder ends on a switch to the onboard one.
+constexpr double kLaptopOutlives = 1.5;
+
+/// Both deployments on their hosts, for `duration` seconds (the laptop kLaptopOutlives longer),
+/// with their run folders in `out`.
 class TwoHostRun {
  public:
   TwoHostRun(HostPair& hosts, int domain, double duration, const TempDir& out,
@@ -50,7 +55,7 @@ class TwoHostRun {
                       domain, duration)),
         laptop_(std::make_unique<ChildProcess>(launch(hosts.laptop(), hosts.laptop_address(),
                                                       hosts.robot_address(), "laptop", laptop_dir_, domain,
-                                                      duration))),
+                                                      duration + kLaptopOutlives))),
         duration_(duration) {}
 
   /// The laptop dies: SIGKILL for every process on it (its ilm-launch first, so nothing restarts).
@@ -220,7 +225,7 @@ TEST_F(TwoHosts, DeadLaptopFallsBackToTheOnboardSolverAndBack) {
   run.kill_laptop();
   std::this_thread::sleep_for(std::chrono::duration<double>(kDown));
   const double relaunched_at = system_now();
-  run.relaunch_laptop(kAfter - 0.5, out.path("laptop-again"));
+  run.relaunch_laptop(kAfter + kLaptopOutlives, out.path("laptop-again"));
   ASSERT_TRUE(run.finish()) << run.logs();
   const json robot = run.robot_report();
   EXPECT_EQ(source_at(robot, killed_at), "ilm-offboard") << robot["pose_source_changes"].dump();
