@@ -44,6 +44,23 @@ inline std::vector<std::string> pipeline_command(const std::string& name, int do
   throw std::invalid_argument("not a pipeline process: " + name);
 }
 
+/// A robot of the simulated team of config/deploy/sim_team.yaml on `domain`: its own --robot-id
+/// and process names, fusion sharing in team1, and robot1..3 walking the rectangle, C and X with
+/// their own seeds and starts.
+inline std::vector<std::string> team_robot_command(const std::string& service, const std::string& robot,
+                                                   int domain) {
+  std::vector<std::string> argv = pipeline_command(service, domain, /*fusion_state_file=*/"");
+  argv.insert(argv.end(), {"--robot-id", robot, "--process-name", service + "-" + robot});
+  if (service == "ilm-fusion") argv.insert(argv.end(), {"--team", "team1"});
+  if (service == "ilm-sim") {
+    const int k = static_cast<int>(robot.back() - '0');
+    const char* shapes[] = {"rectangle", "c", "x"};
+    argv.insert(argv.end(), {"--shape", shapes[k - 1], "--seed", std::to_string(k), "--start-x-fraction",
+                             k == 3 ? "0.7" : "0.5"});
+  }
+  return argv;
+}
+
 inline std::int64_t stamp_ms(const msg::TimeStamp& stamp) {
   return std::llround(dds::to_seconds(stamp) * 1000.0);
 }

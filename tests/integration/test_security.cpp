@@ -170,6 +170,23 @@ TEST_F(Security, IntrudersReadNothingAMemberReadsEverything) {
               other_ca, member);
 }
 
+/// robot1 of the team in scope team: its ilm-sim and its ilm-fusion, which shares team/pose and
+/// holds its teammates' (reporting how many in its own team/pose).
+struct SecuredRobot1 {
+  SecuredRobot1(int domain, const TempDir& logs)
+      : fusion(Security::with_env(
+            Security::member_env(Security::team_dir(), "robot1", "team"),
+            {test::service_binary("ilm-fusion"), "--domain", std::to_string(domain), "--team", kTeam,
+             "--state-file", logs.path("fusion_state.json"), "--duration", "60"},
+            logs.path("fusion.log"))),
+        sim(Security::with_env(
+            Security::member_env(Security::team_dir(), "robot1", "team"),
+            {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
+             "--domain", std::to_string(domain), "--duration", "60"},
+            logs.path("sim.log"))) {}
+  ChildProcess fusion, sim;
+};
+
 /// How many samples of robot1's team/pose a TeammatePoses reader of this process took in `window`.
 std::size_t team_poses_read(dds::Participant& participant, std::chrono::milliseconds window) {
   dds::TeammatePoses teammates(participant, kTeam, "robot2");
@@ -181,17 +198,7 @@ TEST_F(Security, TeamPoseOfASecuredTeamReachesItsMembersOnly) {
   // The default scope: only team/* is protected; the robot's own pipeline stays plain (and cheap).
   constexpr int kDomain = 187;
   TempDir logs;
-  const auto robot1 = member_env(team_dir(), "robot1", "team");
-  ChildProcess fusion(
-      with_env(robot1,
-               {test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--team", kTeam,
-                "--state-file", logs.path("fusion_state.json"), "--duration", "30"},
-               logs.path("fusion.log")));
-  ChildProcess sim(
-      with_env(robot1,
-               {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
-                "--domain", std::to_string(kDomain), "--duration", "30"},
-               logs.path("sim.log")));
+  SecuredRobot1 robot1(kDomain, logs);
   std::this_thread::sleep_for(1500ms);
   std::size_t unsecured = 0, other_ca = 0, member = 0;
   {
@@ -327,17 +334,7 @@ TEST_F(Security, NoIntruderInjectsATeammatePoseAndTeamPosesNeverCrossTheWireInCl
   constexpr double kMarker = 2.7182818284590451;
   TempDir logs;
   // robot1 (scope team): its fusion holds its teammates' team/pose and reports how many.
-  const auto robot1 = member_env(team_dir(), "robot1", "team");
-  ChildProcess fusion(
-      with_env(robot1,
-               {test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--team", kTeam,
-                "--state-file", logs.path("fusion_state.json"), "--duration", "60"},
-               logs.path("fusion.log")));
-  ChildProcess sim(
-      with_env(robot1,
-               {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
-                "--domain", std::to_string(kDomain), "--duration", "60"},
-               logs.path("sim.log")));
+  SecuredRobot1 robot1(kDomain, logs);
   const std::vector<std::string> team_args = {"--team", kTeam};
   // Intruders write a fake teammate "robot9" while a secured bench monitor watches the team.
   const nlohmann::json attacked =

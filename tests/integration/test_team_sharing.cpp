@@ -38,16 +38,7 @@ constexpr int kDomain = 173;
 const std::array<std::string, 3> kRobots = {"robot1", "robot2", "robot3"};
 
 std::vector<std::string> robot_command(const std::string& service, const std::string& robot) {
-  std::vector<std::string> argv = test::pipeline_command(service, kDomain, /*fusion_state_file=*/"");
-  argv.insert(argv.end(), {"--robot-id", robot, "--process-name", service + "-" + robot});
-  if (service == "ilm-fusion") argv.insert(argv.end(), {"--team", "team1"});
-  if (service == "ilm-sim") {
-    const int k = static_cast<int>(robot.back() - '0');  // robot1..3: rectangle, c, x as in sim_team.yaml
-    const char* shapes[] = {"rectangle", "c", "x"};
-    argv.insert(argv.end(), {"--shape", shapes[k - 1], "--seed", std::to_string(k), "--start-x-fraction",
-                             k == 3 ? "0.7" : "0.5"});
-  }
-  return argv;
+  return test::team_robot_command(service, robot, kDomain);
 }
 
 /// Ground truth of every robot by stamp [ms].
