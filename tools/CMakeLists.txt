@@ -51,3 +51,9 @@ add_executable(ilm-experiments ${ILM_EXPERIMENTS_SOURCES})
 target_include_directories(ilm-experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ilm-experiments PRIVATE ilm_core ilm_sim opencv_core opencv_imgproc opencv_imgcodecs
                                               CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json ilm_warnings)
+
+# Floors under the pipeline's latency on this machine (tools/latency_probes.sh, README "Speed").
+add_executable(sleep_lag latency-probes/sleep_lag.cpp)
+target_link_libraries(sleep_lag PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
+add_executable(udp_pingpong latency-probes/udp_pingpong.cpp)
+target_link_libraries(udp_pingpong PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -36,19 +37,30 @@ sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
   return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
-/// Waits until `deadline` or a shutdown signal (true). Polls the signal when already late.
+/// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes 0.1-0.2 ms late on
+/// the machines measured (2-core VM: p50 0.15 ms, p99 0.2 ms), and every sample is stamped with its
+/// tick, so a late wake-up would be counted as latency of everything downstream of the simulator.
+/// Costs under 3 % of one core at 100 Hz odometry + 20 Hz frames.
+constexpr auto kSpinBeforeTick = std::chrono::microseconds(300);
+
+/// Waits until `deadline` or a shutdown signal (true): sleeps on the signal to kSpinBeforeTick
+/// before it, then spins (checking the signal once more at the end).
 bool wait_until(dds::ShutdownSignal& shutdown, std::chrono::steady_clock::time_point deadline) {
   using namespace std::chrono;
+  const auto sleep_end = deadline - kSpinBeforeTick;
   for (;;) {
-    const auto remaining = deadline - steady_clock::now();
-    if (remaining <= steady_clock::duration::zero()) return shutdown.wait_for(milliseconds(0));
+    const auto remaining = sleep_end - steady_clock::now();
+    if (remaining <= steady_clock::duration::zero()) break;
     const auto whole_ms = duration_cast<milliseconds>(remaining);
     if (whole_ms.count() == 0) {
-      std::this_thread::sleep_until(deadline);
-      return shutdown.wait_for(milliseconds(0));
+      std::this_thread::sleep_until(sleep_end);
+      break;
     }
     if (shutdown.wait_for(whole_ms)) return true;
   }
+  while (steady_clock::now() < deadline) {
+  }
+  return shutdown.wait_for(milliseconds(0));
 }
 
 }  // namespace
@@ -128,7 +140,7 @@ void SimApp::count(bool written) {
     ++failed_;
 }
 
-void SimApp::publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
+msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
   const Odometry u =
       sim::noisy_odometry(truth.velocity, 1.0 / config_.odometry_rate, odometry_noise_, odometry_rng_);
   msg::Odometry o;
@@ -137,24 +149,24 @@ void SimApp::publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& tr
   o.v_forward(u.v_forward);
   o.v_side(u.v_side);
   o.yaw_rate(u.yaw_rate);
-  count(odometry_.write(o));
+  return o;
 }
 
-void SimApp::publish_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) {
+msg::GroundTruth SimApp::make_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) const {
   msg::GroundTruth g;
   g.robot_id(config_.robot_id);
   g.stamp(stamp_of(t_ns));
   g.pose(dds::to_msg(truth.pose));
-  count(ground_truth_.write(g));
+  return g;
 }
 
-void SimApp::publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth) {
+msg::Detections SimApp::make_frame(std::int64_t t_ns, const sim::TrajectorySample& truth) {
   const std::vector<sim::SimDetection> frame =
       sim::observe(map_, truth.pose, camera_, detection_noise_, detection_rng_);
   msg::Detections d;
   d.robot_id(config_.robot_id);
   d.stamp(stamp_of(t_ns));  // the exposure time
-  d.frame_id(++frames_);
+  d.frame_id(frames_ + 1);  // counted when written
   d.detections().reserve(std::min(frame.size(), kMaxDetections));
   for (const sim::SimDetection& s : frame) {
     if (d.detections().size() == kMaxDetections) break;
@@ -165,7 +177,7 @@ void SimApp::publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth
     m.confidence(s.observation.confidence);
     d.detections().push_back(m);
   }
-  count(detections_.write(d));
+  return d;
 }
 
 void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
@@ -188,20 +200,33 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     const std::int64_t t_ns = std::min({t_odometry, t_frame, t_health});
     if (t_ns >= stop_ns) break;
     const Clock::time_point deadline = start + std::chrono::nanoseconds(t_ns);
+    // The samples of this instant are drawn before it comes, so that they leave at their stamp
+    // (the random draws keep their order: the output depends on the seed only).
+    const sim::TrajectorySample truth = trajectory_.at(seconds_of(t_ns));
+    std::optional<msg::GroundTruth> true_pose;
+    std::optional<msg::Detections> frame;
+    std::optional<msg::Odometry> odometry;
+    if (t_ns == t_frame) frame = make_frame(t_ns, truth);
+    if (t_ns == t_odometry) {
+      true_pose = make_truth(t_ns, truth);
+      odometry = make_odometry(t_ns, truth);
+    }
     if (wait_until(shutdown, deadline)) break;
     max_lag_ns = std::max<std::int64_t>(
         max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
-    const sim::TrajectorySample truth = trajectory_.at(seconds_of(t_ns));
-    // At a shared instant: ground truth first, so that a reader has the true pose before the
-    // frame; then the frame, so that its way through perception, solver and fusion (the latency
-    // the monitor measures) starts before fusion gets busy with the odometry sample.
-    if (t_ns == t_odometry) publish_truth(t_ns, truth);
-    if (t_ns == t_frame) {
-      publish_frame(t_ns, truth);
+    // At a shared instant the frame goes first: its way through perception, solver and fusion is
+    // the latency the monitor measures, and a write to a sleeping reader costs 0.04-0.15 ms here
+    // (the reliable ground truth the most). The ground truth follows at once, long before the
+    // frame's landmarks reach the monitor (which records the frame with the truth at its stamp);
+    // the odometry goes last, so that fusion gets busy with it after perception has the frame.
+    if (frame) {
+      count(detections_.write(*frame));
+      ++frames_;
       ++frame_k;
     }
-    if (t_ns == t_odometry) {
-      publish_odometry(t_ns, truth);
+    if (true_pose) count(ground_truth_.write(*true_pose));
+    if (odometry) {
+      count(odometry_.write(*odometry));
       ++odometry_k;
     }
     if (t_ns == t_health) {

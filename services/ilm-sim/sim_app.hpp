@@ -51,9 +51,9 @@ class SimApp {
  private:
   using Clock = std::chrono::steady_clock;
 
-  void publish_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth);
-  void publish_truth(std::int64_t t_ns, const sim::TrajectorySample& truth);
-  void publish_frame(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  msg::Odometry make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  msg::GroundTruth make_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) const;
+  msg::Detections make_frame(std::int64_t t_ns, const sim::TrajectorySample& truth);
   void publish_health(msg::HealthState state, const std::string& detail);
   msg::TimeStamp stamp_of(std::int64_t t_ns) const;
   void count(bool written);
