@@ -56,8 +56,19 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
   // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
   // predicted from it (resume_from says why it is placed now, not at its stamp).
   if (checkpoint && checkpoint->robot_id == config_.robot_id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    resume_from(*checkpoint, checkpoint_age);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      resume_from(*checkpoint, checkpoint_age);
+    }
+    // The operator's swap of this run, kept again: with fusion and a solver restarted together
+    // (a crash of the robot's software), the solver must not take over against that choice.
+    if (!checkpoint->primary_solver.empty()) {
+      msg::Control swap =
+          dds::make_control(config_.robot_id, msg::CONTROL_SWAP_SOLVER, Pose2{}, checkpoint->primary_solver);
+      swap.stamp().sec(static_cast<std::int32_t>(checkpoint->primary_stamp_ns / 1000000000));
+      swap.stamp().nanosec(static_cast<std::uint32_t>(checkpoint->primary_stamp_ns % 1000000000));
+      keep_swap(swap);
+    }
   }
   // fused_state is transient local: a late-joining reader gets the writer's last sample; a newer
   // state from a previous instance that is still running replaces the checkpoint's.
@@ -103,7 +114,9 @@ void FusionApp::on_control(const msg::Control& sample) {
 void FusionApp::keep_swap(const msg::Control& sample) {
   {
     std::lock_guard<std::mutex> lock(swap_mutex_);
-    // This writer's own copy comes back to this reader: the same stamp and solver.
+    // This writer's own copy comes back to this reader, and so does a previous instance's copy of
+    // the command a checkpoint restored: the same stamp and solver. (Not "older than the kept
+    // one": the operator's clock may be another host's.)
     if (last_swap_ && last_swap_->stamp() == sample.stamp() && last_swap_->solver() == sample.solver())
       return;
     last_swap_ = sample;
@@ -166,6 +179,12 @@ std::optional<FusionCheckpoint> FusionApp::checkpoint() const {
   c.covariance = fusion_->covariance();
   c.last_solver = last_solver_;
   c.last_frame_id = last_frame_id_;
+  std::lock_guard<std::mutex> swap_lock(swap_mutex_);  // after mutex_, as nowhere the other way
+  if (last_swap_) {
+    c.primary_solver = last_swap_->solver().to_string();
+    c.primary_stamp_ns =
+        static_cast<std::int64_t>(last_swap_->stamp().sec()) * 1000000000 + last_swap_->stamp().nanosec();
+  }
   return c;
 }
 

@@ -100,7 +100,7 @@ class FusionApp {
   /// long-lived process: the command's own sample dies with ilm-ctl, so a solver started later
   /// would not know it, and a restarted ILM solver would take over against the operator's choice.
   dds::Writer<msg::Control, msg::ControlPubSubType> swap_keeper_;
-  std::mutex swap_mutex_;
+  mutable std::mutex swap_mutex_;
   std::optional<msg::Control> last_swap_;
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed app.
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;

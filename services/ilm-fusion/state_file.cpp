@@ -23,6 +23,8 @@ bool write_checkpoint(const std::string& path, const FusionCheckpoint& c, std::s
   j["covariance"] = covariance;  // symmetric: storage order does not matter
   j["last_solver"] = c.last_solver;
   j["last_frame_id"] = c.last_frame_id;
+  if (!c.primary_solver.empty())
+    j["primary"] = {{"solver", c.primary_solver}, {"stamp_ns", c.primary_stamp_ns}};
   // Unique per process: two instances alive at once (a hand-over) never write one temporary file.
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
   {
@@ -57,6 +59,13 @@ std::optional<FusionCheckpoint> read_checkpoint(const std::string& path, std::st
     for (int k = 0; k < 9; ++k) c.covariance.data()[k] = covariance[static_cast<std::size_t>(k)];
     c.last_solver = j.value("last_solver", "");
     c.last_frame_id = j.value("last_frame_id", 0ULL);
+    if (j.contains("primary")) {  // absent: no swap this run (and files of earlier versions)
+      c.primary_solver = j.at("primary").at("solver").get<std::string>();
+      c.primary_stamp_ns = j.at("primary").at("stamp_ns").get<std::int64_t>();
+      if (c.primary_solver.empty() || c.primary_solver.size() > 32)
+        throw std::runtime_error("primary.solver must have 1 to 32 characters");
+      if (c.primary_stamp_ns < 0) throw std::runtime_error("primary.stamp_ns is negative");
+    }
     if (!std::isfinite(c.stamp) || !std::isfinite(c.written_at) || !c.pose.is_finite() ||
         !c.covariance.allFinite())
       throw std::runtime_error("non-finite value");

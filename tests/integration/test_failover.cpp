@@ -2,8 +2,8 @@
 // (strength 20) and ilm-amcl (strength 10) both answer every frame; pose_estimate's EXCLUSIVE
 // ownership with a 200 ms deadline lets the readers follow the strongest live one. Killed with
 // SIGKILL, the ILM solver is replaced by aMCL within 250 ms and takes over again when restarted;
-// `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl and
-// a solver restart. Domains 190-192.
+// `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl,
+// a solver restart, and a restart of fusion and the solver together. Domains 190-192 and 201.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -302,6 +302,40 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
       "switched %.0f ms after it was sent\n",
       ilm_after_restart ? "after ILM estimates right after the restart" : "no ILM estimate at all",
       1e3 * (*ilm_from - back_sent));
+}
+
+TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
+  // The robot's software crashes (fusion and the ILM solver SIGKILLed) after the operator made aMCL
+  // primary: the restarted fusion keeps the swap again from its checkpoint file, so the restarted
+  // ILM solver demotes itself as it would with fusion alive.
+  constexpr int kDomain = 201;
+  const TempDir dir;
+  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
+  SwapObserver observer(participant);
+  FailoverPipeline pipeline(kDomain, dir);
+  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  std::this_thread::sleep_for(1s);
+  ASSERT_EQ(run_ctl_primary(kDomain, "amcl"), 0);
+  std::this_thread::sleep_for(1s);  // a checkpoint (every 0.1 s) holds the swap
+  pipeline.fusion->signal(SIGKILL);
+  pipeline.ilm->signal(SIGKILL);
+  ASSERT_TRUE(pipeline.fusion->wait_for_exit(2s));
+  ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
+  std::this_thread::sleep_for(1s);
+  const double restart_time = dds::now_seconds();
+  pipeline.fusion =
+      std::make_unique<ChildProcess>(test::pipeline_command("ilm-fusion", kDomain, dir.path("fusion.json")));
+  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
+  std::this_thread::sleep_for(4s);
+  // As in the test above: the restarted solver's first estimates may win until the kept command
+  // reaches it; from 1 s after the restart aMCL must be primary for good, and fusion follows it.
+  EXPECT_TRUE(observer.only_from("amcl", restart_time + 1.0))
+      << "the restarted ILM solver took over although the operator made aMCL primary";
+  EXPECT_TRUE(observer.localized_by("amcl")) << "the restarted fusion does not follow aMCL";
+  const std::optional<double> ilm_after_restart = observer.first_from("ilm", restart_time);
+  std::printf(
+      "after a swap to amcl and a restart of fusion and ilm-solver together: amcl primary for good (%s)\n",
+      ilm_after_restart ? "after ILM estimates right after the restart" : "no ILM estimate at all");
 }
 
 }  // namespace
