@@ -1,0 +1,120 @@
+#include "solver_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "ilm/core/ilm_config.hpp"
+#include "ilm/dds/control.hpp"
+#include "ilm/dds/convert.hpp"
+#include "ilm/dds/health.hpp"
+
+namespace ilm {
+
+SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm,
+                       const SolverIdentity& identity)
+    : identity_(identity),
+      algorithm_(algorithm),
+      ownership_(identity.solver_name, identity.strength),
+      estimates_(participant, "pose_estimate",
+                 [this](dds::fdds::DataWriterQos& qos) { ownership_.configure(qos); }),
+      health_(participant, "health"),
+      switcher_(ownership_, estimates_.get()),
+      fused_(participant, "fused_state",
+             [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); }),
+      landmarks_(participant, "landmarks",
+                 [this](const msg::Landmarks& s, const dds::fdds::SampleInfo&) { on_landmarks(s); }),
+      control_(participant, "control",
+               [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); }),
+      watch_(participant, identity.robot_id, identity.solver_name, [this] { on_primary_lost(); }) {
+  // As many as a frame may hold by default: a usual frame allocates nothing.
+  observations_.reserve(static_cast<std::size_t>(IlmConfig{}.max_observations));
+}
+
+void SolverNode::on_fused_state(const msg::FusedState& sample) {
+  if (sample.robot_id() != identity_.robot_id) return;  // a teammate's state
+  // Only a localized, sharp state is a guess (fused_prior.hpp says why).
+  const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample);
+  std::lock_guard<std::mutex> lock(mutex_);
+  prior_ = prior;
+}
+
+const dds::FusedPrior* SolverNode::usable_prior_at(double t) const {
+  // A fused state is the guess only while it is current: when fusion stops (killed, restarting)
+  // its last state falls behind the walking robot, and the algorithm goes on from its own pose.
+  return prior_ && prior_->current_at(t) && t >= ignore_prior_until_ ? &*prior_ : nullptr;
+}
+
+void SolverNode::on_landmarks(const msg::Landmarks& sample) {
+  if (sample.robot_id() != identity_.robot_id) return;  // a teammate's frame
+  ++received_;
+  const double t = dds::to_seconds(sample.stamp());
+  std::lock_guard<std::mutex> lock(mutex_);
+  // An unknown landmark enumerator, a non-finite stamp, or a frame older than the last one (stale
+  // or reordered): dropped and counted, never solved.
+  if (!dds::from_msg(sample, observations_) || !std::isfinite(t) || timeline_.off(t)) {
+    ++dropped_;
+    return;
+  }
+  const SolverFrame frame{
+      t, observations_, sample, identity_.robot_id, identity_.solver_name, std::chrono::steady_clock::now()};
+  const SolverAnswer answer = algorithm_.solve(frame, usable_prior_at(t));
+  if (answer.invalid_input) {
+    ++dropped_;
+  } else {
+    timeline_.take(t);
+    last_frame_stamp_ = t;
+  }
+  publish(answer.estimate);
+}
+
+void SolverNode::on_control(const msg::Control& sample) {
+  if (sample.robot_id() != identity_.robot_id || !dds::control_is_current(sample, dds::now_seconds())) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  switch (sample.command()) {
+    case msg::CONTROL_SWAP_SOLVER:
+      switcher_.request(sample.solver().to_string());  // set_qos, on the switcher's thread
+      return;
+    case msg::CONTROL_SET_POSE: {
+      const Pose2 pose = dds::from_msg(sample.pose());
+      if (!pose.is_finite()) return;
+      algorithm_.set_pose(pose, last_frame_stamp_);
+      spdlog::info("pose set to ({:.2f}, {:.2f}, {:.2f})", pose.x, pose.y, pose.theta);
+      break;
+    }
+    case msg::CONTROL_RELOCALIZE:
+      algorithm_.relocalize();
+      spdlog::info("relocalizing");
+      break;
+    default:
+      return;  // not a command of this IDL's version
+  }
+  // The fused state still holds the pose the operator corrected: not a guess for a while.
+  if (algorithm_.forgets_prior_on_command()) prior_.reset();
+  ignore_prior_until_ = last_frame_stamp_ + kIgnorePriorAfterCommand;
+}
+
+void SolverNode::publish(const msg::PoseEstimate& estimate) {
+  if (estimates_.write(estimate)) ++published_;
+  last_estimate_.sent(estimate);
+}
+
+void SolverNode::on_primary_lost() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (const msg::PoseEstimate* estimate = last_estimate_.take_for_resend())
+    if (estimates_.write(*estimate)) ++published_;
+}
+
+int SolverNode::strength() const {
+  return ownership_.strength();
+}
+
+void SolverNode::publish_health(msg::HealthState state, const std::string& detail) {
+  const unsigned long long dropped = dropped_.load() + algorithm_.dropped_inputs();
+  health_.write(dds::make_health(identity_.process_name, identity_.robot_id, state,
+                                 detail + ", ownership strength " + std::to_string(strength()),
+                                 {received_.load(), published_.load(), dropped}));
+}
+
+}  // namespace ilm

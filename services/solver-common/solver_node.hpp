@@ -1,0 +1,82 @@
+#pragma once
+// The DDS side both solver processes share (ilm-solver and ilm-amcl have the same inputs and
+// output; README, "Hot swap"): `landmarks` of its robot in, checked here (an unknown enumerator, a
+// non-finite stamp, a frame off the timeline: dropped and counted) and handed to the algorithm
+// (solver_algorithm.hpp); the latest usable `fused_state` as the algorithm's guess; `pose_estimate`
+// out for every frame, at the ownership strength of its rank; `health` on request. On `control`:
+// CONTROL_SWAP_SOLVER sets its writer's ownership strength (dds/ownership.hpp), CONTROL_SET_POSE
+// and CONTROL_RELOCALIZE go to the algorithm.
+
+#include <atomic>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ilm/core/frame_timeline.hpp"
+#include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/fused_prior.hpp"
+#include "ilm/dds/ownership.hpp"
+#include "ilm/dds/primary_watch.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "solver_algorithm.hpp"
+
+namespace ilm {
+
+/// Who the process is on the wire (its command line; the defaults differ per solver).
+struct SolverIdentity {
+  std::string robot_id = "robot1";
+  std::string solver_name;   ///< the `solver` field of pose_estimate
+  std::string process_name;  ///< the `process` field of health
+  int strength = 0;          ///< rank of its pose_estimate writer among the solvers (dds/ownership.hpp)
+};
+
+class SolverNode {
+ public:
+  /// `algorithm` must outlive the node: the node's readers call it until they are deleted.
+  SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity);
+
+  /// Publishes this process's `health` sample (counters since start).
+  void publish_health(msg::HealthState state, const std::string& detail);
+
+  unsigned long long frames_solved() const { return published_; }
+  /// The ownership strength its pose_estimate writer has now.
+  int strength() const;
+
+ private:
+  void on_landmarks(const msg::Landmarks& sample);
+  void on_fused_state(const msg::FusedState& sample);
+  void on_control(const msg::Control& sample);
+  /// The fused state if it is a guess for the frame stamped t [s] now, else nullptr. With mutex_ held.
+  const dds::FusedPrior* usable_prior_at(double t) const;
+  /// The primary missed its deadline: a backup publishes its newest estimate again (primary_watch.hpp).
+  void on_primary_lost();
+  /// Sends `estimate` and keeps it for on_primary_lost(). With mutex_ held.
+  void publish(const msg::PoseEstimate& estimate);
+
+  /// [s] after a CONTROL_RELOCALIZE or CONTROL_SET_POSE the fused state is no guess for this
+  /// long: it still holds the pose the operator does not trust.
+  static constexpr double kIgnorePriorAfterCommand = 2.0;
+
+  SolverIdentity identity_;
+  SolverAlgorithm& algorithm_;
+  mutable std::mutex mutex_;              // guards the algorithm and everything below up to the counters
+  std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot
+  double ignore_prior_until_ = 0.0;       ///< [s] frame stamps; see kIgnorePriorAfterCommand
+  double last_frame_stamp_ = 0.0;         ///< [s] stamp of the last frame taken (for a set pose)
+  FrameTimeline timeline_;
+  dds::SolverOwnership ownership_;
+  std::vector<Observation> observations_;
+  dds::LastEstimate last_estimate_;  ///< the newest one sent, for on_primary_lost()
+  std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
+  dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
+  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
+  dds::OwnershipSwitcher switcher_;  // after the writer it changes: stopped before it is deleted
+  // Readers last: they are destroyed first, so no callback runs into a half-destroyed node.
+  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
+  dds::Reader<msg::Control, msg::ControlPubSubType> control_;
+  dds::PrimaryWatch watch_;
+};
+
+}  // namespace ilm

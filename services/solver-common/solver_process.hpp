@@ -1,0 +1,46 @@
+#pragma once
+// main() of a solver process, shared by ilm-solver and ilm-amcl so that both take the same command
+// line and run the same way (README, "DDS services"):
+//
+//   <solver> [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
+//            [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
+//
+// It parses that, loads the field and the localizer YAML, creates the participant, the algorithm
+// and the solver node, publishes `health` once a second until SIGINT/SIGTERM (or --duration), and
+// deletes every DDS entity on the way out. Errors are logged and exit 1.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "ilm/config/localizer_config.hpp"
+#include "ilm/core/field_map.hpp"
+#include "ilm/dds/participant.hpp"
+#include "solver_algorithm.hpp"
+#include "solver_node.hpp"
+
+namespace ilm {
+
+/// What a solver's algorithm is made from, once the process has loaded and created it.
+struct SolverSetup {
+  dds::Participant& participant;  ///< for an algorithm with inputs of its own (aMCL's odometry)
+  const FieldMap& map;            ///< outlives the algorithm
+  const LocalizerConfig& config;
+  const SolverIdentity& identity;  ///< as the command line set it
+};
+
+/// What differs between the two solver processes.
+struct SolverProcess {
+  std::string title;          ///< the first line of --help
+  std::string config_help;    ///< --config: which part of the localizer YAML it reads
+  std::string strength_help;  ///< --strength: names the other solver's default, to pick a rank
+  SolverIdentity defaults;    ///< its solver name, process name and rank
+  std::function<std::unique_ptr<SolverAlgorithm>(const SolverSetup&)> make_algorithm;
+  /// The head of the start-up line: "<head> landmarks of 'robot1' on domain 7, ownership strength 1020".
+  std::function<std::string(const LocalizerConfig&)> describe;
+};
+
+/// The whole main() of a solver process; returns its exit code.
+int run_solver_process(int argc, char** argv, const SolverProcess& process);
+
+}  // namespace ilm
