@@ -46,8 +46,14 @@ unmatched_cost: 1.0
 
 # Fewer matched observations than this give the status TooFewLandmarks. Two points fix a pose
 # exactly but leave no redundancy: with the paper's +-0.5 m detection noise a 2-landmark heading is
-# off by about 0.2 rad, so 3 is the default. Integer in [1, 4096] and at most max_observations.
-min_landmarks: 3
+# off by about 0.2 rad, a poor pose alone; but its covariance (min_sigma, fit geometry) says so, and
+# fused with odometry it still corrects the drift while the robot sees little (facing a touch line).
+# Measured on ilm-make-sample-log logs (5 shapes x seeds 5 and 6, paper and hard detections, one
+# lap, ilm-localize with the EKF): 2 instead of 3 lowered the fused position RMSE in 13 of the 20
+# (zigzag 0.202 -> 0.126 m), left it within 0.001 m in 3 and raised it by 0.001-0.010 m in 4.
+# Use 3 without odometry fusion.
+# Integer in [1, 4096] and at most max_observations.
+min_landmarks: 2
 
 # Frames with more observations give TooManyLandmarks; the solver's scratch memory is sized from
 # this at construction, so nothing is allocated per frame. Integer in [1, 4096].
@@ -67,8 +73,9 @@ max_mean_error: 0.6
 
 # Floor [m] of the residual standard deviation used to scale the pose covariance, so a fit of few
 # landmarks (whose residuals understate the noise) does not claim near-zero uncertainty. Set it near
-# the detector's per-coordinate noise (uniform +-0.5 m has sigma 0.29 m). > 0.
-min_sigma: 0.2
+# the detector's per-coordinate noise (uniform +-0.5 m has sigma 0.29 m): 0.3 fused better than 0.2
+# (which let a few-landmark fit claim too much) in 19 of the 20 logs above (one +0.006 m). > 0.
+min_sigma: 0.3
 
 # Outlier dropping ("Outlier Dropping"): when the mean matching error exceeds mean_error_threshold
 # (or one match's residual exceeds max_residual) and more than min_landmarks_exclusive landmarks are

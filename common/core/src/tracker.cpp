@@ -89,6 +89,15 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // Never negative: the caller may have moved to a new timeline (a restarted replay).
   const double dt = prior && prior->is_finite() ? 0.0 : std::max(0.0, t - pose_time_);
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
+  // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise):
+  // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
+  // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
+  // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
+  if (!(prior && prior->is_finite()) && update_.result.ok() &&
+      update_.result.inliers < kMinInliersWithoutPrior) {
+    update_.result.status = SolveStatus::TooFewLandmarks;
+    return;
+  }
   if (acceptable(update_.result, guess, dt)) {
     accept(t);
     return;

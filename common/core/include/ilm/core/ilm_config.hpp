@@ -46,14 +46,18 @@ struct IlmConfig {
   /// [m] cost charged per unmatched observation when comparing separate and identical matching,
   /// so that matching fewer observations is not mistaken for a better fit (the gate when gating is on).
   double unmatched_cost = 1.0;
-  int min_landmarks = 3;           ///< fewer matched observations give TooFewLandmarks
+  /// Fewer matched observations give TooFewLandmarks. 2: a two-landmark pose is poor alone but,
+  /// with its covariance, worth fusing (config/localizer/ilm.yaml says what it measured).
+  int min_landmarks = 2;
   int max_observations = 64;       ///< larger frames give TooManyLandmarks (no allocation per frame)
   double duplicate_radius = 0.05;  ///< [m] same-type detections closer than this are one detection
   /// [m] a frame with a landmark farther than this from the robot is malformed (InvalidInput): no
   /// camera sees a field landmark 100 m away, and a corrupt sample must not be matched at all.
   double max_observation_distance = 100.0;
   double max_mean_error = 0.6;  ///< [m] a final mean error above this gives HighError
-  double min_sigma = 0.2;       ///< [m] floor of the residual sigma used for the covariance
+  /// [m] floor of the residual sigma used for the covariance: the detector's per-coordinate noise
+  /// (the paper's uniform +-0.5 m has sigma 0.29 m)
+  double min_sigma = 0.3;
   OutlierConfig outliers;
 };
 

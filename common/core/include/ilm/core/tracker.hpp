@@ -63,6 +63,9 @@ class Tracker {
   std::optional<Pose2> pose() const { return has_pose_ ? std::optional<Pose2>(pose_) : std::nullopt; }
 
  private:
+  /// Matches a frame needs when no fused prior vouches for it (tracker.cpp, track()).
+  static constexpr int kMinInliersWithoutPrior = 3;
+
   void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
   bool confident(const SolveResult& result) const;
