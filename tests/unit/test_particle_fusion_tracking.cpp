@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ilm/core/accuracy.hpp"
+#include "ilm/core/delayed_fusion.hpp"
 #include "ilm/core/iterative_solver.hpp"
 #include "ilm/core/particle_fusion.hpp"
 #include "ilm/sim/camera.hpp"

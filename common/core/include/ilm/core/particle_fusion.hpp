@@ -14,11 +14,11 @@
 //     to N(z, R) after reset_after_rejections gated estimates in a row (the EKF fusion's rule).
 // pose() is the weighted mean (circular mean of theta), covariance() the weighted covariance.
 //
-// Delayed estimates: the same bounded, time-ordered history of events as DelayedFusion (its
-// DelayedFusionConfig: window, capacity, odometry checks, rebase), holding after every event the
-// particle set and the random generator's state. A late estimate rolls back to the particles of its
-// stamp, is weighed there and the later odometry is replayed, drawing the same random numbers that a
-// filter fed in stamp order draws: the result is that filter's, exactly, and gating, the
+// Delayed estimates: the same bounded, time-ordered history of events as DelayedFusion
+// (FusionHistory and its DelayedFusionConfig: window, capacity, odometry checks, rebase), with
+// after every event the particle set and the random generator's state. A late estimate rolls back to the
+// particles of its stamp, is weighed there and the later odometry is replayed, drawing the same random
+// numbers that a filter fed in stamp order draws: the result is that filter's, exactly, and gating, the
 // rejection counter and TooOld behave as in DelayedFusion. Shifting the estimate forward by the
 // odometry integrated since its stamp would need no particle history, but it is an approximation:
 // R has to be inflated by the odometry noise of the interval (linearized), and each particle is
@@ -36,8 +36,8 @@
 #include <utility>
 #include <vector>
 
-#include "ilm/core/delayed_fusion.hpp"
 #include "ilm/core/fast_rng.hpp"
+#include "ilm/core/fusion_history.hpp"
 #include "ilm/core/pose_fusion.hpp"
 
 namespace ilm {
@@ -69,7 +69,7 @@ struct FusionParticle {
   double weight = 0.0;  ///< normalized over the set
 };
 
-class ParticleFusion final : public PoseFusion {
+class ParticleFusion final : public PoseFusion, private FusionHistory::Filter {
  public:
   /// Throws std::invalid_argument for an invalid config. Allocates every buffer.
   explicit ParticleFusion(const ParticleFusionConfig& config = {}, const DelayedFusionConfig& history = {});
@@ -86,51 +86,39 @@ class ParticleFusion final : public PoseFusion {
   /// (a gated estimate stamped after all odometry does not move it); -inf before any event.
   double time() const override { return current().time; }
 
-  std::size_t buffered() const { return events_.size(); }
+  std::size_t buffered() const { return history_.size(); }
   /// Events re-processed by the last add_* call (1 when the event was the newest).
-  std::size_t last_replayed() const { return last_replayed_; }
+  std::size_t last_replayed() const { return history_.last_replayed(); }
   /// The particles of the newest state (N of them; meaningless before initialized()).
-  const FusionParticle* particles() const { return slot(current().slot); }
+  const FusionParticle* particles() const { return slot(history_.newest_slot()); }
   int particle_count() const { return config_.particles; }
   /// 1 / sum(w^2) of the newest state.
   double effective_sample_size() const;
   const ParticleFusionConfig& config() const { return config_; }
 
  private:
+  /// The filter state after an event, one per history slot; the particles are in pool_.
   struct State {
     bool initialized = false;
     int consecutive_rejections = 0;
-    bool have_odometry = false;
-    Odometry odometry;  ///< the velocity that holds after this event
-    FastRng rng;        ///< the generator as it is after this event
+    FastRng rng;  ///< the generator as it is after this event
     /// [s] time the particles refer to: this event's stamp, or the previous state's when the event
     /// left the particles alone (a gated estimate does not split the odometry interval).
     double time = -std::numeric_limits<double>::infinity();
-    std::size_t slot = 0;  ///< particles after this event: pool_[slot * N, (slot + 1) * N)
-  };
-  struct Event {
-    double t = 0.0;
-    bool is_estimate = false;
-    bool is_restore = false;  ///< an estimate taken without gating
-    Odometry odometry;
-    Pose2 z;
-    Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
-    FusionOutcome outcome = FusionOutcome::Predicted;
-    State after;
   };
 
-  const State& current() const { return events_.empty() ? base_ : events_.back().after; }
+  const State& current() const { return states_[history_.newest_slot()]; }
+  /// The N particles of the state in history slot `index`: pool_[index * N, (index + 1) * N).
   FusionParticle* slot(std::size_t index) { return pool_.data() + index * n_; }
   const FusionParticle* slot(std::size_t index) const { return pool_.data() + index * n_; }
-  double newest_stamp() const;
-  bool too_far_ahead(double t) const;
-  FusionOutcome insert(Event event);
-  void replay(std::size_t from);
-  void drop_oldest();
-  /// Every slot but `keep` is free again (the history was dropped).
-  void free_all_slots_except(std::size_t keep);
-  FusionOutcome apply(const Event& event, State& state);
-  FusionOutcome correct(const Event& event, State& state);
+  /// The state `before` with its particles, copied into slot `after`.
+  void copy_state(std::size_t before, std::size_t after);
+  // FusionHistory::Filter
+  FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double t_before, std::size_t before,
+                     std::size_t after) override;
+  void rebased(std::size_t slot, double t) override { states_[slot].time = t; }
+  FusionOutcome apply(const FusionEvent& event, const Odometry* velocity, State& state, FusionParticle* p);
+  FusionOutcome correct(const FusionEvent& event, State& state, FusionParticle* p);
   void update_moments();
 
   // The filter steps (particle_fusion_filter.cpp), on the N particles at p.
@@ -140,16 +128,10 @@ class ParticleFusion final : public PoseFusion {
   void resample(FusionParticle* p, FastRng& rng);
 
   ParticleFusionConfig config_;
-  DelayedFusionConfig history_;
-  std::size_t n_ = 0;                 ///< particles per set
-  std::vector<FusionParticle> pool_;  ///< (capacity + 1) particle sets
-  std::vector<std::size_t> free_slots_;
-  std::vector<Event> events_;  ///< sorted by t; capacity reserved once
-  State base_;                 ///< state before events_.front()
-  double base_time_;           ///< [s] time of base_
-  double last_odometry_time_;  ///< [s] for the backwards check, survives trimming
-  int unplaceable_odometry_ = 0;
-  std::size_t last_replayed_ = 0;
+  std::size_t n_ = 0;  ///< particles per set
+  FusionHistory history_;
+  std::vector<State> states_;         ///< by history slot
+  std::vector<FusionParticle> pool_;  ///< one particle set per history slot
   // Scratch of the filter steps.
   std::vector<double> weights_, log_likelihoods_;
   std::vector<int> indices_;
