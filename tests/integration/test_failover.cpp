@@ -43,6 +43,11 @@ std::vector<std::string> solver_command(const std::string& name, int domain, int
           std::to_string(strength)};
 }
 
+/// ilm-fusion with its checkpoint in `dir`: a restarted fusion must read the file the killed one left.
+std::vector<std::string> fusion_command(int domain, const TempDir& dir) {
+  return test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json"));
+}
+
 /// What the readers (fusion, the monitor) see: an EXCLUSIVE pose_estimate reader of the same
 /// profile, every fused_state with its arrival time, and the ground truth.
 class SwapObserver {
@@ -150,8 +155,7 @@ class SwapObserver {
 /// The sim pipeline with both solvers, consumers first (as config/deploy/sim_failover.yaml).
 struct FailoverPipeline {
   FailoverPipeline(int domain, const TempDir& dir) {
-    fusion =
-        std::make_unique<ChildProcess>(test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json")));
+    fusion = std::make_unique<ChildProcess>(fusion_command(domain, dir));
     ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain, 20));
     amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain, 10));
     perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
@@ -323,8 +327,7 @@ TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
   std::this_thread::sleep_for(1s);
   const double restart_time = dds::now_seconds();
-  pipeline.fusion =
-      std::make_unique<ChildProcess>(test::pipeline_command("ilm-fusion", kDomain, dir.path("fusion.json")));
+  pipeline.fusion = std::make_unique<ChildProcess>(fusion_command(kDomain, dir));
   pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
   std::this_thread::sleep_for(4s);
   // As in the test above: the restarted solver's first estimates may win until the kept command
