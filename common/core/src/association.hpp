@@ -24,15 +24,27 @@ class Associator {
   void associate(const Eigen::Vector2d* p_world_guess, int count, Association association, MatchingMode mode,
                  AssignmentMethod method, double gate, int* landmark_of);
 
+  /// True when no map landmark, of any type, is strictly closer to p_world than landmark `own`.
+  bool is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const;
+
  private:
-  /// Associates the observations `rows` with the landmarks `cols` (map ids).
-  void associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count, const int* cols,
-                        int col_count, Association association, AssignmentMethod method, double gate,
+  /// The landmarks a subset of observations is matched against: map ids and, in the same order,
+  /// their coordinates as separate x and y arrays so the distance loop vectorizes.
+  struct Columns {
+    std::vector<int> ids;
+    std::vector<double> x, y;
+    void add(int id, const Eigen::Vector2d& p) { ids.push_back(id), x.push_back(p.x()), y.push_back(p.y()); }
+    int size() const { return static_cast<int>(ids.size()); }
+  };
+
+  /// Associates the observations `rows` with the landmarks `cols`.
+  void associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
+                        const Columns& cols, Association association, AssignmentMethod method, double gate,
                         int* landmark_of);
 
-  std::vector<Eigen::Vector2d> landmark_positions_;
-  std::vector<int> all_landmarks_;
-  std::array<std::vector<int>, kLandmarkTypeCount> landmarks_of_type_;
+  Columns all_landmarks_;
+  std::array<Columns, kLandmarkTypeCount> landmarks_of_type_;
+  bool landmarks_finite_ = true;  // no NaN can come out of the distances (see associate_subset)
   std::vector<int> all_observations_;
   std::array<std::vector<int>, kLandmarkTypeCount> observations_of_type_;
   std::array<int, kLandmarkTypeCount> observation_count_of_type_{};
@@ -40,6 +52,10 @@ class Associator {
   LinearAssignment assignment_;
   std::vector<double> cost_;
   std::vector<int> row_to_col_;
+  // Row-minima fast path: column_stamp_[c] == stamp_ marks subset column c as some row's minimum in
+  // the current call, so the per-call reset is one increment instead of a clear.
+  std::vector<unsigned> column_stamp_;
+  unsigned stamp_ = 0;
 };
 
 }  // namespace ilm::detail

@@ -5,6 +5,7 @@
 
 #include "association.hpp"
 #include "ransac.hpp"
+#include "rigid_transform.hpp"
 
 namespace ilm {
 namespace {
@@ -117,7 +118,8 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
 }
 
 void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, double gate) {
-  for (int i = 0; i < frame_size; ++i) p_world_guess[i] = pose.transform(frame[i].p_body);
+  const detail::RigidTransform to_world(pose);
+  for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
   associator.associate(p_world_guess.data(), frame_size, config.association, mode, config.assignment, gate,
                        landmark_of.data());
 }
@@ -139,10 +141,11 @@ int IterativeSolver::Impl::gather_pairs(const int* matched) {
 double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
   const double unmatched =
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
+  const detail::RigidTransform to_world(pose);
   double sum = 0.0;
   for (int i = 0; i < frame_size; ++i)
-    sum += matched[i] < 0 ? unmatched
-                          : (pose.transform(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
+    sum +=
+        matched[i] < 0 ? unmatched : (to_world(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
   return frame_size > 0 ? sum / frame_size : std::numeric_limits<double>::infinity();
 }
 
@@ -185,9 +188,10 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   const OutlierConfig& oc = config.outliers;
   const int pairs = gather_pairs(matched.data());
   if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
+  const detail::RigidTransform to_world(pose);
   double error_sum = 0.0, worst = 0.0;
   for (int k = 0; k < pairs; ++k) {
-    const double residual = (pose.transform(pair_body[k]) - pair_world[k]).norm();
+    const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
     error_sum += residual;
     worst = std::max(worst, residual);
   }
@@ -229,14 +233,10 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
 // its nearest landmark, one-to-one), so the second run is skipped; this halves the frame time.
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) const {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
-  const auto& landmarks = map.landmarks();
+  const detail::RigidTransform to_world(typed.pose);
   for (int i = 0; i < frame_size; ++i) {
     const int own = separate_landmark_of[i];
-    if (own < 0) return false;
-    const Eigen::Vector2d p = typed.pose.transform(frame[i].p_body);
-    const double own_sq = (landmarks[own].p_world - p).squaredNorm();
-    for (const Landmark& l : landmarks)
-      if (l.id != own && (l.p_world - p).squaredNorm() < own_sq) return false;
+    if (own < 0 || !associator.is_nearest_landmark(to_world(frame[i].p_body), own)) return false;
   }
   return true;
 }
@@ -255,9 +255,10 @@ Run IterativeSolver::Impl::run_and_refine(MatchingMode mode, const Pose2& guess,
 
 void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out) {
   const int pairs = gather_pairs(matched.data());
+  const detail::RigidTransform to_world(pose);
   double sum = 0.0;
   for (int k = 0; k < pairs; ++k) {
-    const double residual = (pose.transform(pair_body[k]) - pair_world[k]).norm();
+    const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
     sum += residual;
     out.matches.push_back({frame_source[pair_observation[k]], matched[pair_observation[k]], residual});
   }

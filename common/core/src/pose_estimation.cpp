@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rigid_transform.hpp"
+
 namespace ilm {
 namespace {
 
@@ -134,8 +136,11 @@ Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
                                double min_sigma) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   double weighted_sq_residual = 0.0, w_sum = 0.0;
-  const Eigen::Matrix2d r = pose.rotation();
-  Eigen::Matrix2d dr;  // dR/dtheta
+  // One cos/sin for the whole fit instead of one per pair (pose.rotation() and pose.transform()).
+  const detail::RigidTransform to_world(pose);
+  Eigen::Matrix2d r;
+  r << to_world.c, -to_world.s, to_world.s, to_world.c;  // pose.rotation()
+  Eigen::Matrix2d dr;                                    // dR/dtheta
   dr << r(0, 1), -r(0, 0), r(0, 0), r(0, 1);
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
@@ -143,7 +148,7 @@ Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
     jacobian.leftCols<2>().setIdentity();
     jacobian.col(2) = dr * p_body[i];
     information.noalias() += w * jacobian.transpose() * jacobian;
-    weighted_sq_residual += w * (pose.transform(p_body[i]) - p_world[i]).squaredNorm();
+    weighted_sq_residual += w * (to_world(p_body[i]) - p_world[i]).squaredNorm();
     w_sum += w;
   }
   const int dof = 2 * count - 3;

@@ -1,6 +1,7 @@
 #include "ransac.hpp"
 
 #include "ilm/core/pose_estimation.hpp"
+#include "rigid_transform.hpp"
 
 namespace ilm::detail {
 namespace {
@@ -28,9 +29,10 @@ int Ransac::score_triple(int a, int b, int c, const Eigen::Vector2d* p_body, con
   residual_sum = 0.0;
   if (fit.status != PoseFitStatus::Ok) return 0;
   last_pose_ = fit.pose;
+  const RigidTransform to_world(fit.pose);
   int inliers = 0;
   for (int i = 0; i < count; ++i) {
-    const double r = (fit.pose.transform(p_body[i]) - p_world[i]).norm();
+    const double r = (to_world(p_body[i]) - p_world[i]).norm();
     if (r < threshold) ++inliers, residual_sum += r;
   }
   return inliers;
@@ -69,8 +71,9 @@ int Ransac::find_inliers(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p
     }
   }
   if (best_inliers == 0) return 0;
+  const RigidTransform to_world(best_pose);
   for (int i = 0; i < count; ++i)
-    inlier[i] = (best_pose.transform(p_body[i]) - p_world[i]).norm() < config.inlier_threshold ? 1 : 0;
+    inlier[i] = (to_world(p_body[i]) - p_world[i]).norm() < config.inlier_threshold ? 1 : 0;
   return best_inliers;
 }
 

@@ -1,0 +1,26 @@
+#pragma once
+// Internal: Pose2::transform with the rotation's cosine and sine computed once per pose instead of
+// once per point. One ILM frame transforms every observation by the same pose several times
+// (association, scoring, outlier dropping, the covariance), and the sincos call was a fifth of the
+// frame time. The formula is Pose2::transform's, term for term, so the result is the same bits.
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "ilm/core/pose2.hpp"
+
+namespace ilm::detail {
+
+struct RigidTransform {
+  explicit RigidTransform(const Pose2& pose)
+      : c(std::cos(pose.theta)), s(std::sin(pose.theta)), x(pose.x), y(pose.y) {}
+
+  /// p_world = R p_body + t, exactly as Pose2::transform evaluates it.
+  Eigen::Vector2d operator()(const Eigen::Vector2d& p_body) const {
+    return {c * p_body.x() - s * p_body.y() + x, s * p_body.x() + c * p_body.y() + y};
+  }
+
+  double c, s, x, y;
+};
+
+}  // namespace ilm::detail
