@@ -139,6 +139,13 @@ tracker:
   jump_margin: 0.6
   max_jump: 3.0
   heading_margin: 0.5
+  # With a fused prior, a fix beyond those margins is still taken when its squared Mahalanobis
+  # distance from the prior, under the fix's own covariance, is at most prior_gate (3 dof; 16.27 is
+  # the 0.999 quantile, as the EKF's gate): far landmarks on one side fix the pose poorly along one
+  # direction and the covariance says so. Measured on 30 logs (5 shapes x seeds 3, 5, 6 x paper and
+  # hard detections, ILM + EKF): better in 26, worse in 1 (by 0.001 m), mean -0.007 m. 0 = margins
+  # only. >= 0.
+  prior_gate: 16.27
   # When lost, search the whole field (true) or only the start hypotheses (false).
   relocalize_anywhere: true
   # A whole-field relocalization is taken only once this many consecutive frames (the first

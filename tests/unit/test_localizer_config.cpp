@@ -32,6 +32,7 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.tracker.max_speed, t.max_speed);
   EXPECT_DOUBLE_EQ(c.tracker.max_turn_rate, t.max_turn_rate);
   EXPECT_DOUBLE_EQ(c.tracker.jump_margin, t.jump_margin);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_gate, t.prior_gate);
   EXPECT_DOUBLE_EQ(c.tracker.max_jump, t.max_jump);
   EXPECT_DOUBLE_EQ(c.tracker.heading_margin, t.heading_margin);
   EXPECT_EQ(c.tracker.relocalize_anywhere, t.relocalize_anywhere);

@@ -2,10 +2,12 @@
 // misclassification and false detections, and recover from a kidnapping via the lost state.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "ilm/core/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
+#include "ilm/core/iterative_solver.hpp"
 #include "ilm/core/tracker.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
@@ -138,6 +140,84 @@ TEST(Tracker, RejectsAnImplausibleJump) {
   EXPECT_FALSE(u.accepted);
   EXPECT_TRUE(u.implausible_jump);
   EXPECT_POSE_NEAR(*tracker.pose(), (Pose2{-5.0, -2.0, 0.0}), 1e-12, 1e-12);
+}
+
+// The field is point-symmetric, so a fix whose mirror is nearer the prior is taken for the mirror's;
+// near the centre spot a pose and its mirror are close in position but half a turn apart. Measured
+// by position alone, this correct fix (0.35 m from the prior, its mirror 0.25 m) was rejected.
+TEST(Tracker, TakesAFixNearTheCentreSpotWhoseMirrorIsCloseInPositionOnly) {
+  TrackerConfig config;
+  config.prior_gate = 0.0;  // the margins alone decide
+  Tracker tracker(adult_map(), IlmConfig{}, config);
+  std::mt19937 rng(3);
+  sim::DetectionNoise none;
+  none.position_noise = 0.0;
+  const Pose2 truth{0.3, 0.0, 0.0}, prior{-0.05, 0.0, 0.0};
+  ASSERT_LT(position_distance(mirrored_through_centre(truth), prior), position_distance(truth, prior));
+  tracker.set_pose(prior, 0.0);
+  const TrackUpdate& u =
+      tracker.update(0.05, sim::observations_of(sim::observe(adult_map(), truth, {}, none, rng)), &prior);
+  EXPECT_TRUE(u.accepted);
+  EXPECT_POSE_NEAR(u.result.pose, truth, 1e-6, 1e-6);
+}
+
+/// A noiseless frame of four landmarks at `truth` (near the touch line, looking along it), the
+/// direction (x, y, theta) its fit is least sure of and the position direction across it, both
+/// scaled to 0.8 m of position: beyond the 0.6 m jump margin.
+struct PoorGeometry {
+  Pose2 truth{0.0, -3.0, -3.0};
+  std::vector<Observation> frame;
+  Eigen::Vector3d weak, strong;
+  Eigen::Matrix3d covariance;
+};
+
+PoorGeometry poor_geometry() {
+  PoorGeometry g;
+  std::mt19937 rng(1);
+  sim::DetectionNoise none;
+  none.position_noise = 0.0;
+  g.frame = sim::observations_of(sim::observe(adult_map(), g.truth, {}, none, rng));
+  const SolveResult fit = IterativeSolver(adult_map(), IlmConfig{}).solve(g.frame, g.truth);
+  EXPECT_TRUE(fit.ok());
+  g.covariance = fit.covariance;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(fit.covariance);
+  g.weak = eigen.eigenvectors().col(2);
+  g.weak *= 0.8 / g.weak.head<2>().norm();
+  g.strong = Eigen::Vector3d(-g.weak.y(), g.weak.x(), 0.0);  // across it, the heading kept
+  return g;
+}
+
+Pose2 offset(const Pose2& p, const Eigen::Vector3d& d) {
+  return {p.x - d.x(), p.y - d.y(), wrap_angle(p.theta - d.z())};
+}
+
+// TrackerConfig::prior_gate: with a fused prior, a fix 0.8 m away along the direction its own
+// covariance leaves open is taken (the filter weights it accordingly); the same distance along
+// the direction the frame pins down is a contradiction and stays rejected.
+TEST(Tracker, TakesAFarFixThatItsCovarianceExplainsAndNoOther) {
+  const PoorGeometry g = poor_geometry();
+  ASSERT_EQ(g.frame.size(), 4u);
+  const double gate = TrackerConfig{}.prior_gate;
+  ASSERT_LT(g.weak.dot(g.covariance.ldlt().solve(g.weak)), gate);
+  ASSERT_GT(g.strong.dot(g.covariance.ldlt().solve(g.strong)), gate);
+
+  const auto update_from = [&](const Pose2& prior, const TrackerConfig& config) {
+    Tracker tracker(adult_map(), IlmConfig{}, config);
+    tracker.set_pose(prior, 0.0);
+    const TrackUpdate u = tracker.update(0.05, g.frame, &prior);
+    return u;
+  };
+  const TrackUpdate weak = update_from(offset(g.truth, g.weak), TrackerConfig{});
+  EXPECT_TRUE(weak.accepted);
+  EXPECT_POSE_NEAR(weak.result.pose, g.truth, 1e-6, 1e-6);
+
+  TrackerConfig margins_only;
+  margins_only.prior_gate = 0.0;
+  EXPECT_FALSE(update_from(offset(g.truth, g.weak), margins_only).accepted);
+
+  const TrackUpdate strong = update_from(offset(g.truth, g.strong), TrackerConfig{});
+  EXPECT_FALSE(strong.accepted);
+  EXPECT_TRUE(strong.implausible_jump);
 }
 
 }  // namespace

@@ -54,14 +54,16 @@ void read_global(const YamlMap& map, GlobalConfig& out) {
 
 void read_tracker(const YamlMap& map, TrackerConfig& out) {
   map.reject_unknown_keys({"lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
-                           "heading_margin", "relocalize_anywhere", "relocalization_confirmations",
-                           "heading_hypotheses", "confident_min_inliers", "confident_max_mean_error"});
+                           "heading_margin", "prior_gate", "relocalize_anywhere",
+                           "relocalization_confirmations", "heading_hypotheses", "confident_min_inliers",
+                           "confident_max_mean_error"});
   read_integer(map, "lost_after_rejections", 1, kIntMax, out.lost_after_rejections);
   read_number(map, "max_speed", 0.0, Bound::Above, out.max_speed);
   read_number(map, "max_turn_rate", 0.0, Bound::Above, out.max_turn_rate);
   read_number(map, "jump_margin", 0.0, Bound::AtLeast, out.jump_margin);
   read_number(map, "max_jump", 0.0, Bound::Above, out.max_jump);
   read_number(map, "heading_margin", 0.0, Bound::AtLeast, out.heading_margin);
+  read_number(map, "prior_gate", 0.0, Bound::AtLeast, out.prior_gate);
   if (map.has("relocalize_anywhere")) out.relocalize_anywhere = map.boolean("relocalize_anywhere");
   read_integer(map, "relocalization_confirmations", 1, 1000, out.relocalization_confirmations);
   read_integer(map, "heading_hypotheses", 0, 360, out.heading_hypotheses);

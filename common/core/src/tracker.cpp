@@ -1,5 +1,6 @@
 #include "ilm/core/tracker.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -62,12 +63,22 @@ bool Tracker::confident(const SolveResult& r) const {
          r.mean_error < config_.confident_max_mean_error;
 }
 
+// The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
+// mirror is nearer the reference is more likely the mirror's. Heading counts (1 m per radian, as in
+// relocalize()): near the centre spot a pose and its mirror are close in position but half a turn
+// apart, and position alone rejected correct fixes there (21 of the 91 frames rejected on the X
+// shape, seed 3, which crosses the centre twice).
+bool Tracker::mirror_is_nearer(const Pose2& pose, const Pose2& reference) const {
+  const auto distance = [&](const Pose2& p) {
+    return position_distance(p, reference) + heading_distance(p, reference);
+  };
+  return distance(mirrored_through_centre(pose)) < distance(pose);
+}
+
 bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt) const {
   if (!r.ok()) return false;
   const double distance = position_distance(r.pose, reference);
-  // The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
-  // mirror is nearer the reference is more likely the mirror's.
-  if (position_distance(mirrored_through_centre(r.pose), reference) < distance) return false;
+  if (mirror_is_nearer(r.pose, reference)) return false;
   dt = std::max(0.0, dt);
   return distance <= std::min(config_.max_speed * dt + config_.jump_margin, config_.max_jump) &&
          heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
@@ -98,7 +109,8 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
     update_.result.status = SolveStatus::TooFewLandmarks;
     return;
   }
-  if (acceptable(update_.result, guess, dt)) {
+  if (acceptable(update_.result, guess, dt) ||
+      (prior && prior->is_finite() && consistent_with_prior(update_.result, *prior))) {
     accept(t);
     return;
   }
@@ -113,6 +125,20 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // A frame with too few landmarks says nothing about being lost; only contradicting frames count.
   if (update_.result.status != SolveStatus::TooFewLandmarks && ++rejections_ >= config_.lost_after_rejections)
     state_ = TrackState::Lost;
+}
+
+// TrackerConfig::prior_gate: the fused prior is current (the motion since the last fix is in it),
+// so only the fix's own uncertainty separates it from the prior; the filter then gates it again
+// against both covariances.
+bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior) const {
+  if (!r.ok() || !(config_.prior_gate > 0.0) || mirror_is_nearer(r.pose, prior) ||
+      position_distance(r.pose, prior) > config_.max_jump)
+    return false;
+  const Eigen::Vector3d d(r.pose.x - prior.x, r.pose.y - prior.y, wrap_angle(r.pose.theta - prior.theta));
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(r.covariance);
+  if (ldlt.info() != Eigen::Success || !r.covariance.allFinite()) return false;
+  const double d_sq = d.dot(ldlt.solve(d));
+  return std::isfinite(d_sq) && d_sq >= 0.0 && d_sq <= config_.prior_gate;
 }
 
 bool Tracker::retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {

@@ -14,12 +14,19 @@
 namespace ilm {
 
 struct TrackerConfig {
-  int lost_after_rejections = 8;    ///< consecutive rejected frames before the robot counts as lost
-  double max_speed = 2.0;           ///< [m/s] faster apparent motion is a wrong estimate
-  double max_turn_rate = 6.0;       ///< [rad/s]
-  double jump_margin = 0.6;         ///< [m] allowance on top of max_speed * dt (estimate noise)
-  double max_jump = 3.0;            ///< [m] cap on the allowance after a long time without a fix
-  double heading_margin = 0.5;      ///< [rad]
+  int lost_after_rejections = 8;  ///< consecutive rejected frames before the robot counts as lost
+  double max_speed = 2.0;         ///< [m/s] faster apparent motion is a wrong estimate
+  double max_turn_rate = 6.0;     ///< [rad/s]
+  double jump_margin = 0.6;       ///< [m] allowance on top of max_speed * dt (estimate noise)
+  double max_jump = 3.0;          ///< [m] cap on the allowance after a long time without a fix
+  double heading_margin = 0.5;    ///< [rad]
+  /// With a fused prior, a fix beyond the margins above is still taken when its squared
+  /// Mahalanobis distance from the prior, under the fix's own covariance, is at most this (3 dof;
+  /// 16.27 is the 0.999 quantile, the EKF's gate). A frame of far landmarks on one side fixes the
+  /// pose poorly along one direction: its fix may land 1 m off, its covariance says so, and the
+  /// filter gives it that little weight; rejecting it threw the frame's information away.
+  /// 0 = the margins only.
+  double prior_gate = 16.27;
   bool relocalize_anywhere = true;  ///< when lost, search the whole field (else the start poses)
   /// A pose found by the whole-field search is taken only after this many consecutive frames
   /// (the first included) agree with it: one noisy frame with a false detection can fit a wrong
@@ -70,6 +77,8 @@ class Tracker {
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
   bool confident(const SolveResult& result) const;
   bool acceptable(const SolveResult& result, const Pose2& reference, double dt) const;
+  bool mirror_is_nearer(const Pose2& pose, const Pose2& reference) const;
+  bool consistent_with_prior(const SolveResult& result, const Pose2& prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void accept(double t);
   void confirm_pending(double t, const std::vector<Observation>& observations);
