@@ -143,8 +143,9 @@ tracker:
   # distance from the prior, under the fix's own covariance, is at most prior_gate (3 dof; 16.27 is
   # the 0.999 quantile, as the EKF's gate): far landmarks on one side fix the pose poorly along one
   # direction and the covariance says so. Measured on 30 logs (5 shapes x seeds 3, 5, 6 x paper and
-  # hard detections, ILM + EKF): better in 26, worse in 1 (by 0.001 m), mean -0.007 m. 0 = margins
-  # only. >= 0.
+  # hard detections, ilm-localize, ILM + EKF, with the tracker's heading-aware mirror test of the
+  # same change): better in 27, within 0.001 m in 3, mean -0.008 m; ILM alone (no prior) unchanged.
+  # 0 = margins only. >= 0.
   prior_gate: 16.27
   # When lost, search the whole field (true) or only the start hypotheses (false).
   relocalize_anywhere: true

@@ -64,21 +64,25 @@ bool Tracker::confident(const SolveResult& r) const {
 }
 
 // The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
-// mirror is nearer the reference is more likely the mirror's. Heading counts (1 m per radian, as in
-// relocalize()): near the centre spot a pose and its mirror are close in position but half a turn
-// apart, and position alone rejected correct fixes there (21 of the 91 frames rejected on the X
-// shape, seed 3, which crosses the centre twice).
-bool Tracker::mirror_is_nearer(const Pose2& pose, const Pose2& reference) const {
+// mirror is nearer the reference is more likely the mirror's. Against a fused prior, which is
+// current, heading counts too (1 m per radian, as in relocalize()): near the centre spot a pose and
+// its mirror are close in position but half a turn apart, and position alone rejected correct
+// fixes there (21 of the 91 frames rejected on the X shape, seed 3, which crosses the centre twice).
+// The last accepted pose's heading is as old as that fix (the robot may have turned since), so
+// without a prior position alone decides, as before (with heading, ILM alone took a wrong
+// three-landmark fix while lost on a hard zigzag and stayed in the wrong half: 5.0 m RMSE).
+bool Tracker::mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool reference_is_prior) const {
   const auto distance = [&](const Pose2& p) {
-    return position_distance(p, reference) + heading_distance(p, reference);
+    return position_distance(p, reference) + (reference_is_prior ? heading_distance(p, reference) : 0.0);
   };
   return distance(mirrored_through_centre(pose)) < distance(pose);
 }
 
-bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt) const {
+bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt,
+                         bool reference_is_prior) const {
   if (!r.ok()) return false;
   const double distance = position_distance(r.pose, reference);
-  if (mirror_is_nearer(r.pose, reference)) return false;
+  if (mirror_is_nearer(r.pose, reference, reference_is_prior)) return false;
   dt = std::max(0.0, dt);
   return distance <= std::min(config_.max_speed * dt + config_.jump_margin, config_.max_jump) &&
          heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
@@ -95,22 +99,22 @@ void Tracker::accept(double t) {
 }
 
 void Tracker::track(double t, const std::vector<Observation>& observations, const Pose2* prior) {
-  const Pose2& guess = prior && prior->is_finite() ? *prior : pose_;
+  const bool has_prior = prior && prior->is_finite();
+  const Pose2& guess = has_prior ? *prior : pose_;
   // A prior is current; the last accepted pose is as old as the last accepted frame.
   // Never negative: the caller may have moved to a new timeline (a restarted replay).
-  const double dt = prior && prior->is_finite() ? 0.0 : std::max(0.0, t - pose_time_);
+  const double dt = has_prior ? 0.0 : std::max(0.0, t - pose_time_);
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
   // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise):
   // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
   // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
   // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
-  if (!(prior && prior->is_finite()) && update_.result.ok() &&
-      update_.result.inliers < kMinInliersWithoutPrior) {
+  if (!has_prior && update_.result.ok() && update_.result.inliers < kMinInliersWithoutPrior) {
     update_.result.status = SolveStatus::TooFewLandmarks;
     return;
   }
-  if (acceptable(update_.result, guess, dt) ||
-      (prior && prior->is_finite() && consistent_with_prior(update_.result, *prior))) {
+  if (acceptable(update_.result, guess, dt, has_prior) ||
+      (has_prior && consistent_with_prior(update_.result, *prior))) {
     accept(t);
     return;
   }
@@ -131,7 +135,7 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
 // so only the fix's own uncertainty separates it from the prior; the filter then gates it again
 // against both covariances.
 bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior) const {
-  if (!r.ok() || !(config_.prior_gate > 0.0) || mirror_is_nearer(r.pose, prior) ||
+  if (!r.ok() || !(config_.prior_gate > 0.0) || mirror_is_nearer(r.pose, prior, true) ||
       position_distance(r.pose, prior) > config_.max_jump)
     return false;
   const Eigen::Vector3d d(r.pose.x - prior.x, r.pose.y - prior.y, wrap_angle(r.pose.theta - prior.theta));
@@ -150,7 +154,7 @@ bool Tracker::retry_headings(const std::vector<Observation>& observations, const
     const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
     solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
     if (!confident(retry_scratch_) || retry_scratch_.mean_error >= best_error ||
-        !acceptable(retry_scratch_, guess, dt))
+        !acceptable(retry_scratch_, guess, dt, false))  // the heading is what is in doubt
       continue;
     best_error = retry_scratch_.mean_error;
     std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
@@ -199,7 +203,7 @@ void Tracker::relocalize(double t, const std::vector<Observation>& observations,
 void Tracker::confirm_pending(double t, const std::vector<Observation>& observations) {
   solver_.solve(observations.data(), static_cast<int>(observations.size()), pending_pose_, update_.result);
   if (update_.result.status == SolveStatus::TooFewLandmarks) return;  // no evidence either way
-  if (!acceptable(update_.result, pending_pose_, t - pending_time_)) {
+  if (!acceptable(update_.result, pending_pose_, t - pending_time_, false)) {
     pending_ = false;  // the frame contradicts the candidate: search again next frame
     if (update_.result.ok()) update_.result.status = SolveStatus::NotLocalized;
     return;

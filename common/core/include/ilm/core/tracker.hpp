@@ -76,8 +76,10 @@ class Tracker {
   void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
   bool confident(const SolveResult& result) const;
-  bool acceptable(const SolveResult& result, const Pose2& reference, double dt) const;
-  bool mirror_is_nearer(const Pose2& pose, const Pose2& reference) const;
+  /// `reference_is_prior`: the reference is a current fused prior, not the last accepted pose.
+  bool acceptable(const SolveResult& result, const Pose2& reference, double dt,
+                  bool reference_is_prior) const;
+  bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool reference_is_prior) const;
   bool consistent_with_prior(const SolveResult& result, const Pose2& prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void accept(double t);
