@@ -159,6 +159,20 @@ tracker:
   # error [m] below confident_max_mean_error (> 0).
   confident_min_inliers: 5
   confident_max_mean_error: 0.35
+  # With a fused prior, a frame of exactly one landmark gives a position fix: the prior's heading
+  # turns the landmark's body-frame position into the robot's position (ILM needs two landmarks).
+  # Only while tracking. common/core/include/ilm/core/single_landmark_fix.hpp. Measured on the 30
+  # logs above (ilm-localize, ILM + EKF): better in 20 (zigzag, hard, seed 3: 0.143 -> 0.119 m),
+  # within 0.001 m in 10.
+  single_landmark:
+    # [m] the nearest landmark of the observation's type within this of where the prior puts it;
+    # 0 disables single-landmark fixes. >= 0.
+    gate: 1.0
+    # [m] and the next one of that type at least this much farther (else the match is a guess). >= 0.
+    separation: 0.5
+    # [rad] standard deviation of the fix's heading (the prior's, not measured): the fix's
+    # covariance moves the position along the lever arm by it, so the filter corrects position. > 0.
+    heading_sigma: 0.5
 
 # Odometry fusion ("Filtering"): EKF on the paper's motion model, state (x, y, theta).
 ekf:

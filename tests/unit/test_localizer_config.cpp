@@ -40,6 +40,9 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(c.tracker.heading_hypotheses, t.heading_hypotheses);
   EXPECT_EQ(c.tracker.confident_min_inliers, t.confident_min_inliers);
   EXPECT_DOUBLE_EQ(c.tracker.confident_max_mean_error, t.confident_max_mean_error);
+  EXPECT_DOUBLE_EQ(c.tracker.single_landmark.gate, t.single_landmark.gate);
+  EXPECT_DOUBLE_EQ(c.tracker.single_landmark.separation, t.single_landmark.separation);
+  EXPECT_DOUBLE_EQ(c.tracker.single_landmark.heading_sigma, t.single_landmark.heading_sigma);
   EXPECT_DOUBLE_EQ(c.ekf.position_noise_density, e.position_noise_density);
   EXPECT_DOUBLE_EQ(c.ekf.heading_noise_density, e.heading_noise_density);
   EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, e.mahalanobis_gate);

@@ -56,7 +56,7 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   map.reject_unknown_keys({"lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
                            "heading_margin", "prior_gate", "relocalize_anywhere",
                            "relocalization_confirmations", "heading_hypotheses", "confident_min_inliers",
-                           "confident_max_mean_error"});
+                           "confident_max_mean_error", "single_landmark"});
   read_integer(map, "lost_after_rejections", 1, kIntMax, out.lost_after_rejections);
   read_number(map, "max_speed", 0.0, Bound::Above, out.max_speed);
   read_number(map, "max_turn_rate", 0.0, Bound::Above, out.max_turn_rate);
@@ -69,6 +69,13 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   read_integer(map, "heading_hypotheses", 0, 360, out.heading_hypotheses);
   read_integer(map, "confident_min_inliers", 3, 4096, out.confident_min_inliers);
   read_number(map, "confident_max_mean_error", 0.0, Bound::Above, out.confident_max_mean_error);
+  if (map.has("single_landmark")) {
+    const YamlMap single = map.map("single_landmark");
+    single.reject_unknown_keys({"gate", "separation", "heading_sigma"});
+    read_number(single, "gate", 0.0, Bound::AtLeast, out.single_landmark.gate);
+    read_number(single, "separation", 0.0, Bound::AtLeast, out.single_landmark.separation);
+    read_number(single, "heading_sigma", 0.0, Bound::Above, out.single_landmark.heading_sigma);
+  }
 }
 
 void read_ekf(const YamlMap& map, EkfConfig& out) {

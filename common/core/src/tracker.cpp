@@ -109,6 +109,15 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
   // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
   // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
+  // Only while tracking: when lost, the prior is what the frames contradicted, and one landmark
+  // matched near it would only confirm it.
+  if (has_prior && state_ == TrackState::Tracking && observations.size() == 1 &&
+      update_.result.status == SolveStatus::TooFewLandmarks) {
+    if (single_landmark_fix(solver_.map(), observations.front(), *prior, solver_.config().min_sigma,
+                            config_.single_landmark, update_.result))
+      accept(t);
+    return;  // a frame with too few landmarks says nothing about being lost
+  }
   if (!has_prior && update_.result.ok() && update_.result.inliers < kMinInliersWithoutPrior) {
     update_.result.status = SolveStatus::TooFewLandmarks;
     return;

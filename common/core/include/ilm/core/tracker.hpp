@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ilm/core/global_localizer.hpp"
+#include "ilm/core/single_landmark_fix.hpp"
 
 namespace ilm {
 
@@ -39,6 +40,8 @@ struct TrackerConfig {
   /// motion limit is off): at least this many matches ...
   int confident_min_inliers = 5;
   double confident_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
+  /// With a fused prior, a frame of one landmark gives a position fix (single_landmark_fix.hpp).
+  SingleLandmarkConfig single_landmark;
   GlobalConfig global;
 };
 
