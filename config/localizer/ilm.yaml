@@ -162,7 +162,7 @@ tracker:
   # With a fused prior, a frame of exactly one landmark gives a position fix: the prior's heading
   # turns the landmark's body-frame position into the robot's position (ILM needs two landmarks).
   # Only while tracking. common/core/include/ilm/core/single_landmark_fix.hpp. Measured on the 30
-  # logs above (ilm-localize, ILM + EKF): better in 20 (zigzag, hard, seed 3: 0.143 -> 0.119 m),
+  # logs above (ilm-localize, ILM + EKF): better in 20 (zigzag, hard, seed 3: 0.143 -> 0.121 m),
   # within 0.001 m in 10.
   single_landmark:
     # [m] the nearest landmark of the observation's type within this of where the prior puts it;

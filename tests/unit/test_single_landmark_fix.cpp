@@ -8,6 +8,7 @@
 
 #include "ilm/core/single_landmark_fix.hpp"
 #include "ilm/core/tracker.hpp"
+#include "ilm/sim/camera.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {
@@ -103,6 +104,34 @@ TEST(SingleLandmarkFix, TheTrackerTakesItWithAPriorOnly) {
   Tracker without(adult_map(), IlmConfig{}, TrackerConfig{});
   without.set_pose(prior, 0.0);
   EXPECT_FALSE(without.update(0.05, frame).accepted);
+}
+
+// After a kidnapping the fused prior is wrong; a single landmark that happens to match near it
+// must not keep the tracker from counting the frames that contradict it.
+TEST(SingleLandmarkFix, DoesNotHideAKidnappingFromTheTracker) {
+  const Pose2 carried_to{4.0, 0.5, 0.3};
+  const Landmark& cross = first_of(LandmarkType::X);
+  const Pose2 facing_cross{cross.p_world.x() - 3.0, cross.p_world.y(), 0.0};
+  const Observation matches_near_prior = seen_from(facing_cross, cross);
+  const Pose2 prior_at_cross = facing_cross;  // the prior the fusion keeps handing over
+  std::mt19937 rng(5);
+  sim::DetectionNoise none;
+  none.position_noise = 0.0;
+  const auto contradicting = sim::observations_of(sim::observe(adult_map(), carried_to, {}, none, rng));
+  ASSERT_GE(contradicting.size(), 3u);
+  TrackerConfig config;
+  Tracker tracker(adult_map(), IlmConfig{}, config);
+  tracker.set_pose(prior_at_cross, 0.0);
+  double t = 0.0;
+  int single_fixes = 0;
+  for (int k = 0; k < config.lost_after_rejections && tracker.state() == TrackState::Tracking; ++k) {
+    t += 0.05;
+    EXPECT_FALSE(tracker.update(t, contradicting, &prior_at_cross).accepted);
+    t += 0.05;
+    single_fixes += tracker.update(t, {matches_near_prior}, &prior_at_cross).accepted ? 1 : 0;
+  }
+  EXPECT_GT(single_fixes, 0);
+  EXPECT_EQ(tracker.state(), TrackState::Lost);
 }
 
 }  // namespace

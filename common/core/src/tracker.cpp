@@ -88,11 +88,11 @@ bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt
          heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
 }
 
-void Tracker::accept(double t) {
+void Tracker::accept(double t, bool clears_rejections) {
   pose_ = update_.result.pose;
   pose_time_ = t;
   has_pose_ = true;
-  rejections_ = 0;
+  if (clears_rejections) rejections_ = 0;
   pending_ = false;
   state_ = TrackState::Tracking;
   update_.accepted = true;
@@ -113,9 +113,11 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // matched near it would only confirm it.
   if (has_prior && state_ == TrackState::Tracking && observations.size() == 1 &&
       update_.result.status == SolveStatus::TooFewLandmarks) {
+    // One landmark near the prior is weak evidence that the prior is right (after a kidnapping one
+    // often lies within the gate by chance), so it does not clear the count of contradicting frames.
     if (single_landmark_fix(solver_.map(), observations.front(), *prior, solver_.config().min_sigma,
                             config_.single_landmark, update_.result))
-      accept(t);
+      accept(t, false);
     return;  // a frame with too few landmarks says nothing about being lost
   }
   if (!has_prior && update_.result.ok() && update_.result.inliers < kMinInliersWithoutPrior) {

@@ -3,7 +3,7 @@
 // with a fused prior (paper, "Filtering") it still tells where the robot is: the prior's heading
 // turns the landmark's body-frame position into a position fix. aMCL weighs such frames for free;
 // an ILM tracker that skipped them drifted on odometry whenever the robot faced a touch line
-// (zigzag with the detector's mistakes, seed 3: ILM + EKF 0.143 m against aMCL's 0.113 m, 0.119 m
+// (zigzag with the detector's mistakes, seed 3: ILM + EKF 0.143 m against aMCL's 0.113 m, 0.121 m
 // with these fixes; over 30 logs, 5 shapes x seeds 3, 5, 6 x paper and hard detections, better in
 // 20, within 0.001 m in 10; tools/evaluate_trajectories.sh --amcl 3).
 //

@@ -85,7 +85,7 @@ class Tracker {
   bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool reference_is_prior) const;
   bool consistent_with_prior(const SolveResult& result, const Pose2& prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
-  void accept(double t);
+  void accept(double t, bool clears_rejections = true);
   void confirm_pending(double t, const std::vector<Observation>& observations);
 
   IterativeSolver solver_;
