@@ -55,5 +55,7 @@ target_link_libraries(ilm-experiments PRIVATE ilm_core ilm_sim opencv_core openc
 # Floors under the pipeline's latency on this machine (tools/latency_probes.sh, README "Speed").
 add_executable(sleep_lag latency-probes/sleep_lag.cpp)
 target_link_libraries(sleep_lag PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
+add_executable(syscall_cost latency-probes/syscall_cost.cpp)
+target_link_libraries(syscall_cost PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
 add_executable(udp_pingpong latency-probes/udp_pingpong.cpp)
 target_link_libraries(udp_pingpong PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Where the pipeline's latency goes on this machine (README, "Speed"): the floors under every hop.
+#  0. syscall_cost: the price of the cheapest system call and of a clock read;
 #  1. sleep_lag: how late a thread that sleeps until a deadline wakes (ilm-sim spins the last 0.3 ms);
 #  2. udp_pingpong: a plain UDP datagram between two processes on 127.0.0.1, one way, and the
 #     sender's sendto (which pays for waking the reader), at 20 and 100 Hz;
 #  3. one frame's round trip through ilm-solver alone (ilm-solver-load at 20 Hz, the camera's rate)
-#     with pose_estimate's QoS as configured, best effort, and without its deadline, and the
+#     with pose_estimate's QoS as configured, best effort, without its deadline, and both, and the
 #     solver's context switches per frame (all its threads, voluntary + involuntary).
 # Usage: tools/latency_probes.sh [--out DIR]. Loopback only, domain 212. Build first: deploy/build.sh.
 set -euo pipefail
@@ -20,6 +21,7 @@ bin=${ILM_BUILD:-build/release}
 mkdir -p "$out"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
+"$bin/tools/syscall_cost" | tee "$out/syscall_cost.json"
 "$bin/tools/sleep_lag" --rate 100 --count 500 | tee "$out/sleep_lag.json"
 for rate in 20 100; do "$bin/tools/udp_pingpong" --rate "$rate" --count $((rate * 10)); done | tee "$out/udp.jsonl"
 
@@ -37,6 +39,9 @@ if name == "best_effort":
     part = part.replace("<kind>RELIABLE</kind>", "<kind>BEST_EFFORT</kind>")
 elif name == "no_deadline":
     part = re.sub(r"<deadline>.*?</deadline>", "", part)
+elif name == "best_effort_no_deadline":
+    part = part.replace("<kind>RELIABLE</kind>", "<kind>BEST_EFFORT</kind>")
+    part = re.sub(r"<deadline>.*?</deadline>", "", part)
 open(path, "w").write(s[:i] + part + s[j:])
 PY
   echo "$dir/loopback.xml"
@@ -45,7 +50,7 @@ switches() {  # pid -> context switches of all its threads so far
   cat /proc/"$1"/task/*/status | awk '/^(non)?voluntary_ctxt_switches/ {s += $2} END {print s}'
 }
 : > "$out/solver.jsonl"
-for name in as_configured best_effort no_deadline; do
+for name in as_configured best_effort no_deadline best_effort_no_deadline; do
   profiles=$(variant "$name")
   "$bin/services/ilm-solver/ilm-solver" --domain 212 --dds-profiles "$profiles" --config config/localizer/ilm.yaml \
     --field config/field/adult_size.yaml > "$out/solver-$name.log" 2>&1 &
