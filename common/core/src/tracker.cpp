@@ -105,12 +105,8 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // Never negative: the caller may have moved to a new timeline (a restarted replay).
   const double dt = has_prior ? 0.0 : std::max(0.0, t - pose_time_);
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
-  // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise):
-  // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
-  // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
-  // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
-  // Only while tracking: when lost, the prior is what the frames contradicted, and one landmark
-  // matched near it would only confirm it.
+  // One landmark (single_landmark_fix.hpp), only while tracking: when lost, the prior is what the
+  // frames contradicted, and one landmark matched near it would only confirm it.
   if (has_prior && state_ == TrackState::Tracking && observations.size() == 1 &&
       update_.result.status == SolveStatus::TooFewLandmarks) {
     // One landmark near the prior is weak evidence that the prior is right (after a kidnapping one
@@ -120,6 +116,10 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
       accept(t, false);
     return;  // a frame with too few landmarks says nothing about being lost
   }
+  // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise):
+  // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
+  // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
+  // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
   if (!has_prior && update_.result.ok() && update_.result.inliers < kMinInliersWithoutPrior) {
     update_.result.status = SolveStatus::TooFewLandmarks;
     return;
