@@ -65,8 +65,7 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
     if (!checkpoint->primary_solver.empty()) {
       msg::Control swap =
           dds::make_control(config_.robot_id, msg::CONTROL_SWAP_SOLVER, Pose2{}, checkpoint->primary_solver);
-      swap.stamp().sec(static_cast<std::int32_t>(checkpoint->primary_stamp_ns / 1000000000));
-      swap.stamp().nanosec(static_cast<std::uint32_t>(checkpoint->primary_stamp_ns % 1000000000));
+      swap.stamp(dds::stamp_from_ns(checkpoint->primary_stamp_ns));
       keep_swap(swap);
     }
   }
@@ -182,8 +181,7 @@ std::optional<FusionCheckpoint> FusionApp::checkpoint() const {
   std::lock_guard<std::mutex> swap_lock(swap_mutex_);  // after mutex_, as nowhere the other way
   if (last_swap_) {
     c.primary_solver = last_swap_->solver().to_string();
-    c.primary_stamp_ns =
-        static_cast<std::int64_t>(last_swap_->stamp().sec()) * 1000000000 + last_swap_->stamp().nanosec();
+    c.primary_stamp_ns = dds::ns_of(last_swap_->stamp());
   }
   return c;
 }

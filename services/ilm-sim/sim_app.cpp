@@ -126,11 +126,7 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
 }
 
 msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {
-  const std::int64_t ns = start_ns_ + t_ns;
-  msg::TimeStamp stamp;
-  stamp.sec(static_cast<std::int32_t>(ns / kNsPerSecond));
-  stamp.nanosec(static_cast<std::uint32_t>(ns % kNsPerSecond));
-  return stamp;
+  return dds::stamp_from_ns(start_ns_ + t_ns);
 }
 
 void SimApp::count(bool written) {

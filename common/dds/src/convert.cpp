@@ -19,6 +19,19 @@ msg::TimeStamp to_stamp(double seconds) {
   return stamp;
 }
 
+msg::TimeStamp stamp_from_ns(std::int64_t ns) {
+  constexpr std::int64_t kNsPerSecond = 1000000000;
+  msg::TimeStamp stamp;
+  if (ns < 0) return stamp;
+  stamp.sec(static_cast<std::int32_t>(ns / kNsPerSecond));
+  stamp.nanosec(static_cast<std::uint32_t>(ns % kNsPerSecond));
+  return stamp;
+}
+
+std::int64_t ns_of(const msg::TimeStamp& stamp) {
+  return static_cast<std::int64_t>(stamp.sec()) * 1000000000 + stamp.nanosec();
+}
+
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }

@@ -2,6 +2,7 @@
 // Conversions between the IDL types (ilm_msgs.idl) and the core's. Values are copied as they are:
 // checking them is the receiver's job (the core gives a defined status for every bad value).
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,11 @@ namespace ilm::dds {
 double to_seconds(const msg::TimeStamp& stamp);
 /// Seconds to a stamp; a negative or non-finite time gives zero.
 msg::TimeStamp to_stamp(double seconds);
+/// Nanoseconds to a stamp and back, exactly (a double of epoch seconds keeps only ~0.2 us): for
+/// stamps that must compare equal after a round trip (ilm-sim's ticks, fusion's kept swap command).
+/// A negative time gives zero.
+msg::TimeStamp stamp_from_ns(std::int64_t ns);
+std::int64_t ns_of(const msg::TimeStamp& stamp);
 /// Seconds since the epoch, now (system clock: comparable across processes on one machine).
 double now_seconds();
 
