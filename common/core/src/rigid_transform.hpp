@@ -15,9 +15,15 @@ struct RigidTransform {
   explicit RigidTransform(const Pose2& pose)
       : c(std::cos(pose.theta)), s(std::sin(pose.theta)), x(pose.x), y(pose.y) {}
 
-  /// p_world = R p_body + t, exactly as Pose2::transform evaluates it.
+  /// R p_body: the body-frame vector in world axes.
+  Eigen::Vector2d rotate(const Eigen::Vector2d& p_body) const {
+    return {c * p_body.x() - s * p_body.y(), s * p_body.x() + c * p_body.y()};
+  }
+  /// p_world = R p_body + t, exactly as Pose2::transform evaluates it (the same operations in the
+  /// same order as rotate() then the translation).
   Eigen::Vector2d operator()(const Eigen::Vector2d& p_body) const {
-    return {c * p_body.x() - s * p_body.y() + x, s * p_body.x() + c * p_body.y() + y};
+    const Eigen::Vector2d r = rotate(p_body);
+    return {r.x() + x, r.y() + y};
   }
 
   double c, s, x, y;

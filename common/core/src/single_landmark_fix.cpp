@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "rigid_transform.hpp"
+
 namespace ilm {
 
 bool single_landmark_fix(const FieldMap& map, const Observation& observation, const Pose2& prior,
@@ -10,11 +12,9 @@ bool single_landmark_fix(const FieldMap& map, const Observation& observation, co
   if (!(config.gate > 0.0) || !is_valid(observation.type) || !observation.p_body.allFinite() ||
       !prior.is_finite())
     return false;
-  const double c = std::cos(prior.theta), s = std::sin(prior.theta);
-  // R b: the observation rotated into the world frame by the prior's heading.
-  const Eigen::Vector2d rotated(c * observation.p_body.x() - s * observation.p_body.y(),
-                                s * observation.p_body.x() + c * observation.p_body.y());
-  const Eigen::Vector2d p_world = rotated + Eigen::Vector2d(prior.x, prior.y);
+  const detail::RigidTransform at_prior(prior);
+  const Eigen::Vector2d rotated = at_prior.rotate(observation.p_body);  // R b, in world axes
+  const Eigen::Vector2d p_world = at_prior(observation.p_body);
   int best = -1;
   double best_distance = std::numeric_limits<double>::infinity();
   double second_distance = best_distance;
