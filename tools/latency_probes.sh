@@ -35,12 +35,9 @@ path, name = sys.argv[1], sys.argv[2]
 s = open(path).read()
 i, j = s.index('<data_writer profile_name="pose_estimate">'), s.index('<!-- fused_state')
 part = s[i:j]
-if name == "best_effort":
+if name in ("best_effort", "best_effort_no_deadline"):
     part = part.replace("<kind>RELIABLE</kind>", "<kind>BEST_EFFORT</kind>")
-elif name == "no_deadline":
-    part = re.sub(r"<deadline>.*?</deadline>", "", part)
-elif name == "best_effort_no_deadline":
-    part = part.replace("<kind>RELIABLE</kind>", "<kind>BEST_EFFORT</kind>")
+if name in ("no_deadline", "best_effort_no_deadline"):
     part = re.sub(r"<deadline>.*?</deadline>", "", part)
 open(path, "w").write(s[:i] + part + s[j:])
 PY
