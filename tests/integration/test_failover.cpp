@@ -5,6 +5,7 @@
 // `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl,
 // a solver restart, and a restart of fusion and the solver together. Domains 190-192 and 201.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -31,6 +32,10 @@ using test::ChildProcess;
 /// measured gap is printed.
 constexpr double kMaxFusedGap = 0.1;  // [s]
 
+/// Niceness of the control loop's processes, as in config/deploy/sim_failover.yaml: odometry's
+/// source (ilm-sim) and ilm-fusion.
+constexpr int kControlLoopNice = -10;
+
 std::vector<std::string> solver_command(const std::string& name, int domain, int strength) {
   return {test::service_binary(name),
           "--config",
@@ -45,7 +50,13 @@ std::vector<std::string> solver_command(const std::string& name, int domain, int
 
 /// ilm-fusion with its checkpoint in `dir`: a restarted fusion must read the file the killed one left.
 std::vector<std::string> fusion_command(int domain, const TempDir& dir) {
-  return test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json"));
+  return test::niced(kControlLoopNice, test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json")));
+}
+
+/// The test's own reader of fused_state runs at the control loop's priority too (its Fast DDS
+/// threads, created after this, inherit it): a consumer of fused_state on the robot would.
+void observe_at_control_loop_priority() {
+  ASSERT_EQ(setpriority(PRIO_PROCESS, 0, kControlLoopNice), 0) << "cannot raise the test's priority";
 }
 
 /// What the readers (fusion, the monitor) see: an EXCLUSIVE pose_estimate reader of the same
@@ -58,6 +69,7 @@ class SwapObserver {
   };
   struct Fused {
     double arrival;
+    double written;  ///< [s] fusion's clock when it wrote the sample (source timestamp)
     std::int64_t stamp_ms;
     Pose2 pose;
     bool localized;
@@ -71,10 +83,12 @@ class SwapObserver {
                  truth_by_ms_[test::stamp_ms(g.stamp())] = dds::from_msg(g.pose());
                }),
         fused_(participant, "fused_state",
-               [this](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
+               [this](const msg::FusedState& f, const dds::fdds::SampleInfo& info) {
                  const double arrival = dds::now_seconds();
+                 const double written =
+                     info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
                  std::lock_guard<std::mutex> lock(mutex_);
-                 fused_states_.push_back({arrival, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
+                 fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
                                           f.localized(), f.last_solver().to_string()});
                }),
         estimates_(participant, "pose_estimate",
@@ -125,6 +139,17 @@ class SwapObserver {
     return {gap, at};
   }
   double max_fused_gap(double t) const { return max_fused_gap_at(t).first; }
+  /// [s] the longest time between two fused_state writes (source timestamps) arriving after `t`:
+  /// fusion's own flow, without the delivery to this reader.
+  double max_fused_write_gap(double t) const {
+    double gap = 0.0, last = -1.0;
+    for (const Fused& f : fused()) {
+      if (f.arrival < t) continue;
+      if (last >= 0.0) gap = std::max(gap, f.written - last);
+      last = f.written;
+    }
+    return gap;
+  }
   /// Localized fused states arriving after `t` against the ground truth at the same stamp.
   AccuracyStats accuracy(double t) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -160,7 +185,7 @@ struct FailoverPipeline {
     amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain, 10));
     perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
     std::this_thread::sleep_for(1s);
-    sim = std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", domain));
+    sim = std::make_unique<ChildProcess>(test::niced(kControlLoopNice, test::pipeline_command("ilm-sim", domain)));
   }
   std::unique_ptr<ChildProcess> fusion, ilm, amcl, perception, sim;
 };
@@ -168,6 +193,7 @@ struct FailoverPipeline {
 TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterRestart) {
   constexpr int kDomain = 190;
   const TempDir dir;
+  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);
@@ -194,10 +220,10 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   const AccuracyStats accuracy = observer.accuracy(run_start);
   std::printf(
       "failover: switch to amcl %.1f ms after SIGKILL, back to ilm %.1f ms after the restart, "
-      "longest fused_state gap %.1f ms (ending %.2f s after the kill), position RMSE %.3f m over %zu "
-      "states\n",
+      "longest fused_state gap %.1f ms (ending %.2f s after the kill; between fusion's writes %.1f ms), "
+      "position RMSE %.3f m over %zu states\n",
       1e3 * (*to_amcl - kill_time), 1e3 * (*to_ilm - restart_time), 1e3 * fused_gap, gap_end - kill_time,
-      accuracy.position_rmse(), accuracy.count());
+      1e3 * observer.max_fused_write_gap(kill_time - 1.0), accuracy.position_rmse(), accuracy.count());
   EXPECT_LT(*to_amcl - kill_time, 0.25);
   EXPECT_FALSE(observer.any_from("ilm", *to_amcl, restart_time)) << "an ILM estimate while ILM was dead";
   EXPECT_LT(*to_ilm - restart_time, 1.0);
@@ -218,6 +244,7 @@ int run_ctl_primary(int domain, const std::string& solver) {
 TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   constexpr int kDomain = 191;
   const TempDir dir;
+  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   // When the command reached a control reader like the solvers': the swap's own latency. Each
@@ -256,9 +283,10 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   ASSERT_EQ(seen.size(), 2u) << "the test's control reader did not get both commands";
   std::printf(
       "swap: ilm-ctl ran %.0f ms, amcl primary %.1f ms after the command arrived; ilm-ctl ran %.0f ms, "
-      "ilm primary %.1f ms after it; longest fused_state gap %.1f ms\n",
+      "ilm primary %.1f ms after it; longest fused_state gap %.1f ms (between fusion's writes %.1f ms)\n",
       1e3 * (to_amcl_acked - to_amcl_sent), 1e3 * (*amcl_from - seen[0]), 1e3 * (to_ilm_acked - to_ilm_sent),
-      1e3 * (*ilm_from - seen[1]), 1e3 * observer.max_fused_gap(run_start));
+      1e3 * (*ilm_from - seen[1]), 1e3 * observer.max_fused_gap(run_start),
+      1e3 * observer.max_fused_write_gap(run_start));
   // The switch follows the command at once (the old primary lowers its strength: ownership.hpp):
   // within a frame or two, and for good.
   EXPECT_LT(*amcl_from - seen[0], 0.25);
@@ -276,6 +304,7 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   // a restarted ILM solver starts demoted instead of taking over against the operator's choice.
   constexpr int kDomain = 192;
   const TempDir dir;
+  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);
@@ -314,6 +343,7 @@ TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
   // ILM solver demotes itself as it would with fusion alive.
   constexpr int kDomain = 201;
   const TempDir dir;
+  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -16,7 +18,7 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
@@ -114,6 +116,52 @@ TEST(Launcher, ForwardsCtrlCAndStopsEverything) {
   EXPECT_EQ(exit_code(status), 0) << run.output();
   EXPECT_THAT(run.output(), HasSubstr("interrupted"));
   EXPECT_THAT(run.log_of("ilm-solver"), HasSubstr("stopping"));
+}
+
+/// Niceness of every thread of the processes whose command line contains `needle` (from /proc:
+/// field 19 of each task's stat).
+std::vector<int> thread_niceness_of(const std::string& needle) {
+  std::vector<int> niceness;
+  for (const auto& process : std::filesystem::directory_iterator("/proc")) {
+    std::string cmdline = read_file(process.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(needle) == std::string::npos || cmdline.find("ilm-launch") != std::string::npos) continue;
+    std::error_code error;
+    for (const auto& task : std::filesystem::directory_iterator(process.path() / "task", error)) {
+      const std::string stat = read_file(task.path() / "stat");
+      std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
+      std::string field;
+      for (int k = 3; k <= 19 && fields >> field; ++k) {
+      }
+      niceness.push_back(std::stoi(field));
+    }
+  }
+  return niceness;
+}
+
+TEST(Launcher, NiceSetsTheNicenessOfEveryThreadOfTheProcess) {
+  LaunchRun run(
+      "processes:\n"
+      "  - command: ilm-solver\n    nice: 7\n"
+      "  - name: shell\n    command: sh\n    args: ['-c', 'nice; exec sleep 30']\n    dds: false\n    nice: 5\n",
+      "--domain 152");
+  ASSERT_TRUE(
+      test::eventually([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
+  const std::vector<int> solver_threads = thread_niceness_of("--domain 152");
+  run.launcher().signal(SIGINT);
+  ASSERT_TRUE(run.wait(8s).has_value());
+  EXPECT_THAT(run.log_of("shell"), HasSubstr("5"));  // nice(1) without arguments prints it
+  ASSERT_GT(solver_threads.size(), 3u) << "the solver and its Fast DDS threads";
+  for (int n : solver_threads) EXPECT_EQ(n, 7);
+}
+
+TEST(Launcher, BadNiceNamesTheKeyAndTheRange) {
+  LaunchRun run("processes:\n  - command: ilm-solver\n    nice: -30\n", "");
+  const auto status = run.wait(10s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(status), 2);
+  EXPECT_THAT(run.output(), HasSubstr("processes[0].nice"));
+  EXPECT_THAT(run.output(), HasSubstr("[-20, 19]"));
 }
 
 TEST(Launcher, BadDeploymentNamesTheFileAndKey) {

@@ -1,9 +1,11 @@
 #include "launcher.hpp"
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -40,6 +42,16 @@ std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
     argv.insert(argv.end(), {"--dds-profiles", deployment_.dds_profiles});
   if (spec.pass_out_dir) argv.insert(argv.end(), {"--out", options_.out_dir.string()});
   argv.insert(argv.end(), spec.args.begin(), spec.args.end());
+  // nice(1) sets the niceness before it execs the command, so every thread the process starts
+  // (Fast DDS's receive and event threads too) runs at it; posix_spawn cannot set it. nice adds
+  // to the launcher's own niceness, hence the difference. Without the privilege for a negative
+  // value nice says so in the process's log and runs the command anyway.
+  if (spec.nice) {
+    errno = 0;
+    const int own = getpriority(PRIO_PROCESS, 0);
+    const int adjustment = errno == 0 ? *spec.nice - own : *spec.nice;
+    if (adjustment != 0) argv.insert(argv.begin(), {"/usr/bin/nice", "-n", std::to_string(adjustment)});
+  }
   return argv;
 }
 

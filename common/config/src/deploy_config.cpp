@@ -27,7 +27,7 @@ std::vector<std::string> read_args(const YamlMap& map, const std::string& key) {
 
 ProcessSpec read_process(const YamlMap& map) {
   map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
-                           "max_restarts", "start_delay", "member"});
+                           "max_restarts", "start_delay", "member", "nice"});
   ProcessSpec p;
   if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
   p.command = map.text("command");
@@ -48,6 +48,11 @@ ProcessSpec read_process(const YamlMap& map) {
   read_integer(map, "max_restarts", 0, 1000, p.max_restarts);
   read_number(map, "start_delay", 0.0, Bound::AtLeast, p.start_delay);
   if (map.has("member")) p.member = map.text("member");
+  if (map.has("nice")) {
+    int niceness = 0;
+    read_integer(map, "nice", -20, 19, niceness);
+    p.nice = niceness;
+  }
   return p;
 }
 

@@ -2,6 +2,7 @@
 // A deployment (config/deploy/<name>.yaml): which processes ilm-launch starts, with which
 // arguments, and what their ending means. Every key is documented in config/deploy/*.yaml.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct ProcessSpec {
   int max_restarts = 3;      ///< with restart: on-failure
   double start_delay = 0.0;  ///< [s] after the launcher starts
   std::string member;        ///< DDS-Security identity (default: the deployment's security.member)
+  /// Niceness (-20 highest priority .. 19 lowest) of the process and all its threads; unset: the
+  /// launcher's own. Negative values need root or CAP_SYS_NICE.
+  std::optional<int> nice;
 };
 
 /// DDS-Security for every dds process of a deployment (issue 7), one switch: `enabled`.
