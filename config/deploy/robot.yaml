@@ -22,7 +22,6 @@ processes:
     args: [--no-live]
     pass_out_dir: true
   - command: ilm-fusion
-    nice: -10
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   # The backup: the same ILM solver, a lower strength, its own names in pose_estimate and health.
@@ -36,6 +35,5 @@ processes:
     args: [--config, config/services/perception.yaml]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     args: [--config, config/services/sim.yaml]
     start_delay: 1.0

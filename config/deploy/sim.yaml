@@ -19,12 +19,7 @@ processes:
   # the run and writes report.json, log.jsonl and trajectory.png into the run folder.
   - command: ilm-monitor
     pass_out_dir: true
-  # The control loop runs at a higher priority than the rest: odometry's source (here ilm-sim)
-  # and ilm-fusion, so that fused_state keeps its 100 Hz while other work takes the CPUs (issue 4:
-  # no gap over two odometry periods). Measured in the failover test under a parallel test load:
-  # longest gap 50 ms at the default niceness, 24 ms at -10 (README, "Hot swap").
   - command: ilm-fusion
-    nice: -10
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   - command: ilm-solver
@@ -34,6 +29,5 @@ processes:
     args: [--config, config/services/perception.yaml]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     args: [--config, config/services/sim.yaml]
     start_delay: 1.0

@@ -15,7 +15,6 @@ processes:
   - command: ilm-monitor
     pass_out_dir: true
   - command: ilm-fusion
-    nice: -10
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   # The primary: the higher ownership strength.
@@ -32,6 +31,5 @@ processes:
     args: [--config, config/services/perception.yaml]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     args: [--config, config/services/sim.yaml]
     start_delay: 1.0

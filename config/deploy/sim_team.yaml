@@ -26,7 +26,6 @@ processes:
 
   # --- robot1 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot1
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot1, --process-name, ilm-fusion-robot1,
            --team, team1]
@@ -41,7 +40,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot1, --process-name, ilm-perception-robot1]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot1
     args: [--config, config/services/sim.yaml, --robot-id, robot1, --process-name, ilm-sim-robot1,
            --shape, rectangle, --seed, "1"]
@@ -49,7 +47,6 @@ processes:
 
   # --- robot2 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot2
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot2, --process-name, ilm-fusion-robot2,
            --team, team1]
@@ -64,7 +61,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot2, --process-name, ilm-perception-robot2]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot2
     args: [--config, config/services/sim.yaml, --robot-id, robot2, --process-name, ilm-sim-robot2,
            --shape, c, --seed, "2"]
@@ -72,7 +68,6 @@ processes:
 
   # --- robot3 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot3
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot3, --process-name, ilm-fusion-robot3,
            --team, team1]
@@ -87,7 +82,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot3, --process-name, ilm-perception-robot3]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot3
     args: [--config, config/services/sim.yaml, --robot-id, robot3, --process-name, ilm-sim-robot3,
            --shape, x, --seed, "3", --start-x-fraction, "0.7"]

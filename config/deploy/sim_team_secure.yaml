@@ -25,7 +25,6 @@ processes:
 
   # --- robot1 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot1
     member: robot1
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot1, --process-name, ilm-fusion-robot1,
@@ -43,7 +42,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot1, --process-name, ilm-perception-robot1]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot1
     member: robot1
     args: [--config, config/services/sim.yaml, --robot-id, robot1, --process-name, ilm-sim-robot1,
@@ -52,7 +50,6 @@ processes:
 
   # --- robot2 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot2
     member: robot2
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot2, --process-name, ilm-fusion-robot2,
@@ -70,7 +67,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot2, --process-name, ilm-perception-robot2]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot2
     member: robot2
     args: [--config, config/services/sim.yaml, --robot-id, robot2, --process-name, ilm-sim-robot2,
@@ -79,7 +75,6 @@ processes:
 
   # --- robot3 ---
   - command: ilm-fusion
-    nice: -10
     name: ilm-fusion-robot3
     member: robot3
     args: [--config, config/localizer/ilm.yaml, --robot-id, robot3, --process-name, ilm-fusion-robot3,
@@ -97,7 +92,6 @@ processes:
     args: [--config, config/services/perception.yaml, --robot-id, robot3, --process-name, ilm-perception-robot3]
     restart: on-failure
   - command: ilm-sim
-    nice: -10
     name: ilm-sim-robot3
     member: robot3
     args: [--config, config/services/sim.yaml, --robot-id, robot3, --process-name, ilm-sim-robot3,

@@ -28,14 +28,6 @@ inline std::string tool_binary(const std::string& name) {
   return std::string(ILM_SERVICES_BUILD_DIR) + "/../tools/" + name;
 }
 
-/// `argv` run through nice(1) at `niceness` (-20 highest, 19 lowest): all the process's threads
-/// run at it, Fast DDS's too, as with ilm-launch's `nice:` key. Without the privilege to raise it,
-/// nice says so on stderr and runs the command at the niceness it has.
-inline std::vector<std::string> niced(int niceness, std::vector<std::string> argv) {
-  argv.insert(argv.begin(), {"/usr/bin/nice", "-n", std::to_string(niceness)});
-  return argv;
-}
-
 class ChildProcess {
  public:
   explicit ChildProcess(const std::vector<std::string>& argv) {

@@ -5,7 +5,6 @@
 // `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl,
 // a solver restart, and a restart of fusion and the solver together. Domains 190-192 and 201.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -32,10 +31,6 @@ using test::ChildProcess;
 /// measured gap is printed.
 constexpr double kMaxFusedGap = 0.1;  // [s]
 
-/// Niceness of the control loop's processes, as in config/deploy/sim_failover.yaml: odometry's
-/// source (ilm-sim) and ilm-fusion.
-constexpr int kControlLoopNice = -10;
-
 std::vector<std::string> solver_command(const std::string& name, int domain, int strength) {
   return {test::service_binary(name),
           "--config",
@@ -50,13 +45,7 @@ std::vector<std::string> solver_command(const std::string& name, int domain, int
 
 /// ilm-fusion with its checkpoint in `dir`: a restarted fusion must read the file the killed one left.
 std::vector<std::string> fusion_command(int domain, const TempDir& dir) {
-  return test::niced(kControlLoopNice, test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json")));
-}
-
-/// The test's own reader of fused_state runs at the control loop's priority too (its Fast DDS
-/// threads, created after this, inherit it): a consumer of fused_state on the robot would.
-void observe_at_control_loop_priority() {
-  ASSERT_EQ(setpriority(PRIO_PROCESS, 0, kControlLoopNice), 0) << "cannot raise the test's priority";
+  return test::pipeline_command("ilm-fusion", domain, dir.path("fusion.json"));
 }
 
 /// What the readers (fusion, the monitor) see: an EXCLUSIVE pose_estimate reader of the same
@@ -185,7 +174,7 @@ struct FailoverPipeline {
     amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain, 10));
     perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
     std::this_thread::sleep_for(1s);
-    sim = std::make_unique<ChildProcess>(test::niced(kControlLoopNice, test::pipeline_command("ilm-sim", domain)));
+    sim = std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", domain));
   }
   std::unique_ptr<ChildProcess> fusion, ilm, amcl, perception, sim;
 };
@@ -193,7 +182,6 @@ struct FailoverPipeline {
 TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterRestart) {
   constexpr int kDomain = 190;
   const TempDir dir;
-  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);
@@ -244,7 +232,6 @@ int run_ctl_primary(int domain, const std::string& solver) {
 TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   constexpr int kDomain = 191;
   const TempDir dir;
-  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   // When the command reached a control reader like the solvers': the swap's own latency. Each
@@ -304,7 +291,6 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   // a restarted ILM solver starts demoted instead of taking over against the operator's choice.
   constexpr int kDomain = 192;
   const TempDir dir;
-  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);
@@ -343,7 +329,6 @@ TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
   // ILM solver demotes itself as it would with fusion alive.
   constexpr int kDomain = 201;
   const TempDir dir;
-  observe_at_control_loop_priority();
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
   FailoverPipeline pipeline(kDomain, dir);
