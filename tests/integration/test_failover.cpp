@@ -71,15 +71,15 @@ class SwapObserver {
                  std::lock_guard<std::mutex> lock(mutex_);
                  truth_by_ms_[test::stamp_ms(g.stamp())] = dds::from_msg(g.pose());
                }),
-        fused_(participant, "fused_state",
-               [this](const msg::FusedState& f, const dds::fdds::SampleInfo& info) {
-                 const double arrival = dds::now_seconds();
-                 const double written =
-                     info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
-                 std::lock_guard<std::mutex> lock(mutex_);
-                 fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
-                                          f.localized(), f.last_solver().to_string()});
-               }),
+        fused_(
+            participant, "fused_state",
+            [this](const msg::FusedState& f, const dds::fdds::SampleInfo& info) {
+              const double arrival = dds::now_seconds();
+              const double written = info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
+              std::lock_guard<std::mutex> lock(mutex_);
+              fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
+                                       f.localized(), f.last_solver().to_string()});
+            }),
         estimates_(participant, "pose_estimate",
                    [this](const msg::PoseEstimate& e, const dds::fdds::SampleInfo&) {
                      const double arrival = dds::now_seconds();

@@ -118,22 +118,24 @@ TEST(Launcher, ForwardsCtrlCAndStopsEverything) {
   EXPECT_THAT(run.log_of("ilm-solver"), HasSubstr("stopping"));
 }
 
-/// Niceness of every thread of the processes whose command line contains `needle` (from /proc:
-/// field 19 of each task's stat).
+/// Niceness of every thread of the processes whose command line contains `needle`: field 19 of
+/// each task's /proc stat, counted after the ")" that ends the command name.
 std::vector<int> thread_niceness_of(const std::string& needle) {
   std::vector<int> niceness;
-  for (const auto& process : std::filesystem::directory_iterator("/proc")) {
+  std::error_code error;
+  for (const auto& process : std::filesystem::directory_iterator("/proc", error)) {
     std::string cmdline = read_file(process.path() / "cmdline");
     std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    if (cmdline.find(needle) == std::string::npos || cmdline.find("ilm-launch") != std::string::npos) continue;
-    std::error_code error;
+    if (cmdline.find(needle) == std::string::npos || cmdline.find("ilm-launch") != std::string::npos)
+      continue;
     for (const auto& task : std::filesystem::directory_iterator(process.path() / "task", error)) {
       const std::string stat = read_file(task.path() / "stat");
-      std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
-      std::string field;
-      for (int k = 3; k <= 19 && fields >> field; ++k) {
-      }
-      niceness.push_back(std::stoi(field));
+      const std::size_t name_end = stat.rfind(')');
+      if (name_end == std::string::npos) continue;  // the thread ended meanwhile
+      std::istringstream fields(stat.substr(name_end + 1));
+      std::vector<std::string> field(18);  // fields 3..20
+      for (std::string& f : field) fields >> f;
+      niceness.push_back(std::stoi(field[19 - 3]));
     }
   }
   return niceness;
@@ -143,14 +145,15 @@ TEST(Launcher, NiceSetsTheNicenessOfEveryThreadOfTheProcess) {
   LaunchRun run(
       "processes:\n"
       "  - command: ilm-solver\n    nice: 7\n"
-      "  - name: shell\n    command: sh\n    args: ['-c', 'nice; exec sleep 30']\n    dds: false\n    nice: 5\n",
+      "  - name: shell\n    command: sh\n    args: ['-c', 'nice; exec sleep 30']\n    dds: false\n    nice: "
+      "5\n",
       "--domain 152");
   ASSERT_TRUE(
       test::eventually([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
   const std::vector<int> solver_threads = thread_niceness_of("--domain 152");
   run.launcher().signal(SIGINT);
   ASSERT_TRUE(run.wait(8s).has_value());
-  EXPECT_THAT(run.log_of("shell"), HasSubstr("5"));  // nice(1) without arguments prints it
+  EXPECT_THAT(run.log_of("shell"), ::testing::StartsWith("5\n"));  // nice(1) without arguments prints it
   ASSERT_GT(solver_threads.size(), 3u) << "the solver and its Fast DDS threads";
   for (int n : solver_threads) EXPECT_EQ(n, 7);
 }
