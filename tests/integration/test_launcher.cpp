@@ -158,22 +158,22 @@ TEST(Launcher, NiceSetsTheNicenessOfEveryThreadOfTheProcess) {
   for (int n : solver_threads) EXPECT_EQ(n, 7);
 }
 
-TEST(Launcher, BadNiceNamesTheKeyAndTheRange) {
-  LaunchRun run("processes:\n  - command: ilm-solver\n    nice: -30\n", "");
+/// ilm-launch refuses `deployment` with status 2 and a message that contains each of `mentions`.
+void expect_refused(const std::string& deployment, const std::vector<std::string>& mentions) {
+  LaunchRun run(deployment, "");
   const auto status = run.wait(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_EQ(exit_code(status), 2);
-  EXPECT_THAT(run.output(), HasSubstr("processes[0].nice"));
-  EXPECT_THAT(run.output(), HasSubstr("[-20, 19]"));
+  for (const std::string& mention : mentions) EXPECT_THAT(run.output(), HasSubstr(mention));
+}
+
+TEST(Launcher, BadNiceNamesTheKeyAndTheRange) {
+  expect_refused("processes:\n  - command: ilm-solver\n    nice: -30\n", {"processes[0].nice", "[-20, 19]"});
 }
 
 TEST(Launcher, BadDeploymentNamesTheFileAndKey) {
-  LaunchRun run("processes:\n  - command: ilm-solver\n    restrat: never\n", "");
-  const auto status = run.wait(10s);
-  ASSERT_TRUE(status.has_value());
-  EXPECT_EQ(exit_code(status), 2);
-  EXPECT_THAT(run.output(), HasSubstr("deploy.yaml"));
-  EXPECT_THAT(run.output(), HasSubstr("processes[0].restrat"));
+  expect_refused("processes:\n  - command: ilm-solver\n    restrat: never\n",
+                 {"deploy.yaml", "processes[0].restrat"});
 }
 
 }  // namespace
