@@ -32,12 +32,16 @@ find_package(Threads REQUIRED)
 if(ILM_BUILD_SERVICES)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
+  # Eclipse Cyclone DDS for ilm-cyclone-echo and its test only (another vendor reading the
+  # topics); its IDL compiler emits C.
+  enable_language(C)
+  find_package(CycloneDDS REQUIRED)
 endif()
 
 # Warnings on for every target of the project (not for the system headers it includes).
 add_library(ilm_warnings INTERFACE)
 target_compile_options(ilm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                              -Wno-sign-conversion -Wnon-virtual-dtor)
+                                              -Wno-sign-conversion $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
 if(ILM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -11,6 +11,7 @@ set -euo pipefail
 #   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures),
 #                OpenSSL (DDS-Security file checks; openssl and python3-yaml for make-certs.sh)
 #   tests     -> iproute2 and iptables (the two-host tests' network namespaces and packet loss)
+#   tools     -> Eclipse Cyclone DDS (cyclonedds-dev: ilm-cyclone-echo, another vendor reading the topics)
 PACKAGES=(
   cmake ninja-build g++
   libeigen3-dev
@@ -25,6 +26,7 @@ PACKAGES=(
   libssl-dev openssl
   python3 python3-yaml
   iproute2 iptables
+  cyclonedds-dev
 )
 
 missing=()

@@ -59,3 +59,15 @@ add_executable(syscall_cost latency-probes/syscall_cost.cpp)
 target_link_libraries(syscall_cost PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
 add_executable(udp_pingpong latency-probes/udp_pingpong.cpp)
 target_link_libraries(udp_pingpong PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
+
+if(ILM_BUILD_SERVICES)
+  # Another vendor reading the topics: the types of idl/ilm_msgs.idl through Eclipse Cyclone DDS's
+  # own IDL compiler (C), no Fast DDS. case-sensitive: a struct and its member may differ only in
+  # case (Detections.detections), which IDL 4 treats as a collision and Fast DDS's generator allows.
+  idlc_generate(TARGET ilm_msgs_cyclone FILES ${PROJECT_SOURCE_DIR}/idl/ilm_msgs.idl FEATURES case-sensitive
+                WARNINGS no-implicit-extensibility)
+  add_executable(ilm-cyclone-echo ilm-cyclone-echo/main.cpp)
+  target_link_libraries(ilm-cyclone-echo PRIVATE ilm_msgs_cyclone CycloneDDS::ddsc CLI11::CLI11
+                                                 nlohmann_json::nlohmann_json ilm_warnings)
+  target_compile_definitions(ilm-cyclone-echo PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
