@@ -34,7 +34,7 @@ void PerceptionApp::on_detections(const msg::Detections& sample) {
   const double t = dds::to_seconds(sample.stamp());
   std::lock_guard<std::mutex> lock(mutex_);
   observations_.clear();
-  for (const msg::LandmarkDetection& d : sample.detections()) {
+  for (const msg::LandmarkDetection& d : sample.items()) {
     const auto type = dds::from_msg(d.type());
     observations_.push_back({type ? *type : kUnknownType, {d.x(), d.y()}, d.confidence()});
   }
@@ -56,14 +56,14 @@ void PerceptionApp::publish_frame(const msg::TimeStamp& stamp, unsigned long lon
   out.robot_id(config_.robot_id);
   out.stamp(stamp);
   out.frame_id(frame_id);
-  out.landmarks().reserve(landmarks.size());
+  out.items().reserve(landmarks.size());
   for (const Observation& o : landmarks) {
     msg::LandmarkDetection d;
     d.type(dds::to_msg(o.type));
     d.x(o.p_body.x());
     d.y(o.p_body.y());
     d.confidence(o.confidence);
-    out.landmarks().push_back(d);
+    out.items().push_back(d);
   }
   // An accepted frame is published even when nothing survived: the solvers learn that the robot
   // looked and saw nothing usable, instead of waiting on a silent topic.

@@ -163,15 +163,15 @@ msg::Detections SimApp::make_frame(std::int64_t t_ns, const sim::TrajectorySampl
   d.robot_id(config_.robot_id);
   d.stamp(stamp_of(t_ns));  // the exposure time
   d.frame_id(frames_ + 1);  // counted when written
-  d.detections().reserve(std::min(frame.size(), kMaxDetections));
+  d.items().reserve(std::min(frame.size(), kMaxDetections));
   for (const sim::SimDetection& s : frame) {
-    if (d.detections().size() == kMaxDetections) break;
+    if (d.items().size() == kMaxDetections) break;
     msg::LandmarkDetection m;
     m.type(dds::to_msg(s.observation.type));
     m.x(s.observation.p_body.x());
     m.y(s.observation.p_body.y());
     m.confidence(s.observation.confidence);
-    d.detections().push_back(m);
+    d.items().push_back(m);
   }
   return d;
 }

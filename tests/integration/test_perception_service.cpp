@@ -84,7 +84,7 @@ class PerceptionHarness {
     sample.robot_id(robot_id);
     sample.frame_id(frame_id);
     sample.stamp(dds::to_stamp(t));
-    sample.detections(detections);
+    sample.items(detections);
     detections_.write(sample);
     std::this_thread::sleep_for(30ms);  // `landmarks` keeps the last 1: let each frame through
   }
@@ -173,10 +173,10 @@ TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
   EXPECT_GE(frames.size(), 15u) << "too many frames lost on loopback";
   for (const auto& f : frames) {
     EXPECT_EQ(f.robot_id(), "robot1");
-    ASSERT_EQ(f.landmarks().size(), 2u) << "frame " << f.frame_id() << ": a bad detection got through";
-    EXPECT_EQ(f.landmarks()[0].type(), msg::LANDMARK_T);
-    expect_transformed(f.landmarks()[0], 2.0, 1.0);
-    expect_transformed(f.landmarks()[1], 1.0, -1.0);
+    ASSERT_EQ(f.items().size(), 2u) << "frame " << f.frame_id() << ": a bad detection got through";
+    EXPECT_EQ(f.items()[0].type(), msg::LANDMARK_T);
+    expect_transformed(f.items()[0], 2.0, 1.0);
+    expect_transformed(f.items()[1], 1.0, -1.0);
     if (f.frame_id() >= first) {
       EXPECT_NEAR(dds::to_seconds(f.stamp()), 200.0 + 0.05 * static_cast<double>(f.frame_id() - first), 1e-6);
     }
@@ -225,8 +225,8 @@ TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
     EXPECT_NE(f.frame_id(), 104u) << "another robot's frame was published";
     EXPECT_EQ(f.robot_id(), "robot1");
     // With an identity camera the body frame is the camera frame.
-    ASSERT_EQ(f.landmarks().size(), 1u);
-    EXPECT_DOUBLE_EQ(f.landmarks()[0].x(), 2.0);
+    ASSERT_EQ(f.items().size(), 1u);
+    EXPECT_DOUBLE_EQ(f.items()[0].x(), 2.0);
   }
   ASSERT_TRUE(test::eventually(
       [&] {
@@ -271,10 +271,10 @@ TEST(PerceptionService, ReplaysALogAtItsOwnPaceAndExits) {
     ASSERT_LE(f.frame_id(), 40u);
     const int k = static_cast<int>(f.frame_id()) - 1;
     EXPECT_NEAR(dds::to_seconds(f.stamp()), 50.0 + k / 20.0, 1e-6);
-    ASSERT_EQ(f.landmarks().size(), 1u);
-    EXPECT_EQ(f.landmarks()[0].type(), msg::LANDMARK_X);
-    EXPECT_NEAR(f.landmarks()[0].x(), 1.0 + 0.01 * k, 1e-9) << "the camera transform was applied";
-    EXPECT_NEAR(f.landmarks()[0].y(), -0.5, 1e-9);
+    ASSERT_EQ(f.items().size(), 1u);
+    EXPECT_EQ(f.items()[0].type(), msg::LANDMARK_X);
+    EXPECT_NEAR(f.items()[0].x(), 1.0 + 0.01 * k, 1e-9) << "the camera transform was applied";
+    EXPECT_NEAR(f.items()[0].y(), -0.5, 1e-9);
   }
   EXPECT_GE(h.odometry_received(), 36) << "the log's odometry was not republished";
 }

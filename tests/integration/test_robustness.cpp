@@ -163,7 +163,7 @@ struct GarbageInjector {
         frame.stamp(dds::to_stamp(now - 100.0));
         break;  // stale frame
     }
-    frame.landmarks(observations);
+    frame.items(observations);
     landmarks.write(frame);
     msg::Odometry u;
     u.robot_id("robot1");

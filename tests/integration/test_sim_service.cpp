@@ -136,7 +136,7 @@ std::size_t check_frames_against_truth(const std::vector<Received<msg::Detection
     const auto it = truth.find(ns_of(f.sample.stamp()));
     if (it == truth.end()) continue;
     ++checked;
-    for (const msg::LandmarkDetection& d : f.sample.detections()) {
+    for (const msg::LandmarkDetection& d : f.sample.items()) {
       const auto type = dds::from_msg(d.type());
       EXPECT_TRUE(type.has_value()) << "unknown landmark type " << d.type();
       if (!type) continue;
@@ -204,7 +204,7 @@ TEST(SimService, PublishesEveryTopicAtItsRateAndStopsOnSigterm) {
       check_frames_against_truth(frames, listener.truth_by_stamp(), 0.5 * std::sqrt(2.0) + 1e-9);
   EXPECT_GE(checked, frames.size() * 8 / 10) << "ground truth missing at most frame stamps";
   std::size_t seen = 0;
-  for (const auto& f : frames) seen += f.sample.detections().size();
+  for (const auto& f : frames) seen += f.sample.items().size();
   EXPECT_GT(seen, 3 * frames.size()) << "the camera sees almost nothing from the touch line";
 
   // The robot stands on its own touch line, facing the field (-L/4, -W/2, +90 deg).
@@ -276,7 +276,7 @@ TEST(SimService, NoiselessDetectionsAreExactlyTheVisibleLandmarksAlongTheTraject
     std::size_t visible = 0;
     for (const Landmark& l : adult_map().landmarks())
       visible += sim::is_visible(camera, it->second, l.p_world);
-    EXPECT_EQ(f.sample.detections().size(), visible) << "frame " << f.sample.frame_id();
+    EXPECT_EQ(f.sample.items().size(), visible) << "frame " << f.sample.frame_id();
   }
 }
 
@@ -287,19 +287,19 @@ struct SimRun {
 };
 
 void expect_same_frame(const msg::Detections& a, const msg::Detections& b) {
-  ASSERT_EQ(a.detections().size(), b.detections().size()) << "frame " << a.frame_id();
-  for (std::size_t i = 0; i < a.detections().size(); ++i) {
-    EXPECT_EQ(a.detections()[i].type(), b.detections()[i].type()) << "frame " << a.frame_id();
-    EXPECT_EQ(a.detections()[i].x(), b.detections()[i].x()) << "frame " << a.frame_id();
-    EXPECT_EQ(a.detections()[i].y(), b.detections()[i].y()) << "frame " << a.frame_id();
+  ASSERT_EQ(a.items().size(), b.items().size()) << "frame " << a.frame_id();
+  for (std::size_t i = 0; i < a.items().size(); ++i) {
+    EXPECT_EQ(a.items()[i].type(), b.items()[i].type()) << "frame " << a.frame_id();
+    EXPECT_EQ(a.items()[i].x(), b.items()[i].x()) << "frame " << a.frame_id();
+    EXPECT_EQ(a.items()[i].y(), b.items()[i].y()) << "frame " << a.frame_id();
   }
 }
 
 bool same_frame(const msg::Detections& a, const msg::Detections& b) {
-  if (a.detections().size() != b.detections().size()) return false;
-  for (std::size_t i = 0; i < a.detections().size(); ++i)
-    if (a.detections()[i].type() != b.detections()[i].type() ||
-        a.detections()[i].x() != b.detections()[i].x() || a.detections()[i].y() != b.detections()[i].y())
+  if (a.items().size() != b.items().size()) return false;
+  for (std::size_t i = 0; i < a.items().size(); ++i)
+    if (a.items()[i].type() != b.items()[i].type() ||
+        a.items()[i].x() != b.items()[i].x() || a.items()[i].y() != b.items()[i].y())
       return false;
   return true;
 }

@@ -46,7 +46,7 @@ class SolverHarness {
     sample.robot_id(robot_id);
     sample.frame_id(frame_id);
     sample.stamp(dds::to_stamp(t));
-    sample.landmarks(detections);
+    sample.items(detections);
     landmarks_.write(sample);
   }
   std::vector<msg::PoseEstimate> estimates() {

@@ -52,7 +52,7 @@ std::vector<msg::Landmarks> make_frames(double rate, double duration, const std:
       m.x(d.observation.p_body.x());
       m.y(d.observation.p_body.y());
       m.confidence(d.observation.confidence);
-      f.landmarks().push_back(m);
+      f.items().push_back(m);
     }
   }
   return frames;

@@ -100,7 +100,7 @@ msg::PoseStatus to_msg(SolveStatus status) {
 
 bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out) {
   out.clear();
-  for (const msg::LandmarkDetection& d : sample.landmarks()) {
+  for (const msg::LandmarkDetection& d : sample.items()) {
     const auto type = from_msg(d.type());
     if (!type) return false;
     out.push_back({*type, {d.x(), d.y()}, d.confidence()});
