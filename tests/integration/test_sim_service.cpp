@@ -298,8 +298,8 @@ void expect_same_frame(const msg::Detections& a, const msg::Detections& b) {
 bool same_frame(const msg::Detections& a, const msg::Detections& b) {
   if (a.items().size() != b.items().size()) return false;
   for (std::size_t i = 0; i < a.items().size(); ++i)
-    if (a.items()[i].type() != b.items()[i].type() ||
-        a.items()[i].x() != b.items()[i].x() || a.items()[i].y() != b.items()[i].y())
+    if (a.items()[i].type() != b.items()[i].type() || a.items()[i].x() != b.items()[i].x() ||
+        a.items()[i].y() != b.items()[i].y())
       return false;
   return true;
 }
