@@ -39,7 +39,7 @@ std::string identity(const Json& sample) {
          std::to_string(sample.value("last_frame_id", 0ULL));
 }
 
-/// What Fast DDS readers of the three topics received, by identity(), in the echo's JSON shape
+/// What Fast DDS readers of the four topics received, by identity(), in the echo's JSON shape
 /// (so that one comparison covers every field the echo prints).
 class FastDdsSide {
  public:
@@ -65,6 +65,19 @@ class FastDdsSide {
                                             {"mean_error", e.mean_error()},
                                             {"inliers", e.inliers()},
                                             {"frame_id", e.frame_id()}});
+                   }),
+        landmarks_(participant, "landmarks",
+                   [this](const msg::Landmarks& l, const dds::fdds::SampleInfo&) {
+                     Json items = Json::array();
+                     for (const msg::LandmarkDetection& d : l.items())
+                       items.push_back({{"type", static_cast<int>(d.type())},
+                                        {"x", d.x()},
+                                        {"y", d.y()},
+                                        {"confidence", d.confidence()}});
+                     keep("landmarks", {{"robot_id", l.robot_id().to_string()},
+                                        {"stamp_ns", stamp_ns(l.stamp())},
+                                        {"frame_id", l.frame_id()},
+                                        {"items", items}});
                    }),
         odometry_(participant, "odometry", [this](const msg::Odometry& o, const dds::fdds::SampleInfo&) {
           keep("odometry", {{"robot_id", o.robot_id().to_string()},
@@ -101,6 +114,7 @@ class FastDdsSide {
   // Readers last: destroyed first, so no callback runs into destroyed members.
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
 };
 
@@ -132,7 +146,7 @@ TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) 
 
   // Expected in kEchoSeconds, less the echo's start and discovery (about 0.5 s here).
   const std::map<std::string, std::size_t> at_least{
-      {"fused_state", 150}, {"pose_estimate", 30}, {"odometry", 150}};
+      {"fused_state", 150}, {"pose_estimate", 30}, {"odometry", 150}, {"landmarks", 30}};
   std::map<std::string, std::unique_ptr<ChildProcess>> echoes;
   for (const auto& [topic, count] : at_least) echoes[topic] = start_echo(topic, dir.path(topic + ".jsonl"));
   for (auto& [topic, echo] : echoes) {

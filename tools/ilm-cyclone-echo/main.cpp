@@ -3,7 +3,8 @@
 // IDL, so another vendor's DDS can read every topic" (README, "DDS services"): its types come from
 // idl/ilm_msgs.idl through Cyclone's own IDL compiler, and it links no Fast DDS.
 //
-//   ilm-cyclone-echo --topic fused_state [--domain N] [--duration S] [--config FILE]
+//   ilm-cyclone-echo --topic fused_state|pose_estimate|odometry|landmarks [--domain N]
+//                    [--duration S] [--config FILE]
 //
 // Reader QoS per topic: what the topic's writers offer needs to match it (config/dds/topics.xml):
 // pose_estimate's EXCLUSIVE ownership must be requested as EXCLUSIVE, the rest is the weakest
@@ -78,11 +79,24 @@ Json odometry_json(const void* sample) {
           {"yaw_rate", o.yaw_rate}};
 }
 
+Json landmarks_json(const void* sample) {
+  const auto& l = *static_cast<const ilm_msg_Landmarks*>(sample);
+  Json items = Json::array();
+  for (std::uint32_t k = 0; k < l.items._length; ++k) {
+    const ilm_msg_LandmarkDetection& d = l.items._buffer[k];
+    items.push_back(
+        {{"type", static_cast<int>(d.type)}, {"x", d.x}, {"y", d.y}, {"confidence", d.confidence}});
+  }
+  return {
+      {"robot_id", l.robot_id}, {"stamp_ns", stamp_ns(l.stamp)}, {"frame_id", l.frame_id}, {"items", items}};
+}
+
 const std::map<std::string, TopicSpec>& topics() {
   static const std::map<std::string, TopicSpec> table{
       {"fused_state", {&ilm_msg_FusedState_desc, fused_state_json, true, true, false}},
       {"pose_estimate", {&ilm_msg_PoseEstimate_desc, pose_estimate_json, true, false, true}},
       {"odometry", {&ilm_msg_Odometry_desc, odometry_json, false, false, false}},
+      {"landmarks", {&ilm_msg_Landmarks_desc, landmarks_json, false, false, false}},
   };
   return table;
 }
