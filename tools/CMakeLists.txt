@@ -62,10 +62,8 @@ target_link_libraries(udp_pingpong PRIVATE ilm_core CLI11::CLI11 nlohmann_json::
 
 if(ILM_BUILD_SERVICES)
   # Another vendor reading the topics: the types of idl/ilm_msgs.idl through Eclipse Cyclone DDS's
-  # own IDL compiler (C), no Fast DDS. Types without an extensibility annotation are final, as
-  # fastddsgen's (plain CDR); idlc would warn for each.
-  idlc_generate(TARGET ilm_msgs_cyclone FILES ${PROJECT_SOURCE_DIR}/idl/ilm_msgs.idl
-                WARNINGS no-implicit-extensibility)
+  # own IDL compiler (C), no Fast DDS.
+  idlc_generate(TARGET ilm_msgs_cyclone FILES ${PROJECT_SOURCE_DIR}/idl/ilm_msgs.idl)
   add_executable(ilm-cyclone-echo ilm-cyclone-echo/main.cpp)
   target_link_libraries(ilm-cyclone-echo PRIVATE ilm_msgs_cyclone CycloneDDS::ddsc CLI11::CLI11
                                                  nlohmann_json::nlohmann_json ilm_warnings)
