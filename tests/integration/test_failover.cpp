@@ -75,7 +75,7 @@ class SwapObserver {
             participant, "fused_state",
             [this](const msg::FusedState& f, const dds::fdds::SampleInfo& info) {
               const double arrival = dds::now_seconds();
-              const double written = info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
+              const double written = 1e-9 * static_cast<double>(info.source_timestamp.to_ns());
               std::lock_guard<std::mutex> lock(mutex_);
               fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
                                        f.localized(), f.last_solver().to_string()});

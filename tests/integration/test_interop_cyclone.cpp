@@ -21,9 +21,6 @@ using Json = nlohmann::json;
 constexpr int kDomain = 199;
 constexpr double kEchoSeconds = 3.0;
 
-std::int64_t stamp_ns(const msg::TimeStamp& s) {
-  return static_cast<std::int64_t>(s.sec()) * 1000000000LL + s.nanosec();
-}
 Json pose_json(const msg::Pose2D& p) {
   return {{"x", p.x()}, {"y", p.y()}, {"theta", p.theta()}};
 }
@@ -47,7 +44,7 @@ class FastDdsSide {
       : fused_(participant, "fused_state",
                [this](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
                  keep("fused_state", {{"robot_id", f.robot_id().to_string()},
-                                      {"stamp_ns", stamp_ns(f.stamp())},
+                                      {"stamp_ns", dds::ns_of(f.stamp())},
                                       {"pose", pose_json(f.pose())},
                                       {"covariance", covariance_json(f.covariance())},
                                       {"localized", f.localized()},
@@ -57,7 +54,7 @@ class FastDdsSide {
         estimates_(participant, "pose_estimate",
                    [this](const msg::PoseEstimate& e, const dds::fdds::SampleInfo&) {
                      keep("pose_estimate", {{"robot_id", e.robot_id().to_string()},
-                                            {"stamp_ns", stamp_ns(e.stamp())},
+                                            {"stamp_ns", dds::ns_of(e.stamp())},
                                             {"solver", e.solver().to_string()},
                                             {"pose", pose_json(e.pose())},
                                             {"covariance", covariance_json(e.covariance())},
@@ -75,13 +72,13 @@ class FastDdsSide {
                                         {"y", d.y()},
                                         {"confidence", d.confidence()}});
                      keep("landmarks", {{"robot_id", l.robot_id().to_string()},
-                                        {"stamp_ns", stamp_ns(l.stamp())},
+                                        {"stamp_ns", dds::ns_of(l.stamp())},
                                         {"frame_id", l.frame_id()},
                                         {"items", items}});
                    }),
         odometry_(participant, "odometry", [this](const msg::Odometry& o, const dds::fdds::SampleInfo&) {
           keep("odometry", {{"robot_id", o.robot_id().to_string()},
-                            {"stamp_ns", stamp_ns(o.stamp())},
+                            {"stamp_ns", dds::ns_of(o.stamp())},
                             {"v_forward", o.v_forward()},
                             {"v_side", o.v_side()},
                             {"yaw_rate", o.yaw_rate()}});
