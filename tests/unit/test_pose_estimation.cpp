@@ -249,6 +249,26 @@ TEST(FitCovariance, NoiselessDataIsFlooredAtMinSigma) {
   }
 }
 
+TEST(FitCovariance, CoincidentBodyPointsLeaveTheHeadingUnobservable) {
+  const Pose2 pose{1.0, 2.0, 0.3};
+  const std::vector<Eigen::Vector2d> body(3, Eigen::Vector2d(2.0, 1.0));
+  std::vector<Eigen::Vector2d> world;
+  for (const auto& b : body) world.push_back(pose.transform(b));
+  // One point seen three times fixes the position but not the heading: the huge variance says so.
+  EXPECT_GE(fit_covariance(pose, body.data(), world.data(), nullptr, 3, 0.3).diagonal().minCoeff(), 1e6);
+  const std::vector<double> no_weight(3, 0.0);
+  EXPECT_GE(fit_covariance(pose, body.data(), world.data(), no_weight.data(), 3, 0.3).diagonal().minCoeff(),
+            1e6);
+  // Two points 1 cm apart do fix the heading, poorly: sigma 0.3 m over a 1 cm baseline is about
+  // 40 rad, a variance in the thousands, while the position stays near sigma^2 / 2 per axis.
+  std::vector<Eigen::Vector2d> close_body{{2.0, 1.0}, {2.0, 1.01}};
+  std::vector<Eigen::Vector2d> close_world{pose.transform(close_body[0]), pose.transform(close_body[1])};
+  const Eigen::Matrix3d cov = fit_covariance(pose, close_body.data(), close_world.data(), nullptr, 2, 0.3);
+  EXPECT_GT(cov(2, 2), 1e2);
+  EXPECT_LT(cov(2, 2), 1e5);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues().minCoeff(), 0.0);
+}
+
 TEST(FitCovariance, ShrinksAsPairsAreAdded) {
   auto rng = make_rng();
   // Noiseless data at the floor: each added pair adds information, so the trace never grows.

@@ -43,23 +43,6 @@ void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Asso
                      landmarks_of_type_[t], association, method, gate, landmark_of);
 }
 
-bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const {
-  const double px = p_world.x(), py = p_world.y();
-  const double* const x = all_landmarks_.x.data();
-  const double* const y = all_landmarks_.y.data();
-  const double own_dx = x[own] - px, own_dy = y[own] - py;
-  const double own_sq = own_dx * own_dx + own_dy * own_dy;
-  // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
-  // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
-  double closer = 0.0;
-  const int count = all_landmarks_.size();
-  for (int c = 0; c < count; ++c) {
-    const double dx = x[c] - px, dy = y[c] - py;
-    closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
-  }
-  return closer == 0.0;
-}
-
 void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
                                   const Columns& cols, Association association, AssignmentMethod method,
                                   double gate, int* landmark_of) {

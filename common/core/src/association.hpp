@@ -24,9 +24,6 @@ class Associator {
   void associate(const Eigen::Vector2d* p_world_guess, int count, Association association, MatchingMode mode,
                  AssignmentMethod method, double gate, int* landmark_of);
 
-  /// True when no map landmark, of any type, is strictly closer to p_world than landmark `own`.
-  bool is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const;
-
  private:
   /// The landmarks a subset of observations is matched against: map ids and, in the same order,
   /// their coordinates as separate x and y arrays so the distance loop vectorizes.

@@ -61,8 +61,9 @@ struct IterativeSolver::Impl {
   double score(const Pose2& pose, const int* matched);
   bool drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched);
   Run run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched);
-  bool typed_result_is_consistent(const Run& typed) const;
+  bool typed_result_is_consistent(const Run& typed);
   void finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out);
+  const detail::RigidTransform& transform_of(const Pose2& pose);
 
   FieldMap map;
   IlmConfig config;
@@ -80,7 +81,20 @@ struct IterativeSolver::Impl {
   std::vector<double> pair_weight;
   std::vector<int> pair_observation;
   std::vector<char> inlier;
+  // The last pose transform_of() was asked for: a run's final pose is transformed by its last
+  // association, the score, the consistency check, outlier dropping and finish().
+  Pose2 transform_pose{std::nan(""), 0.0, 0.0};
+  detail::RigidTransform transform{transform_pose};
 };
+
+// One cos/sin per pose rather than one per step that uses it (a tenth of the frame time before).
+const detail::RigidTransform& IterativeSolver::Impl::transform_of(const Pose2& pose) {
+  if (!(pose.x == transform_pose.x && pose.y == transform_pose.y && pose.theta == transform_pose.theta)) {
+    transform_pose = pose;
+    transform = detail::RigidTransform(pose);
+  }
+  return transform;
+}
 
 SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations, int count, int& merged) {
   merged = 0;
@@ -118,7 +132,7 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
 }
 
 void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, double gate) {
-  const detail::RigidTransform to_world(pose);
+  const detail::RigidTransform& to_world = transform_of(pose);
   for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
   associator.associate(p_world_guess.data(), frame_size, config.association, mode, config.assignment, gate,
                        landmark_of.data());
@@ -141,7 +155,7 @@ int IterativeSolver::Impl::gather_pairs(const int* matched) {
 double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
   const double unmatched =
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
-  const detail::RigidTransform to_world(pose);
+  const detail::RigidTransform& to_world = transform_of(pose);
   double sum = 0.0;
   for (int i = 0; i < frame_size; ++i)
     sum +=
@@ -188,7 +202,7 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   const OutlierConfig& oc = config.outliers;
   const int pairs = gather_pairs(matched.data());
   if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
-  const detail::RigidTransform to_world(pose);
+  const detail::RigidTransform& to_world = transform_of(pose);
   double error_sum = 0.0, worst = 0.0;
   for (int k = 0; k < pairs; ++k) {
     const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
@@ -226,19 +240,20 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   return true;
 }
 
-// Identical matching can only change the answer when the typed answer shows a sign of a
-// misclassified or false detection: an unmatched observation, a dropped outlier, or an
-// observation whose typed landmark is not its nearest landmark of any type. Otherwise the
-// type-agnostic assignment at that pose is the same matching (every observation already holds
-// its nearest landmark, one-to-one), so the second run is skipped; this halves the frame time.
-bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) const {
+// Identical matching can only change the answer when the typed answer is not also an answer of
+// type-agnostic matching: when an observation is unmatched, an outlier was dropped, or the
+// type-agnostic assignment at the typed pose differs from the typed matching. Otherwise the typed
+// answer is a fixed point of Algorithm 1 with identical matching (one more iteration from it
+// matches the same way and estimates the same pose), so the second run is skipped. On the
+// benchmark frames this runs it on 9 % of the frames instead of 36 % (when the test was "every
+// observation holds its nearest landmark of any type"), and it still runs on every frame where
+// identical matching gives the lower error.
+bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
-  const detail::RigidTransform to_world(typed.pose);
-  for (int i = 0; i < frame_size; ++i) {
-    const int own = separate_landmark_of[i];
-    if (own < 0 || !associator.is_nearest_landmark(to_world(frame[i].p_body), own)) return false;
-  }
-  return true;
+  for (int i = 0; i < frame_size; ++i)
+    if (separate_landmark_of[i] < 0) return false;
+  associate(typed.pose, MatchingMode::Identical, config.max_match_distance);
+  return std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, separate_landmark_of.begin());
 }
 
 // One matching mode's full answer: Algorithm 1, then outlier dropping on its own matching, so
@@ -255,7 +270,7 @@ Run IterativeSolver::Impl::run_and_refine(MatchingMode mode, const Pose2& guess,
 
 void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out) {
   const int pairs = gather_pairs(matched.data());
-  const detail::RigidTransform to_world(pose);
+  const detail::RigidTransform& to_world = transform_of(pose);
   double sum = 0.0;
   for (int k = 0; k < pairs; ++k) {
     const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
@@ -267,8 +282,8 @@ void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& ma
   out.pose = pose;
   out.inliers = pairs;
   out.mean_error = pairs > 0 ? sum / pairs : 0.0;
-  out.covariance =
-      fit_covariance(pose, pair_body.data(), pair_world.data(), pair_weight.data(), pairs, config.min_sigma);
+  out.covariance = detail::fit_covariance(to_world, pair_body.data(), pair_world.data(), pair_weight.data(),
+                                          pairs, config.min_sigma);
   if (pairs < std::max(config.min_landmarks, 2))
     out.status = SolveStatus::TooFewLandmarks;
   else if (out.mean_error > config.max_mean_error)

@@ -12,6 +12,8 @@ namespace {
 
 // Relative size under which the cross-covariance is treated as zero (all body points coincide).
 constexpr double kDegenerateTolerance = 1e-12;
+// Determinant over diagonal product below which fit_covariance calls the information singular.
+constexpr double kSingularInformation = 1e-12;
 
 double weight_at(const double* weights, int i) {
   return weights ? weights[i] : 1.0;
@@ -131,13 +133,13 @@ PoseFit translation_only_fit(double theta, const Eigen::Vector2d* p_body, const 
   return {PoseFitStatus::Ok, pose};
 }
 
-Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
+namespace detail {
+
+Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vector2d* p_body,
                                const Eigen::Vector2d* p_world, const double* weights, int count,
                                double min_sigma) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   double weighted_sq_residual = 0.0, w_sum = 0.0;
-  // One cos/sin for the whole fit instead of one per pair (pose.rotation() and pose.transform()).
-  const detail::RigidTransform to_world(pose);
   Eigen::Matrix2d r;
   r << to_world.c, -to_world.s, to_world.s, to_world.c;  // pose.rotation()
   Eigen::Matrix2d dr;                                    // dR/dtheta
@@ -155,10 +157,25 @@ Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
   // Normalized weights: sigma^2 estimates the variance of a unit-weight coordinate.
   double sigma_sq = dof > 0 && w_sum > 0.0 ? weighted_sq_residual / dof : 0.0;
   sigma_sq = std::max(sigma_sq, min_sigma * min_sigma);
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(information);
-  if (!lu.isInvertible())
+  // The information matrix is symmetric positive semi-definite, so 0 <= det <= the product of its
+  // diagonal (Hadamard): their ratio is a scale-free test of invertibility. It is singular when
+  // every body point coincides (the heading is unobservable) or no pair carries weight. A 3 x 3
+  // inverse by cofactors (Eigen's fixed-size inverse) instead of a pivoting LU: this runs once per
+  // frame, and the LU was a tenth of the typed-matching frame time.
+  const double det = information.determinant();
+  const double diagonal_product = information(0, 0) * information(1, 1) * information(2, 2);
+  if (!(det > kSingularInformation * diagonal_product))
     return Eigen::Matrix3d::Identity() * 1e6;  // unobservable: say so with a huge variance
-  return sigma_sq * lu.inverse();
+  return sigma_sq * information.inverse();
+}
+
+}  // namespace detail
+
+Eigen::Matrix3d fit_covariance(const Pose2& pose, const Eigen::Vector2d* p_body,
+                               const Eigen::Vector2d* p_world, const double* weights, int count,
+                               double min_sigma) {
+  // One cos/sin for the whole fit instead of one per pair (pose.rotation() and pose.transform()).
+  return detail::fit_covariance(detail::RigidTransform(pose), p_body, p_world, weights, count, min_sigma);
 }
 
 }  // namespace ilm

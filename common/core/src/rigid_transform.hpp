@@ -29,4 +29,9 @@ struct RigidTransform {
   double c, s, x, y;
 };
 
+/// ilm::fit_covariance at a pose whose transform the caller already has.
+Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vector2d* p_body,
+                               const Eigen::Vector2d* p_world, const double* weights, int count,
+                               double min_sigma);
+
 }  // namespace ilm::detail
