@@ -200,6 +200,105 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, AssignmentVsOracle,
                                                               AssignmentMethod::Hungarian)),
                          shape_and_method_name);
 
+// solve_squared against the oracle on the roots: the problems of random_problem without the
+// negative kind, given as squares (integer costs keep their ties: sqrt(k * k) == k exactly).
+class SquaredCostsVsOracle : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+std::string shape_name(const ::testing::TestParamInfo<std::tuple<int, int>>& param_info) {
+  return std::to_string(std::get<0>(param_info.param)) + "x" + std::to_string(std::get<1>(param_info.param));
+}
+
+Problem non_negative_problem(std::mt19937& rng, int rows, int cols) {
+  for (;;) {
+    Problem p = random_problem(rng, rows, cols);
+    if (std::all_of(p.cost.begin(), p.cost.end(), [](double c) { return c >= 0.0; })) return p;
+  }
+}
+
+std::vector<double> squares_of(const Problem& p) {
+  std::vector<double> squared(p.cost.size());
+  std::transform(p.cost.begin(), p.cost.end(), squared.begin(), [](double c) { return c * c; });
+  return squared;
+}
+
+TEST_P(SquaredCostsVsOracle, OptimalOnTheRootsPlainAndGated) {
+  const auto [rows, cols] = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(3000 + 10 * rows + cols));
+  LinearAssignment solver(8, 8);
+  static constexpr double kGates[] = {0.0, 0.5, 1.0, 2.0, 3.5, 6.0};
+  int feasible = 0, unmatched = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const Problem p = non_negative_problem(rng, rows, cols);
+    const double gate = kGates[trial % 6];
+    std::vector<double> squared = squares_of(p);
+    std::vector<int> row_to_col(static_cast<std::size_t>(rows), 7);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", gate " + std::to_string(gate));
+    const AssignmentStatus status = solver.solve_squared(squared.data(), rows, cols, gate, row_to_col.data());
+    ExhaustiveOracle oracle(p.view());
+    if (gate > 0.0) {
+      ASSERT_EQ(status, AssignmentStatus::Ok);
+      expect_valid(p, row_to_col, -1);
+      EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data(), gate), oracle.min_gated_cost(gate),
+                  kTolerance);
+      for (int j : row_to_col) unmatched += j == -1 ? 1 : 0;
+      continue;
+    }
+    const double best = oracle.min_cost();
+    if (best == kInf) {
+      ASSERT_EQ(status, AssignmentStatus::Infeasible);
+      for (int j : row_to_col) EXPECT_EQ(j, -1);
+      continue;
+    }
+    ++feasible;
+    ASSERT_EQ(status, AssignmentStatus::Ok);
+    expect_valid(p, row_to_col, std::min(rows, cols));
+    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data()), best, kTolerance);
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(unmatched, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, SquaredCostsVsOracle,
+                         ::testing::Combine(::testing::Range(1, 9), ::testing::Range(1, 9)), shape_name);
+
+TEST(SquaredCosts, ObservationsNearDistinctLandmarksTakeThemAndConflictsAreResolved) {
+  // Squared distances of three observations to four landmarks: rows 0 and 2 both have landmark 1
+  // nearest (1 and 0.25); the optimum gives it to row 2 and row 0 its second choice (4):
+  // 2 + 1 + 0.5 = 3.5 against 1 + 1 + 3 = 5 with row 0 keeping landmark 1.
+  std::vector<double> squared = {9.0,  1.0,  4.0, 25.0,  //
+                                 1.0,  16.0, 9.0, 9.0,   //
+                                 16.0, 0.25, 9.0, 16.0};
+  LinearAssignment solver(3, 4);
+  std::vector<int> row_to_col(3);
+  ASSERT_EQ(solver.solve_squared(squared.data(), 3, 4, 0.0, row_to_col.data()), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col, (std::vector<int>{2, 0, 1}));
+}
+
+TEST(SquaredCosts, NegativeIsInvalidAndNanIsForbidden) {
+  LinearAssignment solver(3, 3);
+  std::vector<int> row_to_col(3, 7);
+  for (int rows : {2, 3}) {
+    std::vector<double> negative = {1.0, 4.0, 9.0, 16.0, -1.0, 36.0, 4.0, 1.0, 9.0};
+    EXPECT_EQ(solver.solve_squared(negative.data(), rows, 3, 0.0, row_to_col.data()),
+              AssignmentStatus::InvalidCost);
+    EXPECT_EQ(row_to_col[0], -1);
+  }
+  // Transposed path too: 3 rows, 2 columns.
+  std::vector<double> negative_tall = {1.0, 4.0, -9.0, 16.0, 1.0, 4.0};
+  EXPECT_EQ(solver.solve_squared(negative_tall.data(), 3, 2, 0.0, row_to_col.data()),
+            AssignmentStatus::InvalidCost);
+  // NaN where the cheapest plan would be: the answer is the one with that pair forbidden.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int rows : {2, 3}) {
+    std::vector<double> with_nan = {nan, 4.0, 9.0, 1.0, 16.0, 36.0, 9.0, 9.0, 1.0};
+    std::vector<double> with_forbidden = {kForbidden, 2.0, 3.0, 1.0, 4.0, 6.0, 3.0, 3.0, 1.0};
+    std::vector<int> expected(3);
+    ASSERT_EQ(solver.solve({with_forbidden.data(), rows, 3}, expected.data()), AssignmentStatus::Ok);
+    ASSERT_EQ(solver.solve_squared(with_nan.data(), rows, 3, 0.0, row_to_col.data()), AssignmentStatus::Ok);
+    for (int i = 0; i < rows; ++i) EXPECT_EQ(row_to_col[i], expected[i]) << rows << " rows, row " << i;
+  }
+}
+
 class AssignmentCases : public ::testing::TestWithParam<AssignmentMethod> {};
 
 TEST_P(AssignmentCases, EmptyProblemsAreOkAndUnassigned) {
@@ -296,12 +395,19 @@ TEST_P(AssignmentCases, EveryShapeWithinCapacitySolvesWithoutAllocating) {
     std::vector<double> cost(static_cast<std::size_t>(max_rows * max_cols));
     for (double& c : cost) c = distance(rng);
     std::vector<int> row_to_col(static_cast<std::size_t>(max_rows));
+    std::vector<double> squared(cost.size());  // solve_squared roots its input in place
     const long before = test::allocation_count;
     for (int rows = 1; rows <= max_rows; ++rows) {
       for (int cols = 1; cols <= max_cols; ++cols) {
         const CostMatrixView view{cost.data(), rows, cols};
         ASSERT_EQ(solver.solve(view, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
         ASSERT_EQ(solver.solve_gated(view, 2.0, row_to_col.data(), GetParam()), AssignmentStatus::Ok);
+        std::copy(cost.begin(), cost.begin() + rows * cols, squared.begin());
+        ASSERT_EQ(solver.solve_squared(squared.data(), rows, cols, 0.0, row_to_col.data()),
+                  AssignmentStatus::Ok);
+        std::copy(cost.begin(), cost.begin() + rows * cols, squared.begin());
+        ASSERT_EQ(solver.solve_squared(squared.data(), rows, cols, 2.0, row_to_col.data()),
+                  AssignmentStatus::Ok);
       }
     }
     EXPECT_EQ(test::allocation_count, before) << "capacity " << max_rows << "x" << max_cols;

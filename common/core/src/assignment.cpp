@@ -61,6 +61,8 @@ LinearAssignment::LinearAssignment(int max_rows, int max_cols)
   path_.assign(inner_cols, -1);
   row4col_.assign(inner_cols, -1);
   remaining_.assign(inner_cols, 0);
+  free_rows_.assign(inner_rows, 0);
+  rooted_.assign(inner_rows, 0);
 
   hungarian_matrix_.assign(inner_rows * inner_cols, 0.0);
   star_col_of_row_.assign(inner_rows, -1);
@@ -137,6 +139,50 @@ AssignmentStatus LinearAssignment::solve_gated(const CostMatrixView& cost, doubl
   if (status != AssignmentStatus::Ok) return status;
   for (int i = 0; i < rows; ++i) row_to_col[i] = inner[i] < cols ? inner[i] : -1;
   return AssignmentStatus::Ok;
+}
+
+AssignmentStatus LinearAssignment::solve_squared(double* squared, int rows, int cols, double gate,
+                                                 int* row_to_col) {
+  const CostMatrixView view{squared, rows, cols};
+  const AssignmentStatus shape = check_shape(view, row_to_col, max_rows_, max_cols_);
+  if (shape != AssignmentStatus::Ok || rows == 0 || cols == 0) {
+    fill_unassigned(row_to_col, rows);
+    return shape;
+  }
+  const bool gated = gate > 0.0 && std::isfinite(gate);
+  if (!gated && rows > cols) {
+    // Every column gets a row, and which rows go unmatched depends on all of them: root everything
+    // and let solve() transpose (NaN forbidden, as solve_jv_squared treats it).
+    const std::size_t count = to_size(rows) * to_size(cols);
+    for (std::size_t k = 0; k < count; ++k) {
+      if (squared[k] < 0.0) {
+        fill_unassigned(row_to_col, rows);
+        return AssignmentStatus::InvalidCost;
+      }
+      squared[k] = std::isnan(squared[k]) ? kForbidden : std::sqrt(squared[k]);
+    }
+    return solve(view, row_to_col, AssignmentMethod::JonkerVolgenantCrouse);
+  }
+  AssignmentStatus status = AssignmentStatus::Ok;
+  if (!gated) {
+    status = solve_jv_squared(squared, rows, cols, cols, row_to_col);
+  } else {
+    // The square-augmented problem of solve_gated, its dummy columns holding final costs.
+    const int aug_cols = cols + rows;
+    double* augmented = transposed_.data();
+    for (int i = 0; i < rows; ++i) {
+      double* out = augmented + static_cast<std::size_t>(i) * to_size(aug_cols);
+      std::copy(squared + i * cols, squared + (i + 1) * cols, out);
+      std::fill(out + cols, out + aug_cols, kForbidden);
+      out[cols + i] = gate;
+    }
+    int* inner = tmp_row_to_col_.data();
+    status = solve_jv_squared(augmented, rows, aug_cols, cols, inner);
+    if (status == AssignmentStatus::Ok)
+      for (int i = 0; i < rows; ++i) row_to_col[i] = inner[i] < cols ? inner[i] : -1;
+  }
+  if (status != AssignmentStatus::Ok) fill_unassigned(row_to_col, rows);
+  return status;
 }
 
 double assignment_cost(const CostMatrixView& cost, const int* row_to_col, double unassigned_cost) {

@@ -9,36 +9,43 @@
 // slack. The potentials v(j) of never visited columns stay 0, which is the extra dual condition
 // that makes the rectangular (rows < cols) optimum exact (Crouse 2016).
 //
-// Runs about eight times per localization frame, so it works only on preallocated scratch memory
+// Runs several times per localization frame, so it works only on preallocated scratch memory
 // through raw pointers: no allocation, no exceptions. Measured alternatives that were slower on the
 // target machine: branch-free selects in the scans, and a separate argmin pass per scan.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 
 #include "ilm/core/assignment.hpp"
 
 namespace ilm {
+namespace {
 
-AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int cols, int* row_to_col) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double* const u = u_.data();                // row potentials
-  double* const v = v_.data();                // column potentials
-  double* const shortest = shortest_.data();  // shortestPathCosts: tentative distance of each column
-  int* const path = path_.data();             // predecessor row of each column on the shortest path
-  int* const col4row = col4row_.data();
-  int* const row4col = row4col_.data();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The solver state shared by both entry points (pointers into LinearAssignment's scratch).
+struct JvState {
+  double* u;         // row potentials
+  double* v;         // column potentials
+  double* shortest;  // shortestPathCosts: tentative distance of each column
+  int* path;         // predecessor row of each column on the shortest path
+  int* col4row;
+  int* row4col;
   // Columns not yet in SC occupy remaining[0, num_remaining); a column entering SC is swapped to
   // the tail, so remaining[num_remaining, cols) is SC in the order the columns were reached.
-  int* const remaining = remaining_.data();
+  int* remaining;
+};
 
-  std::fill(u, u + rows, 0.0);
-  std::fill(v, v + cols, 0.0);
-  std::fill(col4row, col4row + rows, -1);
-  std::fill(row4col, row4col + cols, -1);
-
-  for (int cur_row = 0; cur_row < rows; ++cur_row) {
+/// Adds `free_rows` one at a time to the complementary slack partial assignment in `s` (Crouse
+/// 2016). `row_costs(i)` gives row i's `cols` costs; it is called once per row before that row's
+/// edges are first relaxed, so a caller can prepare rows lazily.
+template <class RowCosts>
+AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, int free_count,
+                              RowCosts&& row_costs) {
+  for (int f = 0; f < free_count; ++f) {
+    const int cur_row = free_rows[f];
     // Shortest augmenting path search from cur_row (Crouse 2016): SR = {cur_row}, SC = {}. Each
     // step moves the closest unvisited column into SC; if it is free it ends the path (the sink),
     // otherwise its matched row joins SR and the edges out of that row are relaxed. Among equally
@@ -49,14 +56,14 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
     {
       // Relax the edges out of cur_row. Every column is unvisited at infinite distance here, so
       // the per-row reset of shortest, path and remaining is fused into this scan.
-      const double* const cost_row = cost + static_cast<std::ptrdiff_t>(cur_row) * cols;
-      const double u_row = u[cur_row];
+      const double* const cost_row = row_costs(cur_row);
+      const double u_row = s.u[cur_row];
       for (int j = 0; j < cols; ++j) {
-        const double dist = cost_row[j] - u_row - v[j];
-        remaining[j] = j;
-        path[j] = cur_row;
-        shortest[j] = dist;
-        if (dist < lowest || (dist == lowest && row4col[j] < 0)) {
+        const double dist = cost_row[j] - u_row - s.v[j];
+        s.remaining[j] = j;
+        s.path[j] = cur_row;
+        s.shortest[j] = dist;
+        if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
           lowest = dist;
           best = j;
         }
@@ -70,30 +77,30 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
       // |SR| - 1 columns of SC as neighbours, so by Hall's theorem no assignment of all rows exists.
       if (best < 0 || lowest == kInf) return AssignmentStatus::Infeasible;
       min_val = lowest;
-      const int col = remaining[best];
+      const int col = s.remaining[best];
       --num_remaining;
-      remaining[best] = remaining[num_remaining];
-      remaining[num_remaining] = col;
-      const int row = row4col[col];
+      s.remaining[best] = s.remaining[num_remaining];
+      s.remaining[num_remaining] = col;
+      const int row = s.row4col[col];
       if (row < 0) {
         sink = col;
         break;
       }
       // Relax the edges out of `row`, the new member of SR, and find the next closest column.
-      const double* const cost_row = cost + static_cast<std::ptrdiff_t>(row) * cols;
-      const double offset = min_val - u[row];
+      const double* const cost_row = row_costs(row);
+      const double offset = min_val - s.u[row];
       lowest = kInf;
       best = -1;
       for (int k = 0; k < num_remaining; ++k) {
-        const int j = remaining[k];
-        const double reduced = offset + cost_row[j] - v[j];
-        double dist = shortest[j];
+        const int j = s.remaining[k];
+        const double reduced = offset + cost_row[j] - s.v[j];
+        double dist = s.shortest[j];
         if (reduced < dist) {
-          path[j] = row;
-          shortest[j] = reduced;
+          s.path[j] = row;
+          s.shortest[j] = reduced;
           dist = reduced;
         }
-        if (dist < lowest || (dist == lowest && row4col[j] < 0)) {
+        if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
           lowest = dist;
           best = k;
         }
@@ -104,28 +111,101 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
     // for every other row i in SR, u(i) += min_val - shortest(col4row(i)); for j in SC,
     // v(j) -= min_val - shortest(j). Rows of SR other than cur_row are exactly the rows matched to
     // the columns of SC, so one pass over SC does both.
-    u[cur_row] += min_val;
+    s.u[cur_row] += min_val;
     for (int k = num_remaining; k < cols; ++k) {
-      const int j = remaining[k];
-      const double delta = min_val - shortest[j];
-      v[j] -= delta;
-      const int matched_row = row4col[j];
-      if (matched_row >= 0) u[matched_row] += delta;
+      const int j = s.remaining[k];
+      const double delta = min_val - s.shortest[j];
+      s.v[j] -= delta;
+      const int matched_row = s.row4col[j];
+      if (matched_row >= 0) s.u[matched_row] += delta;
     }
 
     // Augment: walk the predecessor rows back from the sink, flipping matched and unmatched edges.
     int col = sink;
     for (;;) {
-      const int i = path[col];
-      row4col[col] = i;
-      const int previous_col = col4row[i];
-      col4row[i] = col;
+      const int i = s.path[col];
+      s.row4col[col] = i;
+      const int previous_col = s.col4row[i];
+      s.col4row[i] = col;
       if (i == cur_row) break;
       col = previous_col;
     }
   }
+  return AssignmentStatus::Ok;
+}
 
-  std::copy(col4row, col4row + rows, row_to_col);
+}  // namespace
+
+AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int cols, int* row_to_col) {
+  const JvState s{u_.data(),       v_.data(),       shortest_.data(), path_.data(),
+                  col4row_.data(), row4col_.data(), remaining_.data()};
+  std::fill(s.u, s.u + rows, 0.0);
+  std::fill(s.v, s.v + cols, 0.0);
+  std::fill(s.col4row, s.col4row + rows, -1);
+  std::fill(s.row4col, s.row4col + cols, -1);
+  int* const free_rows = free_rows_.data();
+  for (int i = 0; i < rows; ++i) free_rows[i] = i;
+  const AssignmentStatus status = augment_rows(
+      s, cols, free_rows, rows, [&](int i) { return cost + static_cast<std::ptrdiff_t>(i) * cols; });
+  if (status != AssignmentStatus::Ok) return status;
+  std::copy(s.col4row, s.col4row + rows, row_to_col);
+  return AssignmentStatus::Ok;
+}
+
+// Warm start: a row that takes its cheapest column c with u(i) = cost(i, c) and every v = 0
+// leaves every reduced cost cost(i, j) - u(i) - v(j) >= 0 and zero on the taken pairs, which is
+// the state augment_rows keeps (unvisited columns at v = 0 included). So any rows holding their
+// cheapest columns, one row per column, are a valid start, and only the rows that lost their
+// column to an earlier row are augmented. Roots are monotone, so the cheapest column is found on
+// the squares; a row is rooted only when a search relaxes its edges. Most calls (a few
+// observations of one type) augment no row, so the state the search needs is set up only then.
+AssignmentStatus LinearAssignment::solve_jv_squared(double* cost, int rows, int stride, int squared_cols,
+                                                    int* row_to_col) {
+  const JvState s{u_.data(),       v_.data(),       shortest_.data(), path_.data(),
+                  col4row_.data(), row4col_.data(), remaining_.data()};
+  std::fill(s.row4col, s.row4col + stride, -1);
+  int* const free_rows = free_rows_.data();
+  int free_count = 0;
+  for (int i = 0; i < rows; ++i) {
+    const double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
+    // The cheapest column: among the squares, then among the final costs (the gate's dummy
+    // columns, at most one of them finite).
+    double best_sq = kInf;
+    int best = -1;
+    for (int j = 0; j < squared_cols; ++j)
+      if (row[j] < best_sq) best_sq = row[j], best = j;
+    // A negative square is the row's minimum if there is one. (A NaN never compares smaller, so
+    // it is never taken, nor is it later: its reduced costs are NaN, which no search selects.)
+    if (best_sq < 0.0) return AssignmentStatus::InvalidCost;
+    double best_cost = std::sqrt(best_sq);
+    for (int j = squared_cols; j < stride; ++j)
+      if (row[j] < best_cost) best_cost = row[j], best = j;
+    if (best < 0 || s.row4col[best] >= 0) {
+      // All forbidden, or its column is taken: augment it below.
+      s.col4row[i] = -1;
+      s.u[i] = 0.0;
+      free_rows[free_count++] = i;
+      continue;
+    }
+    s.col4row[i] = best;
+    s.row4col[best] = i;
+    s.u[i] = best_cost;
+  }
+  if (free_count > 0) {
+    std::fill(s.v, s.v + stride, 0.0);
+    char* const rooted = rooted_.data();
+    std::fill(rooted, rooted + rows, 0);
+    const AssignmentStatus status = augment_rows(s, stride, free_rows, free_count, [&](int i) {
+      double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
+      if (!rooted[i]) {
+        for (int j = 0; j < squared_cols; ++j) row[j] = std::sqrt(row[j]);
+        rooted[i] = 1;
+      }
+      return static_cast<const double*>(row);
+    });
+    if (status != AssignmentStatus::Ok) return status;
+  }
+  std::copy(s.col4row, s.col4row + rows, row_to_col);
   return AssignmentStatus::Ok;
 }
 

@@ -11,13 +11,22 @@ Associator::Associator(const FieldMap& map, int max_observations)
   for (const auto& l : map.landmarks()) {
     all_landmarks_.add(l.id, l.p_world);
     landmarks_of_type_[static_cast<int>(l.type)].add(l.id, l.p_world);
-    landmarks_finite_ = landmarks_finite_ && l.p_world.allFinite();
   }
+  // Half the distance to the nearest other landmark, squared, shrunk by a relative 1e-9 that covers
+  // the rounding of the squared distances (about 1e-15 relative) many times over.
+  const int n = all_landmarks_.size();
+  clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      if (a == b) continue;
+      const double dx = all_landmarks_.x[a] - all_landmarks_.x[b],
+                   dy = all_landmarks_.y[a] - all_landmarks_.y[b];
+      clear_radius_sq_[a] = std::min(clear_radius_sq_[a], 0.25 * (dx * dx + dy * dy) * (1.0 - 1e-9));
+    }
   all_observations_.resize(max_observations);
   for (auto& v : observations_of_type_) v.resize(max_observations);
   cost_.resize(static_cast<std::size_t>(max_observations) * map.size());
   row_to_col_.resize(max_observations);
-  column_stamp_.assign(map.size(), 0u);
 }
 
 void Associator::set_frame_types(const LandmarkType* types, int count) {
@@ -41,6 +50,26 @@ void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Asso
   for (int t = 0; t < kLandmarkTypeCount; ++t)
     associate_subset(p_world_guess, observations_of_type_[t].data(), observation_count_of_type_[t],
                      landmarks_of_type_[t], association, method, gate, landmark_of);
+}
+
+bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const {
+  const double px = p_world.x(), py = p_world.y();
+  const double* const x = all_landmarks_.x.data();
+  const double* const y = all_landmarks_.y.data();
+  const double own_dx = x[own] - px, own_dy = y[own] - py;
+  const double own_sq = own_dx * own_dx + own_dy * own_dy;
+  // Closer to `own` than half the way to its nearest other landmark: by the triangle inequality
+  // every other landmark is farther (most observations from a good pose; no loop over the map).
+  if (own_sq < clear_radius_sq_[own]) return true;
+  // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
+  // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
+  double closer = 0.0;
+  const int count = all_landmarks_.size();
+  for (int c = 0; c < count; ++c) {
+    const double dx = x[c] - px, dy = y[c] - py;
+    closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
+  }
+  return closer == 0.0;
 }
 
 void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
@@ -73,70 +102,23 @@ void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const in
     }
     return;
   }
-  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij).
-  //
-  // Fast path, exact: the sum of the row minima is a lower bound of every assignment's cost, so if
-  // every row's cheapest option is unique and no two rows pick the same real column, picking the
-  // row minima is the optimal assignment, and the only one. With a gate the row's own "unmatched"
-  // option at cost `gate` (its private dummy column in LinearAssignment::solve_gated) is one of its
-  // options. Both solvers return exactly this assignment then (JV augments every row straight to
-  // its strict minimum with v = 0; Hungarian's row reduction leaves one zero per row, in distinct
-  // columns), so skipping them changes nothing, and the m square roots of a row are replaced by
-  // two. Ties, two rows wanting one column, or a possible NaN fall back to the full solver.
-  // Without a gate and with more rows than columns two rows always share a column (pigeonhole).
-  const bool solver_gated = gated && std::isfinite(gate);  // solve_gated's own test
-  // Finite coordinates give no NaN distance (at worst +inf on overflow, which the solvers treat as
-  // a forbidden pair and the fast path as a cost that never wins); a NaN is left to the solver.
-  bool row_minima_assignment = (solver_gated || row_count <= col_count) && landmarks_finite_;
-  if (++stamp_ == 0) {  // wrapped around: old stamps could collide with the new ones
-    std::fill(column_stamp_.begin(), column_stamp_.end(), 0u);
-    stamp_ = 1;
-  }
-  for (int r = 0; r < row_count; ++r) {
-    const Eigen::Vector2d& p = p_world_guess[rows[r]];
-    double* cost_row = cost_.data() + static_cast<std::size_t>(r) * col_count;
-    squared_distances(p, cost_row);
-    if (!row_minima_assignment) continue;  // the full solver needs every row's distances
-    // Smallest and second smallest squared distance: sqrt is monotone, so the row's cheapest cost
-    // is the root of its smallest squared distance.
-    double best_sq = std::numeric_limits<double>::infinity();
-    double second_sq = best_sq;
-    int best = -1;
-    for (int c = 0; c < col_count; ++c) {
-      const double d_sq = cost_row[c];
-      if (d_sq < best_sq) {
-        second_sq = best_sq;
-        best_sq = d_sq;
-        best = c;
-      } else if (d_sq < second_sq) {
-        second_sq = d_sq;
-      }
-    }
-    // The solvers compare sqrt(d_sq) (what .norm() computes): two squared distances may round to
-    // one root, so strictness is decided on the roots the solvers would see.
-    const double best_cost = std::sqrt(best_sq);
-    if (!p.allFinite()) {
-      row_minima_assignment = false;
-    } else if (solver_gated && gate < best_cost) {
-      row_to_col_[r] = -1;  // the row's own dummy is strictly cheapest
-    } else if (best >= 0 && best_cost < std::sqrt(second_sq) && (!solver_gated || best_cost < gate) &&
-               column_stamp_[best] != stamp_) {
-      column_stamp_[best] = stamp_;
-      row_to_col_[r] = best;
-    } else {
-      row_minima_assignment = false;  // a tie, or a column two rows want: solve it properly
-    }
-  }
-  if (!row_minima_assignment) {
-    // Full solver on the distances: .norm() is sqrt(squaredNorm()), and a packet sqrt is as
-    // correctly rounded as the scalar one, so these are the same bits.
+  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij). The solver takes
+  // the squared distances: from a good guess most observations' nearest landmark is wanted by no
+  // other observation, and those take it without a search and without a square root.
+  for (int r = 0; r < row_count; ++r)
+    squared_distances(p_world_guess[rows[r]], cost_.data() + static_cast<std::size_t>(r) * col_count);
+  AssignmentStatus status;
+  if (method == AssignmentMethod::JonkerVolgenantCrouse) {
+    status = assignment_.solve_squared(cost_.data(), row_count, col_count, gate, row_to_col_.data());
+  } else {
+    // The Hungarian algorithm reduces every row first: it needs all of the distances.
     Eigen::Map<Eigen::ArrayXd> costs(cost_.data(), static_cast<Eigen::Index>(row_count) * col_count);
     costs = costs.sqrt();
     const CostMatrixView view{cost_.data(), row_count, col_count};
-    const AssignmentStatus status = gated ? assignment_.solve_gated(view, gate, row_to_col_.data(), method)
-                                          : assignment_.solve(view, row_to_col_.data(), method);
-    if (status != AssignmentStatus::Ok) return;  // finite costs: cannot happen; leave unmatched
+    status = gated ? assignment_.solve_gated(view, gate, row_to_col_.data(), method)
+                   : assignment_.solve(view, row_to_col_.data(), method);
   }
+  if (status != AssignmentStatus::Ok) return;  // cannot happen: checked inputs give finite distances
   for (int r = 0; r < row_count; ++r)
     if (row_to_col_[r] >= 0) landmark_of[rows[r]] = cols.ids[row_to_col_[r]];
 }

@@ -24,6 +24,9 @@ class Associator {
   void associate(const Eigen::Vector2d* p_world_guess, int count, Association association, MatchingMode mode,
                  AssignmentMethod method, double gate, int* landmark_of);
 
+  /// True when no map landmark, of any type, is strictly closer to p_world than landmark `own`.
+  bool is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const;
+
  private:
   /// The landmarks a subset of observations is matched against: map ids and, in the same order,
   /// their coordinates as separate x and y arrays so the distance loop vectorizes.
@@ -40,8 +43,9 @@ class Associator {
                         int* landmark_of);
 
   Columns all_landmarks_;
+  // Per map landmark: a point closer to it than this (squared) has it as its strictly nearest.
+  std::vector<double> clear_radius_sq_;
   std::array<Columns, kLandmarkTypeCount> landmarks_of_type_;
-  bool landmarks_finite_ = true;  // no NaN can come out of the distances (see associate_subset)
   std::vector<int> all_observations_;
   std::array<std::vector<int>, kLandmarkTypeCount> observations_of_type_;
   std::array<int, kLandmarkTypeCount> observation_count_of_type_{};
@@ -49,10 +53,6 @@ class Associator {
   LinearAssignment assignment_;
   std::vector<double> cost_;
   std::vector<int> row_to_col_;
-  // Row-minima fast path: column_stamp_[c] == stamp_ marks subset column c as some row's minimum in
-  // the current call, so the per-call reset is one increment instead of a clear.
-  std::vector<unsigned> column_stamp_;
-  unsigned stamp_ = 0;
 };
 
 }  // namespace ilm::detail

@@ -250,8 +250,16 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
 // identical matching gives the lower error.
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
-  for (int i = 0; i < frame_size; ++i)
-    if (separate_landmark_of[i] < 0) return false;
+  // Cheap test first: when every observation holds its nearest landmark of any type (one-to-one,
+  // as the typed matching is), that is the type-agnostic assignment too.
+  const detail::RigidTransform& to_world = transform_of(typed.pose);
+  bool all_nearest = true;
+  for (int i = 0; i < frame_size; ++i) {
+    const int own = separate_landmark_of[i];
+    if (own < 0) return false;
+    all_nearest = all_nearest && associator.is_nearest_landmark(to_world(frame[i].p_body), own);
+  }
+  if (all_nearest) return true;
   associate(typed.pose, MatchingMode::Identical, config.max_match_distance);
   return std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, separate_landmark_of.begin());
 }

@@ -51,12 +51,28 @@ class LinearAssignment {
   AssignmentStatus solve_gated(const CostMatrixView& cost, double gate, int* row_to_col,
                                AssignmentMethod method = AssignmentMethod::JonkerVolgenantCrouse);
 
+  /// The same problem (JV) with the costs given as squares: the cost of (i, j) is
+  /// sqrt(squared[i * cols + j]), a Euclidean distance given as its squared distance, as the
+  /// association has them (the paper's C_ij). `gate` as in solve_gated, <= 0 for none. A negative
+  /// entry is InvalidCost; +inf (kForbidden) and NaN forbid the pair (there is no separate pass to
+  /// tell NaN apart: this runs several times per frame on distances that cannot be NaN).
+  ///
+  /// `squared` may be overwritten: rows are rooted in place when the search needs them. This is for
+  /// problems where most rows' cheapest column is wanted by no other row, as when landmarks are
+  /// matched from a good guess: each row first takes its cheapest column unless an earlier row
+  /// already did, only the remaining rows are augmented, and only the rows an augmenting search
+  /// visits are rooted. The optimum is solve()'s on the roots; ties may break differently.
+  AssignmentStatus solve_squared(double* squared, int rows, int cols, double gate, int* row_to_col);
+
   int max_rows() const { return max_rows_; }
   int max_cols() const { return max_cols_; }
 
  private:
   // Implementations work on rows <= cols (the caller transposes) and write row_to_col.
   AssignmentStatus solve_jv(const double* cost, int rows, int cols, int* row_to_col);
+  // solve_squared when rows <= stride: the first `squared_cols` entries of each row (of `stride`)
+  // are squared costs, the rest final costs (the gate's dummy columns).
+  AssignmentStatus solve_jv_squared(double* cost, int rows, int stride, int squared_cols, int* row_to_col);
   AssignmentStatus solve_hungarian(const double* cost, int rows, int cols, int* row_to_col);
 
   int max_rows_;
@@ -70,6 +86,8 @@ class LinearAssignment {
   // row being augmented, so the dual update touches only visited entries.
   std::vector<double> u_, v_, shortest_;
   std::vector<int> path_, col4row_, row4col_, remaining_;
+  std::vector<int> free_rows_;  // rows the JV loop augments, in order
+  std::vector<char> rooted_;    // solve_squared: row already holds roots
   // Hungarian (Munkres 1957): a row or column holds at most one star and a row at most one prime,
   // so they are stored as indices instead of boolean matrices.
   std::vector<double> hungarian_matrix_;
