@@ -70,8 +70,10 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
   // Coordinates near the double range overflow the sums: no finite answer exists, say so.
   if (!std::isfinite(dot) || !std::isfinite(cross) || !std::isfinite(spread))
     return {PoseFitStatus::Degenerate, {}};
+  // atan2(0, 0) has no direction. (Tested as two comparisons: hypot(dot, cross) == 0 says the
+  // same, finite sums given, at the price of a libm call per estimate.)
   if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) ||
-      std::hypot(dot, cross) == 0.0)
+      (dot == 0.0 && cross == 0.0))
     return {PoseFitStatus::Degenerate, {}};
 
   Pose2 pose;
@@ -109,7 +111,7 @@ PoseFit estimate_pose_dlt(const Eigen::Vector2d* p_body, const Eigen::Vector2d* 
       ldlt.vectorD().cwiseAbs().minCoeff() <= kDegenerateTolerance * pivot_scale)
     return {PoseFitStatus::Degenerate, {}};
   const Eigen::Vector4d z = ldlt.solve(rhs);
-  if (!z.allFinite() || std::hypot(z(0), z(1)) == 0.0) return {PoseFitStatus::Degenerate, {}};
+  if (!z.allFinite() || (z(0) == 0.0 && z(1) == 0.0)) return {PoseFitStatus::Degenerate, {}};
   return {PoseFitStatus::Ok, {z(2), z(3), std::atan2(z(1), z(0))}};
 }
 
