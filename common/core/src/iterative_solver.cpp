@@ -181,7 +181,10 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
       result.status = status_of(fit.status);
       return result;
     }
-    const bool converged = position_distance(fit.pose, result.pose) < config.convergence_epsilon &&
+    // Squared, without position_distance's hypot (a libm call per iteration; no overflow to guard
+    // against within the 100 m bound prepare_frame puts on the observations).
+    const double dx = fit.pose.x - result.pose.x, dy = fit.pose.y - result.pose.y;
+    const bool converged = dx * dx + dy * dy < config.convergence_epsilon * config.convergence_epsilon &&
                            heading_distance(fit.pose, result.pose) < config.convergence_epsilon;
     result.pose = fit.pose;
     result.iterations = iteration;
@@ -247,7 +250,9 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
 // matches the same way and estimates the same pose), so the second run is skipped. On the
 // benchmark frames this runs it on 9 % of the frames instead of 36 % (when the test was "every
 // observation holds its nearest landmark of any type"), and it still runs on every frame where
-// identical matching gives the lower error.
+// identical matching gives the lower error. (Also running it when the typed answer's mean error
+// is over max_mean_error localized 1-2 % more frames with hard detections, but the fused pose of
+// tools/evaluate_trajectories.sh got 1 mm worse on four of five trajectories: not done.)
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
   // Cheap test first: when every observation holds its nearest landmark of any type (one-to-one,
