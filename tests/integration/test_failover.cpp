@@ -22,14 +22,15 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-/// The longest fused_state arrival gap accepted. Fusion publishes on every odometry sample
-/// (100 Hz): two periods are 20 ms, the bound. The gaps measured here at the test's
-/// reader were within that on an idle machine, but this 2-core host runs ctest in parallel (and
-/// other builds): a gap of several odometry periods then comes from scheduling alone, with or
-/// without a swap (the same as `fused_max_gap_ms` in sim runs without one). So the bound checks that
-/// fusion never waits for a solver (a failover would stop it for 200 ms or more), and the
-/// measured gap is printed.
-constexpr double kMaxFusedGap = 0.1;  // [s]
+/// The longest time fusion may take to answer an odometry sample with its fused_state, as one
+/// reader of both sees it (SwapObserver::fusion_delay). Fusion publishes on every odometry sample
+/// (100 Hz) and predicts through a swap, so it answers each within a few milliseconds; a fusion
+/// that waited for a solver through a failover would hold them for 200 ms or more. The bound
+/// leaves room for the stalls this 2-core VM gives any process now and then (a sleeping thread
+/// waking 20 ms late; fusion once answering 21 ms late with no swap under way): the measured
+/// figures are printed. The fused_state arrival gaps are printed too, but not bounded: they
+/// include the simulator's own stalls (one of 117 ms, its odometry writes as late as its state).
+constexpr double kMaxFusionDelay = 0.1;  // [s]
 
 std::vector<std::string> solver_command(const std::string& name, int domain, int strength) {
   return {test::service_binary(name),
@@ -80,6 +81,13 @@ class SwapObserver {
               fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
                                        f.localized(), f.last_solver().to_string()});
             }),
+        odometry_(participant, "odometry",
+                  [this](const msg::Odometry& o, const dds::fdds::SampleInfo& info) {
+                    const double arrival = dds::now_seconds();
+                    const double written = 1e-9 * static_cast<double>(info.source_timestamp.to_ns());
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    odometry_samples_.push_back({arrival, written, test::stamp_ms(o.stamp())});
+                  }),
         estimates_(participant, "pose_estimate",
                    [this](const msg::PoseEstimate& e, const dds::fdds::SampleInfo&) {
                      const double arrival = dds::now_seconds();
@@ -139,6 +147,44 @@ class SwapObserver {
     }
     return gap;
   }
+  /// [s] the longest time between two odometry writes of the simulator (source timestamps)
+  /// arriving after `t`: fusion publishes on each, so a late sample there is late fused_state.
+  double max_odometry_write_gap(double t) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    double gap = 0.0, last = -1.0;
+    for (const Odometry& o : odometry_samples_) {
+      if (o.arrival < t) continue;
+      if (last >= 0.0) gap = std::max(gap, o.written - last);
+      last = o.written;
+    }
+    return gap;
+  }
+  /// What fusion made of each odometry sample that arrived here in [t0, t1]: fusion publishes a
+  /// fused_state at the sample's stamp for every one, so `missing` counts the samples without one
+  /// and `max_delay` [s] is the longest time from the sample's arrival here to that state's. Unlike
+  /// the arrival gaps this leaves out the simulator's own jitter (its writes are late by up to tens
+  /// of milliseconds now and then on this VM, with or without a swap).
+  struct FusionDelay {
+    double max_delay = 0.0;
+    int samples = 0;
+    int missing = 0;
+  };
+  FusionDelay fusion_delay(double t0, double t1) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::map<std::int64_t, double> first_state_at;  // stamp -> arrival of its first fused_state
+    for (const Fused& f : fused_states_) first_state_at.emplace(f.stamp_ms, f.arrival);
+    FusionDelay out;
+    for (const Odometry& o : odometry_samples_) {
+      if (o.arrival < t0 || o.arrival > t1) continue;
+      ++out.samples;
+      const auto it = first_state_at.find(o.stamp_ms);
+      if (it == first_state_at.end())
+        ++out.missing;
+      else
+        out.max_delay = std::max(out.max_delay, it->second - o.arrival);
+    }
+    return out;
+  }
   /// Localized fused states arriving after `t` against the ground truth at the same stamp.
   AccuracyStats accuracy(double t) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -160,9 +206,15 @@ class SwapObserver {
   std::map<std::int64_t, Pose2> truth_by_ms_;
   std::vector<Fused> fused_states_;
   std::vector<Estimate> estimates_seen_;
+  struct Odometry {
+    double arrival, written;  ///< [s] here, and the simulator's clock when it wrote it
+    std::int64_t stamp_ms;
+  };
+  std::vector<Odometry> odometry_samples_;
   // Readers last: destroyed first, so no callback runs into destroyed members.
   dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
+  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
 };
 
@@ -205,18 +257,25 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   const std::optional<double> to_ilm = observer.first_from("ilm", restart_time);
   ASSERT_TRUE(to_ilm) << "the restarted ILM solver never took over";
   const auto [fused_gap, gap_end] = observer.max_fused_gap_at(kill_time - 1.0);
+  // Odometry up to 0.2 s before the end: its fused_state is on its way when the test looks.
+  const SwapObserver::FusionDelay delay = observer.fusion_delay(kill_time - 1.0, dds::now_seconds() - 0.2);
   const AccuracyStats accuracy = observer.accuracy(run_start);
   std::printf(
-      "failover: switch to amcl %.1f ms after SIGKILL, back to ilm %.1f ms after the restart, "
-      "longest fused_state gap %.1f ms (ending %.2f s after the kill; between fusion's writes %.1f ms), "
-      "position RMSE %.3f m over %zu states\n",
-      1e3 * (*to_amcl - kill_time), 1e3 * (*to_ilm - restart_time), 1e3 * fused_gap, gap_end - kill_time,
-      1e3 * observer.max_fused_write_gap(kill_time - 1.0), accuracy.position_rmse(), accuracy.count());
+      "failover: switch to amcl %.1f ms after SIGKILL, back to ilm %.1f ms after the restart; "
+      "fusion answered %d of %d odometry samples, within %.1f ms of each; longest fused_state gap "
+      "%.1f ms (ending %.2f s after the kill; between fusion's writes %.1f ms, between the "
+      "simulator's odometry writes %.1f ms), position RMSE %.3f m over %zu states\n",
+      1e3 * (*to_amcl - kill_time), 1e3 * (*to_ilm - restart_time), delay.samples - delay.missing,
+      delay.samples, 1e3 * delay.max_delay, 1e3 * fused_gap, gap_end - kill_time,
+      1e3 * observer.max_fused_write_gap(kill_time - 1.0),
+      1e3 * observer.max_odometry_write_gap(kill_time - 1.0), accuracy.position_rmse(), accuracy.count());
   EXPECT_LT(*to_amcl - kill_time, 0.25);
   EXPECT_FALSE(observer.any_from("ilm", *to_amcl, restart_time)) << "an ILM estimate while ILM was dead";
   EXPECT_LT(*to_ilm - restart_time, 1.0);
   EXPECT_TRUE(observer.only_from("ilm", *to_ilm + 0.5)) << "ILM did not stay primary after it came back";
-  EXPECT_LT(fused_gap, kMaxFusedGap);
+  EXPECT_GT(delay.samples, 800);  // 9 s at 100 Hz
+  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for";
+  EXPECT_LT(delay.max_delay, kMaxFusionDelay);
   EXPECT_GT(accuracy.count(), 1000u);
   EXPECT_LT(accuracy.position_rmse(), 0.25);
 }
@@ -268,12 +327,16 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
     seen = commands_seen;
   }
   ASSERT_EQ(seen.size(), 2u) << "the test's control reader did not get both commands";
+  const SwapObserver::FusionDelay delay = observer.fusion_delay(run_start, dds::now_seconds() - 0.2);
   std::printf(
       "swap: ilm-ctl ran %.0f ms, amcl primary %.1f ms after the command arrived; ilm-ctl ran %.0f ms, "
-      "ilm primary %.1f ms after it; longest fused_state gap %.1f ms (between fusion's writes %.1f ms)\n",
+      "ilm primary %.1f ms after it; fusion answered %d of %d odometry samples, within %.1f ms of each; "
+      "longest fused_state gap %.1f ms (between fusion's writes %.1f ms, between the simulator's "
+      "odometry writes %.1f ms)\n",
       1e3 * (to_amcl_acked - to_amcl_sent), 1e3 * (*amcl_from - seen[0]), 1e3 * (to_ilm_acked - to_ilm_sent),
-      1e3 * (*ilm_from - seen[1]), 1e3 * observer.max_fused_gap(run_start),
-      1e3 * observer.max_fused_write_gap(run_start));
+      1e3 * (*ilm_from - seen[1]), delay.samples - delay.missing, delay.samples, 1e3 * delay.max_delay,
+      1e3 * observer.max_fused_gap(run_start), 1e3 * observer.max_fused_write_gap(run_start),
+      1e3 * observer.max_odometry_write_gap(run_start));
   // The switch follows the command at once (the old primary lowers its strength: ownership.hpp):
   // within a frame or two, and for good.
   EXPECT_LT(*amcl_from - seen[0], 0.25);
@@ -282,7 +345,9 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
       << "an ILM estimate while aMCL was primary";
   EXPECT_TRUE(observer.only_from("ilm", to_ilm_acked + 0.3)) << "ILM did not stay primary";
   EXPECT_TRUE(pipeline.fusion->running()) << "fusion stopped";
-  EXPECT_LT(observer.max_fused_gap(run_start), kMaxFusedGap);
+  EXPECT_GT(delay.samples, 700);  // 8 s at 100 Hz
+  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for";
+  EXPECT_LT(delay.max_delay, kMaxFusionDelay);
   EXPECT_LT(observer.accuracy(run_start).position_rmse(), 0.25);
 }
 
