@@ -42,6 +42,19 @@ bool costs_valid(const CostMatrixView& cost) {
   return invalid == 0.0;
 }
 
+// The square-augmented rows x (cols + rows) matrix of a gated problem: row i's costs, then one
+// dummy column per row, row i's own (cols + i) at `gate` and the others forbidden.
+void write_augmented(const double* cost, int rows, int cols, double gate, double* out) {
+  const int aug_cols = cols + rows;
+  for (int i = 0; i < rows; ++i) {
+    double* row = out + static_cast<std::size_t>(i) * to_size(aug_cols);
+    std::copy(cost + static_cast<std::size_t>(i) * to_size(cols),
+              cost + static_cast<std::size_t>(i + 1) * to_size(cols), row);
+    std::fill(row + cols, row + aug_cols, kForbidden);
+    row[cols + i] = gate;
+  }
+}
+
 }  // namespace
 
 LinearAssignment::LinearAssignment(int max_rows, int max_cols)
@@ -126,12 +139,7 @@ AssignmentStatus LinearAssignment::solve_gated(const CostMatrixView& cost, doubl
   // feasible, and rows <= cols + rows means no transposition is needed.
   const int aug_cols = cols + rows;
   double* augmented = transposed_.data();
-  for (int i = 0; i < rows; ++i) {
-    double* out = augmented + static_cast<std::size_t>(i) * to_size(aug_cols);
-    std::copy(cost.data + i * cols, cost.data + (i + 1) * cols, out);
-    std::fill(out + cols, out + aug_cols, kForbidden);
-    out[cols + i] = gate;
-  }
+  write_augmented(cost.data, rows, cols, gate, augmented);
   int* inner = tmp_row_to_col_.data();
   const AssignmentStatus status = method == AssignmentMethod::Hungarian
                                       ? solve_hungarian(augmented, rows, aug_cols, inner)
@@ -170,12 +178,7 @@ AssignmentStatus LinearAssignment::solve_squared(double* squared, int rows, int 
     // The square-augmented problem of solve_gated, its dummy columns holding final costs.
     const int aug_cols = cols + rows;
     double* augmented = transposed_.data();
-    for (int i = 0; i < rows; ++i) {
-      double* out = augmented + static_cast<std::size_t>(i) * to_size(aug_cols);
-      std::copy(squared + i * cols, squared + (i + 1) * cols, out);
-      std::fill(out + cols, out + aug_cols, kForbidden);
-      out[cols + i] = gate;
-    }
+    write_augmented(squared, rows, cols, gate, augmented);
     int* inner = tmp_row_to_col_.data();
     status = solve_jv_squared(augmented, rows, aug_cols, cols, inner);
     if (status == AssignmentStatus::Ok)
