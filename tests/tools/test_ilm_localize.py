@@ -112,7 +112,9 @@ def case_malformed_lines_are_skipped(a):
     for n in (2, 3, 4, 5, 7):  # 7: JSON has no infinity; 1e999 is out of range, so not valid JSON
         expect(f":{n}: skipped malformed line" in p.stderr, f"line {n} not reported:\n{p.stderr}")
     expect('unknown type "Q"' in p.stderr, "unknown type not named")
-    expect(all(o["status"] == "too_few_landmarks" for o in outputs), "two landmarks are too few")
+    # The good lines are answered (their status is the tracker's business: two X landmarks 3 m
+    # apart from a prior between them tie exactly between matchings, so it is not asserted here).
+    expect(all(o["t"] == 0.0 and "status" in o for o in outputs), "the good lines were not answered")
     expect("5 malformed lines skipped" in p.stderr, "summary does not count malformed lines")
 
 

@@ -243,18 +243,20 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   return true;
 }
 
-// Identical matching can only change the answer when the typed answer is not also an answer of
-// type-agnostic matching: when an observation is unmatched, an outlier was dropped, or the
-// type-agnostic assignment at the typed pose differs from the typed matching. Otherwise the typed
-// answer is a fixed point of Algorithm 1 with identical matching (one more iteration from it
-// matches the same way and estimates the same pose), so the second run is skipped. On the
-// benchmark frames this runs it on 9 % of the frames instead of 36 % (when the test was "every
-// observation holds its nearest landmark of any type"), and it still runs on every frame where
-// identical matching gives the lower error. (Also running it when the typed answer's mean error
-// is over max_mean_error localized 1-2 % more frames with hard detections, but the fused pose of
-// tools/evaluate_trajectories.sh got 1 mm worse on four of five trajectories: not done.)
+// Identical matching is run when it could change the answer: when an observation is unmatched,
+// an outlier was dropped, the typed answer would be rejected (mean error over max_mean_error), or
+// the type-agnostic assignment at the typed pose differs from the typed matching. Otherwise the
+// typed answer is a fixed point of Algorithm 1 with identical matching (one more iteration from it
+// matches the same way and estimates the same pose) and good enough to keep, so the second run is
+// skipped. On the benchmark frames this runs it on 9 % of the frames instead of 36 % (when the
+// test was "every observation holds its nearest landmark of any type"), and still on every frame
+// where identical matching gives the lower error. A rejected typed answer still gets the second
+// run: from the guess it may find a far better matching that is not a fixed point near the typed
+// pose. (With hard detections this localized 0.7-1.7 % more frames of tools/evaluate_trajectories.sh
+// than the fixed-point test alone; README, "Departure" under ILM.)
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
-  if (typed.status != SolveStatus::Ok || typed.outliers_dropped) return false;
+  if (typed.status != SolveStatus::Ok || typed.outliers_dropped || typed.score > config.max_mean_error)
+    return false;
   // Cheap test first: when every observation holds its nearest landmark of any type (one-to-one,
   // as the typed matching is), that is the type-agnostic assignment too.
   const detail::RigidTransform& to_world = transform_of(typed.pose);
