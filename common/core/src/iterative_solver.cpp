@@ -88,6 +88,8 @@ struct IterativeSolver::Impl {
 };
 
 // One cos/sin per pose rather than one per step that uses it (a tenth of the frame time before).
+// The reference is to the one cached transform: a later call with another pose changes what it
+// refers to, so hold it only while no other pose is transformed (associate() calls this too).
 const detail::RigidTransform& IterativeSolver::Impl::transform_of(const Pose2& pose) {
   if (!(pose.x == transform_pose.x && pose.y == transform_pose.y && pose.theta == transform_pose.theta)) {
     transform_pose = pose;
