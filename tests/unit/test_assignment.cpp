@@ -129,6 +129,23 @@ void expect_valid(const Problem& p, const std::vector<int>& row_to_col, int expe
   }
 }
 
+// A plain (ungated) answer against the oracle's optimum `best`: Infeasible with every row
+// unassigned when there is none, otherwise Ok, one-to-one, allowed pairs only, and optimal.
+// Returns whether the problem was feasible.
+bool check_plain_answer(const Problem& p, AssignmentStatus status, const std::vector<int>& row_to_col,
+                        double best) {
+  if (best == kInf) {
+    EXPECT_EQ(status, AssignmentStatus::Infeasible);
+    for (int j : row_to_col) EXPECT_EQ(j, -1);
+    return false;
+  }
+  EXPECT_EQ(status, AssignmentStatus::Ok);
+  if (status != AssignmentStatus::Ok) return true;
+  expect_valid(p, row_to_col, std::min(p.rows, p.cols));
+  EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data()), best, kTolerance);
+  return true;
+}
+
 std::string method_name(AssignmentMethod method) {
   return method == AssignmentMethod::Hungarian ? "Hungarian" : "JonkerVolgenant";
 }
@@ -158,16 +175,7 @@ TEST_P(AssignmentVsOracle, OptimalFeasibleAndOneToOne) {
     std::vector<int> row_to_col(static_cast<std::size_t>(rows), 7);
     const AssignmentStatus status = solver.solve(p.view(), row_to_col.data(), method);
     SCOPED_TRACE("trial " + std::to_string(trial));
-    if (oracle == kInf) {
-      ++infeasible;
-      ASSERT_EQ(status, AssignmentStatus::Infeasible);
-      for (int j : row_to_col) EXPECT_EQ(j, -1);
-      continue;
-    }
-    ++feasible;
-    ASSERT_EQ(status, AssignmentStatus::Ok);
-    expect_valid(p, row_to_col, std::min(rows, cols));
-    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data()), oracle, kTolerance);
+    ++(check_plain_answer(p, status, row_to_col, oracle) ? feasible : infeasible);
   }
   EXPECT_GT(feasible, 0);
   EXPECT_GT(infeasible, 0);
@@ -243,16 +251,7 @@ TEST_P(SquaredCostsVsOracle, OptimalOnTheRootsPlainAndGated) {
       for (int j : row_to_col) unmatched += j == -1 ? 1 : 0;
       continue;
     }
-    const double best = oracle.min_cost();
-    if (best == kInf) {
-      ASSERT_EQ(status, AssignmentStatus::Infeasible);
-      for (int j : row_to_col) EXPECT_EQ(j, -1);
-      continue;
-    }
-    ++feasible;
-    ASSERT_EQ(status, AssignmentStatus::Ok);
-    expect_valid(p, row_to_col, std::min(rows, cols));
-    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data()), best, kTolerance);
+    feasible += check_plain_answer(p, status, row_to_col, oracle.min_cost()) ? 1 : 0;
   }
   EXPECT_GT(feasible, 0);
   EXPECT_GT(unmatched, 0);
