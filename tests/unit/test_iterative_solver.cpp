@@ -225,6 +225,67 @@ TEST(IterativeSolver, DuplicatedDetectionsAreMerged) {
   EXPECT_POSE_NEAR(r.pose, truth, 1e-9, 1e-9);
 }
 
+// Algorithm 1 stops when the matching repeats; the solver may tell that from the observations
+// being plainly nearest their landmarks, without associating again. Either way its answer must be
+// a fixed point: solving again from the answer's pose matches the same way in one step. Noisy,
+// misclassified and false detections, guesses up to 1.2 m off, gated and ungated, assignment and
+// nearest neighbour, typed and type-agnostic matching (outlier dropping off: it re-matches).
+TEST(IterativeSolver, TheAnswerIsAFixedPointOfMatching) {
+  struct Variant {
+    MatchingMode matching;
+    Association association;
+    double gate;
+  };
+  const Variant variants[] = {
+      {MatchingMode::Separate, Association::OptimalAssignment, 0.0},
+      {MatchingMode::Separate, Association::OptimalAssignment, 0.8},
+      {MatchingMode::Identical, Association::OptimalAssignment, 0.0},
+      {MatchingMode::Identical, Association::OptimalAssignment, 0.8},
+      {MatchingMode::Separate, Association::NearestNeighbour, 0.0},
+      {MatchingMode::Identical, Association::NearestNeighbour, 0.8},
+  };
+  sim::DetectionNoise noise;
+  noise.misclassification_rate = 0.1;
+  noise.false_positive_rate = 0.1;
+  sim::CameraModel camera;
+  camera.max_range = 8.0;
+  for (const Variant& v : variants) {
+    IlmConfig config;
+    config.matching = v.matching;
+    config.association = v.association;
+    config.max_match_distance = v.gate;
+    config.outliers.enabled = false;
+    config.max_iterations = 50;
+    IterativeSolver solver(adult_map(), config);
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> ux(-6.5, 6.5), uy(-4.0, 4.0), ut(-M_PI, M_PI), off(0.0, 1.2);
+    int checked = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      const Pose2 truth{ux(rng), uy(rng), ut(rng)};
+      const auto observations = sim::observations_of(sim::observe(adult_map(), truth, camera, noise, rng));
+      const double a = ut(rng), d = off(rng);
+      const Pose2 guess{truth.x + d * std::cos(a), truth.y + d * std::sin(a),
+                        truth.theta + 0.3 * (off(rng) - 0.6)};
+      const SolveResult first = solver.solve(observations, guess);
+      if ((first.status != SolveStatus::Ok && first.status != SolveStatus::HighError) ||
+          first.iterations == config.max_iterations)
+        continue;
+      const SolveResult again = solver.solve(observations, first.pose);
+      ASSERT_EQ(again.matches.size(), first.matches.size())
+          << "variant " << &v - variants << " trial " << trial;
+      for (std::size_t k = 0; k < first.matches.size(); ++k) {
+        EXPECT_EQ(again.matches[k].observation, first.matches[k].observation);
+        EXPECT_EQ(again.matches[k].landmark, first.matches[k].landmark)
+            << "variant " << &v - variants << " trial " << trial;
+      }
+      EXPECT_EQ(again.iterations, 1);
+      EXPECT_POSE_NEAR(again.pose, first.pose, 1e-9, 1e-9);
+      ++checked;
+    }
+    EXPECT_GT(checked, 250) << "variant " << &v - variants;
+  }
+}
+
 TEST(IterativeSolver, CovarianceIsSymmetricPositiveDefinite) {
   IterativeSolver solver(adult_map(), IlmConfig{});
   std::mt19937 rng(10);

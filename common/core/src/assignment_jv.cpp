@@ -38,6 +38,38 @@ struct JvState {
   int* remaining;
 };
 
+/// Each row's smallest entry among its first `cols` (the first of equal ones; kInf and -1 when
+/// none compares smaller, as with NaN). Four rows at a time: a row's scan is a chain of dependent
+/// compares, and interleaving four independent chains lets the CPU overlap them (one row at a
+/// time this was a tenth of the frame time, and most of a type-agnostic association's).
+void row_minima(const double* cost, int rows, int stride, int cols, double* min_value, int* min_col) {
+  int i = 0;
+  for (; i + 4 <= rows; i += 4) {
+    const double* const r0 = cost + static_cast<std::ptrdiff_t>(i) * stride;
+    const double* const r1 = r0 + stride;
+    const double* const r2 = r1 + stride;
+    const double* const r3 = r2 + stride;
+    double b0 = kInf, b1 = kInf, b2 = kInf, b3 = kInf;
+    int k0 = -1, k1 = -1, k2 = -1, k3 = -1;
+    for (int j = 0; j < cols; ++j) {
+      if (r0[j] < b0) b0 = r0[j], k0 = j;
+      if (r1[j] < b1) b1 = r1[j], k1 = j;
+      if (r2[j] < b2) b2 = r2[j], k2 = j;
+      if (r3[j] < b3) b3 = r3[j], k3 = j;
+    }
+    min_value[i] = b0, min_value[i + 1] = b1, min_value[i + 2] = b2, min_value[i + 3] = b3;
+    min_col[i] = k0, min_col[i + 1] = k1, min_col[i + 2] = k2, min_col[i + 3] = k3;
+  }
+  for (; i < rows; ++i) {
+    const double* const r = cost + static_cast<std::ptrdiff_t>(i) * stride;
+    double b = kInf;
+    int k = -1;
+    for (int j = 0; j < cols; ++j)
+      if (r[j] < b) b = r[j], k = j;
+    min_value[i] = b, min_col[i] = k;
+  }
+}
+
 /// Adds `free_rows` one at a time to the complementary slack partial assignment in `s` (Crouse
 /// 2016). `row_costs(i)` gives row i's `cols` costs; it is called once per row before that row's
 /// edges are first relaxed, so a caller can prepare rows lazily.
@@ -164,22 +196,26 @@ AssignmentStatus LinearAssignment::solve_jv_squared(double* cost, int rows, int 
   const JvState s{u_.data(),       v_.data(),       shortest_.data(), path_.data(),
                   col4row_.data(), row4col_.data(), remaining_.data()};
   std::fill(s.row4col, s.row4col + stride, -1);
+  // Each row's cheapest square (the first one among equals). u holds the square and col4row the
+  // column until the row is settled below.
+  row_minima(cost, rows, stride, squared_cols, s.u, s.col4row);
+  const bool has_final_costs = stride > squared_cols;
   int* const free_rows = free_rows_.data();
   int free_count = 0;
   for (int i = 0; i < rows; ++i) {
-    const double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
-    // The cheapest column: among the squares, then among the final costs (the gate's dummy
-    // columns, at most one of them finite).
-    double best_sq = kInf;
-    int best = -1;
-    for (int j = 0; j < squared_cols; ++j)
-      if (row[j] < best_sq) best_sq = row[j], best = j;
+    const double best_sq = s.u[i];
+    int best = s.col4row[i];
     // A negative square is the row's minimum if there is one. (A NaN never compares smaller, so
     // it is never taken, nor is it later: its reduced costs are NaN, which no search selects.)
     if (best_sq < 0.0) return AssignmentStatus::InvalidCost;
-    double best_cost = std::sqrt(best_sq);
-    for (int j = squared_cols; j < stride; ++j)
-      if (row[j] < best_cost) best_cost = row[j], best = j;
+    if (has_final_costs) {
+      // Then among the final costs (the gate's dummy columns, at most one of them finite).
+      const double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
+      double best_cost = std::sqrt(best_sq);
+      for (int j = squared_cols; j < stride; ++j)
+        if (row[j] < best_cost) best_cost = row[j], best = j;
+      s.u[i] = best_cost;
+    }
     if (best < 0 || s.row4col[best] >= 0) {
       // All forbidden, or its column is taken: augment it below.
       s.col4row[i] = -1;
@@ -189,9 +225,11 @@ AssignmentStatus LinearAssignment::solve_jv_squared(double* cost, int rows, int 
     }
     s.col4row[i] = best;
     s.row4col[best] = i;
-    s.u[i] = best_cost;
   }
   if (free_count > 0) {
+    // Without final costs a settled row's u is still its square: its root is u (the warm start).
+    if (!has_final_costs)
+      for (int i = 0; i < rows; ++i) s.u[i] = std::sqrt(s.u[i]);
     std::fill(s.v, s.v + stride, 0.0);
     char* const rooted = rooted_.data();
     std::fill(rooted, rooted + rows, 0);

@@ -12,18 +12,25 @@ Associator::Associator(const FieldMap& map, int max_observations)
     all_landmarks_.add(l.id, l.p_world);
     landmarks_of_type_[static_cast<int>(l.type)].add(l.id, l.p_world);
   }
-  // Half the distance to the nearest other landmark, squared, shrunk by a relative 1e-9 that covers
-  // the rounding of the squared distances (about 1e-15 relative) many times over.
+  // Half the distance to the nearest other landmark (of its type), squared, shrunk by a relative
+  // 1e-9 that covers the rounding of the squared distances (about 1e-15 relative) many times over.
   const int n = all_landmarks_.size();
   clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
+  type_clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
+  for (const auto& l : map.landmarks()) type_of_.push_back(l.type);
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
       if (a == b) continue;
       const double dx = all_landmarks_.x[a] - all_landmarks_.x[b],
                    dy = all_landmarks_.y[a] - all_landmarks_.y[b];
-      clear_radius_sq_[a] = std::min(clear_radius_sq_[a], 0.25 * (dx * dx + dy * dy) * (1.0 - 1e-9));
+      const double radius_sq = 0.25 * (dx * dx + dy * dy) * (1.0 - 1e-9);
+      clear_radius_sq_[a] = std::min(clear_radius_sq_[a], radius_sq);
+      if (type_of_[a] == type_of_[b])
+        type_clear_radius_sq_[a] = std::min(type_clear_radius_sq_[a], radius_sq);
     }
+  taken_.assign(n, 0);
   all_observations_.resize(max_observations);
+  observation_type_.resize(max_observations);
   for (auto& v : observations_of_type_) v.resize(max_observations);
   cost_.resize(static_cast<std::size_t>(max_observations) * map.size());
   row_to_col_.resize(max_observations);
@@ -34,6 +41,7 @@ void Associator::set_frame_types(const LandmarkType* types, int count) {
   observation_count_of_type_.fill(0);
   for (int i = 0; i < count; ++i) {
     all_observations_[i] = i;
+    observation_type_[i] = types[i];
     const int t = static_cast<int>(types[i]);
     observations_of_type_[t][observation_count_of_type_[t]++] = i;
   }
@@ -70,6 +78,45 @@ bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) co
     closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
   }
   return closer == 0.0;
+}
+
+bool Associator::keeps_matching(const Eigen::Vector2d* p_world, int count, Association association,
+                                MatchingMode mode, AssignmentMethod method, double gate,
+                                const int* landmark_of) {
+  const bool one_to_one = association == Association::OptimalAssignment;
+  if ((one_to_one && method != AssignmentMethod::JonkerVolgenantCrouse) || count != observation_count_)
+    return false;
+  // associate_subset's gates: a nearest neighbour must be strictly under gate^2; the assignment's
+  // row keeps its column while sqrt(d^2) <= gate, which d^2 < fl(gate^2) implies.
+  const double gate_sq = gate > 0.0 ? gate * gate : std::numeric_limits<double>::infinity();
+  const bool identical = mode == MatchingMode::Identical;
+  std::fill(taken_.begin(), taken_.end(), 0);
+  bool kept = true;
+  for (int i = 0; i < count && kept; ++i) {
+    const int own = landmark_of[i];
+    if (own < 0 || own >= static_cast<int>(taken_.size()) || (one_to_one && taken_[own]) ||
+        (!identical && type_of_[own] != observation_type_[i]))
+      return false;
+    taken_[own] = 1;
+    const double px = p_world[i].x(), py = p_world[i].y();
+    // The same operations as associate_subset's distances, so equal inputs give equal bits.
+    const double own_dx = all_landmarks_.x[own] - px, own_dy = all_landmarks_.y[own] - py;
+    const double own_sq = own_dx * own_dx + own_dy * own_dy;
+    if (!(own_sq < gate_sq)) return false;
+    if (own_sq < (identical ? clear_radius_sq_[own] : type_clear_radius_sq_[own])) continue;
+    // Outside the clear radius: count the candidates at most as far as `own` (own included, at
+    // exactly own_sq). A tie is not kept: the scan would take the first of the tied columns.
+    const Columns& cols = identical ? all_landmarks_ : landmarks_of_type_[static_cast<int>(type_of_[own])];
+    const double* const x = cols.x.data();
+    const double* const y = cols.y.data();
+    double within = 0.0;
+    for (int c = 0; c < cols.size(); ++c) {
+      const double dx = x[c] - px, dy = y[c] - py;
+      within += dx * dx + dy * dy <= own_sq ? 1.0 : 0.0;
+    }
+    kept = within == 1.0;
+  }
+  return kept;
 }
 
 void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,

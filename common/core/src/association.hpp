@@ -27,6 +27,15 @@ class Associator {
   /// True when no map landmark, of any type, is strictly closer to p_world than landmark `own`.
   bool is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const;
 
+  /// True when associate() with these arguments is certain to write exactly `landmark_of`, so the
+  /// caller may skip it: every observation holds a landmark, within the gate, that is strictly the
+  /// nearest of those it can be matched with (its type's, or all for identical matching), and no
+  /// two hold the same one. Then each row's cheapest column is its own and distinct, which is the
+  /// warm-started assignment with nothing to augment, and each nearest neighbour. False, not a
+  /// prediction, for the Hungarian algorithm (it breaks near-ties on rooted costs).
+  bool keeps_matching(const Eigen::Vector2d* p_world, int count, Association association, MatchingMode mode,
+                      AssignmentMethod method, double gate, const int* landmark_of);
+
  private:
   /// The landmarks a subset of observations is matched against: map ids and, in the same order,
   /// their coordinates as separate x and y arrays so the distance loop vectorizes.
@@ -43,12 +52,16 @@ class Associator {
                         int* landmark_of);
 
   Columns all_landmarks_;
-  // Per map landmark: a point closer to it than this (squared) has it as its strictly nearest.
-  std::vector<double> clear_radius_sq_;
+  // Per map landmark: a point closer to it than this (squared) has it as its strictly nearest, of
+  // any type and of its own type.
+  std::vector<double> clear_radius_sq_, type_clear_radius_sq_;
+  std::vector<LandmarkType> type_of_;  // per map landmark
+  std::vector<char> taken_;            // per map landmark, keeps_matching's scratch
   std::array<Columns, kLandmarkTypeCount> landmarks_of_type_;
   std::vector<int> all_observations_;
   std::array<std::vector<int>, kLandmarkTypeCount> observations_of_type_;
   std::array<int, kLandmarkTypeCount> observation_count_of_type_{};
+  std::vector<LandmarkType> observation_type_;
   int observation_count_ = 0;
   LinearAssignment assignment_;
   std::vector<double> cost_;

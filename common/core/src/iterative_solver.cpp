@@ -171,8 +171,18 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
   Run result;
   result.pose = guess;
   for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
+    // The same matching as last time would give the same estimate: converged. Most often every
+    // observation is plainly still nearest its landmark, which the associator can tell without
+    // associating again (on the benchmark frames, in most of the typed runs' second steps).
+    if (iteration > 1) {
+      const detail::RigidTransform& to_world = transform_of(result.pose);
+      for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
+      if (associator.keeps_matching(p_world_guess.data(), frame_size, config.association, mode,
+                                    config.assignment, config.max_match_distance,
+                                    previous_landmark_of.data()))
+        break;
+    }
     associate(result.pose, mode, config.max_match_distance);
-    // The same matching as last time would give the same estimate: converged.
     if (iteration > 1 &&
         std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin()))
       break;
