@@ -260,6 +260,101 @@ TEST_P(SquaredCostsVsOracle, OptimalOnTheRootsPlainAndGated) {
 INSTANTIATE_TEST_SUITE_P(AllShapes, SquaredCostsVsOracle,
                          ::testing::Combine(::testing::Range(1, 9), ::testing::Range(1, 9)), shape_name);
 
+// complete() against the oracle: a random subset of the rows starts on its cheapest column (the
+// first, when no earlier starting row has it), the rest are completed. Rows <= cols, as it
+// requires. It must ask for the costs only of rows it visits, each at most once per search.
+class CompletionVsOracle : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+struct CountingRows {
+  const Problem* problem;
+  std::vector<int> asked;
+  static const double* row(void* self, int i) {
+    auto& c = *static_cast<CountingRows*>(self);
+    ++c.asked[static_cast<std::size_t>(i)];
+    return c.problem->cost.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(c.problem->cols);
+  }
+};
+
+TEST_P(CompletionVsOracle, OptimalFromADualFeasibleStart) {
+  const auto [rows, cols] = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(5000 + 10 * rows + cols));
+  std::bernoulli_distribution starts(0.6);
+  LinearAssignment solver(8, 8);
+  int feasible = 0, with_free_rows = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const Problem p = non_negative_problem(rng, rows, cols);
+    std::vector<int> start(static_cast<std::size_t>(rows), -1);
+    std::vector<double> start_cost(static_cast<std::size_t>(rows), 0.0);
+    std::vector<char> taken(static_cast<std::size_t>(cols), 0);
+    for (int i = 0; i < rows; ++i) {
+      const double* row = p.cost.data() + static_cast<std::size_t>(i * cols);
+      const int cheapest = static_cast<int>(std::min_element(row, row + cols) - row);
+      if (row[cheapest] == kForbidden || taken[static_cast<std::size_t>(cheapest)] || !starts(rng)) continue;
+      taken[static_cast<std::size_t>(cheapest)] = 1;
+      start[static_cast<std::size_t>(i)] = cheapest;
+      start_cost[static_cast<std::size_t>(i)] = row[cheapest];
+    }
+    const bool any_free = std::count(start.begin(), start.end(), -1) > 0;
+    with_free_rows += any_free ? 1 : 0;
+    CountingRows counter{&p, std::vector<int>(static_cast<std::size_t>(rows), 0)};
+    std::vector<int> row_to_col(static_cast<std::size_t>(rows), 7);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const AssignmentStatus status = solver.complete(rows, cols, start.data(), start_cost.data(),
+                                                    &CountingRows::row, &counter, row_to_col.data());
+    if (!any_free) {
+      ASSERT_EQ(status, AssignmentStatus::Ok);
+      EXPECT_EQ(row_to_col, start);
+      EXPECT_EQ(std::count(counter.asked.begin(), counter.asked.end(), 0), rows) << "no search, no costs";
+      continue;
+    }
+    const double oracle = ExhaustiveOracle(p.view()).min_cost();
+    if (oracle == kInf) {
+      EXPECT_EQ(status, AssignmentStatus::Infeasible);
+      continue;
+    }
+    ASSERT_EQ(status, AssignmentStatus::Ok);
+    expect_valid(p, row_to_col, rows);
+    EXPECT_NEAR(assignment_cost(p.view(), row_to_col.data(), 0.0), oracle, kTolerance);
+    ++feasible;
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(with_free_rows, 0);
+}
+
+std::vector<std::tuple<int, int>> shapes_with_rows_at_most_cols() {
+  std::vector<std::tuple<int, int>> shapes;
+  for (int rows = 1; rows <= 8; ++rows)
+    for (int cols = rows; cols <= 8; ++cols) shapes.emplace_back(rows, cols);
+  return shapes;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, CompletionVsOracle, ::testing::ValuesIn(shapes_with_rows_at_most_cols()),
+                         shape_name);
+
+TEST(Completion, BadStartsAndShapesAreErrors) {
+  LinearAssignment solver(3, 4);
+  const Problem p{3, 4, std::vector<double>(12, 1.0)};
+  CountingRows counter{&p, std::vector<int>(3, 0)};
+  std::vector<int> row_to_col(3, 7);
+  const std::vector<double> cost(3, 1.0);
+  const auto complete = [&](int rows, int cols, std::vector<int> start) {
+    return solver.complete(rows, cols, start.data(), cost.data(), &CountingRows::row, &counter,
+                           row_to_col.data());
+  };
+  EXPECT_EQ(complete(3, 4, {0, 0, -1}), AssignmentStatus::InvalidCost) << "two rows on one column";
+  EXPECT_EQ(complete(3, 4, {4, -1, -1}), AssignmentStatus::InvalidCost) << "column out of range";
+  EXPECT_EQ(complete(3, 2, {-1, -1, -1}), AssignmentStatus::Infeasible) << "more rows than columns";
+  EXPECT_EQ(complete(3, 5, {-1, -1, -1}), AssignmentStatus::TooLarge);
+  EXPECT_EQ(row_to_col, (std::vector<int>{7, 7, 7})) << "written only on Ok";
+  const std::vector<double> negative = {-1.0, 1.0, 1.0};
+  std::vector<int> start = {0, -1, -1};
+  EXPECT_EQ(
+      solver.complete(3, 4, start.data(), negative.data(), &CountingRows::row, &counter, row_to_col.data()),
+      AssignmentStatus::InvalidCost);
+  EXPECT_EQ(complete(3, 4, {2, -1, -1}), AssignmentStatus::Ok);
+  EXPECT_EQ(row_to_col[0], 2) << "all costs equal: the start is optimal and kept";
+}
+
 TEST(SquaredCosts, ObservationsNearDistinctLandmarksTakeThemAndConflictsAreResolved) {
   // Squared distances of three observations to four landmarks: rows 0 and 2 both have landmark 1
   // nearest (1 and 0.25); the optimum gives it to row 2 and row 0 its second choice (4):

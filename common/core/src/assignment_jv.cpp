@@ -247,4 +247,39 @@ AssignmentStatus LinearAssignment::solve_jv_squared(double* cost, int rows, int 
   return AssignmentStatus::Ok;
 }
 
+AssignmentStatus LinearAssignment::complete(int rows, int cols, const int* start_col,
+                                            const double* start_cost, RowCosts costs, void* context,
+                                            int* row_to_col) {
+  if (rows < 0 || cols < 0 ||
+      (rows > 0 &&
+       (start_col == nullptr || start_cost == nullptr || costs == nullptr || row_to_col == nullptr)))
+    return AssignmentStatus::InvalidCost;
+  if (rows > max_rows_ || cols > max_cols_) return AssignmentStatus::TooLarge;
+  if (rows > cols) return AssignmentStatus::Infeasible;
+  const JvState s{u_.data(),       v_.data(),       shortest_.data(), path_.data(),
+                  col4row_.data(), row4col_.data(), remaining_.data()};
+  std::fill(s.row4col, s.row4col + cols, -1);
+  std::fill(s.v, s.v + cols, 0.0);
+  int* const free_rows = free_rows_.data();
+  int free_count = 0;
+  for (int i = 0; i < rows; ++i) {
+    const int j = start_col[i];
+    if (j < 0) {
+      s.col4row[i] = -1;
+      s.u[i] = 0.0;
+      free_rows[free_count++] = i;
+      continue;
+    }
+    if (j >= cols || s.row4col[j] >= 0 || !(start_cost[i] >= 0.0)) return AssignmentStatus::InvalidCost;
+    s.col4row[i] = j;
+    s.row4col[j] = i;
+    s.u[i] = start_cost[i];
+  }
+  const AssignmentStatus status =
+      augment_rows(s, cols, free_rows, free_count, [&](int i) { return costs(context, i); });
+  if (status != AssignmentStatus::Ok) return status;
+  std::copy(s.col4row, s.col4row + rows, row_to_col);
+  return AssignmentStatus::Ok;
+}
+
 }  // namespace ilm

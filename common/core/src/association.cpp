@@ -30,6 +30,9 @@ Associator::Associator(const FieldMap& map, int max_observations)
     }
   taken_.assign(n, 0);
   all_observations_.resize(max_observations);
+  start_col_.resize(max_observations);
+  start_cost_.resize(max_observations);
+  row_ready_.resize(max_observations);
   observation_type_.resize(max_observations);
   for (auto& v : observations_of_type_) v.resize(max_observations);
   cost_.resize(static_cast<std::size_t>(max_observations) * map.size());
@@ -78,6 +81,44 @@ bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) co
     closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
   }
   return closer == 0.0;
+}
+
+bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of) {
+  const int cols = all_landmarks_.size();
+  if (count > cols || count > static_cast<int>(start_col_.size())) return false;
+  bool all_nearest = true;
+  for (int i = 0; i < count; ++i) {
+    const int own = landmark_of[i];
+    if (own < 0 || own >= cols) return false;
+    // The same operations as row_costs(), so the start's reduced cost is exactly zero.
+    const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
+    start_cost_[i] = std::sqrt(dx * dx + dy * dy);
+    start_col_[i] = is_nearest_landmark(p_world[i], own) ? own : -1;
+    row_ready_[i] = 0;
+    all_nearest = all_nearest && start_col_[i] >= 0;
+  }
+  // Every observation holds its nearest landmark, one to one: that is the optimum (and the start).
+  if (all_nearest) return true;
+  rows_p_world_ = p_world;
+  const AssignmentStatus status = assignment_.complete(count, cols, start_col_.data(), start_cost_.data(),
+                                                       &Associator::row_costs, this, row_to_col_.data());
+  rows_p_world_ = nullptr;
+  return status == AssignmentStatus::Ok && std::equal(landmark_of, landmark_of + count, row_to_col_.data());
+}
+
+const double* Associator::row_costs(void* self, int row) {
+  Associator& a = *static_cast<Associator*>(self);
+  const int cols = a.all_landmarks_.size();
+  double* const out = a.cost_.data() + static_cast<std::size_t>(row) * cols;
+  if (!a.row_ready_[row]) {
+    const double px = a.rows_p_world_[row].x(), py = a.rows_p_world_[row].y();
+    for (int c = 0; c < cols; ++c) {
+      const double dx = a.all_landmarks_.x[c] - px, dy = a.all_landmarks_.y[c] - py;
+      out[c] = std::sqrt(dx * dx + dy * dy);
+    }
+    a.row_ready_[row] = 1;
+  }
+  return out;
 }
 
 bool Associator::keeps_matching(const Eigen::Vector2d* p_world, int count, Association association,

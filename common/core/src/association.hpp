@@ -27,6 +27,14 @@ class Associator {
   /// True when no map landmark, of any type, is strictly closer to p_world than landmark `own`.
   bool is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const;
 
+  /// True when `landmark_of` (every observation matched, one to one) is the type-agnostic optimal
+  /// assignment at these world positions (JV, ungated), found by completing it: the observations
+  /// whose landmark is their nearest of any type keep it, which is a dual-feasible start, and the
+  /// others are added back by augmenting paths over all landmarks; the result must be
+  /// `landmark_of` again. Only the rows a search visits get their distances computed, where
+  /// associate() computes and scans them all. A tie may make it say false, never a wrong true.
+  bool is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of);
+
   /// True when associate() with these arguments is certain to write exactly `landmark_of`, so the
   /// caller may skip it: every observation holds a landmark, within the gate, that is strictly the
   /// nearest of those it can be matched with (its type's, or all for identical matching), and no
@@ -46,6 +54,9 @@ class Associator {
     int size() const { return static_cast<int>(ids.size()); }
   };
 
+  /// LinearAssignment::RowCosts for is_typeless_optimum: row i's distances to every landmark.
+  static const double* row_costs(void* self, int row);
+
   /// Associates the observations `rows` with the landmarks `cols`.
   void associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
                         const Columns& cols, Association association, AssignmentMethod method, double gate,
@@ -57,6 +68,12 @@ class Associator {
   std::vector<double> clear_radius_sq_, type_clear_radius_sq_;
   std::vector<LandmarkType> type_of_;  // per map landmark
   std::vector<char> taken_;            // per map landmark, keeps_matching's scratch
+  // is_typeless_optimum's scratch, per observation: the start, and whether the row of cost_ holds
+  // its distances to all landmarks yet.
+  std::vector<int> start_col_;
+  std::vector<double> start_cost_;
+  std::vector<char> row_ready_;
+  const Eigen::Vector2d* rows_p_world_ = nullptr;  // the positions row_costs() measures from
   std::array<Columns, kLandmarkTypeCount> landmarks_of_type_;
   std::vector<int> all_observations_;
   std::array<std::vector<int>, kLandmarkTypeCount> observations_of_type_;

@@ -269,15 +269,20 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped || typed.score > config.max_mean_error)
     return false;
-  // Cheap test first: when every observation holds its nearest landmark of any type (one-to-one,
-  // as the typed matching is), that is the type-agnostic assignment too.
   const detail::RigidTransform& to_world = transform_of(typed.pose);
-  bool all_nearest = true;
   for (int i = 0; i < frame_size; ++i) {
-    const int own = separate_landmark_of[i];
-    if (own < 0) return false;
-    all_nearest = all_nearest && associator.is_nearest_landmark(to_world(frame[i].p_body), own);
+    if (separate_landmark_of[i] < 0) return false;
+    p_world_guess[i] = to_world(frame[i].p_body);
   }
+  if (config.association == Association::OptimalAssignment && config.max_match_distance <= 0.0 &&
+      config.assignment == AssignmentMethod::JonkerVolgenantCrouse)
+    return associator.is_typeless_optimum(p_world_guess.data(), frame_size, separate_landmark_of.data());
+  // Nearest neighbours, gated or Hungarian: when every observation holds its nearest landmark of
+  // any type (one to one, as the typed matching is), that is the type-agnostic association too;
+  // else associate.
+  bool all_nearest = true;
+  for (int i = 0; i < frame_size; ++i)
+    all_nearest = all_nearest && associator.is_nearest_landmark(p_world_guess[i], separate_landmark_of[i]);
   if (all_nearest) return true;
   associate(typed.pose, MatchingMode::Identical, config.max_match_distance);
   return std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, separate_landmark_of.begin());

@@ -64,6 +64,21 @@ class LinearAssignment {
   /// visits are rooted. The optimum is solve()'s on the roots; ties may break differently.
   AssignmentStatus solve_squared(double* squared, int rows, int cols, double gate, int* row_to_col);
 
+  /// Row i's `cols` costs, for complete(); may compute them when first asked for. The pointer must
+  /// stay valid until complete() returns.
+  using RowCosts = const double* (*)(void* context, int row);
+
+  /// Completes a partial assignment (JV, rows <= cols, no gate): row i with start_col[i] >= 0
+  /// holds that column at cost start_cost[i], which must be one of the row's cheapest (so the
+  /// potentials u = start_cost, v = 0 are a dual-feasible start); the rows with -1 are added by
+  /// shortest augmenting paths (Crouse 2016). Only the rows a search visits are asked for their
+  /// costs, so when few rows are free most costs are never computed. The result is optimal, as
+  /// solve()'s, though ties may break differently. Two rows starting on one column, a column out
+  /// of range or a negative start cost is InvalidCost; rows > cols is Infeasible (every row is
+  /// assigned). row_to_col is written only on Ok.
+  AssignmentStatus complete(int rows, int cols, const int* start_col, const double* start_cost,
+                            RowCosts costs, void* context, int* row_to_col);
+
   int max_rows() const { return max_rows_; }
   int max_cols() const { return max_cols_; }
 
