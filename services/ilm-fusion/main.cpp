@@ -125,15 +125,19 @@ int main(int argc, char** argv) {
     ilm::dds::Participant participant(domain, profiles, app_config.process_name);
     FusionApp app(participant, config, app_config, checkpoint,
                   checkpoint ? ilm::dds::now_seconds() - checkpoint->written_at : 0.0);
-    // A previous instance's last fused_state, if its writer still holds one, arrives within about
-    // 0.5 s (each newer one replaces it); longer, up to 2 s, only while such a writer is matched
-    // but its sample or this process's odometry is not here yet.
+    // A previous instance's last fused_state, if its writer still holds one, arrives once the two
+    // participants have discovered each other (each newer one replaces it): within 5 ms when the
+    // first announcements meet, else at the other's next periodic announcement, 0.5 s apart in
+    // config/dds/loopback.xml (measured: 16 restarts, idle and beside two busy tests, matched at
+    // 5 ms or 490-518 ms). So the window stays open 1 s, twice that period; longer, up to 2 s,
+    // only while such a writer is matched but its sample or this process's odometry is not here
+    // yet. (At 0.5 s the window closed before a late match about half the time.)
     const auto resume_start = std::chrono::steady_clock::now();
     bool stop_early = false;
     while (!(stop_early = shutdown.wait_for(std::chrono::milliseconds(50)))) {
       const auto waited = std::chrono::steady_clock::now() - resume_start;
       if (waited >= std::chrono::seconds(2) ||
-          (waited >= std::chrono::milliseconds(500) && !app.previous_state_pending()))
+          (waited >= std::chrono::seconds(1) && !app.previous_state_pending()))
         break;
     }
     app.close_resume_window();
