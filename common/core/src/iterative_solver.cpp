@@ -58,6 +58,7 @@ struct IterativeSolver::Impl {
   Run run(MatchingMode mode, const Pose2& guess);
   void associate(const Pose2& pose, MatchingMode mode, double gate);
   int gather_pairs(const int* matched);
+  PoseFit estimate(int pairs);
   double score(const Pose2& pose, const int* matched);
   bool drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched);
   Run run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched);
@@ -81,8 +82,9 @@ struct IterativeSolver::Impl {
   std::vector<double> pair_weight;
   std::vector<int> pair_observation;
   std::vector<char> inlier;
-  // The last pose transform_of() was asked for: a run's final pose is transformed by its last
-  // association, the score, the consistency check, outlier dropping and finish().
+  // The last pose transform_of() was asked for, or the last Kabsch fit's (estimate()): a run's
+  // final pose is transformed by its last association, the score, the consistency check, outlier
+  // dropping and finish().
   Pose2 transform_pose{std::nan(""), 0.0, 0.0};
   detail::RigidTransform transform{transform_pose};
 };
@@ -154,6 +156,17 @@ int IterativeSolver::Impl::gather_pairs(const int* matched) {
   return n;
 }
 
+// The gathered pairs' pose. Kabsch also gives its pose's transform, which becomes transform_of's
+// cache: the association, score and checks that follow at that pose need no sincos.
+PoseFit IterativeSolver::Impl::estimate(int pairs) {
+  if (config.estimator != PoseEstimator::Kabsch)
+    return estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), pairs);
+  const PoseFit fit =
+      detail::fit_kabsch(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, transform);
+  if (fit.status == PoseFitStatus::Ok) transform_pose = fit.pose;
+  return fit;
+}
+
 double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
   const double unmatched =
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
@@ -187,8 +200,7 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
         std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin()))
       break;
     const int pairs = gather_pairs(landmark_of.data());
-    const PoseFit fit =
-        estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), pairs);
+    const PoseFit fit = estimate(pairs);
     if (fit.status != PoseFitStatus::Ok) {
       result.status = status_of(fit.status);
       return result;
@@ -234,8 +246,7 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   for (int k = 0; k < pairs; ++k)
     if (!inlier[k]) matched[pair_observation[k]] = -1;
   const int inlier_pairs = gather_pairs(matched.data());
-  const PoseFit inlier_fit =
-      estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), inlier_pairs);
+  const PoseFit inlier_fit = estimate(inlier_pairs);
   if (inlier_fit.status != PoseFitStatus::Ok) return false;
   pose = inlier_fit.pose;
 
@@ -245,8 +256,7 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   associate(pose, mode, gate);
   const int rematched = gather_pairs(landmark_of.data());
   if (rematched >= inlier_pairs) {
-    const PoseFit refit =
-        estimate_pose(config.estimator, pair_body.data(), pair_world.data(), pair_weight.data(), rematched);
+    const PoseFit refit = estimate(rematched);
     if (refit.status == PoseFitStatus::Ok) {
       pose = refit.pose;
       std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, matched.begin());

@@ -40,10 +40,20 @@ PoseFit estimate_pose(PoseEstimator method, const Eigen::Vector2d* p_body, const
                                       : estimate_pose_kabsch(p_body, p_world, weights, count);
 }
 
-// Kabsch in 2D: with centred points a_i = p_body_i - mean_b, b_i = p_world_i - mean_w the optimal
-// rotation maximizes sum w_i b_i . R a_i, which gives theta = atan2(sum w a x b, sum w a . b).
 PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
                              const double* weights, int count) {
+  detail::RigidTransform unused;
+  return detail::fit_kabsch(p_body, p_world, weights, count, unused);
+}
+
+namespace detail {
+
+// Kabsch in 2D: with centred points a_i = p_body_i - mean_b, b_i = p_world_i - mean_w the optimal
+// rotation maximizes sum w_i b_i . R a_i, which gives theta = atan2(sum w a x b, sum w a . b).
+// The rotation's cosine and sine are (dot, cross) / |(dot, cross)|, so the translation and the
+// caller's transform need no cos/sin of theta (a libm sincos each, a twentieth of a frame).
+PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                   int count, RigidTransform& transform) {
   int weighted_pairs = 0;
   const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
   if (input != PoseFitStatus::Ok) return {input, {}};
@@ -78,12 +88,19 @@ PoseFit estimate_pose_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2
 
   Pose2 pose;
   pose.theta = std::atan2(cross, dot);
-  const Eigen::Vector2d t = mean_world - pose.rotation() * mean_body;
-  pose.x = t.x();
-  pose.y = t.y();
+  // Scaled by the larger magnitude first, so the squares cannot overflow (nor underflow to zero).
+  const double scale = std::max(std::abs(dot), std::abs(cross));
+  const double dot_s = dot / scale, cross_s = cross / scale;
+  const double length = std::sqrt(dot_s * dot_s + cross_s * cross_s);
+  const double c = dot_s / length, s = cross_s / length;
+  pose.x = mean_world.x() - (c * mean_body.x() - s * mean_body.y());
+  pose.y = mean_world.y() - (s * mean_body.x() + c * mean_body.y());
   if (!pose.is_finite()) return {PoseFitStatus::Degenerate, {}};
+  transform = RigidTransform(c, s, pose.x, pose.y);
   return {PoseFitStatus::Ok, pose};
 }
+
+}  // namespace detail
 
 // DLT: p_world = [a -b; b a] p_body + t is linear in z = (a, b, t_x, t_y). Each pair adds two rows
 //   [px -py 1 0] z = qx,   [py px 0 1] z = qy
@@ -140,21 +157,22 @@ namespace detail {
 Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vector2d* p_body,
                                const Eigen::Vector2d* p_world, const double* weights, int count,
                                double min_sigma) {
-  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  double weighted_sq_residual = 0.0, w_sum = 0.0;
-  Eigen::Matrix2d r;
-  r << to_world.c, -to_world.s, to_world.s, to_world.c;  // pose.rotation()
-  Eigen::Matrix2d dr;                                    // dR/dtheta
-  dr << r(0, 1), -r(0, 0), r(0, 0), r(0, 1);
+  // J_i = [I | dR/dtheta p_body_i] with dR/dtheta p = (-s px - c py, c px - s py) = g, so
+  // J^T J = [I g; g^T |g|^2] and the sum over pairs needs four running sums (no 3 x 3 product per
+  // pair; that product was most of this function's time).
+  double w_sum = 0.0, gx_sum = 0.0, gy_sum = 0.0, g_sq_sum = 0.0, weighted_sq_residual = 0.0;
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
-    Eigen::Matrix<double, 2, 3> jacobian;
-    jacobian.leftCols<2>().setIdentity();
-    jacobian.col(2) = dr * p_body[i];
-    information.noalias() += w * jacobian.transpose() * jacobian;
-    weighted_sq_residual += w * (to_world(p_body[i]) - p_world[i]).squaredNorm();
+    const double px = p_body[i].x(), py = p_body[i].y();
+    const double gx = -to_world.s * px - to_world.c * py, gy = to_world.c * px - to_world.s * py;
     w_sum += w;
+    gx_sum += w * gx;
+    gy_sum += w * gy;
+    g_sq_sum += w * (gx * gx + gy * gy);
+    weighted_sq_residual += w * (to_world(p_body[i]) - p_world[i]).squaredNorm();
   }
+  Eigen::Matrix3d information;
+  information << w_sum, 0.0, gx_sum, 0.0, w_sum, gy_sum, gx_sum, gy_sum, g_sq_sum;
   const int dof = 2 * count - 3;
   // Normalized weights: sigma^2 estimates the variance of a unit-weight coordinate.
   double sigma_sq = dof > 0 && w_sum > 0.0 ? weighted_sq_residual / dof : 0.0;
