@@ -52,6 +52,8 @@ struct IterativeSolver::Impl {
     pair_weight.resize(capacity);
     pair_observation.resize(capacity);
     inlier.resize(capacity);
+    residual_sq_of.resize(capacity);
+    pair_residual_sq.resize(capacity);
   }
 
   SolveStatus prepare_frame(const Observation* observations, int count, int& merged);
@@ -60,6 +62,7 @@ struct IterativeSolver::Impl {
   int gather_pairs(const int* matched);
   PoseFit estimate(int pairs);
   double score(const Pose2& pose, const int* matched);
+  bool has_residuals_for(const Pose2& pose, const int* matched) const;
   bool drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched);
   Run run_and_refine(MatchingMode mode, const Pose2& guess, std::vector<int>& matched);
   bool typed_result_is_consistent(const Run& typed);
@@ -82,6 +85,13 @@ struct IterativeSolver::Impl {
   std::vector<double> pair_weight;
   std::vector<int> pair_observation;
   std::vector<char> inlier;
+  // score()'s squared residual of each matched observation, for the pose and the matching buffer
+  // it scored: outlier dropping and finish() ask about the same ones right after and read them
+  // back instead of transforming again. A buffer changed since (drop_outliers) is forgotten.
+  std::vector<double> residual_sq_of;
+  Pose2 residuals_pose{std::nan(""), 0.0, 0.0};
+  const int* residuals_matching = nullptr;
+  std::vector<double> pair_residual_sq;  // finish(): per gathered pair
   // The last pose transform_of() was asked for, or the last Kabsch fit's (estimate()): a run's
   // final pose is transformed by its last association, the score, the consistency check, outlier
   // dropping and finish().
@@ -172,10 +182,23 @@ double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
   const detail::RigidTransform& to_world = transform_of(pose);
   double sum = 0.0;
-  for (int i = 0; i < frame_size; ++i)
-    sum +=
-        matched[i] < 0 ? unmatched : (to_world(frame[i].p_body) - map.landmarks()[matched[i]].p_world).norm();
+  for (int i = 0; i < frame_size; ++i) {
+    if (matched[i] < 0) {
+      sum += unmatched;
+      continue;
+    }
+    // Eigen's norm() is the root of squaredNorm(): stored squared, the residual is the same bits.
+    residual_sq_of[i] = (to_world(frame[i].p_body) - map.landmarks()[matched[i]].p_world).squaredNorm();
+    sum += std::sqrt(residual_sq_of[i]);
+  }
+  residuals_pose = pose;
+  residuals_matching = matched;
   return frame_size > 0 ? sum / frame_size : std::numeric_limits<double>::infinity();
+}
+
+bool IterativeSolver::Impl::has_residuals_for(const Pose2& pose, const int* matched) const {
+  return matched == residuals_matching && pose.x == residuals_pose.x && pose.y == residuals_pose.y &&
+         pose.theta == residuals_pose.theta;
 }
 
 // Algorithm 1: match at the current guess, estimate, repeat until the pose (equivalently the
@@ -230,9 +253,11 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   const int pairs = gather_pairs(matched.data());
   if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
   const detail::RigidTransform& to_world = transform_of(pose);
+  const bool scored = has_residuals_for(pose, matched.data());
   double error_sum = 0.0, worst = 0.0;
   for (int k = 0; k < pairs; ++k) {
-    const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
+    const double residual = scored ? std::sqrt(residual_sq_of[pair_observation[k]])
+                                   : (to_world(pair_body[k]) - pair_world[k]).norm();
     error_sum += residual;
     worst = std::max(worst, residual);
   }
@@ -245,6 +270,7 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   if (inliers < 3 || inliers == pairs) return false;
   for (int k = 0; k < pairs; ++k)
     if (!inlier[k]) matched[pair_observation[k]] = -1;
+  residuals_matching = nullptr;
   const int inlier_pairs = gather_pairs(matched.data());
   const PoseFit inlier_fit = estimate(inlier_pairs);
   if (inlier_fit.status != PoseFitStatus::Ok) return false;
@@ -313,9 +339,12 @@ Run IterativeSolver::Impl::run_and_refine(MatchingMode mode, const Pose2& guess,
 void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& matched, SolveResult& out) {
   const int pairs = gather_pairs(matched.data());
   const detail::RigidTransform& to_world = transform_of(pose);
+  const bool scored = has_residuals_for(pose, matched.data());
   double sum = 0.0;
   for (int k = 0; k < pairs; ++k) {
-    const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
+    pair_residual_sq[k] =
+        scored ? residual_sq_of[pair_observation[k]] : (to_world(pair_body[k]) - pair_world[k]).squaredNorm();
+    const double residual = std::sqrt(pair_residual_sq[k]);
     sum += residual;
     out.matches.push_back({frame_source[pair_observation[k]], matched[pair_observation[k]], residual});
   }
@@ -325,7 +354,7 @@ void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& ma
   out.inliers = pairs;
   out.mean_error = pairs > 0 ? sum / pairs : 0.0;
   out.covariance = detail::fit_covariance(to_world, pair_body.data(), pair_world.data(), pair_weight.data(),
-                                          pairs, config.min_sigma);
+                                          pairs, config.min_sigma, pair_residual_sq.data());
   if (pairs < std::max(config.min_landmarks, 2))
     out.status = SolveStatus::TooFewLandmarks;
   else if (out.mean_error > config.max_mean_error)

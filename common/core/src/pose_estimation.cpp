@@ -156,7 +156,7 @@ namespace detail {
 
 Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vector2d* p_body,
                                const Eigen::Vector2d* p_world, const double* weights, int count,
-                               double min_sigma) {
+                               double min_sigma, const double* squared_residuals) {
   // J_i = [I | dR/dtheta p_body_i] with dR/dtheta p = (-s px - c py, c px - s py) = g, so
   // J^T J = [I g; g^T |g|^2] and the sum over pairs needs four running sums (no 3 x 3 product per
   // pair; that product was most of this function's time).
@@ -169,7 +169,8 @@ Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vect
     gx_sum += w * gx;
     gy_sum += w * gy;
     g_sq_sum += w * (gx * gx + gy * gy);
-    weighted_sq_residual += w * (to_world(p_body[i]) - p_world[i]).squaredNorm();
+    weighted_sq_residual +=
+        w * (squared_residuals ? squared_residuals[i] : (to_world(p_body[i]) - p_world[i]).squaredNorm());
   }
   Eigen::Matrix3d information;
   information << w_sum, 0.0, gx_sum, 0.0, w_sum, gy_sum, gx_sum, gy_sum, g_sq_sum;

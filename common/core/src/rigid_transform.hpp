@@ -42,9 +42,10 @@ struct RigidTransform {
 PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
                    int count, RigidTransform& transform);
 
-/// ilm::fit_covariance at a pose whose transform the caller already has.
+/// ilm::fit_covariance at a pose whose transform the caller already has, and, unless null, the
+/// pairs' squared residuals at it ((to_world(p_body) - p_world).squaredNorm(), as it would compute).
 Eigen::Matrix3d fit_covariance(const RigidTransform& to_world, const Eigen::Vector2d* p_body,
                                const Eigen::Vector2d* p_world, const double* weights, int count,
-                               double min_sigma);
+                               double min_sigma, const double* squared_residuals = nullptr);
 
 }  // namespace ilm::detail
