@@ -19,7 +19,8 @@ using bench::adult_map;
 using bench::BenchFrame;
 using bench::frames;
 
-/// One filter per frame, its 200 particles spread around the frame's guess (0.3 m, 0.2 rad).
+/// One filter per frame, its particles (200 unless `config` says otherwise) spread around the
+/// frame's guess (0.3 m, 0.2 rad).
 std::vector<std::unique_ptr<Amcl>> make_filters(const AmclConfig& config = {}) {
   std::vector<std::unique_ptr<Amcl>> filters;
   for (const BenchFrame& f : frames()) {
@@ -82,9 +83,37 @@ void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
   state.counters["ilm_speedup"] = ilm_seconds > 0.0 ? amcl_seconds / ilm_seconds : 0.0;
 }
 
+/// Why ILM is slower in BM_IlmVsAmcl_Ratio than alone: the same side-by-side loop with `particles`
+/// per aMCL filter, counter ilm_us only. The ILM frame's time grows with the aMCL update it follows.
+void BM_IlmAfterAmcl(benchmark::State& state) {
+  IlmConfig ilm_config;
+  ilm_config.max_iterations = 4;
+  IterativeSolver solver(adult_map(), ilm_config);
+  SolveResult result;
+  result.matches.reserve(64);
+  AmclConfig amcl_config;
+  amcl_config.particles = static_cast<int>(state.range(0));
+  auto filters = make_filters(amcl_config);
+  using Clock = std::chrono::steady_clock;
+  double ilm_seconds = 0.0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % frames().size();
+    const BenchFrame& f = frames()[k];
+    const auto t0 = Clock::now();
+    solver.solve(f.observations.data(), static_cast<int>(f.observations.size()), f.guess, result);
+    benchmark::DoNotOptimize(result.pose);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(filters[k]->measurement_update(static_cast<double>(i), f.observations).pose);
+    ilm_seconds += std::chrono::duration<double>(t1 - t0).count();
+  }
+  state.counters["ilm_us"] = 1e6 * ilm_seconds / static_cast<double>(state.iterations());
+}
+
 BENCHMARK(BM_AmclUpdate_200);
 BENCHMARK(BM_AmclMotion_200);
 BENCHMARK(BM_IlmVsAmcl_Ratio);
+BENCHMARK(BM_IlmAfterAmcl)->ArgName("particles")->Arg(1)->Arg(20)->Arg(200);
 
 }  // namespace
 }  // namespace ilm
