@@ -130,7 +130,8 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
     int duplicate_of = -1;
     // One branch per pair, almost never taken: `&&` would add one on the type, taken at random.
     for (int k = 0; k < frame_size && duplicate_of < 0; ++k)
-      if ((frame[k].type == o.type) & ((frame[k].p_body - o.p_body).squaredNorm() < radius_sq)) duplicate_of = k;
+      if ((frame[k].type == o.type) & ((frame[k].p_body - o.p_body).squaredNorm() < radius_sq))
+        duplicate_of = k;
     if (duplicate_of >= 0) {
       ++merged;
       if (o.confidence > frame[duplicate_of].confidence)
