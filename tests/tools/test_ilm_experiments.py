@@ -172,9 +172,9 @@ def case_paper_claims(a):
     expect(ilm[-1] >= 0.5, f"ILM converges from only {ilm[-1]:.2%} of the field after 8 iterations")
     expect(ilm[-1] > ilm[0], "ILM's basin does not grow with iterations")
     # Not asserted: the modified JV's median below the Hungarian's. Both take under a microsecond
-    # and differ by 15-20 %, so beside other tests (ctest -j2) the order of two medians flips now
-    # and then; a timing is measured (REPORT.md, BM_Assignment_*), not tested. The ILM/aMCL order
-    # below has a margin of more than 20 times.
+    # and are within 20 % of each other, so the order of the two medians flips from run to run
+    # (and beside other tests, ctest -j2); a timing is measured (REPORT.md, BM_Assignment), not
+    # tested. The ILM/aMCL order below has a margin of more than 20 times.
     pe = r["pose_estimation"]
     for e in ("kabsch", "dlt"):
         errors = pe[e]["position_error_m"]
