@@ -58,6 +58,8 @@ struct IterativeSolver::Impl {
 
   SolveStatus prepare_frame(const Observation* observations, int count, int& merged);
   Run run(MatchingMode mode, const Pose2& guess);
+  void place_frame(const Pose2& pose);
+  void associate_placed(MatchingMode mode, double gate);
   void associate(const Pose2& pose, MatchingMode mode, double gate);
   int gather_pairs(const int* matched);
   PoseFit estimate(int pairs);
@@ -147,11 +149,21 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
   return frame_size < std::max(config.min_landmarks, 2) ? SolveStatus::TooFewLandmarks : SolveStatus::Ok;
 }
 
-void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, double gate) {
+// p_world_guess = the frame's observations in the world at `pose`.
+void IterativeSolver::Impl::place_frame(const Pose2& pose) {
   const detail::RigidTransform& to_world = transform_of(pose);
   for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
+}
+
+// landmark_of = the association of the observations where place_frame() put them.
+void IterativeSolver::Impl::associate_placed(MatchingMode mode, double gate) {
   associator.associate(p_world_guess.data(), frame_size, config.association, mode, config.assignment, gate,
                        landmark_of.data());
+}
+
+void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, double gate) {
+  place_frame(pose);
+  associate_placed(mode, gate);
 }
 
 int IterativeSolver::Impl::gather_pairs(const int* matched) {
@@ -212,15 +224,12 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
     // The same matching as last time would give the same estimate: converged. Most often every
     // observation is plainly still nearest its landmark, which the associator can tell without
     // associating again (on the benchmark frames, in most of the typed runs' second steps).
-    if (iteration > 1) {
-      const detail::RigidTransform& to_world = transform_of(result.pose);
-      for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
-      if (associator.keeps_matching(p_world_guess.data(), frame_size, config.association, mode,
-                                    config.assignment, config.max_match_distance,
-                                    previous_landmark_of.data()))
-        break;
-    }
-    associate(result.pose, mode, config.max_match_distance);
+    place_frame(result.pose);
+    if (iteration > 1 &&
+        associator.keeps_matching(p_world_guess.data(), frame_size, config.association, mode,
+                                  config.assignment, config.max_match_distance, previous_landmark_of.data()))
+      break;
+    associate_placed(mode, config.max_match_distance);
     if (iteration > 1 &&
         std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin()))
       break;
@@ -307,11 +316,9 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped || typed.score > config.max_mean_error)
     return false;
-  const detail::RigidTransform& to_world = transform_of(typed.pose);
-  for (int i = 0; i < frame_size; ++i) {
+  for (int i = 0; i < frame_size; ++i)
     if (separate_landmark_of[i] < 0) return false;
-    p_world_guess[i] = to_world(frame[i].p_body);
-  }
+  place_frame(typed.pose);
   if (config.association == Association::OptimalAssignment && config.max_match_distance <= 0.0 &&
       config.assignment == AssignmentMethod::JonkerVolgenantCrouse)
     return associator.is_typeless_optimum(p_world_guess.data(), frame_size, separate_landmark_of.data());
@@ -322,7 +329,7 @@ bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   for (int i = 0; i < frame_size; ++i)
     all_nearest = all_nearest && associator.is_nearest_landmark(p_world_guess[i], separate_landmark_of[i]);
   if (all_nearest) return true;
-  associate(typed.pose, MatchingMode::Identical, config.max_match_distance);
+  associate_placed(MatchingMode::Identical, config.max_match_distance);
   return std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, separate_landmark_of.begin());
 }
 
