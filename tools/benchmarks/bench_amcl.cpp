@@ -52,17 +52,22 @@ void BM_AmclMotion_200(benchmark::State& state) {
   }
 }
 
-/// ILM frame time over aMCL update time on the same frames, timed side by side in one loop. Counters:
-/// ilm_us, amcl_us (per frame, averaged over the run) and ilm_speedup = amcl_us / ilm_us.
-void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
+/// Seconds spent in each, summed over the run.
+struct SideBySide {
+  double ilm_seconds = 0.0, amcl_seconds = 0.0;
+};
+
+/// Each iteration solves one frame with ILM, then updates that frame's aMCL filter with the same
+/// observations, each timed on its own.
+SideBySide run_side_by_side(benchmark::State& state, const AmclConfig& amcl_config) {
   IlmConfig ilm_config;
   ilm_config.max_iterations = 4;  // as BM_IlmFrame_Kabsch
   IterativeSolver solver(adult_map(), ilm_config);
   SolveResult result;
   result.matches.reserve(64);
-  auto filters = make_filters();
+  auto filters = make_filters(amcl_config);
   using Clock = std::chrono::steady_clock;
-  double ilm_seconds = 0.0, amcl_seconds = 0.0;
+  SideBySide time;
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ % frames().size();
@@ -74,40 +79,29 @@ void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
     const AmclEstimate& e = filters[k]->measurement_update(static_cast<double>(i), f.observations);
     benchmark::DoNotOptimize(e.pose);
     const auto t2 = Clock::now();
-    ilm_seconds += std::chrono::duration<double>(t1 - t0).count();
-    amcl_seconds += std::chrono::duration<double>(t2 - t1).count();
+    time.ilm_seconds += std::chrono::duration<double>(t1 - t0).count();
+    time.amcl_seconds += std::chrono::duration<double>(t2 - t1).count();
   }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["ilm_us"] = 1e6 * ilm_seconds / n;
-  state.counters["amcl_us"] = 1e6 * amcl_seconds / n;
-  state.counters["ilm_speedup"] = ilm_seconds > 0.0 ? amcl_seconds / ilm_seconds : 0.0;
+  return time;
 }
 
-/// Why ILM is slower in BM_IlmVsAmcl_Ratio than alone: the same side-by-side loop with `particles`
-/// per aMCL filter, counter ilm_us only. The ILM frame's time grows with the aMCL update it follows.
+/// ILM frame time over aMCL update time on the same frames, timed side by side in one loop. Counters:
+/// ilm_us, amcl_us (per frame, averaged over the run) and ilm_speedup = amcl_us / ilm_us.
+void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
+  const SideBySide time = run_side_by_side(state, AmclConfig{});
+  const double n = static_cast<double>(state.iterations());
+  state.counters["ilm_us"] = 1e6 * time.ilm_seconds / n;
+  state.counters["amcl_us"] = 1e6 * time.amcl_seconds / n;
+  state.counters["ilm_speedup"] = time.ilm_seconds > 0.0 ? time.amcl_seconds / time.ilm_seconds : 0.0;
+}
+
+/// Why ILM is slower in BM_IlmVsAmcl_Ratio than alone: the same loop with `particles` per aMCL
+/// filter, counter ilm_us. The ILM frame's time grows with the aMCL update it follows.
 void BM_IlmAfterAmcl(benchmark::State& state) {
-  IlmConfig ilm_config;
-  ilm_config.max_iterations = 4;
-  IterativeSolver solver(adult_map(), ilm_config);
-  SolveResult result;
-  result.matches.reserve(64);
   AmclConfig amcl_config;
   amcl_config.particles = static_cast<int>(state.range(0));
-  auto filters = make_filters(amcl_config);
-  using Clock = std::chrono::steady_clock;
-  double ilm_seconds = 0.0;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const std::size_t k = i++ % frames().size();
-    const BenchFrame& f = frames()[k];
-    const auto t0 = Clock::now();
-    solver.solve(f.observations.data(), static_cast<int>(f.observations.size()), f.guess, result);
-    benchmark::DoNotOptimize(result.pose);
-    const auto t1 = Clock::now();
-    benchmark::DoNotOptimize(filters[k]->measurement_update(static_cast<double>(i), f.observations).pose);
-    ilm_seconds += std::chrono::duration<double>(t1 - t0).count();
-  }
-  state.counters["ilm_us"] = 1e6 * ilm_seconds / static_cast<double>(state.iterations());
+  const SideBySide time = run_side_by_side(state, amcl_config);
+  state.counters["ilm_us"] = 1e6 * time.ilm_seconds / static_cast<double>(state.iterations());
 }
 
 BENCHMARK(BM_AmclUpdate_200);
