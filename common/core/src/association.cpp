@@ -86,10 +86,12 @@ bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) co
 bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of) {
   const int cols = all_landmarks_.size();
   if (count > cols || count > static_cast<int>(start_col_.size())) return false;
+  std::fill(taken_.begin(), taken_.end(), 0);
   bool all_nearest = true;
   for (int i = 0; i < count; ++i) {
     const int own = landmark_of[i];
-    if (own < 0 || own >= cols) return false;
+    if (own < 0 || own >= cols || taken_[own]) return false;
+    taken_[own] = 1;
     // The same operations as row_costs(), so the start's reduced cost is exactly zero.
     const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
     start_cost_[i] = std::sqrt(dx * dx + dy * dy);

@@ -32,7 +32,8 @@ class Associator {
   /// whose landmark is their nearest of any type keep it, which is a dual-feasible start, and the
   /// others are added back by augmenting paths over all landmarks; the result must be
   /// `landmark_of` again. Only the rows a search visits get their distances computed, where
-  /// associate() computes and scans them all. A tie may make it say false, never a wrong true.
+  /// associate() computes and scans them all. A tie may make it say false, never a wrong true;
+  /// an unmatched observation or two holding one landmark is false.
   bool is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of);
 
   /// True when associate() with these arguments is certain to write exactly `landmark_of`, so the
@@ -67,7 +68,7 @@ class Associator {
   // any type and of its own type.
   std::vector<double> clear_radius_sq_, type_clear_radius_sq_;
   std::vector<LandmarkType> type_of_;  // per map landmark
-  std::vector<char> taken_;            // per map landmark, keeps_matching's scratch
+  std::vector<char> taken_;            // per map landmark: held already (keeps_matching, is_typeless_optimum)
   // is_typeless_optimum's scratch, per observation: the start, and whether the row of cost_ holds
   // its distances to all landmarks yet.
   std::vector<int> start_col_;
