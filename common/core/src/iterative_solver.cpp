@@ -129,11 +129,15 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
   const double radius_sq = config.duplicate_radius * config.duplicate_radius;
   for (int i = 0; i < count; ++i) {
     const Observation& o = observations[i];
+    // The first such detection kept so far. No branch on the pair: whether two detections share a
+    // type is random, and a mispredicted branch costs more than the few pairs an early exit saves.
     int duplicate_of = -1;
-    // One branch per pair, almost never taken: `&&` would add one on the type, taken at random.
-    for (int k = 0; k < frame_size && duplicate_of < 0; ++k)
-      if ((frame[k].type == o.type) & ((frame[k].p_body - o.p_body).squaredNorm() < radius_sq))
-        duplicate_of = k;
+    // (With bools, `a & b` is compiled as a branch on a; the integer bits are not.)
+    for (int k = frame_size - 1; k >= 0; --k) {
+      const unsigned other_type = static_cast<unsigned>(frame[k].type) ^ static_cast<unsigned>(o.type);
+      const unsigned apart = (frame[k].p_body - o.p_body).squaredNorm() >= radius_sq;
+      duplicate_of = (other_type | apart) == 0 ? k : duplicate_of;
+    }
     if (duplicate_of >= 0) {
       ++merged;
       if (o.confidence > frame[duplicate_of].confidence)
