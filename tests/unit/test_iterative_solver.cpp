@@ -225,6 +225,35 @@ TEST(IterativeSolver, DuplicatedDetectionsAreMerged) {
   EXPECT_POSE_NEAR(r.pose, truth, 1e-9, 1e-9);
 }
 
+// A merged duplicate keeps the more confident detection, under that detection's own index; the
+// matches stay in the caller's order even when the kept copies came in another order.
+TEST(IterativeSolver, MergedDuplicatesKeepTheConfidentCopyInCallerOrder) {
+  IterativeSolver solver(adult_map(), IlmConfig{});
+  std::mt19937 rng(10);
+  std::vector<sim::SimDetection> frame;
+  const Pose2 truth = pose_seeing(rng, 5, frame);
+  auto observations = sim::observations_of(frame);
+  const int n = static_cast<int>(observations.size());
+  for (Observation& o : observations) o.confidence = 0.5;
+  // The confident copies, 1 cm off, in reverse order: copy of k at index 2n-1-k.
+  for (int k = n - 1; k >= 0; --k) {
+    Observation copy = observations[k];
+    copy.p_body.x() += 0.01;
+    copy.confidence = 1.0;
+    observations.push_back(copy);
+  }
+  const SolveResult r = solver.solve(observations, truth);
+  ASSERT_EQ(r.status, SolveStatus::Ok);
+  EXPECT_EQ(r.duplicates_merged, n);
+  ASSERT_EQ(static_cast<int>(r.matches.size()), n);
+  for (int k = 0; k < n; ++k) {
+    EXPECT_GE(r.matches[k].observation, n) << "match " << k << " kept the less confident copy";
+    if (k > 0) {
+      EXPECT_LT(r.matches[k - 1].observation, r.matches[k].observation) << "match " << k;
+    }
+  }
+}
+
 // Algorithm 1 stops when the matching repeats; the solver may tell that from the observations
 // being plainly nearest their landmarks, without associating again. Either way its answer must be
 // a fixed point: solving again from the answer's pose matches the same way in one step. Noisy,

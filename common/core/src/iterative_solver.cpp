@@ -79,8 +79,10 @@ struct IterativeSolver::Impl {
   // Per-frame scratch, sized once for config.max_observations (no allocation per frame).
   std::vector<Observation> frame;  // deduplicated observations
   std::vector<int> frame_source;   // their index in the caller's array
+  bool merged_any = false;         // a duplicate was merged: frame_source may be out of order
   std::vector<LandmarkType> types;
   std::vector<Eigen::Vector2d> p_world_guess;
+  Pose2 placed_pose{std::nan(""), 0.0, 0.0};  // what p_world_guess holds the frame at (NaN: nothing)
   std::vector<int> landmark_of, previous_landmark_of;
   std::vector<int> separate_landmark_of, identical_landmark_of;  // each run's final matching
   std::vector<Eigen::Vector2d> pair_body, pair_world;
@@ -91,6 +93,10 @@ struct IterativeSolver::Impl {
   // it scored: outlier dropping and finish() ask about the same ones right after and read them
   // back instead of transforming again. A buffer changed since (drop_outliers) is forgotten.
   std::vector<double> residual_sq_of;
+  // And over the matched observations, in observation order: their count, the sum of their
+  // residuals and the largest (outlier dropping's test, from score()'s own square roots).
+  int residuals_count = 0;
+  double residuals_sum = 0.0, residuals_worst = 0.0;
   Pose2 residuals_pose{std::nan(""), 0.0, 0.0};
   const int* residuals_matching = nullptr;
   std::vector<double> pair_residual_sq;  // finish(): per gathered pair
@@ -115,13 +121,19 @@ const detail::RigidTransform& IterativeSolver::Impl::transform_of(const Pose2& p
 SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations, int count, int& merged) {
   merged = 0;
   frame_size = 0;
+  placed_pose.x = std::nan("");  // a new frame: p_world_guess is stale
+  merged_any = false;
   if (count < 0 || (count > 0 && observations == nullptr)) return SolveStatus::InvalidInput;
   if (count > config.max_observations) return SolveStatus::TooManyLandmarks;
+  // One branch per observation, not one per test: these are never true in a sane frame.
+  const double max_distance_sq = config.max_observation_distance * config.max_observation_distance;
   for (int i = 0; i < count; ++i) {
     const Observation& o = observations[i];
-    if (!is_valid(o.type) || !o.p_body.allFinite() || !std::isfinite(o.confidence) || o.confidence < 0.0 ||
-        o.p_body.squaredNorm() > config.max_observation_distance * config.max_observation_distance)
-      return SolveStatus::InvalidInput;
+    const unsigned bad =
+        static_cast<unsigned>(!is_valid(o.type)) | static_cast<unsigned>(!o.p_body.allFinite()) |
+        static_cast<unsigned>(!std::isfinite(o.confidence)) | static_cast<unsigned>(o.confidence < 0.0) |
+        static_cast<unsigned>(o.p_body.squaredNorm() > max_distance_sq);
+    if (bad) return SolveStatus::InvalidInput;
   }
   // A detector may report one landmark twice (no NMS, or two cameras): fold same-type detections
   // closer than duplicate_radius into the more confident one, or the one-to-one matching would
@@ -140,6 +152,7 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
     }
     if (duplicate_of >= 0) {
       ++merged;
+      merged_any = true;
       if (o.confidence > frame[duplicate_of].confidence)
         frame[duplicate_of] = o, frame_source[duplicate_of] = i;
       continue;
@@ -153,10 +166,14 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
   return frame_size < std::max(config.min_landmarks, 2) ? SolveStatus::TooFewLandmarks : SolveStatus::Ok;
 }
 
-// p_world_guess = the frame's observations in the world at `pose`.
+// p_world_guess = the frame's observations in the world at `pose`. Already so when the frame was
+// last placed at this pose: the typed run's last step places its final pose, and the consistency
+// check asks for the same one.
 void IterativeSolver::Impl::place_frame(const Pose2& pose) {
+  if (pose.x == placed_pose.x && pose.y == placed_pose.y && pose.theta == placed_pose.theta) return;
   const detail::RigidTransform& to_world = transform_of(pose);
   for (int i = 0; i < frame_size; ++i) p_world_guess[i] = to_world(frame[i].p_body);
+  placed_pose = pose;
 }
 
 // landmark_of = the association of the observations where place_frame() put them.
@@ -199,7 +216,8 @@ double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
   const double unmatched =
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
   const detail::RigidTransform& to_world = transform_of(pose);
-  double sum = 0.0;
+  double sum = 0.0, matched_sum = 0.0, worst = 0.0;
+  int count = 0;
   for (int i = 0; i < frame_size; ++i) {
     if (matched[i] < 0) {
       sum += unmatched;
@@ -207,8 +225,15 @@ double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
     }
     // Eigen's norm() is the root of squaredNorm(): stored squared, the residual is the same bits.
     residual_sq_of[i] = (to_world(frame[i].p_body) - map.landmarks()[matched[i]].p_world).squaredNorm();
-    sum += std::sqrt(residual_sq_of[i]);
+    const double residual = std::sqrt(residual_sq_of[i]);
+    sum += residual;
+    matched_sum += residual;
+    worst = std::max(worst, residual);
+    ++count;
   }
+  residuals_count = count;
+  residuals_sum = matched_sum;
+  residuals_worst = worst;
   residuals_pose = pose;
   residuals_matching = matched;
   return frame_size > 0 ? sum / frame_size : std::numeric_limits<double>::infinity();
@@ -265,21 +290,28 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
 // at the inlier threshold, so an observation that was mismatched (not a false detection) comes back.
 bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::vector<int>& matched) {
   const OutlierConfig& oc = config.outliers;
-  const int pairs = gather_pairs(matched.data());
-  if (!oc.enabled || pairs <= oc.min_landmarks_exclusive) return false;
-  const detail::RigidTransform& to_world = transform_of(pose);
-  const bool scored = has_residuals_for(pose, matched.data());
+  if (!oc.enabled) return false;
+  // The matched residuals' sum and largest, as score() found them at this pose (the common case:
+  // run() scores its final pose) or measured here; the same sums in the same order either way.
+  int pairs = 0;
   double error_sum = 0.0, worst = 0.0;
-  for (int k = 0; k < pairs; ++k) {
-    const double residual = scored ? std::sqrt(residual_sq_of[pair_observation[k]])
-                                   : (to_world(pair_body[k]) - pair_world[k]).norm();
-    error_sum += residual;
-    worst = std::max(worst, residual);
+  if (has_residuals_for(pose, matched.data())) {
+    pairs = residuals_count, error_sum = residuals_sum, worst = residuals_worst;
+  } else {
+    pairs = gather_pairs(matched.data());
+    const detail::RigidTransform& to_world = transform_of(pose);
+    for (int k = 0; k < pairs; ++k) {
+      const double residual = (to_world(pair_body[k]) - pair_world[k]).norm();
+      error_sum += residual;
+      worst = std::max(worst, residual);
+    }
   }
+  if (pairs <= oc.min_landmarks_exclusive) return false;
   const bool mean_too_high = error_sum / pairs > oc.mean_error_threshold;
   const bool single_outlier = oc.max_residual > 0.0 && worst > oc.max_residual;
   if (!mean_too_high && !single_outlier) return false;
 
+  gather_pairs(matched.data());
   const int inliers =
       ransac.find_inliers(pair_body.data(), pair_world.data(), pair_weight.data(), pairs, oc, inlier.data());
   if (inliers < 3 || inliers == pairs) return false;
@@ -361,8 +393,11 @@ void IterativeSolver::Impl::finish(const Pose2& pose, const std::vector<int>& ma
     sum += residual;
     out.matches.push_back({frame_source[pair_observation[k]], matched[pair_observation[k]], residual});
   }
-  std::sort(out.matches.begin(), out.matches.end(),
-            [](const Match& a, const Match& b) { return a.observation < b.observation; });
+  // Gathered in frame order, which is the caller's order unless a merged duplicate took an earlier
+  // detection's place (prepare_frame).
+  if (merged_any)
+    std::sort(out.matches.begin(), out.matches.end(),
+              [](const Match& a, const Match& b) { return a.observation < b.observation; });
   out.pose = pose;
   out.inliers = pairs;
   out.mean_error = pairs > 0 ? sum / pairs : 0.0;
