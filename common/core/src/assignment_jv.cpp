@@ -70,6 +70,15 @@ void row_minima(const double* cost, int rows, int stride, int cols, double* min_
   }
 }
 
+/// All ones when a column at `dist` replaces the closest one so far (at `lowest`): closer, or as close
+/// and free (a free column ends the search); never for NaN. Integer bits of one-flag compares
+/// (`<=` for "as close", not `==`, which needs two flags), as a mask for a select the compiler
+/// cannot turn into a branch.
+inline int closer_mask(double dist, double lowest, int matched_row) {
+  const int closer = dist < lowest, as_close = dist <= lowest, free = matched_row < 0;
+  return -(closer | (as_close & free));
+}
+
 /// Adds `free_rows` one at a time to the complementary slack partial assignment in `s` (Crouse
 /// 2016). `row_costs(i)` gives row i's `cols` costs; it is called once per row before that row's
 /// edges are first relaxed, so a caller can prepare rows lazily.
@@ -95,10 +104,8 @@ AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, 
         s.remaining[j] = j;
         s.path[j] = cur_row;
         s.shortest[j] = dist;
-        if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
-          lowest = dist;
-          best = j;
-        }
+        best ^= (best ^ j) & closer_mask(dist, lowest, s.row4col[j]);
+        lowest = dist < lowest ? dist : lowest;  // as close: the same value
       }
     }
     int num_remaining = cols;
@@ -126,16 +133,16 @@ AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, 
       for (int k = 0; k < num_remaining; ++k) {
         const int j = s.remaining[k];
         const double reduced = offset + cost_row[j] - s.v[j];
-        double dist = s.shortest[j];
-        if (reduced < dist) {
-          s.path[j] = row;
-          s.shortest[j] = reduced;
-          dist = reduced;
-        }
-        if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
-          lowest = dist;
-          best = k;
-        }
+        // Selects, not branches: which edges shorten a path is data, and the search mispredicted
+        // about one branch in four (callgrind --branch-sim) when it ran right after an aMCL update.
+        // (Written so that the compiler finds no branch to make: min-style selects and a mask.)
+        const double old_dist = s.shortest[j];
+        const int shorter_mask = -static_cast<int>(reduced < old_dist);
+        s.path[j] ^= (s.path[j] ^ row) & shorter_mask;
+        const double dist = reduced < old_dist ? reduced : old_dist;
+        s.shortest[j] = dist;
+        best ^= (best ^ k) & closer_mask(dist, lowest, s.row4col[j]);
+        lowest = dist < lowest ? dist : lowest;  // as close: the same value
       }
     }
 
