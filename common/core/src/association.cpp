@@ -28,7 +28,7 @@ Associator::Associator(const FieldMap& map, int max_observations)
       if (type_of_[a] == type_of_[b])
         type_clear_radius_sq_[a] = std::min(type_clear_radius_sq_[a], radius_sq);
     }
-  taken_.assign(n, 0);
+  taken_.assign(n, 0u);
   all_observations_.resize(max_observations);
   start_col_.resize(max_observations);
   start_cost_.resize(max_observations);
@@ -37,6 +37,14 @@ Associator::Associator(const FieldMap& map, int max_observations)
   for (auto& v : observations_of_type_) v.resize(max_observations);
   cost_.resize(static_cast<std::size_t>(max_observations) * map.size());
   row_to_col_.resize(max_observations);
+}
+
+std::uint32_t Associator::next_taken_stamp() {
+  if (++taken_stamp_ == 0) {  // wrapped: forget every old mark
+    std::fill(taken_.begin(), taken_.end(), 0u);
+    taken_stamp_ = 1;
+  }
+  return taken_stamp_;
 }
 
 void Associator::set_frame_types(const LandmarkType* types, int count) {
@@ -86,12 +94,12 @@ bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) co
 bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of) {
   const int cols = all_landmarks_.size();
   if (count > cols || count > static_cast<int>(start_col_.size())) return false;
-  std::fill(taken_.begin(), taken_.end(), 0);
+  const std::uint32_t stamp = next_taken_stamp();
   bool all_nearest = true;
   for (int i = 0; i < count; ++i) {
     const int own = landmark_of[i];
-    if (own < 0 || own >= cols || taken_[own]) return false;
-    taken_[own] = 1;
+    if (own < 0 || own >= cols || taken_[own] == stamp) return false;
+    taken_[own] = stamp;
     // The same operations as row_costs(), so the start's reduced cost is exactly zero.
     const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
     start_cost_[i] = std::sqrt(dx * dx + dy * dy);
@@ -133,14 +141,14 @@ bool Associator::keeps_matching(const Eigen::Vector2d* p_world, int count, Assoc
   // row keeps its column while sqrt(d^2) <= gate, which d^2 < fl(gate^2) implies.
   const double gate_sq = gate > 0.0 ? gate * gate : std::numeric_limits<double>::infinity();
   const bool identical = mode == MatchingMode::Identical;
-  std::fill(taken_.begin(), taken_.end(), 0);
+  const std::uint32_t stamp = next_taken_stamp();
   bool kept = true;
   for (int i = 0; i < count && kept; ++i) {
     const int own = landmark_of[i];
-    if (own < 0 || own >= static_cast<int>(taken_.size()) || (one_to_one && taken_[own]) ||
+    if (own < 0 || own >= static_cast<int>(taken_.size()) || (one_to_one && taken_[own] == stamp) ||
         (!identical && type_of_[own] != observation_type_[i]))
       return false;
-    taken_[own] = 1;
+    taken_[own] = stamp;
     const double px = p_world[i].x(), py = p_world[i].y();
     // The same operations as associate_subset's distances, so equal inputs give equal bits.
     const double own_dx = all_landmarks_.x[own] - px, own_dy = all_landmarks_.y[own] - py;

@@ -4,6 +4,7 @@
 // optimal assignment (ILM) or by nearest neighbour (ICP), per type or ignoring types.
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "ilm/core/assignment.hpp"
@@ -68,7 +69,11 @@ class Associator {
   // any type and of its own type.
   std::vector<double> clear_radius_sq_, type_clear_radius_sq_;
   std::vector<LandmarkType> type_of_;  // per map landmark
-  std::vector<char> taken_;            // per map landmark: held already (keeps_matching, is_typeless_optimum)
+  // Per map landmark: held already in this check (keeps_matching, is_typeless_optimum) when equal
+  // to its stamp; a new stamp per check instead of clearing the array.
+  std::vector<std::uint32_t> taken_;
+  std::uint32_t taken_stamp_ = 0;
+  std::uint32_t next_taken_stamp();
   // is_typeless_optimum's scratch, per observation: the start, and whether the row of cost_ holds
   // its distances to all landmarks yet.
   std::vector<int> start_col_;

@@ -1,6 +1,7 @@
 #include "ilm/core/iterative_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "association.hpp"
@@ -42,6 +43,8 @@ struct IterativeSolver::Impl {
     frame.resize(capacity);
     frame_source.resize(capacity);
     types.resize(capacity);
+    slots_per_type = capacity;
+    slots_of_type.resize(capacity * kLandmarkTypeCount);
     p_world_guess.resize(capacity);
     landmark_of.resize(capacity);
     previous_landmark_of.resize(capacity);
@@ -80,6 +83,9 @@ struct IterativeSolver::Impl {
   std::vector<Observation> frame;  // deduplicated observations
   std::vector<int> frame_source;   // their index in the caller's array
   bool merged_any = false;         // a duplicate was merged: frame_source may be out of order
+  // prepare_frame(): per type, the frame slots holding that type, slots_per_type apart.
+  std::vector<int> slots_of_type;
+  std::size_t slots_per_type = 0;
   std::vector<LandmarkType> types;
   std::vector<Eigen::Vector2d> p_world_guess;
   Pose2 placed_pose{std::nan(""), 0.0, 0.0};  // what p_world_guess holds the frame at (NaN: nothing)
@@ -139,16 +145,19 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
   // closer than duplicate_radius into the more confident one, or the one-to-one matching would
   // force the copy onto a wrong landmark.
   const double radius_sq = config.duplicate_radius * config.duplicate_radius;
+  std::array<int, kLandmarkTypeCount> kept_of_type{};
   for (int i = 0; i < count; ++i) {
     const Observation& o = observations[i];
-    // The first such detection kept so far. No branch on the pair: whether two detections share a
-    // type is random, and a mispredicted branch costs more than the few pairs an early exit saves.
+    const int type = static_cast<int>(o.type);
+    int* const same_type = slots_of_type.data() + static_cast<std::size_t>(type) * slots_per_type;
+    // The first detection of its type kept so far within the radius (the slots are in frame
+    // order). Only the same type's slots are compared, and with no branch on the pair: whether two
+    // detections are that close is data, and a mispredicted branch costs more than the few pairs an
+    // early exit saves.
     int duplicate_of = -1;
-    // (With bools, `a & b` is compiled as a branch on a; the integer bits are not.)
-    for (int k = frame_size - 1; k >= 0; --k) {
-      const unsigned other_type = static_cast<unsigned>(frame[k].type) ^ static_cast<unsigned>(o.type);
-      const unsigned apart = (frame[k].p_body - o.p_body).squaredNorm() >= radius_sq;
-      duplicate_of = (other_type | apart) == 0 ? k : duplicate_of;
+    for (int m = kept_of_type[type] - 1; m >= 0; --m) {
+      const int k = same_type[m];
+      duplicate_of = (frame[k].p_body - o.p_body).squaredNorm() < radius_sq ? k : duplicate_of;
     }
     if (duplicate_of >= 0) {
       ++merged;
@@ -160,6 +169,7 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
     frame[frame_size] = o;
     frame_source[frame_size] = i;
     types[frame_size] = o.type;
+    same_type[kept_of_type[type]++] = frame_size;
     ++frame_size;
   }
   associator.set_frame_types(types.data(), frame_size);
@@ -215,7 +225,8 @@ PoseFit IterativeSolver::Impl::estimate(int pairs) {
 double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
   const double unmatched =
       config.max_match_distance > 0.0 ? config.max_match_distance : config.unmatched_cost;
-  const detail::RigidTransform& to_world = transform_of(pose);
+  // run() scores the pose its last step placed the frame at: the same transform, the same bits.
+  place_frame(pose);
   double sum = 0.0, matched_sum = 0.0, worst = 0.0;
   int count = 0;
   for (int i = 0; i < frame_size; ++i) {
@@ -224,7 +235,7 @@ double IterativeSolver::Impl::score(const Pose2& pose, const int* matched) {
       continue;
     }
     // Eigen's norm() is the root of squaredNorm(): stored squared, the residual is the same bits.
-    residual_sq_of[i] = (to_world(frame[i].p_body) - map.landmarks()[matched[i]].p_world).squaredNorm();
+    residual_sq_of[i] = (p_world_guess[i] - map.landmarks()[matched[i]].p_world).squaredNorm();
     const double residual = std::sqrt(residual_sq_of[i]);
     sum += residual;
     matched_sum += residual;
