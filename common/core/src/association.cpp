@@ -72,16 +72,19 @@ void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Asso
 }
 
 bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const {
-  const double px = p_world.x(), py = p_world.y();
-  const double* const x = all_landmarks_.x.data();
-  const double* const y = all_landmarks_.y.data();
-  const double own_dx = x[own] - px, own_dy = y[own] - py;
-  const double own_sq = own_dx * own_dx + own_dy * own_dy;
+  const double own_dx = all_landmarks_.x[own] - p_world.x(), own_dy = all_landmarks_.y[own] - p_world.y();
+  return is_nearest_at(p_world, own, own_dx * own_dx + own_dy * own_dy);
+}
+
+bool Associator::is_nearest_at(const Eigen::Vector2d& p_world, int own, double own_sq) const {
   // Closer to `own` than half the way to its nearest other landmark: by the triangle inequality
   // every other landmark is farther (most observations from a good pose; no loop over the map).
   if (own_sq < clear_radius_sq_[own]) return true;
   // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
   // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
+  const double px = p_world.x(), py = p_world.y();
+  const double* const x = all_landmarks_.x.data();
+  const double* const y = all_landmarks_.y.data();
   double closer = 0.0;
   const int count = all_landmarks_.size();
   for (int c = 0; c < count; ++c) {
@@ -100,15 +103,16 @@ bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, 
     const int own = landmark_of[i];
     if (own < 0 || own >= cols || taken_[own] == stamp) return false;
     taken_[own] = stamp;
-    // The same operations as row_costs(), so the start's reduced cost is exactly zero.
+    // The same operations as row_costs(), so the start's reduced cost is exactly zero once rooted.
     const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
-    start_cost_[i] = std::sqrt(dx * dx + dy * dy);
-    start_col_[i] = is_nearest_landmark(p_world[i], own) ? own : -1;
+    start_cost_[i] = dx * dx + dy * dy;  // squared until the completion needs it
+    start_col_[i] = is_nearest_at(p_world[i], own, start_cost_[i]) ? own : -1;
     row_ready_[i] = 0;
     all_nearest = all_nearest && start_col_[i] >= 0;
   }
   // Every observation holds its nearest landmark, one to one: that is the optimum (and the start).
   if (all_nearest) return true;
+  for (int i = 0; i < count; ++i) start_cost_[i] = std::sqrt(start_cost_[i]);
   rows_p_world_ = p_world;
   const AssignmentStatus status = assignment_.complete(count, cols, start_col_.data(), start_cost_.data(),
                                                        &Associator::row_costs, this, row_to_col_.data());

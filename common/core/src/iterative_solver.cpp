@@ -286,11 +286,13 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
                            heading_distance(fit.pose, result.pose) < config.convergence_epsilon;
     result.pose = fit.pose;
     result.iterations = iteration;
-    std::copy(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin());
+    // The matching just estimated from becomes the previous one; the next association overwrites
+    // the other buffer. (A swap of the two, not a copy: both are sized alike.)
+    std::swap(landmark_of, previous_landmark_of);
     if (converged) break;
   }
   // previous_landmark_of holds the matching the final pose was estimated from.
-  std::copy(previous_landmark_of.begin(), previous_landmark_of.begin() + frame_size, landmark_of.begin());
+  std::swap(landmark_of, previous_landmark_of);
   result.status = result.iterations > 0 ? SolveStatus::Ok : SolveStatus::TooFewLandmarks;
   result.score = score(result.pose, landmark_of.data());
   return result;
