@@ -57,9 +57,20 @@ struct SideBySide {
   double ilm_seconds = 0.0, amcl_seconds = 0.0;
 };
 
+/// What the aMCL side of a side-by-side iteration does with its frame.
+enum class AmclStep {
+  Measurement,  // measurement_update only: likelihoods, w_slow / w_fast, resampling when due, estimate
+  Full,         // one whole update (Table 8.3): the motion step of a 30 Hz frame, then the above
+};
+
 /// Each iteration solves one frame with ILM, then updates that frame's aMCL filter with the same
-/// observations, each timed on its own.
-SideBySide run_side_by_side(benchmark::State& state, const AmclConfig& amcl_config) {
+/// observations, each timed on its own. With AmclStep::Full the update first moves the particles
+/// by one camera frame (1/30 s) of a robot walking 0.3 m/s and turning 0.3 rad/s, forward on one
+/// visit of the frame and back on the next, so that the cloud stays on the frame's pose.
+SideBySide run_side_by_side(benchmark::State& state, const AmclConfig& amcl_config,
+                            AmclStep step = AmclStep::Measurement) {
+  constexpr double kFramePeriod = 1.0 / 30.0;  // [s]
+  const Odometry forward{0.3, 0.0, 0.3}, back{-0.3, 0.0, -0.3};
   IlmConfig ilm_config;
   ilm_config.max_iterations = 4;  // as BM_IlmFrame_Kabsch
   IterativeSolver solver(adult_map(), ilm_config);
@@ -76,6 +87,8 @@ SideBySide run_side_by_side(benchmark::State& state, const AmclConfig& amcl_conf
     solver.solve(f.observations.data(), static_cast<int>(f.observations.size()), f.guess, result);
     benchmark::DoNotOptimize(result.pose);
     const auto t1 = Clock::now();
+    if (step == AmclStep::Full)
+      filters[k]->motion_update((i / frames().size()) % 2 == 0 ? forward : back, kFramePeriod);
     const AmclEstimate& e = filters[k]->measurement_update(static_cast<double>(i), f.observations);
     benchmark::DoNotOptimize(e.pose);
     const auto t2 = Clock::now();
@@ -85,14 +98,27 @@ SideBySide run_side_by_side(benchmark::State& state, const AmclConfig& amcl_conf
   return time;
 }
 
-/// ILM frame time over aMCL update time on the same frames, timed side by side in one loop. Counters:
-/// ilm_us, amcl_us (per frame, averaged over the run) and ilm_speedup = amcl_us / ilm_us.
-void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
-  const SideBySide time = run_side_by_side(state, AmclConfig{});
+/// Counters of a side-by-side run: ilm_us, amcl_us (per frame, averaged over the run) and
+/// ilm_speedup = amcl_us / ilm_us.
+void report_ratio(benchmark::State& state, const SideBySide& time) {
   const double n = static_cast<double>(state.iterations());
   state.counters["ilm_us"] = 1e6 * time.ilm_seconds / n;
   state.counters["amcl_us"] = 1e6 * time.amcl_seconds / n;
   state.counters["ilm_speedup"] = time.ilm_seconds > 0.0 ? time.amcl_seconds / time.ilm_seconds : 0.0;
+}
+
+/// ILM frame time over aMCL measurement update time on the same frames, timed side by side in
+/// one loop.
+void BM_IlmVsAmcl_Ratio(benchmark::State& state) {
+  report_ratio(state, run_side_by_side(state, AmclConfig{}));
+}
+
+/// The same against one whole aMCL update, as Probabilistic Robotics' Table 8.3 makes it per time
+/// step and as ilm-amcl makes it (at the least) per camera frame: the motion step (line 4) before
+/// the measurement update. ILM needs no motion step of its own: its guess is the fused state,
+/// which the fusion filter predicts in either pipeline.
+void BM_IlmVsAmcl_FullUpdate(benchmark::State& state) {
+  report_ratio(state, run_side_by_side(state, AmclConfig{}, AmclStep::Full));
 }
 
 /// Why ILM is slower in BM_IlmVsAmcl_Ratio than alone: the same loop with `particles` per aMCL
@@ -107,6 +133,7 @@ void BM_IlmAfterAmcl(benchmark::State& state) {
 BENCHMARK(BM_AmclUpdate_200);
 BENCHMARK(BM_AmclMotion_200);
 BENCHMARK(BM_IlmVsAmcl_Ratio);
+BENCHMARK(BM_IlmVsAmcl_FullUpdate);
 BENCHMARK(BM_IlmAfterAmcl)->ArgName("particles")->Arg(1)->Arg(20)->Arg(200);
 
 }  // namespace
