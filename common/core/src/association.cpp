@@ -17,6 +17,7 @@ Associator::Associator(const FieldMap& map, int max_observations)
   const int n = all_landmarks_.size();
   clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
   type_clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
+  other_type_clear_radius_sq_.assign(n, std::numeric_limits<double>::infinity());
   for (const auto& l : map.landmarks()) type_of_.push_back(l.type);
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
@@ -25,8 +26,9 @@ Associator::Associator(const FieldMap& map, int max_observations)
                    dy = all_landmarks_.y[a] - all_landmarks_.y[b];
       const double radius_sq = 0.25 * (dx * dx + dy * dy) * (1.0 - 1e-9);
       clear_radius_sq_[a] = std::min(clear_radius_sq_[a], radius_sq);
-      if (type_of_[a] == type_of_[b])
-        type_clear_radius_sq_[a] = std::min(type_clear_radius_sq_[a], radius_sq);
+      std::vector<double>& same_or_other =
+          type_of_[a] == type_of_[b] ? type_clear_radius_sq_ : other_type_clear_radius_sq_;
+      same_or_other[a] = std::min(same_or_other[a], radius_sq);
     }
   taken_.assign(n, 0u);
   all_observations_.resize(max_observations);
@@ -94,7 +96,12 @@ bool Associator::is_nearest_at(const Eigen::Vector2d& p_world, int own, double o
   return closer == 0.0;
 }
 
-bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of) {
+bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of,
+                                     bool nearest_of_type) {
+  // Strictly nearest of its type and closer than half the way to any landmark of another type:
+  // by the triangle inequality strictly nearest of all (and is_nearest_at's answer).
+  const double* const known_clear_sq =
+      nearest_of_type ? other_type_clear_radius_sq_.data() : clear_radius_sq_.data();
   const int cols = all_landmarks_.size();
   if (count > cols || count > static_cast<int>(start_col_.size())) return false;
   const std::uint32_t stamp = next_taken_stamp();
@@ -106,7 +113,9 @@ bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, 
     // The same operations as row_costs(), so the start's reduced cost is exactly zero once rooted.
     const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
     start_cost_[i] = dx * dx + dy * dy;  // squared until the completion needs it
-    start_col_[i] = is_nearest_at(p_world[i], own, start_cost_[i]) ? own : -1;
+    const bool nearest =
+        start_cost_[i] < known_clear_sq[own] || is_nearest_at(p_world[i], own, start_cost_[i]);
+    start_col_[i] = nearest ? own : -1;
     row_ready_[i] = 0;
     all_nearest = all_nearest && start_col_[i] >= 0;
   }

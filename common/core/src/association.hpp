@@ -35,7 +35,11 @@ class Associator {
   /// `landmark_of` again. Only the rows a search visits get their distances computed, where
   /// associate() computes and scans them all. A tie may make it say false, never a wrong true;
   /// an unmatched observation or two holding one landmark is false.
-  bool is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of);
+  /// `nearest_of_type`: the caller knows each observation's landmark is strictly the nearest of its
+  /// type (keeps_matching() said so for these positions and this matching); then an observation
+  /// closer to it than half the way to the nearest landmark of another type needs no scan.
+  bool is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of,
+                           bool nearest_of_type = false);
 
   /// True when associate() with these arguments is certain to write exactly `landmark_of`, so the
   /// caller may skip it: every observation holds a landmark, within the gate, that is strictly the
@@ -71,7 +75,8 @@ class Associator {
   // Per map landmark: a point closer to it than this (squared) has it as its strictly nearest, of
   // any type and of its own type.
   std::vector<double> clear_radius_sq_, type_clear_radius_sq_;
-  std::vector<LandmarkType> type_of_;  // per map landmark
+  std::vector<double> other_type_clear_radius_sq_;  // the same for the landmarks of other types
+  std::vector<LandmarkType> type_of_;               // per map landmark
   // Per map landmark: held already in this check (keeps_matching, is_typeless_optimum) when equal
   // to its stamp; a new stamp per check instead of clearing the array.
   std::vector<std::uint32_t> taken_;

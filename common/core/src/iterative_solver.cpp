@@ -18,6 +18,9 @@ struct Run {
   int iterations = 0;
   double score = std::numeric_limits<double>::infinity();  ///< [m] mean cost, unmatched charged
   bool outliers_dropped = false;
+  // The run ended because keeps_matching() showed, at the final pose, that every observation holds
+  // the strictly nearest landmark of those it may be matched with (its type's, for typed matching).
+  bool ended_nearest = false;
 };
 
 SolveStatus status_of(PoseFitStatus fit) {
@@ -265,10 +268,12 @@ Run IterativeSolver::Impl::run(MatchingMode mode, const Pose2& guess) {
     // observation is plainly still nearest its landmark, which the associator can tell without
     // associating again (on the benchmark frames, in most of the typed runs' second steps).
     place_frame(result.pose);
-    if (iteration > 1 &&
-        associator.keeps_matching(p_world_guess.data(), frame_size, config.association, mode,
-                                  config.assignment, config.max_match_distance, previous_landmark_of.data()))
+    if (iteration > 1 && associator.keeps_matching(p_world_guess.data(), frame_size, config.association, mode,
+                                                   config.assignment, config.max_match_distance,
+                                                   previous_landmark_of.data())) {
+      result.ended_nearest = true;
       break;
+    }
     associate_placed(mode, config.max_match_distance);
     if (iteration > 1 &&
         std::equal(landmark_of.begin(), landmark_of.begin() + frame_size, previous_landmark_of.begin()))
@@ -370,7 +375,8 @@ bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   place_frame(typed.pose);
   if (config.association == Association::OptimalAssignment && config.max_match_distance <= 0.0 &&
       config.assignment == AssignmentMethod::JonkerVolgenantCrouse)
-    return associator.is_typeless_optimum(p_world_guess.data(), frame_size, separate_landmark_of.data());
+    return associator.is_typeless_optimum(p_world_guess.data(), frame_size, separate_landmark_of.data(),
+                                          typed.ended_nearest);
   // Nearest neighbours, gated or Hungarian: when every observation holds its nearest landmark of
   // any type (one to one, as the typed matching is), that is the type-agnostic association too;
   // else associate.

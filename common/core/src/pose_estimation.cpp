@@ -54,18 +54,26 @@ namespace detail {
 // caller's transform need no cos/sin of theta (a libm sincos each, a twentieth of a frame).
 PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
                    int count, RigidTransform& transform) {
-  int weighted_pairs = 0;
-  const PoseFitStatus input = check_inputs(p_body, p_world, weights, count, weighted_pairs);
-  if (input != PoseFitStatus::Ok) return {input, {}};
-
+  // check_inputs() in the same pass as the means (one loop, one branch per pair fewer): the sums
+  // of a bad input are computed and thrown away.
   double w_sum = 0.0;
   Eigen::Vector2d mean_body = Eigen::Vector2d::Zero(), mean_world = Eigen::Vector2d::Zero();
+  int weighted_pairs = 0;
+  unsigned invalid = 0;
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
+    invalid |= static_cast<unsigned>(!std::isfinite(p_body[i].x())) |
+               static_cast<unsigned>(!std::isfinite(p_body[i].y())) |
+               static_cast<unsigned>(!std::isfinite(p_world[i].x())) |
+               static_cast<unsigned>(!std::isfinite(p_world[i].y())) |
+               static_cast<unsigned>(!std::isfinite(w)) | static_cast<unsigned>(w < 0.0);
+    weighted_pairs += w > 0.0 ? 1 : 0;
     w_sum += w;
     mean_body += w * p_body[i];
     mean_world += w * p_world[i];
   }
+  if (invalid) return {PoseFitStatus::InvalidInput, {}};
+  if (weighted_pairs < 2) return {PoseFitStatus::TooFewPoints, {}};
   mean_body /= w_sum;
   mean_world /= w_sum;
 
