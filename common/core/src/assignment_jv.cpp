@@ -82,7 +82,14 @@ inline int closer_mask(double dist, double lowest, int matched_row) {
 /// Adds `free_rows` one at a time to the complementary slack partial assignment in `s` (Crouse
 /// 2016). `row_costs(i)` gives row i's `cols` costs; it is called once per row before that row's
 /// edges are first relaxed, so a caller can prepare rows lazily.
-template <class RowCosts>
+/// How augment_rows relaxes an edge: Branches where the search runs warm on costs the predictors
+/// learn (a solve from scratch, many searches per call), Selects where it runs once or twice per
+/// call of a localization frame, right after other work (an aMCL update) made the predictors
+/// forget it: there a branch on data mispredicted about one time in four (callgrind
+/// --branch-sim). The comparisons, and so the results, are the same.
+enum class Relax { Branches, Selects };
+
+template <Relax kRelax, class RowCosts>
 AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, int free_count,
                               RowCosts&& row_costs) {
   for (int f = 0; f < free_count; ++f) {
@@ -104,8 +111,13 @@ AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, 
         s.remaining[j] = j;
         s.path[j] = cur_row;
         s.shortest[j] = dist;
-        best ^= (best ^ j) & closer_mask(dist, lowest, s.row4col[j]);
-        lowest = dist < lowest ? dist : lowest;  // as close: the same value
+        if constexpr (kRelax == Relax::Selects) {
+          best ^= (best ^ j) & closer_mask(dist, lowest, s.row4col[j]);
+          lowest = dist < lowest ? dist : lowest;  // as close: the same value
+        } else if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
+          lowest = dist;
+          best = j;
+        }
       }
     }
     int num_remaining = cols;
@@ -133,16 +145,27 @@ AssignmentStatus augment_rows(const JvState& s, int cols, const int* free_rows, 
       for (int k = 0; k < num_remaining; ++k) {
         const int j = s.remaining[k];
         const double reduced = offset + cost_row[j] - s.v[j];
-        // Selects, not branches: which edges shorten a path is data, and the search mispredicted
-        // about one branch in four (callgrind --branch-sim) when it ran right after an aMCL update.
-        // (Written so that the compiler finds no branch to make: min-style selects and a mask.)
-        const double old_dist = s.shortest[j];
-        const int shorter_mask = -static_cast<int>(reduced < old_dist);
-        s.path[j] ^= (s.path[j] ^ row) & shorter_mask;
-        const double dist = reduced < old_dist ? reduced : old_dist;
-        s.shortest[j] = dist;
-        best ^= (best ^ k) & closer_mask(dist, lowest, s.row4col[j]);
-        lowest = dist < lowest ? dist : lowest;  // as close: the same value
+        if constexpr (kRelax == Relax::Selects) {
+          // Written so that the compiler finds no branch to make: min-style selects and a mask.
+          const double old_dist = s.shortest[j];
+          const int shorter_mask = -static_cast<int>(reduced < old_dist);
+          s.path[j] ^= (s.path[j] ^ row) & shorter_mask;
+          const double dist = reduced < old_dist ? reduced : old_dist;
+          s.shortest[j] = dist;
+          best ^= (best ^ k) & closer_mask(dist, lowest, s.row4col[j]);
+          lowest = dist < lowest ? dist : lowest;  // as close: the same value
+        } else {
+          double dist = s.shortest[j];
+          if (reduced < dist) {
+            s.path[j] = row;
+            s.shortest[j] = reduced;
+            dist = reduced;
+          }
+          if (dist < lowest || (dist == lowest && s.row4col[j] < 0)) {
+            lowest = dist;
+            best = k;
+          }
+        }
       }
     }
 
@@ -184,7 +207,7 @@ AssignmentStatus LinearAssignment::solve_jv(const double* cost, int rows, int co
   std::fill(s.row4col, s.row4col + cols, -1);
   int* const free_rows = free_rows_.data();
   for (int i = 0; i < rows; ++i) free_rows[i] = i;
-  const AssignmentStatus status = augment_rows(
+  const AssignmentStatus status = augment_rows<Relax::Branches>(
       s, cols, free_rows, rows, [&](int i) { return cost + static_cast<std::ptrdiff_t>(i) * cols; });
   if (status != AssignmentStatus::Ok) return status;
   std::copy(s.col4row, s.col4row + rows, row_to_col);
@@ -240,14 +263,15 @@ AssignmentStatus LinearAssignment::solve_jv_squared(double* cost, int rows, int 
     std::fill(s.v, s.v + stride, 0.0);
     char* const rooted = rooted_.data();
     std::fill(rooted, rooted + rows, 0);
-    const AssignmentStatus status = augment_rows(s, stride, free_rows, free_count, [&](int i) {
-      double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
-      if (!rooted[i]) {
-        for (int j = 0; j < squared_cols; ++j) row[j] = std::sqrt(row[j]);
-        rooted[i] = 1;
-      }
-      return static_cast<const double*>(row);
-    });
+    const AssignmentStatus status =
+        augment_rows<Relax::Selects>(s, stride, free_rows, free_count, [&](int i) {
+          double* const row = cost + static_cast<std::ptrdiff_t>(i) * stride;
+          if (!rooted[i]) {
+            for (int j = 0; j < squared_cols; ++j) row[j] = std::sqrt(row[j]);
+            rooted[i] = 1;
+          }
+          return static_cast<const double*>(row);
+        });
     if (status != AssignmentStatus::Ok) return status;
   }
   std::copy(s.col4row, s.col4row + rows, row_to_col);
@@ -283,7 +307,7 @@ AssignmentStatus LinearAssignment::complete(int rows, int cols, const int* start
     s.u[i] = start_cost[i];
   }
   const AssignmentStatus status =
-      augment_rows(s, cols, free_rows, free_count, [&](int i) { return costs(context, i); });
+      augment_rows<Relax::Selects>(s, cols, free_rows, free_count, [&](int i) { return costs(context, i); });
   if (status != AssignmentStatus::Ok) return status;
   std::copy(s.col4row, s.col4row + rows, row_to_col);
   return AssignmentStatus::Ok;
