@@ -75,13 +75,13 @@ void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Asso
 
 bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) const {
   const double own_dx = all_landmarks_.x[own] - p_world.x(), own_dy = all_landmarks_.y[own] - p_world.y();
-  return is_nearest_at(p_world, own, own_dx * own_dx + own_dy * own_dy);
-}
-
-bool Associator::is_nearest_at(const Eigen::Vector2d& p_world, int own, double own_sq) const {
+  const double own_sq = own_dx * own_dx + own_dy * own_dy;
   // Closer to `own` than half the way to its nearest other landmark: by the triangle inequality
   // every other landmark is farther (most observations from a good pose; no loop over the map).
-  if (own_sq < clear_radius_sq_[own]) return true;
+  return own_sq < clear_radius_sq_[own] || none_closer(p_world, own_sq);
+}
+
+bool Associator::none_closer(const Eigen::Vector2d& p_world, double own_sq) const {
   // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
   // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
   const double px = p_world.x(), py = p_world.y();
@@ -99,7 +99,8 @@ bool Associator::is_nearest_at(const Eigen::Vector2d& p_world, int own, double o
 bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, const int* landmark_of,
                                      bool nearest_of_type) {
   // Strictly nearest of its type and closer than half the way to any landmark of another type:
-  // by the triangle inequality strictly nearest of all (and is_nearest_at's answer).
+  // by the triangle inequality strictly nearest of all. Otherwise, as is_nearest_landmark: closer
+  // than half the way to any other landmark, or else a scan.
   const double* const known_clear_sq =
       nearest_of_type ? other_type_clear_radius_sq_.data() : clear_radius_sq_.data();
   const int cols = all_landmarks_.size();
@@ -113,8 +114,7 @@ bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, 
     // The same operations as row_costs(), so the start's reduced cost is exactly zero once rooted.
     const double dx = all_landmarks_.x[own] - p_world[i].x(), dy = all_landmarks_.y[own] - p_world[i].y();
     start_cost_[i] = dx * dx + dy * dy;  // squared until the completion needs it
-    const bool nearest =
-        start_cost_[i] < known_clear_sq[own] || is_nearest_at(p_world[i], own, start_cost_[i]);
+    const bool nearest = start_cost_[i] < known_clear_sq[own] || none_closer(p_world[i], start_cost_[i]);
     start_col_[i] = nearest ? own : -1;
     row_ready_[i] = 0;
     all_nearest = all_nearest && start_col_[i] >= 0;

@@ -60,8 +60,8 @@ class Associator {
     int size() const { return static_cast<int>(ids.size()); }
   };
 
-  /// is_nearest_landmark() given own_sq, p_world's squared distance to `own` as computed there.
-  bool is_nearest_at(const Eigen::Vector2d& p_world, int own, double own_sq) const;
+  /// True when no map landmark is strictly closer to p_world than own_sq (squared), by a scan.
+  bool none_closer(const Eigen::Vector2d& p_world, double own_sq) const;
 
   /// LinearAssignment::RowCosts for is_typeless_optimum: row i's distances to every landmark.
   static const double* row_costs(void* self, int row);

@@ -19,14 +19,25 @@ double weight_at(const double* weights, int i) {
   return weights ? weights[i] : 1.0;
 }
 
+/// 1 when pair i cannot be used: a coordinate or the weight is not finite, or the weight is
+/// negative. Integer bits, so a caller can fold it into a pass without a branch per test.
+unsigned invalid_pair(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                      int i) {
+  const double w = weight_at(weights, i);
+  return static_cast<unsigned>(!std::isfinite(p_body[i].x())) |
+         static_cast<unsigned>(!std::isfinite(p_body[i].y())) |
+         static_cast<unsigned>(!std::isfinite(p_world[i].x())) |
+         static_cast<unsigned>(!std::isfinite(p_world[i].y())) | static_cast<unsigned>(!std::isfinite(w)) |
+         static_cast<unsigned>(w < 0.0);
+}
+
 /// Checks the inputs and counts the pairs that carry weight.
 PoseFitStatus check_inputs(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
                            const double* weights, int count, int& weighted_pairs) {
   weighted_pairs = 0;
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
-    if (!p_body[i].allFinite() || !p_world[i].allFinite() || !std::isfinite(w) || w < 0.0)
-      return PoseFitStatus::InvalidInput;
+    if (invalid_pair(p_body, p_world, weights, i)) return PoseFitStatus::InvalidInput;
     weighted_pairs += w > 0.0 ? 1 : 0;
   }
   return weighted_pairs < 2 ? PoseFitStatus::TooFewPoints : PoseFitStatus::Ok;
@@ -62,11 +73,7 @@ PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world
   unsigned invalid = 0;
   for (int i = 0; i < count; ++i) {
     const double w = weight_at(weights, i);
-    invalid |= static_cast<unsigned>(!std::isfinite(p_body[i].x())) |
-               static_cast<unsigned>(!std::isfinite(p_body[i].y())) |
-               static_cast<unsigned>(!std::isfinite(p_world[i].x())) |
-               static_cast<unsigned>(!std::isfinite(p_world[i].y())) |
-               static_cast<unsigned>(!std::isfinite(w)) | static_cast<unsigned>(w < 0.0);
+    invalid |= invalid_pair(p_body, p_world, weights, i);
     weighted_pairs += w > 0.0 ? 1 : 0;
     w_sum += w;
     mean_body += w * p_body[i];
