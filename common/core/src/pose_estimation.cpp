@@ -62,9 +62,11 @@ namespace detail {
 // Kabsch in 2D: with centred points a_i = p_body_i - mean_b, b_i = p_world_i - mean_w the optimal
 // rotation maximizes sum w_i b_i . R a_i, which gives theta = atan2(sum w a x b, sum w a . b).
 // The rotation's cosine and sine are (dot, cross) / |(dot, cross)|, so the translation and the
-// caller's transform need no cos/sin of theta (a libm sincos each, a twentieth of a frame).
-PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
-                   int count, RigidTransform& transform) {
+// caller's transform need no cos/sin of theta (a libm sincos each, a twentieth of a frame), and a
+// caller that only applies the fit needs no atan2 either.
+PoseFitStatus fit_kabsch_transform(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                                   const double* weights, int count, RigidTransform& transform,
+                                   double* heading) {
   // check_inputs() in the same pass as the means (one loop, one branch per pair fewer): the sums
   // of a bad input are computed and thrown away.
   double w_sum = 0.0;
@@ -79,8 +81,8 @@ PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world
     mean_body += w * p_body[i];
     mean_world += w * p_world[i];
   }
-  if (invalid) return {PoseFitStatus::InvalidInput, {}};
-  if (weighted_pairs < 2) return {PoseFitStatus::TooFewPoints, {}};
+  if (invalid) return PoseFitStatus::InvalidInput;
+  if (weighted_pairs < 2) return PoseFitStatus::TooFewPoints;
   mean_body /= w_sum;
   mean_world /= w_sum;
 
@@ -94,25 +96,33 @@ PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world
   }
   // Coordinates near the double range overflow the sums: no finite answer exists, say so.
   if (!std::isfinite(dot) || !std::isfinite(cross) || !std::isfinite(spread))
-    return {PoseFitStatus::Degenerate, {}};
+    return PoseFitStatus::Degenerate;
   // atan2(0, 0) has no direction. (Tested as two comparisons: hypot(dot, cross) == 0 says the
   // same, finite sums given, at the price of a libm call per estimate.)
   if (spread <= kDegenerateTolerance * w_sum * (1.0 + mean_body.squaredNorm()) ||
       (dot == 0.0 && cross == 0.0))
-    return {PoseFitStatus::Degenerate, {}};
+    return PoseFitStatus::Degenerate;
 
-  Pose2 pose;
-  pose.theta = std::atan2(cross, dot);
   // Scaled by the larger magnitude first, so the squares cannot overflow (nor underflow to zero).
   const double scale = std::max(std::abs(dot), std::abs(cross));
   const double dot_s = dot / scale, cross_s = cross / scale;
   const double length = std::sqrt(dot_s * dot_s + cross_s * cross_s);
   const double c = dot_s / length, s = cross_s / length;
-  pose.x = mean_world.x() - (c * mean_body.x() - s * mean_body.y());
-  pose.y = mean_world.y() - (s * mean_body.x() + c * mean_body.y());
-  if (!pose.is_finite()) return {PoseFitStatus::Degenerate, {}};
-  transform = RigidTransform(c, s, pose.x, pose.y);
-  return {PoseFitStatus::Ok, pose};
+  const double x = mean_world.x() - (c * mean_body.x() - s * mean_body.y());
+  const double y = mean_world.y() - (s * mean_body.x() + c * mean_body.y());
+  // (The heading of finite sums is finite: only the translation can fail.)
+  if (!std::isfinite(x) || !std::isfinite(y)) return PoseFitStatus::Degenerate;
+  transform = RigidTransform(c, s, x, y);
+  if (heading) *heading = std::atan2(cross, dot);
+  return PoseFitStatus::Ok;
+}
+
+PoseFit fit_kabsch(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world, const double* weights,
+                   int count, RigidTransform& transform) {
+  double theta = 0.0;
+  const PoseFitStatus status = fit_kabsch_transform(p_body, p_world, weights, count, transform, &theta);
+  if (status != PoseFitStatus::Ok) return {status, {}};
+  return {PoseFitStatus::Ok, {transform.x, transform.y, theta}};
 }
 
 }  // namespace detail

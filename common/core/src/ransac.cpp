@@ -1,6 +1,5 @@
 #include "ransac.hpp"
 
-#include "ilm/core/pose_estimation.hpp"
 #include "rigid_transform.hpp"
 
 namespace ilm::detail {
@@ -20,21 +19,27 @@ long long triple_count(int n) {
 
 }  // namespace
 
+// Each hypothesis is only applied, so it is fitted as a transform (no atan2, no sincos: those were
+// most of a triple's time), and its pairs are counted without a branch on each: whether a pair is
+// within the threshold is data. Adding 0.0 for an outlier leaves the sum's bits as they were.
 int Ransac::score_triple(int a, int b, int c, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
-                         const double* weights, int count, double threshold, double& residual_sum) const {
+                         const double* weights, int count, double threshold, double& residual_sum,
+                         RigidTransform& hypothesis) {
   const Eigen::Vector2d body[3] = {p_body[a], p_body[b], p_body[c]};
   const Eigen::Vector2d world[3] = {p_world[a], p_world[b], p_world[c]};
   const double w[3] = {weights[a], weights[b], weights[c]};
-  const PoseFit fit = estimate_pose_kabsch(body, world, w, 3);
   residual_sum = 0.0;
-  if (fit.status != PoseFitStatus::Ok) return 0;
-  last_pose_ = fit.pose;
-  const RigidTransform to_world(fit.pose);
+  if (fit_kabsch_transform(body, world, w, 3, hypothesis) != PoseFitStatus::Ok) return 0;
   int inliers = 0;
+  double sum = 0.0;
   for (int i = 0; i < count; ++i) {
-    const double r = (to_world(p_body[i]) - p_world[i]).norm();
-    if (r < threshold) ++inliers, residual_sum += r;
+    const double r = (hypothesis(p_body[i]) - p_world[i]).norm();
+    const int inlier = r < threshold ? 1 : 0;
+    const double contribution[2] = {0.0, r};  // indexed, not `inlier ? r : 0.0`: GCC branches on that
+    inliers += inlier;
+    sum += contribution[inlier];
   }
+  residual_sum = sum;
   return inliers;
 }
 
@@ -43,12 +48,13 @@ int Ransac::find_inliers(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p
   if (count < 3) return 0;
   int best_inliers = 0;
   double best_residual = 0.0;
-  Pose2 best_pose;
+  RigidTransform best, hypothesis;
   auto consider = [&](int a, int b, int c) {
     double residual = 0.0;
-    const int n = score_triple(a, b, c, p_body, p_world, weights, count, config.inlier_threshold, residual);
+    const int n =
+        score_triple(a, b, c, p_body, p_world, weights, count, config.inlier_threshold, residual, hypothesis);
     if (n > best_inliers || (n == best_inliers && n > 0 && residual < best_residual)) {
-      best_inliers = n, best_residual = residual, best_pose = last_pose_;
+      best_inliers = n, best_residual = residual, best = hypothesis;
     }
   };
   if (triple_count(count) <= config.ransac_iterations) {
@@ -71,9 +77,8 @@ int Ransac::find_inliers(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p
     }
   }
   if (best_inliers == 0) return 0;
-  const RigidTransform to_world(best_pose);
   for (int i = 0; i < count; ++i)
-    inlier[i] = (to_world(p_body[i]) - p_world[i]).norm() < config.inlier_threshold ? 1 : 0;
+    inlier[i] = (best(p_body[i]) - p_world[i]).norm() < config.inlier_threshold ? 1 : 0;
   return best_inliers;
 }
 

@@ -6,6 +6,7 @@
 
 #include "ilm/core/ilm_config.hpp"
 #include "ilm/core/pose2.hpp"
+#include "rigid_transform.hpp"
 
 namespace ilm::detail {
 
@@ -19,11 +20,11 @@ class Ransac {
                    int count, const OutlierConfig& config, char* inlier);
 
  private:
-  /// Inliers of the pose fitted to pairs (a, b, c); returns the count and the summed residual.
-  int score_triple(int a, int b, int c, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
-                   const double* weights, int count, double threshold, double& residual_sum) const;
-
-  mutable Pose2 last_pose_;
+  /// Inliers of the transform fitted to pairs (a, b, c), which goes to `hypothesis`; returns the
+  /// count and the summed residual (0 and 0 when the three give no fit).
+  static int score_triple(int a, int b, int c, const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                          const double* weights, int count, double threshold, double& residual_sum,
+                          RigidTransform& hypothesis);
 };
 
 }  // namespace ilm::detail

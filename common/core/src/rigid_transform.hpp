@@ -36,6 +36,13 @@ struct RigidTransform {
   double c = 1.0, s = 0.0, x = 0.0, y = 0.0;
 };
 
+/// The Kabsch fit as a transform only, its rotation from the fit's sums: no libm call unless
+/// `heading` asks for the pose's theta (atan2). RANSAC's hypotheses are only applied, never
+/// reported. `transform` (and `heading`) are written only on Ok.
+PoseFitStatus fit_kabsch_transform(const Eigen::Vector2d* p_body, const Eigen::Vector2d* p_world,
+                                   const double* weights, int count, RigidTransform& transform,
+                                   double* heading = nullptr);
+
 /// estimate_pose_kabsch that also gives the fitted pose's transform, its rotation taken from the
 /// fit's sums (within about an ulp of cos and sin of the returned theta) rather than from a sincos.
 /// `transform` is written only on Ok.
