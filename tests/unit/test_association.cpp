@@ -4,10 +4,13 @@
 // another than its nearest landmark of its type.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "../../common/core/src/association.hpp"
+#include "ilm/core/assignment.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {
@@ -79,6 +82,113 @@ TEST(Association, TypelessOptimumTestAgreesWithTheTypelessAssignment) {
   EXPECT_LT(optimal, checked - checked / 10);
   EXPECT_GT(shown_nearest, checked / 10);
   EXPECT_GT(not_nearest_of_type, checked / 10);
+}
+
+/// The association as the solver computed it before the nearest-landmark grid: every distance in
+/// a matrix per type (or one for all), solved by LinearAssignment::solve_squared, or scanned for
+/// each observation's nearest landmark (ICP).
+std::vector<int> full_matrix_association(const Frame& f, Association association, MatchingMode mode) {
+  const auto& landmarks = adult_map().landmarks();
+  const int n = static_cast<int>(f.p_world.size());
+  std::vector<int> out(n, -1);
+  LinearAssignment solver(n, static_cast<int>(landmarks.size()));
+  for (int t = -1; t < kLandmarkTypeCount; ++t) {
+    if ((mode == MatchingMode::Identical) != (t < 0)) continue;
+    std::vector<int> rows, cols;
+    for (int i = 0; i < n; ++i)
+      if (t < 0 || static_cast<int>(f.types[i]) == t) rows.push_back(i);
+    for (const Landmark& l : landmarks)
+      if (t < 0 || static_cast<int>(l.type) == t) cols.push_back(l.id);
+    if (rows.empty() || cols.empty()) continue;
+    std::vector<double> squared;
+    for (int i : rows)
+      for (int c : cols) squared.push_back((landmarks[c].p_world - f.p_world[i]).squaredNorm());
+    const int col_count = static_cast<int>(cols.size());
+    if (association == Association::NearestNeighbour) {
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        int best = -1;
+        double best_sq = std::numeric_limits<double>::infinity();
+        for (int c = 0; c < col_count; ++c)
+          if (squared[r * col_count + c] < best_sq) best_sq = squared[r * col_count + c], best = cols[c];
+        out[rows[r]] = best;
+      }
+      continue;
+    }
+    std::vector<int> row_to_col(rows.size());
+    EXPECT_EQ(solver.solve_squared(squared.data(), static_cast<int>(rows.size()), col_count, 0.0,
+                                   row_to_col.data()),
+              AssignmentStatus::Ok);
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      if (row_to_col[r] >= 0) out[rows[r]] = cols[row_to_col[r]];
+  }
+  return out;
+}
+
+// associate() finds each observation's nearest landmark on a grid and solves only the contested
+// rows: its matching must be the full-matrix one exactly, ties broken alike (a grid point off by
+// one would pick another of two equally near landmarks), for typed and type-agnostic matching, the
+// assignment and ICP, on frames near the landmarks, far from them and off the grid.
+TEST(Association, GridAssociationIsTheFullMatrixAssociation) {
+  detail::Associator associator(adult_map(), 16);
+  std::mt19937 rng(33);
+  int contested = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double spread = trial % 3 == 0 ? 0.3 : (trial % 3 == 1 ? 1.5 : 9.0);
+    Frame f = random_frame(rng, spread);
+    // Now and then two observations exactly between two landmarks of one type: a tie.
+    if (trial % 5 == 0) {
+      const auto& landmarks = adult_map().landmarks();
+      const Eigen::Vector2d mid = 0.5 * (landmarks[0].p_world + landmarks[1].p_world);
+      f.p_world.push_back(mid), f.types.push_back(landmarks[0].type);
+      f.p_world.push_back(mid), f.types.push_back(landmarks[0].type);
+    }
+    const int n = static_cast<int>(f.p_world.size());
+    associator.set_frame_types(f.types.data(), n);
+    for (const Association association : {Association::OptimalAssignment, Association::NearestNeighbour})
+      for (const MatchingMode mode : {MatchingMode::Separate, MatchingMode::Identical}) {
+        std::vector<int> got(n);
+        associator.associate(f.p_world.data(), n, association, mode, AssignmentMethod::JonkerVolgenantCrouse,
+                             0.0, got.data());
+        EXPECT_EQ(got, full_matrix_association(f, association, mode))
+            << "trial " << trial << " association " << static_cast<int>(association) << " mode "
+            << static_cast<int>(mode);
+      }
+    // How often the assignment had to search (rows whose nearest landmark an earlier row took).
+    std::vector<int> nearest(n);
+    associator.associate(f.p_world.data(), n, Association::NearestNeighbour, MatchingMode::Identical,
+                         AssignmentMethod::JonkerVolgenantCrouse, 0.0, nearest.data());
+    std::sort(nearest.begin(), nearest.end());
+    contested += std::adjacent_find(nearest.begin(), nearest.end()) != nearest.end() ? 1 : 0;
+  }
+  EXPECT_GT(contested, 500);  // the searches were exercised, not only the uncontested start
+}
+
+// is_nearest_landmark() (the grid's strict test) against a scan of every landmark, near and far,
+// at landmarks' midpoints (ties: not strictly nearest) and at the landmarks themselves.
+TEST(Association, NearestLandmarkTestAgreesWithAScan) {
+  const detail::Associator associator(adult_map(), 16);
+  const auto& landmarks = adult_map().landmarks();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> ux(-9.0, 9.0), uy(-6.5, 6.5);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(landmarks.size()) - 1);
+  int nearest_count = 0;
+  for (int q = 0; q < 20000; ++q) {
+    Eigen::Vector2d p(ux(rng), uy(rng));
+    if (q % 4 == 0) p = 0.5 * (landmarks[pick(rng)].p_world + landmarks[pick(rng)].p_world);
+    if (q % 4 == 1) p = landmarks[pick(rng)].p_world;
+    // A random landmark, or (every other query) the first nearest one, tied or not.
+    int own = pick(rng);
+    if (q % 2 == 1)
+      for (const Landmark& l : landmarks)
+        if ((l.p_world - p).squaredNorm() < (landmarks[own].p_world - p).squaredNorm()) own = l.id;
+    const double own_sq = (landmarks[own].p_world - p).squaredNorm();
+    bool truth = true;
+    for (const Landmark& l : landmarks) truth = truth && !((l.p_world - p).squaredNorm() < own_sq);
+    EXPECT_EQ(associator.is_nearest_landmark(p, own), truth) << "query " << q;
+    nearest_count += truth ? 1 : 0;
+  }
+  EXPECT_GT(nearest_count, 5000);
+  EXPECT_LT(nearest_count, 15000);
 }
 
 }  // namespace

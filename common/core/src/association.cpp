@@ -12,6 +12,8 @@ Associator::Associator(const FieldMap& map, int max_observations)
     all_landmarks_.add(l.id, l.p_world);
     landmarks_of_type_[static_cast<int>(l.type)].add(l.id, l.p_world);
   }
+  all_landmarks_.build_grid();
+  for (Columns& of_type : landmarks_of_type_) of_type.build_grid();
   // Half the distance to the nearest other landmark (of its type), squared, shrunk by a relative
   // 1e-9 that covers the rounding of the squared distances (about 1e-15 relative) many times over.
   const int n = all_landmarks_.size();
@@ -81,10 +83,57 @@ bool Associator::is_nearest_landmark(const Eigen::Vector2d& p_world, int own) co
   return own_sq < clear_radius_sq_[own] || none_closer(p_world, own_sq);
 }
 
+int Associator::nearest_column(const Columns& cols, const Eigen::Vector2d& p, double& best_sq) {
+  const double px = p.x(), py = p.y();
+  double best = std::numeric_limits<double>::infinity();
+  int col = -1;
+  const auto consider = [&](int c) {
+    const double dx = cols.x[c] - px, dy = cols.y[c] - py;
+    const double d_sq = dx * dx + dy * dy;
+    col = d_sq < best ? c : col;
+    best = d_sq < best ? d_sq : best;
+  };
+  // The candidates are in column order, so `<` keeps the first of equal ones, as the scan does.
+  if (const std::uint8_t* const candidates = cols.grid.candidates(px, py)) {
+    for (int k = 0; k < NearestGrid::kSlots; ++k) consider(candidates[k]);
+  } else {
+    for (int c = 0; c < cols.size(); ++c) consider(c);
+  }
+  best_sq = best;
+  return col;
+}
+
+bool Associator::strictly_nearest(const Columns& cols, const Eigen::Vector2d& p, int own_id, double own_sq) {
+  // Exact on the candidates: were another column at most own_sq away, a nearest one would be too,
+  // and the candidates hold every nearest one.
+  const double px = p.x(), py = p.y();
+  double others = 0.0;  // a double flag set by a select vectorizes; a bool does not
+  const auto consider = [&](int c) {
+    const double dx = cols.x[c] - px, dy = cols.y[c] - py;
+    others = dx * dx + dy * dy <= own_sq && cols.ids[c] != own_id ? 1.0 : others;
+  };
+  if (const std::uint8_t* const candidates = cols.grid.candidates(px, py)) {
+    for (int k = 0; k < NearestGrid::kSlots; ++k) consider(candidates[k]);
+  } else {
+    for (int c = 0; c < cols.size(); ++c) consider(c);
+  }
+  return others == 0.0;
+}
+
 bool Associator::none_closer(const Eigen::Vector2d& p_world, double own_sq) const {
   // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
   // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
   const double px = p_world.x(), py = p_world.y();
+  // Were any landmark closer, a nearest one would be, and the grid's candidates hold those.
+  if (const std::uint8_t* const candidates = all_landmarks_.grid.candidates(px, py)) {
+    double closer = 0.0;
+    for (int k = 0; k < NearestGrid::kSlots; ++k) {
+      const int c = candidates[k];
+      const double dx = all_landmarks_.x[c] - px, dy = all_landmarks_.y[c] - py;
+      closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
+    }
+    return closer == 0.0;
+  }
   const double* const x = all_landmarks_.x.data();
   const double* const y = all_landmarks_.y.data();
   double closer = 0.0;
@@ -123,20 +172,25 @@ bool Associator::is_typeless_optimum(const Eigen::Vector2d* p_world, int count, 
   if (all_nearest) return true;
   for (int i = 0; i < count; ++i) start_cost_[i] = std::sqrt(start_cost_[i]);
   rows_p_world_ = p_world;
+  rows_index_ = nullptr;
+  rows_cols_ = &all_landmarks_;
   const AssignmentStatus status = assignment_.complete(count, cols, start_col_.data(), start_cost_.data(),
                                                        &Associator::row_costs, this, row_to_col_.data());
   rows_p_world_ = nullptr;
+  rows_cols_ = nullptr;
   return status == AssignmentStatus::Ok && std::equal(landmark_of, landmark_of + count, row_to_col_.data());
 }
 
 const double* Associator::row_costs(void* self, int row) {
   Associator& a = *static_cast<Associator*>(self);
-  const int cols = a.all_landmarks_.size();
+  const Columns& columns = *a.rows_cols_;
+  const int cols = columns.size();
   double* const out = a.cost_.data() + static_cast<std::size_t>(row) * cols;
   if (!a.row_ready_[row]) {
-    const double px = a.rows_p_world_[row].x(), py = a.rows_p_world_[row].y();
+    const Eigen::Vector2d& p = a.rows_p_world_[a.rows_index_ ? a.rows_index_[row] : row];
+    const double px = p.x(), py = p.y();
     for (int c = 0; c < cols; ++c) {
-      const double dx = a.all_landmarks_.x[c] - px, dy = a.all_landmarks_.y[c] - py;
+      const double dx = columns.x[c] - px, dy = columns.y[c] - py;
       out[c] = std::sqrt(dx * dx + dy * dy);
     }
     a.row_ready_[row] = 1;
@@ -168,17 +222,10 @@ bool Associator::keeps_matching(const Eigen::Vector2d* p_world, int count, Assoc
     const double own_sq = own_dx * own_dx + own_dy * own_dy;
     if (!(own_sq < gate_sq)) return false;
     if (own_sq < (identical ? clear_radius_sq_[own] : type_clear_radius_sq_[own])) continue;
-    // Outside the clear radius: count the candidates at most as far as `own` (own included, at
-    // exactly own_sq). A tie is not kept: the scan would take the first of the tied columns.
+    // Outside the clear radius: no other candidate may be at most as far as `own`. A tie is not
+    // kept: the scan would take the first of the tied columns.
     const Columns& cols = identical ? all_landmarks_ : landmarks_of_type_[static_cast<int>(type_of_[own])];
-    const double* const x = cols.x.data();
-    const double* const y = cols.y.data();
-    double within = 0.0;
-    for (int c = 0; c < cols.size(); ++c) {
-      const double dx = x[c] - px, dy = y[c] - py;
-      within += dx * dx + dy * dy <= own_sq ? 1.0 : 0.0;
-    }
-    kept = within == 1.0;
+    kept = strictly_nearest(cols, p_world[i], own, own_sq);
   }
   return kept;
 }
@@ -201,21 +248,22 @@ void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const in
     }
   };
   if (association == Association::NearestNeighbour) {
-    // ICP: each observation takes its closest landmark, even one another observation already took.
+    // ICP: each observation takes its closest landmark, even one another observation already took;
+    // with a gate, only one strictly closer than the gate.
+    const double gate_sq = gated ? gate * gate : std::numeric_limits<double>::infinity();
     for (int r = 0; r < row_count; ++r) {
-      double* d_sq = cost_.data();
-      squared_distances(p_world_guess[rows[r]], d_sq);
-      int best = -1;
-      double best_sq = gated ? gate * gate : std::numeric_limits<double>::infinity();
-      for (int c = 0; c < col_count; ++c)
-        if (d_sq[c] < best_sq) best_sq = d_sq[c], best = cols.ids[c];
-      landmark_of[rows[r]] = best;
+      double best_sq = 0.0;
+      const int col = nearest_column(cols, p_world_guess[rows[r]], best_sq);
+      landmark_of[rows[r]] = col >= 0 && best_sq < gate_sq ? cols.ids[col] : -1;
     }
     return;
   }
-  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij). The solver takes
-  // the squared distances: from a good guess most observations' nearest landmark is wanted by no
-  // other observation, and those take it without a search and without a square root.
+  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij). From a good
+  // guess most observations' nearest landmark is wanted by no other observation, and those take it
+  // without a search and without a square root. Ungated JV needs no cost matrix for that.
+  if (method == AssignmentMethod::JonkerVolgenantCrouse && !gated && row_count <= col_count &&
+      assign_from_nearest(p_world_guess, rows, row_count, cols, landmark_of))
+    return;
   for (int r = 0; r < row_count; ++r)
     squared_distances(p_world_guess[rows[r]], cost_.data() + static_cast<std::size_t>(r) * col_count);
   AssignmentStatus status;
@@ -232,6 +280,51 @@ void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const in
   if (status != AssignmentStatus::Ok) return;  // cannot happen: checked inputs give finite distances
   for (int r = 0; r < row_count; ++r)
     if (row_to_col_[r] >= 0) landmark_of[rows[r]] = cols.ids[row_to_col_[r]];
+}
+
+// LinearAssignment::solve_squared's ungated JV, step for step, with its cost matrix computed only
+// where it is read. Each row's cheapest column comes from the grid (row_minima on the squares:
+// the first of equal ones); in row order a row takes it unless an earlier row did, and the rows
+// left out are added by augmenting paths from that start (complete(), the same augment_rows with
+// the same start: u = the root of the row's cheapest square, v = 0), which roots a row's
+// distances when its search first reaches it. So the result is solve_squared's, bit for bit, and
+// a frame with no contested landmark computes kSlots distances per observation instead of all.
+bool Associator::assign_from_nearest(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
+                                     const Columns& cols, int* landmark_of) {
+  const std::uint32_t stamp = next_taken_stamp();
+  int free_count = 0;
+  for (int r = 0; r < row_count; ++r) {
+    double best_sq = 0.0;
+    const int col = nearest_column(cols, p_world_guess[rows[r]], best_sq);
+    if (col < 0) return false;  // no finite distance (not from checked inputs): the matrix path
+    const int id = cols.ids[col];
+    const bool taken = taken_[id] == stamp;
+    taken_[id] = stamp;
+    start_col_[r] = taken ? -1 : col;
+    start_cost_[r] = best_sq;
+    free_count += taken ? 1 : 0;
+  }
+  if (free_count == 0) {
+    for (int r = 0; r < row_count; ++r) landmark_of[rows[r]] = cols.ids[start_col_[r]];
+    return true;
+  }
+  for (int r = 0; r < row_count; ++r) {
+    start_cost_[r] = std::sqrt(start_cost_[r]);
+    row_ready_[r] = 0;
+  }
+  rows_p_world_ = p_world_guess;
+  rows_index_ = rows;
+  rows_cols_ = &cols;
+  const AssignmentStatus status =
+      assignment_.complete(row_count, cols.size(), start_col_.data(), start_cost_.data(),
+                           &Associator::row_costs, this, row_to_col_.data());
+  rows_p_world_ = nullptr;
+  rows_index_ = nullptr;
+  rows_cols_ = nullptr;
+  if (status != AssignmentStatus::Ok) return true;  // cannot happen: finite distances, rows <= cols
+  for (int r = 0; r < row_count; ++r)
+    if (row_to_col_[r] >= 0) landmark_of[rows[r]] = cols.ids[row_to_col_[r]];
+  return true;
 }
 
 }  // namespace ilm::detail

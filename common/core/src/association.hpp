@@ -10,6 +10,7 @@
 #include "ilm/core/assignment.hpp"
 #include "ilm/core/field_map.hpp"
 #include "ilm/core/ilm_config.hpp"
+#include "nearest_grid.hpp"
 
 namespace ilm::detail {
 
@@ -32,8 +33,8 @@ class Associator {
   /// assignment at these world positions (JV, ungated), found by completing it: the observations
   /// whose landmark is their nearest of any type keep it, which is a dual-feasible start, and the
   /// others are added back by augmenting paths over all landmarks; the result must be
-  /// `landmark_of` again. Only the rows a search visits get their distances computed, where
-  /// associate() computes and scans them all. A tie may make it say false, never a wrong true;
+  /// `landmark_of` again. Only the rows a search visits get their distances computed (as in
+  /// associate()'s assignment). A tie may make it say false, never a wrong true;
   /// an unmatched observation or two holding one landmark is false.
   /// `nearest_of_type`: the caller knows each observation's landmark is strictly the nearest of its
   /// type (keeps_matching() said so for these positions and this matching); then an observation
@@ -52,19 +53,36 @@ class Associator {
 
  private:
   /// The landmarks a subset of observations is matched against: map ids and, in the same order,
-  /// their coordinates as separate x and y arrays so the distance loop vectorizes.
+  /// their coordinates as separate x and y arrays so the distance loop vectorizes, and the grid
+  /// of which of them can be nearest where (built once all are added).
   struct Columns {
     std::vector<int> ids;
     std::vector<double> x, y;
+    NearestGrid grid;
     void add(int id, const Eigen::Vector2d& p) { ids.push_back(id), x.push_back(p.x()), y.push_back(p.y()); }
+    void build_grid() { grid = NearestGrid(x.data(), y.data(), size()); }
     int size() const { return static_cast<int>(ids.size()); }
   };
 
-  /// True when no map landmark is strictly closer to p_world than own_sq (squared), by a scan.
+  /// The first column, in column order, at the smallest squared distance from p, and that distance:
+  /// what a scan of every column with `<` finds, from the grid's few candidates when it has them.
+  /// -1 when no distance compares smaller than infinity.
+  static int nearest_column(const Columns& cols, const Eigen::Vector2d& p, double& best_sq);
+  /// True when no column but `own_id`'s (map id) is at most own_sq (its squared distance) from p:
+  /// `own_id` is strictly the nearest of `cols`.
+  static bool strictly_nearest(const Columns& cols, const Eigen::Vector2d& p, int own_id, double own_sq);
+
+  /// True when no map landmark is strictly closer to p_world than own_sq (squared).
   bool none_closer(const Eigen::Vector2d& p_world, double own_sq) const;
 
-  /// LinearAssignment::RowCosts for is_typeless_optimum: row i's distances to every landmark.
+  /// LinearAssignment::RowCosts for complete(): row i's distances to every column of rows_cols_,
+  /// from observation rows_index_[i] (i itself when null) of rows_p_world_.
   static const double* row_costs(void* self, int row);
+
+  /// associate_subset's ungated JV assignment, without its cost matrix (see there). False, having
+  /// written nothing, when a row has no finite distance: then the caller solves on the matrix.
+  bool assign_from_nearest(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
+                           const Columns& cols, int* landmark_of);
 
   /// Associates the observations `rows` with the landmarks `cols`.
   void associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
@@ -82,12 +100,15 @@ class Associator {
   std::vector<std::uint32_t> taken_;
   std::uint32_t taken_stamp_ = 0;
   std::uint32_t next_taken_stamp();
-  // is_typeless_optimum's scratch, per observation: the start, and whether the row of cost_ holds
-  // its distances to all landmarks yet.
+  // The scratch of is_typeless_optimum and assign_from_nearest, per row: the start, and whether
+  // the row of cost_ holds its distances to the columns yet.
   std::vector<int> start_col_;
   std::vector<double> start_cost_;
   std::vector<char> row_ready_;
-  const Eigen::Vector2d* rows_p_world_ = nullptr;  // the positions row_costs() measures from
+  // What row_costs() measures: from these positions (of these observations) to these columns.
+  const Eigen::Vector2d* rows_p_world_ = nullptr;
+  const int* rows_index_ = nullptr;
+  const Columns* rows_cols_ = nullptr;
   std::array<Columns, kLandmarkTypeCount> landmarks_of_type_;
   std::vector<int> all_observations_;
   std::array<std::vector<int>, kLandmarkTypeCount> observations_of_type_;
