@@ -129,7 +129,7 @@ std::vector<int> full_matrix_association(const Frame& f, Association association
 // one would pick another of two equally near landmarks), for typed and type-agnostic matching, the
 // assignment and ICP, on frames near the landmarks, far from them and off the grid.
 TEST(Association, GridAssociationIsTheFullMatrixAssociation) {
-  detail::Associator associator(adult_map(), 16);
+  detail::Associator associator(adult_map(), 32);  // up to 12 + 2 + 5 observations
   std::mt19937 rng(33);
   int contested = 0;
   for (int trial = 0; trial < 3000; ++trial) {
@@ -142,6 +142,11 @@ TEST(Association, GridAssociationIsTheFullMatrixAssociation) {
       f.p_world.push_back(mid), f.types.push_back(landmarks[0].type);
       f.p_world.push_back(mid), f.types.push_back(landmarks[0].type);
     }
+    // Now and then more goal posts than the map has: that type's rows cannot all be assigned.
+    if (trial % 7 == 3)
+      for (int k = 0; k < 5; ++k)
+        f.p_world.push_back(f.p_world[k % f.p_world.size()] + Eigen::Vector2d(0.3 * k, -0.2 * k)),
+            f.types.push_back(LandmarkType::GoalPost);
     const int n = static_cast<int>(f.p_world.size());
     associator.set_frame_types(f.types.data(), n);
     for (const Association association : {Association::OptimalAssignment, Association::NearestNeighbour})

@@ -35,6 +35,8 @@ Associator::Associator(const FieldMap& map, int max_observations)
   taken_.assign(n, 0u);
   all_observations_.resize(max_observations);
   start_col_.resize(max_observations);
+  nearest_col_.resize(max_observations);
+  nearest_sq_.resize(max_observations);
   start_cost_.resize(max_observations);
   row_ready_.resize(max_observations);
   observation_type_.resize(max_observations);
@@ -60,12 +62,21 @@ void Associator::set_frame_types(const LandmarkType* types, int count) {
     const int t = static_cast<int>(types[i]);
     observations_of_type_[t][observation_count_of_type_[t]++] = i;
   }
+  typed_rows_fit_ = true;
+  for (int t = 0; t < kLandmarkTypeCount; ++t)
+    typed_rows_fit_ = typed_rows_fit_ && observation_count_of_type_[t] <= landmarks_of_type_[t].size();
 }
 
 void Associator::associate(const Eigen::Vector2d* p_world_guess, int count, Association association,
                            MatchingMode mode, AssignmentMethod method, double gate, int* landmark_of) {
   for (int i = 0; i < count; ++i) landmark_of[i] = -1;
-  if (mode == MatchingMode::Identical) {
+  const bool identical = mode == MatchingMode::Identical;
+  if (association == Association::OptimalAssignment && method == AssignmentMethod::JonkerVolgenantCrouse &&
+      !(gate > 0.0) && count == observation_count_ && count <= static_cast<int>(nearest_col_.size()) &&
+      (identical ? count <= all_landmarks_.size() : typed_rows_fit_) &&
+      assign_from_nearest(p_world_guess, count, identical, landmark_of))
+    return;
+  if (identical) {
     associate_subset(p_world_guess, all_observations_.data(), count, all_landmarks_, association, method,
                      gate, landmark_of);
     return;
@@ -258,12 +269,10 @@ void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const in
     }
     return;
   }
-  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij). From a good
-  // guess most observations' nearest landmark is wanted by no other observation, and those take it
-  // without a search and without a square root. Ungated JV needs no cost matrix for that.
-  if (method == AssignmentMethod::JonkerVolgenantCrouse && !gated && row_count <= col_count &&
-      assign_from_nearest(p_world_guess, rows, row_count, cols, landmark_of))
-    return;
+  // ILM: one-to-one assignment minimizing the summed distance (the paper's C_ij), on the matrix
+  // of distances (ungated JV from the grid instead: assign_from_nearest). From a good guess most
+  // observations' nearest landmark is wanted by no other observation, and those take it without
+  // a search and without a square root.
   for (int r = 0; r < row_count; ++r)
     squared_distances(p_world_guess[rows[r]], cost_.data() + static_cast<std::size_t>(r) * col_count);
   AssignmentStatus status;
@@ -283,33 +292,53 @@ void Associator::associate_subset(const Eigen::Vector2d* p_world_guess, const in
 }
 
 // LinearAssignment::solve_squared's ungated JV, step for step, with its cost matrix computed only
-// where it is read. Each row's cheapest column comes from the grid (row_minima on the squares:
-// the first of equal ones); in row order a row takes it unless an earlier row did, and the rows
-// left out are added by augmenting paths from that start (complete(), the same augment_rows with
-// the same start: u = the root of the row's cheapest square, v = 0), which roots a row's
-// distances when its search first reaches it. So the result is solve_squared's, bit for bit, and
-// a frame with no contested landmark computes kSlots distances per observation instead of all.
-bool Associator::assign_from_nearest(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
-                                     const Columns& cols, int* landmark_of) {
+// where it is read, for every type's observations in one pass. Each row's cheapest column comes
+// from the grid (row_minima on the squares: the first of equal ones); in row order a row takes it
+// unless an earlier row did, and where some did, that type's rows are completed from that start
+// by augmenting paths (complete_contested). So the result is solve_squared's, bit for bit, per
+// type, and a frame with no contested landmark computes kSlots distances per observation
+// instead of a matrix.
+bool Associator::assign_from_nearest(const Eigen::Vector2d* p_world_guess, int count, bool identical,
+                                     int* landmark_of) {
   const std::uint32_t stamp = next_taken_stamp();
-  int free_count = 0;
-  for (int r = 0; r < row_count; ++r) {
+  unsigned contested = 0;  // bit t: type t (bit 0 when identical) has a row whose column was taken
+  for (int i = 0; i < count; ++i) {
+    const int type = identical ? 0 : static_cast<int>(observation_type_[i]);
+    const Columns& cols = identical ? all_landmarks_ : landmarks_of_type_[type];
     double best_sq = 0.0;
-    const int col = nearest_column(cols, p_world_guess[rows[r]], best_sq);
-    if (col < 0) return false;  // no finite distance (not from checked inputs): the matrix path
-    const int id = cols.ids[col];
+    const int col = nearest_column(cols, p_world_guess[i], best_sq);
+    if (col < 0) {  // no finite distance (not from checked inputs): the matrix path, from scratch
+      std::fill(landmark_of, landmark_of + i, -1);
+      return false;
+    }
+    const int id = cols.ids[col];  // ids are distinct across types: one stamp serves them all
     const bool taken = taken_[id] == stamp;
     taken_[id] = stamp;
-    start_col_[r] = taken ? -1 : col;
-    start_cost_[r] = best_sq;
-    free_count += taken ? 1 : 0;
+    landmark_of[i] = taken ? -1 : id;
+    nearest_col_[i] = taken ? -1 : col;
+    nearest_sq_[i] = best_sq;
+    contested |= static_cast<unsigned>(taken) << type;
   }
-  if (free_count == 0) {
-    for (int r = 0; r < row_count; ++r) landmark_of[rows[r]] = cols.ids[start_col_[r]];
+  if (contested == 0) return true;
+  if (identical) {
+    complete_contested(p_world_guess, all_observations_.data(), count, all_landmarks_, landmark_of);
     return true;
   }
+  for (int t = 0; t < kLandmarkTypeCount; ++t)
+    if ((contested >> t) & 1u)
+      complete_contested(p_world_guess, observations_of_type_[t].data(), observation_count_of_type_[t],
+                         landmarks_of_type_[t], landmark_of);
+  return true;
+}
+
+// solve_jv_squared's search from its warm start: settled rows at u = the root of their cheapest
+// square, v = 0, the others free in row order (complete(): the same augment_rows), each row's
+// distances rooted when a search first reaches it.
+void Associator::complete_contested(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
+                                    const Columns& cols, int* landmark_of) {
   for (int r = 0; r < row_count; ++r) {
-    start_cost_[r] = std::sqrt(start_cost_[r]);
+    start_col_[r] = nearest_col_[rows[r]];
+    start_cost_[r] = std::sqrt(nearest_sq_[rows[r]]);
     row_ready_[r] = 0;
   }
   rows_p_world_ = p_world_guess;
@@ -321,10 +350,10 @@ bool Associator::assign_from_nearest(const Eigen::Vector2d* p_world_guess, const
   rows_p_world_ = nullptr;
   rows_index_ = nullptr;
   rows_cols_ = nullptr;
-  if (status != AssignmentStatus::Ok) return true;  // cannot happen: finite distances, rows <= cols
+  // (Not Ok cannot happen: finite distances, rows <= cols. Then, as solve_squared's caller, none.)
   for (int r = 0; r < row_count; ++r)
-    if (row_to_col_[r] >= 0) landmark_of[rows[r]] = cols.ids[row_to_col_[r]];
-  return true;
+    landmark_of[rows[r]] =
+        status == AssignmentStatus::Ok && row_to_col_[r] >= 0 ? cols.ids[row_to_col_[r]] : -1;
 }
 
 }  // namespace ilm::detail

@@ -79,10 +79,13 @@ class Associator {
   /// from observation rows_index_[i] (i itself when null) of rows_p_world_.
   static const double* row_costs(void* self, int row);
 
-  /// associate_subset's ungated JV assignment, without its cost matrix (see there). False, having
-  /// written nothing, when a row has no finite distance: then the caller solves on the matrix.
-  bool assign_from_nearest(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
-                           const Columns& cols, int* landmark_of);
+  /// associate()'s ungated JV assignment of the whole frame, typed or not, without a cost matrix
+  /// (see there). False, with landmark_of all -1 again, when an observation has no finite distance:
+  /// then the caller solves on the matrix.
+  bool assign_from_nearest(const Eigen::Vector2d* p_world_guess, int count, bool identical, int* landmark_of);
+  /// Completes the assignment of `rows` to `cols` from assign_from_nearest's start.
+  void complete_contested(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
+                          const Columns& cols, int* landmark_of);
 
   /// Associates the observations `rows` with the landmarks `cols`.
   void associate_subset(const Eigen::Vector2d* p_world_guess, const int* rows, int row_count,
@@ -105,6 +108,10 @@ class Associator {
   std::vector<int> start_col_;
   std::vector<double> start_cost_;
   std::vector<char> row_ready_;
+  // assign_from_nearest's start, per observation: its nearest column (-1: an earlier row took it)
+  // and the squared distance to it.
+  std::vector<int> nearest_col_;
+  std::vector<double> nearest_sq_;
   // What row_costs() measures: from these positions (of these observations) to these columns.
   const Eigen::Vector2d* rows_p_world_ = nullptr;
   const int* rows_index_ = nullptr;
@@ -115,6 +122,7 @@ class Associator {
   std::array<int, kLandmarkTypeCount> observation_count_of_type_{};
   std::vector<LandmarkType> observation_type_;
   int observation_count_ = 0;
+  bool typed_rows_fit_ = true;  // no type has more of this frame's observations than landmarks
   LinearAssignment assignment_;
   std::vector<double> cost_;
   std::vector<int> row_to_col_;
