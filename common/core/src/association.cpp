@@ -98,17 +98,23 @@ int Associator::nearest_column(const Columns& cols, const Eigen::Vector2d& p, do
   const double px = p.x(), py = p.y();
   double best = std::numeric_limits<double>::infinity();
   int col = -1;
-  const auto consider = [&](int c) {
-    const double dx = cols.x[c] - px, dy = cols.y[c] - py;
-    const double d_sq = dx * dx + dy * dy;
-    col = d_sq < best ? c : col;
-    best = d_sq < best ? d_sq : best;
-  };
   // The candidates are in column order, so `<` keeps the first of equal ones, as the scan does.
   if (const std::uint8_t* const candidates = cols.grid.candidates(px, py)) {
-    for (int k = 0; k < NearestGrid::kSlots; ++k) consider(candidates[k]);
+    for (int k = 0; k < NearestGrid::kSlots; ++k) {
+      const int c = candidates[k];
+      const double dx = cols.x[c] - px, dy = cols.y[c] - py;
+      const double d_sq = dx * dx + dy * dy;
+      // A mask, not `d_sq < best ? c : col`, which GCC compiles as a branch on the data here.
+      col ^= (col ^ c) & -static_cast<int>(d_sq < best);
+      best = d_sq < best ? d_sq : best;
+    }
   } else {
-    for (int c = 0; c < cols.size(); ++c) consider(c);
+    for (int c = 0; c < cols.size(); ++c) {
+      const double dx = cols.x[c] - px, dy = cols.y[c] - py;
+      const double d_sq = dx * dx + dy * dy;
+      col = d_sq < best ? c : col;
+      best = d_sq < best ? d_sq : best;
+    }
   }
   best_sq = best;
   return col;

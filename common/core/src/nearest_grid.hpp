@@ -32,7 +32,10 @@ class NearestGrid {
   /// grid (or not finite) or its cell has more candidates: then the caller scans every column.
   const std::uint8_t* candidates(double px, double py) const {
     const double fx = (px - x0_) * inverse_cell_, fy = (py - y0_) * inverse_cell_;
-    if (!(fx >= 0.0 && fx < columns_ && fy >= 0.0 && fy < rows_)) return nullptr;
+    // One branch for the four tests (`&&` would make each its own); false for NaN.
+    const unsigned inside = static_cast<unsigned>(fx >= 0.0) & static_cast<unsigned>(fx < columns_) &
+                            static_cast<unsigned>(fy >= 0.0) & static_cast<unsigned>(fy < rows_);
+    if (!inside) return nullptr;
     const std::size_t cell =
         static_cast<std::size_t>(fy) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(fx);
     const std::uint8_t* const slots = slots_.data() + cell * kSlots;
