@@ -5,6 +5,21 @@
 #include <limits>
 
 namespace ilm::detail {
+namespace {
+
+/// Calls visit(c) for every column of `cols` that can be nearest to (px, py): the grid's
+/// candidates where it has them, else every column. A test that a nearest column would fail if
+/// any column did ("none closer than", "none other as close as") is exact on these.
+template <class Columns, class Visit>
+void for_each_candidate(const Columns& cols, double px, double py, Visit&& visit) {
+  if (const std::uint8_t* const candidates = cols.grid.candidates(px, py)) {
+    for (int k = 0; k < NearestGrid::kSlots; ++k) visit(candidates[k]);
+  } else {
+    for (int c = 0; c < cols.size(); ++c) visit(c);
+  }
+}
+
+}  // namespace
 
 Associator::Associator(const FieldMap& map, int max_observations)
     : assignment_(max_observations, map.size()) {
@@ -121,44 +136,26 @@ int Associator::nearest_column(const Columns& cols, const Eigen::Vector2d& p, do
 }
 
 bool Associator::strictly_nearest(const Columns& cols, const Eigen::Vector2d& p, int own_id, double own_sq) {
-  // Exact on the candidates: were another column at most own_sq away, a nearest one would be too,
-  // and the candidates hold every nearest one.
+  // Were another column at most own_sq away, a nearest one would be too: candidates suffice.
   const double px = p.x(), py = p.y();
   double others = 0.0;  // a double flag set by a select vectorizes; a bool does not
-  const auto consider = [&](int c) {
+  for_each_candidate(cols, px, py, [&](int c) {
     const double dx = cols.x[c] - px, dy = cols.y[c] - py;
     others = dx * dx + dy * dy <= own_sq && cols.ids[c] != own_id ? 1.0 : others;
-  };
-  if (const std::uint8_t* const candidates = cols.grid.candidates(px, py)) {
-    for (int k = 0; k < NearestGrid::kSlots; ++k) consider(candidates[k]);
-  } else {
-    for (int c = 0; c < cols.size(); ++c) consider(c);
-  }
+  });
   return others == 0.0;
 }
 
 bool Associator::none_closer(const Eigen::Vector2d& p_world, double own_sq) const {
   // `own` itself gives exactly own_sq, which is not strictly smaller, so it needs no exclusion.
   // A double flag set by a select vectorizes (as in costs_valid, assignment.cpp); a bool does not.
+  // Were any landmark closer, a nearest one would be: candidates suffice.
   const double px = p_world.x(), py = p_world.y();
-  // Were any landmark closer, a nearest one would be, and the grid's candidates hold those.
-  if (const std::uint8_t* const candidates = all_landmarks_.grid.candidates(px, py)) {
-    double closer = 0.0;
-    for (int k = 0; k < NearestGrid::kSlots; ++k) {
-      const int c = candidates[k];
-      const double dx = all_landmarks_.x[c] - px, dy = all_landmarks_.y[c] - py;
-      closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
-    }
-    return closer == 0.0;
-  }
-  const double* const x = all_landmarks_.x.data();
-  const double* const y = all_landmarks_.y.data();
   double closer = 0.0;
-  const int count = all_landmarks_.size();
-  for (int c = 0; c < count; ++c) {
-    const double dx = x[c] - px, dy = y[c] - py;
+  for_each_candidate(all_landmarks_, px, py, [&](int c) {
+    const double dx = all_landmarks_.x[c] - px, dy = all_landmarks_.y[c] - py;
     closer = dx * dx + dy * dy < own_sq ? 1.0 : closer;
-  }
+  });
   return closer == 0.0;
 }
 
