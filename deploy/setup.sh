@@ -11,7 +11,11 @@ set -euo pipefail
 #   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures),
 #                OpenSSL (DDS-Security file checks; openssl and python3-yaml for make-certs.sh)
 #   tests     -> iproute2 and iptables (the two-host tests' network namespaces and packet loss)
-#   tools     -> Eclipse Cyclone DDS (cyclonedds-dev: ilm-cyclone-echo, another vendor reading the topics)
+#   tools     -> Eclipse Cyclone DDS (cyclonedds-dev: ilm-cyclone-echo, another vendor reading the topics;
+#                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
+#   tests     -> clang-format and git (the format test checks every file git lists)
+# Checked by .ci/run after the build: deploy/check-setup-packages lists every package the build found
+# that this list does not install (a machine used before may hold packages a fresh Debian 12 lacks).
 PACKAGES=(
   cmake ninja-build g++
   libeigen3-dev
@@ -26,7 +30,8 @@ PACKAGES=(
   libssl-dev openssl
   python3 python3-yaml
   iproute2 iptables
-  cyclonedds-dev
+  cyclonedds-dev cyclonedds-tools
+  clang-format git
 )
 
 missing=()

@@ -22,16 +22,19 @@ endif()
 
 add_subdirectory(tools)
 
-# Formatting: every C++ file of the project follows .clang-format.
+# Formatting: every C++ file of the project follows .clang-format. Always registered: without
+# clang-format (deploy/setup.sh installs it) the test fails and says so, rather than vanishing.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME format.clang_format
            COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run -Werror"
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(format.clang_format PROPERTIES LABELS format)
 else()
-  message(STATUS "clang-format not found: the format test is not registered")
+  message(WARNING "clang-format not found: the format test will fail (deploy/setup.sh installs it)")
+  add_test(NAME format.clang_format
+           COMMAND sh -c "echo 'clang-format not found: run deploy/setup.sh' >&2; exit 1")
 endif()
+set_tests_properties(format.clang_format PROPERTIES LABELS format)
 
 # Integration tests: real service processes over loopback DDS, each test on its own domain.
 if(ILM_BUILD_SERVICES)
