@@ -128,6 +128,20 @@ global:
 
 # Frame-to-frame tracking: when to reject a frame and when the robot counts as lost.
 tracker:
+  # false: plain mode, the paper's framework and nothing else: global localization from the start
+  # hypotheses, then every frame's ILM fix is taken and is the next frame's guess (no gates, no lost
+  # state, none of the keys below but detection_noise's). `ilm-localize --tracker off` does the same.
+  # Kept to compare the tracker with the method it wraps (tests/unit/test_tracker_sweep.cpp).
+  enabled: true
+  # The detector's noise [m]: half the width of a uniform error on each body-frame coordinate (the
+  # paper's simulation: 0.5). A fix whose mean residual is above residual_noise_factor times the
+  # RMS length of that noise (0.5 * sqrt(2/3) = 0.41 m) plus residual_floor [m] is a wrong matching,
+  # not noise. With 0.5 the bound (0.87 m) is above the solver's max_mean_error and never acts; set
+  # it to your detector's noise (0 for exact simulated points). detection_noise >= 0,
+  # residual_noise_factor > 0, residual_floor >= 0.
+  detection_noise: 0.5
+  residual_noise_factor: 2.0
+  residual_floor: 0.05
   # Consecutive contradicting frames (frames with too few landmarks do not count) before the robot
   # is lost and the whole field is searched. Integer >= 1.
   lost_after_rejections: 8

@@ -11,7 +11,8 @@ SolverApp::SolverApp(const FieldMap& map, const IlmConfig& solver_config, const 
       tracker_(std::in_place, map, solver_config, tracker_config) {}
 
 SolverAnswer SolverApp::solve(const SolverFrame& frame, const dds::FusedPrior* prior) {
-  const TrackUpdate& u = tracker_->update(frame.t, frame.observations, prior ? &prior->pose : nullptr);
+  const TrackUpdate& u = tracker_->update(frame.t, frame.observations, prior ? &prior->pose : nullptr,
+                                          prior ? &prior->covariance : nullptr);
   const double solve_us = frame.solve_time_us();
   return {dds::to_estimate(u.result, frame.robot_id, frame.sample.stamp(), frame.sample.frame_id(),
                            frame.solver_name, solve_us),

@@ -2,7 +2,7 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(ILM_TOOL_CASES
     sample_log_accuracy noiseless_exact per_frame_accuracy hard_detections_fused malformed_lines_are_skipped standard_input
-    print_map initial_pose bad_arguments field_file icp_method amcl_solver fusion_filters)
+    print_map initial_pose bad_arguments field_file icp_method amcl_solver fusion_filters tracker_switch)
 foreach(case ${ILM_TOOL_CASES})
   add_test(NAME tools.ilm_localize.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ilm_localize.py ${case}

@@ -228,6 +228,50 @@ def case_fusion_filters(a):
     expect(p.returncode != 0, "unknown --fusion accepted")
 
 
+def case_tracker_switch(a):
+    """--tracker off is plain mode (every ILM fix taken, tracker.enabled: false in the config file
+    does the same). On the same logs the tracker's position RMSE is no higher than plain mode's and
+    it localizes as many frames correctly (within 1 m and 0.5 rad) on noiseless frames; with noise,
+    at most 0.5 % of the frames fewer (its motion gates refuse a few fixes 0.5-1 m off that plain
+    mode takes and counts as correct)."""
+    logs = []
+    for shape, seed, extra in (("x", 7, ["--noise", "0"]), ("zigzag", 8, []),
+                               ("c", 9, ["--misclassification", "0.05", "--false-positives", "0.3"])):
+        log = os.path.join(a.work, f"{shape}.jsonl")
+        run([a.generate, "--shape", shape, "--seed", str(seed), "--no-odometry", "--out", log] + extra)
+        logs.append((shape, log, extra[:2] == ["--noise", "0"]))
+    for shape, log, noiseless in logs:
+        frames = frames_of(log)
+        args = [a.localize, log, "--quiet", "--initial", "{x},{y},{theta}".format(**frames[0]["ground_truth"])]
+        if noiseless:
+            config = os.path.join(a.work, "noiseless.yaml")
+            with open(config, "w") as f:
+                f.write("tracker:\n  detection_noise: 0\n")
+            args += ["--config", config]
+        scores = {}
+        for mode in ("on", "off"):
+            outputs = outputs_of(run(args + ["--tracker", mode]).stdout)
+            ok = [(o, f["ground_truth"]) for o, f in zip(outputs, frames) if o["status"] == "ok"]
+            correct = sum(1 for o, g in ok if math.hypot(o["x"] - g["x"], o["y"] - g["y"]) <= 1.0
+                          and heading_error(o["theta"], g["theta"]) <= 0.5)
+            err = math.sqrt(sum((o["x"] - g["x"]) ** 2 + (o["y"] - g["y"]) ** 2 for o, g in ok) / max(1, len(ok)))
+            scores[mode] = (correct, err)
+            print(f"{shape}: --tracker {mode}: {correct} correct of {len(ok)} localized of {len(frames)}, RMSE {err:.3f} m")
+        allowance = 0 if noiseless else 0.005 * len(frames)
+        expect(scores["on"][0] >= scores["off"][0] - allowance, f"{shape}: tracker {scores['on']} below plain {scores['off']}")
+        expect(scores["on"][1] <= scores["off"][1] + 1e-3, f"{shape}: tracker {scores['on']} less accurate than plain {scores['off']}")
+    config = os.path.join(a.work, "plain.yaml")
+    with open(config, "w") as f:
+        f.write("tracker:\n  enabled: false\n")
+    log = logs[1][1]
+    expect(run([a.localize, log, "--quiet", "--config", config]).stdout ==
+           run([a.localize, log, "--quiet", "--tracker", "off"]).stdout, "tracker.enabled: false is not --tracker off")
+    expect(run([a.localize, log, "--quiet", "--tracker", "off"]).stdout !=
+           run([a.localize, log, "--quiet"]).stdout, "--tracker off changes nothing")
+    p = run([a.localize, log, "--tracker", "maybe"], check=False)
+    expect(p.returncode != 0, "--tracker maybe accepted")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case")

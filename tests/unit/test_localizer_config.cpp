@@ -28,6 +28,10 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.tracker.global.ambiguity_margin, t.global.ambiguity_margin);
   EXPECT_DOUBLE_EQ(c.tracker.global.distinct_distance, t.global.distinct_distance);
   EXPECT_DOUBLE_EQ(c.tracker.global.distinct_heading, t.global.distinct_heading);
+  EXPECT_EQ(c.tracker.enabled, t.enabled);
+  EXPECT_DOUBLE_EQ(c.tracker.detection_noise, t.detection_noise);
+  EXPECT_DOUBLE_EQ(c.tracker.residual_noise_factor, t.residual_noise_factor);
+  EXPECT_DOUBLE_EQ(c.tracker.residual_floor, t.residual_floor);
   EXPECT_EQ(c.tracker.lost_after_rejections, t.lost_after_rejections);
   EXPECT_DOUBLE_EQ(c.tracker.max_speed, t.max_speed);
   EXPECT_DOUBLE_EQ(c.tracker.max_turn_rate, t.max_turn_rate);
@@ -98,6 +102,7 @@ TEST(LocalizerConfig, SectionKeysAreApplied) {
       "l.yaml",
       "max_iterations: 6\nglobal:\n  start_x_fractions: [0.25, 0.5, 0.75]\n  start_heading_offsets: [0]\n"
       "  grid_spacing: 1.0\ntracker:\n  lost_after_rejections: 3\n  relocalize_anywhere: false\n"
+      "  enabled: false\n  detection_noise: 0.1\n"
       "ekf:\n  mahalanobis_gate: 0\n  reset_after_rejections: 4\n"));
   EXPECT_EQ(c.solver.max_iterations, 6);
   EXPECT_EQ(c.tracker.global.start_x_fractions, (std::vector<double>{0.25, 0.5, 0.75}));
@@ -105,6 +110,8 @@ TEST(LocalizerConfig, SectionKeysAreApplied) {
   EXPECT_DOUBLE_EQ(c.tracker.global.grid_spacing, 1.0);
   EXPECT_EQ(c.tracker.lost_after_rejections, 3);
   EXPECT_FALSE(c.tracker.relocalize_anywhere);
+  EXPECT_FALSE(c.tracker.enabled);
+  EXPECT_DOUBLE_EQ(c.tracker.detection_noise, 0.1);
   EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, 0.0);
   EXPECT_EQ(c.ekf.reset_after_rejections, 4);
 }
@@ -134,6 +141,9 @@ INSTANTIATE_TEST_SUITE_P(
     Sections, LocalizerConfigErrors,
     ::testing::Values(
         BadSection{"UnknownGlobalKey", "global:\n  grid_spacin: 1\n", "global.grid_spacin"},
+        BadSection{"NegativeDetectionNoise", "tracker:\n  detection_noise: -0.1\n",
+                   "tracker.detection_noise"},
+        BadSection{"TrackerEnabledNotABoolean", "tracker:\n  enabled: maybe\n", "tracker.enabled"},
         BadSection{"FractionOutOfRange", "global:\n  start_x_fractions: [0.5, 1.5]\n",
                    "global.start_x_fractions"},
         BadSection{"EmptyList", "global:\n  start_heading_offsets: []\n", "global.start_heading_offsets"},

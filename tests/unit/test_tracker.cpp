@@ -129,7 +129,9 @@ TEST(Tracker, FramesWithTooFewLandmarksDoNotMakeItLost) {
 }
 
 TEST(Tracker, RejectsAnImplausibleJump) {
-  Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
+  TrackerConfig exact;
+  exact.detection_noise = 0.0;  // the frame is noiseless: margins for the estimate alone
+  Tracker tracker(adult_map(), IlmConfig{}, exact);
   tracker.set_pose({-5.0, -2.0, 0.0}, 0.0);
   std::mt19937 rng(2);
   sim::DetectionNoise none;
@@ -207,15 +209,17 @@ TEST(Tracker, TakesAFarFixThatItsCovarianceExplainsAndNoOther) {
     const TrackUpdate u = tracker.update(0.05, g.frame, &prior);
     return u;
   };
-  const TrackUpdate weak = update_from(offset(g.truth, g.weak), TrackerConfig{});
+  TrackerConfig exact;
+  exact.detection_noise = 0.0;  // the frame is noiseless: margins for the estimate alone
+  const TrackUpdate weak = update_from(offset(g.truth, g.weak), exact);
   EXPECT_TRUE(weak.accepted);
   EXPECT_POSE_NEAR(weak.result.pose, g.truth, 1e-6, 1e-6);
 
-  TrackerConfig margins_only;
+  TrackerConfig margins_only = exact;
   margins_only.prior_gate = 0.0;
   EXPECT_FALSE(update_from(offset(g.truth, g.weak), margins_only).accepted);
 
-  const TrackUpdate strong = update_from(offset(g.truth, g.strong), TrackerConfig{});
+  const TrackUpdate strong = update_from(offset(g.truth, g.strong), exact);
   EXPECT_FALSE(strong.accepted);
   EXPECT_TRUE(strong.implausible_jump);
 }

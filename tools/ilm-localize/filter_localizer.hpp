@@ -64,7 +64,9 @@ inline const TrackUpdate& FilterLocalizer::add_frame(double t, const std::vector
   // odometry of a stamp before its frame).
   const bool use_prior = fusing_ && fusion_->initialized();
   const Pose2 prior = fusion_->pose();
-  const TrackUpdate& u = tracker_.update(t, observations, use_prior ? &prior : nullptr);
+  const Eigen::Matrix3d prior_covariance = fusion_->covariance();
+  const TrackUpdate& u =
+      tracker_.update(t, observations, use_prior ? &prior : nullptr, use_prior ? &prior_covariance : nullptr);
   if (fusing_ && u.accepted) {
     // A relocalized pose starts the filter afresh at the frame's stamp, keeping the odometry.
     if (u.relocalized && fusion_->initialized())

@@ -9,6 +9,8 @@
 // (paper, "Field Test"; the config file's amcl: section) fed by the log's odometry and frames.
 // `--fusion ekf|particle` fuses with the core's PoseFusion filters instead of FusedLocalizer's EKF:
 // DelayedFusion or ParticleFusion (the config file's fusion: section), as the fusion service does.
+// `--tracker off` is plain mode: the paper's framework without the tracker's rules (every ILM fix
+// taken, the last fix the next guess; tracker.enabled in the config file), to compare the two.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -52,8 +54,8 @@ void print_map(const FieldMap& map) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
-  std::string log_path, field_path, config_path, initial_text, method = "ilm", matching, estimator,
-                                                               fuse = "auto", solver = "ilm", fusion_filter;
+  std::string log_path, field_path, config_path, initial_text,
+      method = "ilm", matching, estimator, fuse = "auto", solver = "ilm", fusion_filter, tracker;
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -82,6 +84,12 @@ int main(int argc, char** argv) {
                  "file's fusion.particle); default: the built-in EKF, or particle when the config file's "
                  "fusion.filter says so")
       ->check(CLI::IsMember({"ekf", "particle"}));
+  app.add_option(
+         "--tracker", tracker,
+         "on: the tracker's rules (gates, lost state, relocalization); off: plain mode, every ILM fix "
+         "taken and the next guess (the paper's framework alone); default: the config file's "
+         "tracker.enabled (on)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
   CLI11_PARSE(app, argc, argv);
@@ -96,8 +104,8 @@ int main(int argc, char** argv) {
       print_map(map);
       return 0;
     }
-    const LocalizerConfig loaded =
-        config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
+    LocalizerConfig loaded = config_path.empty() ? LocalizerConfig{} : load_localizer_config(config_path);
+    if (!tracker.empty()) loaded.tracker.enabled = tracker == "on";
     IlmConfig config = loaded.solver;
     if (method == "icp") config.association = Association::NearestNeighbour;
     if (max_iterations > 0) config.max_iterations = max_iterations;

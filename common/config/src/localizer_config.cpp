@@ -53,10 +53,15 @@ void read_global(const YamlMap& map, GlobalConfig& out) {
 }
 
 void read_tracker(const YamlMap& map, TrackerConfig& out) {
-  map.reject_unknown_keys({"lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
+  map.reject_unknown_keys({"enabled", "detection_noise", "residual_noise_factor", "residual_floor",
+                           "lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
                            "heading_margin", "prior_gate", "relocalize_anywhere",
                            "relocalization_confirmations", "heading_hypotheses", "confident_min_inliers",
                            "confident_max_mean_error", "single_landmark"});
+  if (map.has("enabled")) out.enabled = map.boolean("enabled");
+  read_number(map, "detection_noise", 0.0, Bound::AtLeast, out.detection_noise);
+  read_number(map, "residual_noise_factor", 0.0, Bound::Above, out.residual_noise_factor);
+  read_number(map, "residual_floor", 0.0, Bound::AtLeast, out.residual_floor);
   read_integer(map, "lost_after_rejections", 1, kIntMax, out.lost_after_rejections);
   read_number(map, "max_speed", 0.0, Bound::Above, out.max_speed);
   read_number(map, "max_turn_rate", 0.0, Bound::Above, out.max_turn_rate);

@@ -33,7 +33,9 @@ const TrackUpdate& FusedLocalizer::add_frame(double t, const std::vector<Observa
   const bool use_prior = fusing_ && ekf_.initialized();
   if (use_prior) predict_to(t);
   const Pose2 prior = ekf_.pose();
-  const TrackUpdate& u = tracker_.update(t, observations, use_prior ? &prior : nullptr);
+  const Eigen::Matrix3d prior_covariance = ekf_.covariance();
+  const TrackUpdate& u =
+      tracker_.update(t, observations, use_prior ? &prior : nullptr, use_prior ? &prior_covariance : nullptr);
   if (fusing_ && u.accepted) {
     // A relocalized pose starts the filter afresh; it has nothing to do with the old state.
     if (u.relocalized || !ekf_.initialized())

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ilm/core/pose_estimation.hpp"
+
 namespace ilm {
 
 std::string_view to_string(TrackState state) {
@@ -32,21 +34,27 @@ void Tracker::set_pose(const Pose2& pose, double t) {
   state_ = TrackState::Tracking;
 }
 
-const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations,
-                                   const Pose2* prior) {
+const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations, const Pose2* prior,
+                                   const Eigen::Matrix3d* prior_covariance) {
+  if (prior_covariance && !prior_covariance->allFinite()) prior_covariance = nullptr;
   update_.accepted = update_.relocalized = update_.implausible_jump = false;
   update_.candidates.clear();
+  if (!config_.enabled && state_ != TrackState::Initializing) {
+    track_plain(observations, prior, t);
+    update_.state = state_;
+    return update_;
+  }
   switch (state_) {
     case TrackState::Initializing:
       relocalize(t, observations, false);
       break;
     case TrackState::Tracking:
-      track(t, observations, prior);
+      track(t, observations, prior, prior_covariance);
       break;
     case TrackState::Lost:
       // Lost is not blind: the frame may still fit near the last pose (or the fused prior), which
       // is cheaper and safer than the symmetric whole-field search.
-      track(t, observations, prior);
+      track(t, observations, prior, prior_covariance);
       if (update_.accepted) break;
       if (pending_)
         confirm_pending(t, observations);
@@ -63,28 +71,52 @@ bool Tracker::confident(const SolveResult& r) const {
          r.mean_error < config_.confident_max_mean_error;
 }
 
+// Plain mode (TrackerConfig::enabled false): every fix is taken and is the next guess.
+void Tracker::track_plain(const std::vector<Observation>& observations, const Pose2* prior, double t) {
+  const Pose2& guess = prior && prior->is_finite() ? *prior : pose_;
+  solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
+  if (update_.result.ok()) accept(t);
+}
+
 // The mirror image explains the frame equally well (the field is point-symmetric): a fix whose
-// mirror is nearer the reference is more likely the mirror's. Against a fused prior, which is
-// current, heading counts too (1 m per radian, as in relocalize()): near the centre spot a pose and
-// its mirror are close in position but half a turn apart, and position alone rejected correct
-// fixes there (21 of the 91 frames rejected on the X shape, seed 3, which crosses the centre twice).
-// The last accepted pose's heading is as old as that fix (the robot may have turned since), so
-// without a prior position alone decides, as before (with heading, ILM alone took a wrong
-// three-landmark fix while lost on a hard zigzag and stayed in the wrong half: 5.0 m RMSE).
-bool Tracker::mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool reference_is_prior) const {
+// mirror is nearer the reference is more likely the mirror's. Heading counts too (1 m per radian,
+// as in relocalize()) whenever the reference's heading is known well enough to tell the two apart:
+// near the centre spot a pose and its mirror are close in position but half a turn apart, and
+// position alone rejects correct fixes there (noiseless frames through the centre spot without
+// odometry: 7 exact fixes in a row rejected, then a wrong one taken and followed).
+bool Tracker::mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool use_heading) const {
   const auto distance = [&](const Pose2& p) {
-    return position_distance(p, reference) + (reference_is_prior ? heading_distance(p, reference) : 0.0);
+    return position_distance(p, reference) + (use_heading ? heading_distance(p, reference) : 0.0);
   };
   return distance(mirrored_through_centre(pose)) < distance(pose);
 }
 
+// A fused prior's heading is current. The last accepted pose's heading is as old as that fix: it
+// still separates a pose from its mirror (half a turn away) while the robot cannot have turned a
+// quarter turn since, max_turn_rate * dt + heading_margin < pi / 2; after that the robot may face
+// anywhere and position alone decides (a lost robot taking a wrong fix by a stale heading stayed in
+// the wrong half).
+bool Tracker::held_heading_is_valid(double dt) const {
+  return config_.max_turn_rate * std::max(0.0, dt) + config_.heading_margin < M_PI / 2.0;
+}
+
+// TrackerConfig::residual_noise_factor.
+bool Tracker::explained_by_noise(const SolveResult& r) const {
+  const double rms_noise = config_.detection_noise * std::sqrt(2.0 / 3.0);
+  return r.mean_error <= config_.residual_noise_factor * rms_noise + config_.residual_floor;
+}
+
 bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt,
                          bool reference_is_prior) const {
-  if (!r.ok()) return false;
+  if (!r.ok() || !explained_by_noise(r)) return false;
   const double distance = position_distance(r.pose, reference);
-  if (mirror_is_nearer(r.pose, reference, reference_is_prior)) return false;
+  if (mirror_is_nearer(r.pose, reference, reference_is_prior || held_heading_is_valid(dt))) return false;
   dt = std::max(0.0, dt);
-  return distance <= std::min(config_.max_speed * dt + config_.jump_margin, config_.max_jump) &&
+  // Both the fix and the reference carry the detector's noise: two correct fixes of a robot that
+  // stood still lie up to about twice the noise apart (a jump margin of exact detections alone
+  // rejected 1 in 20 correct frames with the paper's noise).
+  const double margin = config_.jump_margin + 2.0 * config_.detection_noise;
+  return distance <= std::min(config_.max_speed * dt + margin, config_.max_jump) &&
          heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
 }
 
@@ -98,7 +130,8 @@ void Tracker::accept(double t, bool clears_rejections) {
   update_.accepted = true;
 }
 
-void Tracker::track(double t, const std::vector<Observation>& observations, const Pose2* prior) {
+void Tracker::track(double t, const std::vector<Observation>& observations, const Pose2* prior,
+                    const Eigen::Matrix3d* prior_covariance) {
   const bool has_prior = prior && prior->is_finite();
   const Pose2& guess = has_prior ? *prior : pose_;
   // A prior is current; the last accepted pose is as old as the last accepted frame.
@@ -116,20 +149,23 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
       accept(t, false);
     return;  // a frame with too few landmarks says nothing about being lost
   }
-  // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise):
-  // worth fusing with odometry, which bounds how wrong it can be, but no pose to follow frame by
-  // frame. Without a fused prior such a frame counts as too few landmarks (measured: with them, ILM
-  // alone lost a hard zigzag for good, 2.1 m RMSE against 0.32 m; tools/evaluate_trajectories.sh).
-  if (!has_prior && update_.result.ok() && update_.result.inliers < kMinInliersWithoutPrior) {
+  // Two landmarks fix a pose with no redundancy (heading off by ~0.2 rad with the paper's noise),
+  // but they fix it: the paper's ILM takes such frames, and refusing them left the tracker judging
+  // later frames against a stale pose (a 58 degree camera seeing 3 landmarks a frame lost the
+  // robot for good). Two of one type can be matched either way round, half a turn apart; the
+  // frame gives a fix only when the reference rules the other order out.
+  if (update_.result.ok() && update_.result.inliers == 2 &&
+      !pair_order_is_decided(observations, update_.result, guess, dt, has_prior)) {
     update_.result.status = SolveStatus::TooFewLandmarks;
     return;
   }
   if (acceptable(update_.result, guess, dt, has_prior) ||
-      (has_prior && consistent_with_prior(update_.result, *prior))) {
+      (has_prior && consistent_with_prior(update_.result, *prior, prior_covariance))) {
     accept(t);
     return;
   }
-  if (retry_headings(observations, guess, dt)) {
+  if (retry_headings(observations, guess, dt) ||
+      retry_nearby(observations, guess, dt, has_prior ? prior : nullptr, prior_covariance)) {
     accept(t);
     return;
   }
@@ -142,16 +178,36 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
     state_ = TrackState::Lost;
 }
 
+bool Tracker::pair_order_is_decided(const std::vector<Observation>& observations, const SolveResult& r,
+                                    const Pose2& reference, double dt, bool reference_is_prior) const {
+  const Match& a = r.matches[0];
+  const Match& b = r.matches[1];
+  if (observations[a.observation].type != observations[b.observation].type) return true;
+  const Eigen::Vector2d body[2] = {observations[a.observation].p_body, observations[b.observation].p_body};
+  const Eigen::Vector2d world[2] = {solver_.map().landmarks()[b.landmark].p_world,
+                                    solver_.map().landmarks()[a.landmark].p_world};
+  const PoseFit swapped = estimate_pose(solver_.config().estimator, body, world, nullptr, 2);
+  if (swapped.status != PoseFitStatus::Ok) return true;
+  SolveResult other = r;  // only the pose differs for the tests of acceptable()
+  other.pose = swapped.pose;
+  return !acceptable(other, reference, dt, reference_is_prior);
+}
+
 // TrackerConfig::prior_gate: the fused prior is current (the motion since the last fix is in it),
-// so only the fix's own uncertainty separates it from the prior; the filter then gates it again
-// against both covariances.
-bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior) const {
-  if (!r.ok() || !(config_.prior_gate > 0.0) || mirror_is_nearer(r.pose, prior, true) ||
-      position_distance(r.pose, prior) > config_.max_jump)
+// so the fix's uncertainty and the prior's separate them, as in the filter's own gate. A prior
+// that drifted while the robot saw little is uncertain, and its covariance says so: without it an
+// exact two-landmark fix 0.6 m from such a prior was rejected for as long as the drift lasted.
+bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior,
+                                    const Eigen::Matrix3d* prior_covariance) const {
+  if (!r.ok() || !(config_.prior_gate > 0.0) || !explained_by_noise(r) ||
+      mirror_is_nearer(r.pose, prior, true) || position_distance(r.pose, prior) > config_.max_jump)
     return false;
   const Eigen::Vector3d d(r.pose.x - prior.x, r.pose.y - prior.y, wrap_angle(r.pose.theta - prior.theta));
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(r.covariance);
-  if (ldlt.info() != Eigen::Success || !r.covariance.allFinite()) return false;
+  if (!r.covariance.allFinite()) return false;
+  const Eigen::Matrix3d s =
+      prior_covariance ? Eigen::Matrix3d(r.covariance + *prior_covariance) : r.covariance;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);
+  if (ldlt.info() != Eigen::Success) return false;
   const double d_sq = d.dot(ldlt.solve(d));
   return std::isfinite(d_sq) && d_sq >= 0.0 && d_sq <= config_.prior_gate;
 }
@@ -171,6 +227,41 @@ bool Tracker::retry_headings(const std::vector<Observation>& observations, const
     std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
     found = true;
   }
+  return found;
+}
+
+// A frame whose fix from the guess is a wrong matching (residuals the detection noise does not
+// explain) may fit from a guess nearby: after a stretch of
+// frames with one landmark or none the guess has drifted, and ILM converges to the matching nearest
+// it. Plain ILM recovers there by taking the wrong fix and solving the next frame from it; the
+// tracker instead retries from guesses around its own, within what the motion limits allow, and
+// takes the best fix that passes every test a first fix would, with lower residuals.
+bool Tracker::retry_nearby(const std::vector<Observation>& observations, const Pose2& guess, double dt,
+                           const Pose2* prior, const Eigen::Matrix3d* prior_covariance) {
+  if (!update_.result.ok() || explained_by_noise(update_.result)) return false;
+  const double radius = std::min(config_.max_jump, 1.0);
+  bool found = false;
+  double best_error = update_.result.mean_error;
+  for (int ring = 1; ring <= 2; ++ring)
+    for (int k = 0; k < 8; ++k)
+      for (const double turn : {0.0, -0.35, 0.35}) {
+        const double a = M_PI / 4.0 * k, r = radius * ring / 2.0;
+        const Pose2 hypothesis{guess.x + r * std::cos(a), guess.y + r * std::sin(a),
+                               wrap_angle(guess.theta + turn)};
+        solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
+        if (!retry_scratch_.ok() || !explained_by_noise(retry_scratch_) ||
+            retry_scratch_.mean_error >= best_error)
+          continue;
+        if (!acceptable(retry_scratch_, guess, dt, prior != nullptr) &&
+            !(prior && consistent_with_prior(retry_scratch_, *prior, prior_covariance)))
+          continue;
+        if (retry_scratch_.inliers == 2 &&
+            !pair_order_is_decided(observations, retry_scratch_, guess, dt, prior != nullptr))
+          continue;
+        best_error = retry_scratch_.mean_error;
+        std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
+        found = true;
+      }
   return found;
 }
 

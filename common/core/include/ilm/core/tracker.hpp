@@ -15,12 +15,30 @@
 namespace ilm {
 
 struct TrackerConfig {
+  /// false: plain mode, the paper's framework and nothing else (paper, "Localization Framework"):
+  /// global localization from the start hypotheses, then every frame's ILM fix (with its outlier
+  /// dropping) is taken and is the next frame's guess. No gates, no lost state, no retries. Kept
+  /// runnable so that every rule below can be compared with the method it wraps.
+  bool enabled = true;
+  /// [m] the detector's noise, as half the width of a uniform error on each body-frame coordinate
+  /// (the paper's simulation, "Simulation": +-0.5 m). A fact about the robot's vision: the residual
+  /// test below derives from it what a correct fix's residuals look like.
+  double detection_noise = 0.5;
+  /// A fix whose mean residual exceeds residual_noise_factor * detection_noise * sqrt(2/3) (the RMS
+  /// length of that noise in 2-D) plus residual_floor is not what the noise explains: a wrong
+  /// matching. With the paper's noise the bound (0.87 m) is above the solver's max_mean_error and
+  /// never acts; with a precise detector it rejects wrong matchings that the solver's fixed 0.6 m lets
+  /// through (a noiseless frame fitting 5 of 6 landmarks 0.31 m off on average).
+  double residual_noise_factor = 2.0;
+  double residual_floor = 0.05;   ///< [m] numerical and placement error of an exact detector
   int lost_after_rejections = 8;  ///< consecutive rejected frames before the robot counts as lost
   double max_speed = 2.0;         ///< [m/s] faster apparent motion is a wrong estimate
   double max_turn_rate = 6.0;     ///< [rad/s]
-  double jump_margin = 0.6;       ///< [m] allowance on top of max_speed * dt (estimate noise)
-  double max_jump = 3.0;          ///< [m] cap on the allowance after a long time without a fix
-  double heading_margin = 0.5;    ///< [rad]
+  /// [m] allowance on top of max_speed * dt for the estimate's own error, plus 2 * detection_noise
+  /// (the fix and the reference each carry the detector's noise)
+  double jump_margin = 0.6;
+  double max_jump = 3.0;        ///< [m] cap on the allowance after a long time without a fix
+  double heading_margin = 0.5;  ///< [rad]
   /// With a fused prior, a fix beyond the margins above is still taken when its squared
   /// Mahalanobis distance from the prior, under the fix's own covariance, is at most this (3 dof;
   /// 16.27 is the 0.999 quantile, the EKF's gate). A frame of far landmarks on one side fixes the
@@ -64,27 +82,38 @@ class Tracker {
   /// Skips global localization: the robot is known to be at `pose`.
   void set_pose(const Pose2& pose, double t);
   /// Localizes the frame observed at time t [s]. The guess is the last accepted pose, or `prior`
-  /// when given (a fused state that already includes the motion since then, paper "Filtering").
+  /// when given (a fused state that already includes the motion since then, paper "Filtering"),
+  /// with its covariance when known: a fix is then judged against both uncertainties, as the
+  /// filter will judge it (without it, against the fix's alone).
   const TrackUpdate& update(double t, const std::vector<Observation>& observations,
-                            const Pose2* prior = nullptr);
+                            const Pose2* prior = nullptr, const Eigen::Matrix3d* prior_covariance = nullptr);
 
   TrackState state() const { return state_; }
   /// The last accepted pose (nullopt before the first).
   std::optional<Pose2> pose() const { return has_pose_ ? std::optional<Pose2>(pose_) : std::nullopt; }
 
  private:
-  /// Matches a frame needs when no fused prior vouches for it (tracker.cpp, track()).
-  static constexpr int kMinInliersWithoutPrior = 3;
-
-  void track(double t, const std::vector<Observation>& observations, const Pose2* prior);
+  void track(double t, const std::vector<Observation>& observations, const Pose2* prior,
+             const Eigen::Matrix3d* prior_covariance);
+  void track_plain(const std::vector<Observation>& observations, const Pose2* prior, double t);
+  bool explained_by_noise(const SolveResult& result) const;
+  /// True while the last accepted pose's heading still tells a pose from its mirror (tracker.cpp).
+  bool held_heading_is_valid(double dt) const;
   void relocalize(double t, const std::vector<Observation>& observations, bool anywhere);
   bool confident(const SolveResult& result) const;
   /// `reference_is_prior`: the reference is a current fused prior, not the last accepted pose.
   bool acceptable(const SolveResult& result, const Pose2& reference, double dt,
                   bool reference_is_prior) const;
-  bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool reference_is_prior) const;
-  bool consistent_with_prior(const SolveResult& result, const Pose2& prior) const;
+  bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool use_heading) const;
+  bool consistent_with_prior(const SolveResult& result, const Pose2& prior,
+                             const Eigen::Matrix3d* prior_covariance) const;
+  /// A two-match fix of two landmarks of one type: true when the reference rules out matching them
+  /// the other way round (that pose would not be acceptable()).
+  bool pair_order_is_decided(const std::vector<Observation>& observations, const SolveResult& result,
+                             const Pose2& reference, double dt, bool reference_is_prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
+  bool retry_nearby(const std::vector<Observation>& observations, const Pose2& guess, double dt,
+                    const Pose2* prior, const Eigen::Matrix3d* prior_covariance);
   void accept(double t, bool clears_rejections = true);
   void confirm_pending(double t, const std::vector<Observation>& observations);
 

@@ -6,6 +6,7 @@
 // frames themselves, is the better guess then. Likewise a stale one: fusion publishes at 100 Hz,
 // so only a stopped fusion falls far behind.
 
+#include <Eigen/Core>
 #include <optional>
 
 #include "ilm/core/pose2.hpp"
@@ -14,8 +15,9 @@
 namespace ilm::dds {
 
 struct FusedPrior {
-  Pose2 pose;      ///< T_world_body
-  double t = 0.0;  ///< [s] its stamp
+  Pose2 pose;                                                ///< T_world_body
+  double t = 0.0;                                            ///< [s] its stamp
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< of (x, y, theta), the tracker's gate
 
   static constexpr double kMaxAge = 0.3;            ///< [s] against the frame's stamp
   static constexpr double kMaxPositionSigma = 0.5;  ///< [m]
