@@ -58,9 +58,11 @@ if(ILM_BUILD_SERVICES)
     # tests run six each and count every odometry sample fusion answers, and odometry is best
     # effort: beside another failover pipeline on the 2 cores, a starved fusion lost 3 of 881; the
     # security tests run secured pipelines that must discover, authenticate and localize in seconds
-    # (beside another test on a busy host, one robot had not localized when its check came).
+    # (beside another test on a busy host, one robot had not localized when its check came); the
+    # fault tests time the recovery after a fault to within 2 s.
     if(test_name STREQUAL "test_clean_shutdown" OR test_name STREQUAL "test_two_hosts" OR
-       test_name STREQUAL "test_failover" OR test_name STREQUAL "test_security")
+       test_name STREQUAL "test_failover" OR test_name STREQUAL "test_security" OR
+       test_name STREQUAL "test_faults")
       gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60 RUN_SERIAL TRUE)
     else()
       gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)

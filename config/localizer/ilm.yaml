@@ -211,6 +211,18 @@ fusion:
   # ekf:      DelayedFusion, the EKF of the ekf: section above
   # particle: ParticleFusion, the particle filter of particle: below
   filter: ekf
+  # While no odometry comes (a stalled walking engine or state estimator, lost samples), for both
+  # filters: an odometry sample's velocity holds for odometry_timeout [s] after its stamp; for the
+  # time beyond it up to the next sample or estimate (measured in their stamps) the pose does not
+  # move and its covariance grows by (max_speed * t)^2 per axis and (max_turn_rate * t)^2 in heading
+  # (at most pi^2), so that the solver's next fix passes the gate instead of being refused as
+  # implausible. The bounds are the robot's fastest walk and turn, as the tracker's jump test
+  # assumes (tracker.max_speed, tracker.max_turn_rate). ilm-fusion's health says degraded while no
+  # odometry has arrived for odometry_timeout (wall clock), and until an estimate is fused after it.
+  # odometry_timeout > 0; max_speed [m/s], max_turn_rate [rad/s] >= 0 (0: no growth).
+  odometry_timeout: 0.25
+  max_speed: 2.0
+  max_turn_rate: 6.0
   # The particle filter (ilm::ParticleFusionConfig, common/core/include/ilm/core/particle_fusion.hpp).
   # Not used with filter: ekf. Its history keeps the particle set after every event of the late-
   # estimate window: (window events + 1) * particles * 32 bytes, about 3.3 MB for 2 s and 200.

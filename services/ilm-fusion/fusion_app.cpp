@@ -1,7 +1,9 @@
 #include "fusion_app.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
@@ -29,6 +31,11 @@ Eigen::Matrix3d pose_covariance(double sigma_xy, double sigma_theta) {
   return Eigen::Vector3d(sigma_xy * sigma_xy, sigma_xy * sigma_xy, sigma_theta * sigma_theta).asDiagonal();
 }
 
+/// [s] steady clock.
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 DelayedFusionConfig fusion_config(const FusionAppConfig& config) {
   DelayedFusionConfig out;
   out.buffer_seconds = config.buffer_seconds;
@@ -45,6 +52,7 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
     : config_(config),
       participant_(participant),
       fusion_(make_pose_fusion(localizer, fusion_config(config))),
+      odometry_timeout_(localizer.fusion.odometry_timeout),
       health_(participant, "health"),
       swap_keeper_(participant, "control"),
       estimates_(participant, "pose_estimate",
@@ -243,6 +251,7 @@ void FusionApp::on_odometry(const msg::Odometry& sample) {
       return;
     }
     odometry_seen_ = true;
+    last_odometry_arrival_ = steady_seconds();
     if (resuming_) return;  // nothing is published in the resume window
     state = fused_state();
   }
@@ -275,6 +284,9 @@ bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
     case FusionOutcome::Applied:
     case FusionOutcome::Reset:
       ++applied_;
+      // After an odometry gap, the first estimate fused with odometry flowing again ends the
+      // uncertain time (the covariance grown over the gap let it pass the gate).
+      if (steady_seconds() - last_odometry_arrival_ <= odometry_timeout_) odometry_gap_open_ = false;
       // The solvers' hot swap (issue 4) shows here: which solver the fused state follows.
       if (!last_solver_.empty() && last_solver_ != sample.solver().to_string()) ++solver_changes_;
       last_solver_ = sample.solver();
@@ -292,6 +304,23 @@ bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
       ++dropped_;
       return false;
   }
+}
+
+std::optional<std::string> FusionApp::odometry_problem() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!odometry_seen_) return std::nullopt;  // starting: nothing to hold yet
+  const double missing = steady_seconds() - last_odometry_arrival_;
+  char text[160];
+  if (missing > odometry_timeout_) {
+    odometry_gap_open_ = true;
+    odometry_gap_s_ = missing;
+    std::snprintf(text, sizeof text, "no odometry for %.1f s: pose held, covariance growing", missing);
+    return std::string(text);
+  }
+  if (!odometry_gap_open_) return std::nullopt;
+  std::snprintf(text, sizeof text, "odometry back after a %.1f s gap: waiting for a pose estimate",
+                odometry_gap_s_);
+  return std::string(text);
 }
 
 void FusionApp::publish_health(msg::HealthState state, const std::string& detail) {

@@ -55,6 +55,10 @@ class FusionApp {
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
+  /// Why the fused state is uncertain, for a HEALTH_DEGRADED `health`: no odometry fused for
+  /// longer than fusion.odometry_timeout (steady clock: the stamps stop too when the source
+  /// stalls), or, after such a gap, no estimate fused yet; nullopt when neither.
+  std::optional<std::string> odometry_problem() const;
 
   /// True when the state came from a previous instance (its DDS sample or its checkpoint file).
   bool resumed() const;
@@ -91,6 +95,12 @@ class FusionApp {
   bool resumed_ = false;
   std::string resumed_from_;  ///< where the resumed state came from, for health
   bool odometry_seen_ = false;
+  // The odometry timeout (health): the last odometry fused [s, steady clock], whether a gap
+  // longer than the timeout began and no estimate was fused since odometry came back, its length.
+  double odometry_timeout_;
+  double last_odometry_arrival_ = 0.0;
+  mutable bool odometry_gap_open_ = false;
+  mutable double odometry_gap_s_ = 0.0;
   std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
   std::atomic<unsigned long long> applied_{0}, gated_{0}, ignored_{0}, too_old_{0};
   // Created when the resume window closes, so that the window's reader only matches other writers.

@@ -154,10 +154,17 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     app.publish_health(msg::HEALTH_OK, "running");
     // Checkpoint 10 times a second (a restart then misses at most 0.1 s of fusion on top of its
-    // own start-up), health once a second.
+    // own start-up), health once a second, and at once when odometry goes missing or the state
+    // is certain again.
+    bool degraded = false;
     for (int tick = 1; !stop_early && !shutdown.wait_for(std::chrono::milliseconds(100)); ++tick) {
       save_checkpoint(state_file, app.checkpoint());
-      if (tick % 10 == 0) app.publish_health(msg::HEALTH_OK, running_detail(team_sharing));
+      const std::optional<std::string> problem = app.odometry_problem();
+      if (problem && (!degraded || tick % 10 == 0))
+        app.publish_health(msg::HEALTH_DEGRADED, *problem + "; " + running_detail(team_sharing));
+      else if (!problem && (degraded || tick % 10 == 0))
+        app.publish_health(msg::HEALTH_OK, running_detail(team_sharing));
+      degraded = problem.has_value();
       if (duration > 0.0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration))
         break;

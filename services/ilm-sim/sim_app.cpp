@@ -126,7 +126,24 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
 }
 
 msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {
-  return dds::stamp_from_ns(start_ns_ + t_ns);
+  return dds::stamp_from_ns(start_ns_ + clock_offset_ns_ + t_ns);
+}
+
+bool SimApp::take_faults(std::int64_t t_ns) {
+  if (!faults_) return true;
+  const auto step_ns = std::llround(faults_->clock_step * 1e9);
+  for (; faults_->steps_forward > 0; --faults_->steps_forward) clock_offset_ns_ += step_ns;
+  for (; faults_->steps_back > 0; --faults_->steps_back) clock_offset_ns_ -= step_ns;
+  for (; faults_->gap_requests > 0; --faults_->gap_requests)
+    odometry_gap_end_ns_ = t_ns + std::llround(faults_->odometry_gap * 1e9);
+  for (; faults_->burst_requests > 0; --faults_->burst_requests) {
+    // Late and duplicated: the last samples once more, as a link that delivers twice would.
+    for (const msg::Detections& d : recent_frames_) count(detections_.write(d));
+    for (const msg::Odometry& o : recent_odometry_) count(odometry_.write(o));
+    spdlog::warn("fault: wrote the last {} odometry samples and {} frames again", recent_odometry_.size(),
+                 recent_frames_.size());
+  }
+  return t_ns >= odometry_gap_end_ns_;
 }
 
 void SimApp::count(bool written) {
@@ -215,15 +232,24 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     // (the reliable ground truth the most). The ground truth follows at once, long before the
     // frame's landmarks reach the monitor (which records the frame with the truth at its stamp);
     // the odometry goes last, so that fusion gets busy with it after perception has the frame.
+    const bool odometry_flows = take_faults(t_ns);
     if (frame) {
       count(detections_.write(*frame));
       ++frames_;
       ++frame_k;
+      if (faults_) {
+        recent_frames_.push_back(*frame);
+        if (recent_frames_.size() > static_cast<std::size_t>(faults_->burst / 5)) recent_frames_.pop_front();
+      }
     }
     if (true_pose) count(ground_truth_.write(*true_pose));
     if (odometry) {
-      count(odometry_.write(*odometry));
+      if (odometry_flows) count(odometry_.write(*odometry));  // else a stalled state estimator
       ++odometry_k;
+      if (faults_ && odometry_flows) {
+        recent_odometry_.push_back(*odometry);
+        if (recent_odometry_.size() > static_cast<std::size_t>(faults_->burst)) recent_odometry_.pop_front();
+      }
     }
     if (t_ns == t_health) {
       const std::string where =

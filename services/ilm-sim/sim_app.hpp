@@ -9,8 +9,10 @@
 // whole nanoseconds), so the rates hold without drift, and a late tick is caught up, never
 // skipped: what is published depends on the settings and the seed only, not on the timing.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <string>
 
@@ -31,12 +33,24 @@ sim::CameraModel camera_of(const SimConfig& config);
 sim::DetectionNoise detection_noise_of(const SimConfig& config);
 sim::OdometryNoise odometry_noise_of(const SimConfig& config);
 
+/// Faults on request, for tools/fault_matrix.sh (docs/robustness.md); off unless --fault-signals
+/// installs the handlers (main.cpp), which only raise these flags. The run loop takes each one at
+/// its next tick.
+struct SimFaults {
+  double odometry_gap = 2.0;  ///< [s] SIGUSR1: publish no odometry for this long (frames go on)
+  double clock_step = 5.0;    ///< [s] SIGRTMIN: every stamp this much later; SIGRTMIN+1: earlier
+  int burst = 50;             ///< SIGUSR2: write the last this many odometry samples (and frames) again
+  std::atomic<int> gap_requests{0}, burst_requests{0}, steps_forward{0}, steps_back{0};
+};
+
 class SimApp {
  public:
   /// `config` must have passed validate_sim_config. Throws for an unknown shape.
   SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
          std::string process_name = "ilm-sim");
 
+  /// Fault hooks to obey (nullptr: none); must outlive run().
+  void set_faults(SimFaults* faults) { faults_ = faults; }
   /// Runs the simulation from now until its laps or duration end, or until SIGINT/SIGTERM.
   /// Publishes a last `health` sample with HEALTH_STOPPING.
   void run(dds::ShutdownSignal& shutdown);
@@ -57,6 +71,8 @@ class SimApp {
   void publish_health(msg::HealthState state, const std::string& detail);
   msg::TimeStamp stamp_of(std::int64_t t_ns) const;
   void count(bool written);
+  /// Takes the fault requests raised since the last tick; false while odometry is to be withheld.
+  bool take_faults(std::int64_t t_ns);
 
   FieldMap map_;
   SimConfig config_;
@@ -68,6 +84,12 @@ class SimApp {
   std::mt19937 detection_rng_, odometry_rng_;
   double stop_time_;
   std::int64_t start_ns_ = 0;  // [ns since the epoch] simulation time 0
+  // Faults (SimFaults): the stamps' offset, the end of an odometry gap [ns simulation time], and
+  // the last samples written, for a burst of late duplicates.
+  SimFaults* faults_ = nullptr;
+  std::int64_t clock_offset_ns_ = 0, odometry_gap_end_ns_ = 0;
+  std::deque<msg::Odometry> recent_odometry_;
+  std::deque<msg::Detections> recent_frames_;
   unsigned long long frames_ = 0, published_ = 0, failed_ = 0;
   dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;

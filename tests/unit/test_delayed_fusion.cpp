@@ -22,6 +22,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// For tests that integrate sparse odometry samples (0.5-1 s apart): every velocity holds until
+/// the next sample (test_fusion_gap.cpp tests the odometry timeout).
+DelayedFusionConfig sparse_odometry() {
+  DelayedFusionConfig config;
+  config.odometry_timeout = 1e9;
+  return config;
+}
+
 struct Event {
   double t;
   bool is_estimate;
@@ -164,7 +172,7 @@ TEST(DelayedFusion, EstimatesOlderThanTheBufferAreRejected) {
 }
 
 TEST(DelayedFusion, OdometryGoingBackwardsIsDropped) {
-  DelayedFusion fusion;
+  DelayedFusion fusion({}, sparse_odometry());
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   ASSERT_EQ(fusion.add_odometry(0.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
   ASSERT_EQ(fusion.add_odometry(1.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
@@ -178,7 +186,7 @@ TEST(DelayedFusion, OdometryGoingBackwardsIsDropped) {
 }
 
 TEST(DelayedFusion, ABogusOdometryStampIsDroppedAndARealClockJumpIsTakenAfterAWhile) {
-  DelayedFusionConfig config;
+  DelayedFusionConfig config = sparse_odometry();
   config.rebase_after = 50;
   DelayedFusion fusion({}, config);
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
@@ -245,7 +253,7 @@ TEST(DelayedFusion, FirstLateEstimateInitializesAtItsStampAndReplays) {
 }
 
 TEST(DelayedFusion, ResetRestoresAStateAndForgetsTheHistory) {
-  DelayedFusion fusion;
+  DelayedFusion fusion({}, sparse_odometry());
   for (int k = 0; k <= 50; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   fusion.reset({3.0, -1.0, M_PI / 2.0}, kR, 10.0);
   EXPECT_TRUE(fusion.initialized());

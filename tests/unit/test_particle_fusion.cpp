@@ -26,6 +26,14 @@ using test::FusionEvent;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const Eigen::Matrix3d kR = Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal();
 
+/// For tests that integrate sparse odometry samples (0.5-1 s apart): every velocity holds until
+/// the next sample (test_fusion_gap.cpp tests the odometry timeout).
+DelayedFusionConfig sparse_odometry() {
+  DelayedFusionConfig config;
+  config.odometry_timeout = 1e9;
+  return config;
+}
+
 bool same_particles(const ParticleFusion& a, const ParticleFusion& b) {
   for (int i = 0; i < a.particle_count(); ++i) {
     const FusionParticle &p = a.particles()[i], &q = b.particles()[i];
@@ -159,7 +167,7 @@ TEST(ParticleFusion, MalformedInputIsRefusedAndLeavesTheStateAlone) {
 }
 
 TEST(ParticleFusion, OdometryGoingBackwardsIsDropped) {
-  ParticleFusion pf;
+  ParticleFusion pf({}, sparse_odometry());
   pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   ASSERT_EQ(pf.add_odometry(0.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
   ASSERT_EQ(pf.add_odometry(1.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
@@ -187,7 +195,7 @@ TEST(ParticleFusion, EstimatesOlderThanTheWindowAreTooOld) {
 }
 
 TEST(ParticleFusion, RestoreAndResetPlaceTheCloud) {
-  ParticleFusion pf;
+  ParticleFusion pf({}, sparse_odometry());
   for (int k = 0; k <= 100; ++k) pf.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   ASSERT_FALSE(pf.initialized());
   EXPECT_EQ(pf.restore(0.5, {12.0, 0.0, 0.0}, kR), FusionOutcome::Reset);

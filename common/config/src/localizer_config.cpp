@@ -124,7 +124,7 @@ void read_particle(const YamlMap& map, ParticleFusionConfig& out) {
 
 /// fusion: which filter fuses odometry with the pose estimates (paper, "Filtering").
 void read_fusion(const YamlMap& map, FusionSelection& out) {
-  map.reject_unknown_keys({"filter", "particle"});
+  map.reject_unknown_keys({"filter", "particle", "odometry_timeout", "max_speed", "max_turn_rate"});
   if (map.has("filter")) {
     const std::string name = map.text("filter");
     const auto filter = fusion_filter_from_string(name);
@@ -132,6 +132,9 @@ void read_fusion(const YamlMap& map, FusionSelection& out) {
     out.filter = *filter;
   }
   if (map.has("particle")) read_particle(map.map("particle"), out.particle);
+  read_number(map, "odometry_timeout", 0.0, Bound::Above, out.odometry_timeout);
+  read_number(map, "max_speed", 0.0, Bound::AtLeast, out.max_speed);
+  read_number(map, "max_turn_rate", 0.0, Bound::AtLeast, out.max_turn_rate);
 }
 
 /// The aMCL baseline (Probabilistic Robotics Table 8.3; paper, "Field Test"). Types and lower
@@ -186,6 +189,9 @@ PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const Delayed
   out.ekf = config.ekf;
   out.particle = config.fusion.particle;
   out.history = history;
+  out.history.odometry_timeout = config.fusion.odometry_timeout;
+  out.history.gap_max_speed = config.fusion.max_speed;
+  out.history.gap_max_turn_rate = config.fusion.max_turn_rate;
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "ilm/core/delayed_fusion.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace ilm {
@@ -18,6 +19,7 @@ EkfConfig stepping_config(EkfConfig config) {
 
 DelayedFusion::DelayedFusion(const EkfConfig& ekf_config, const DelayedFusionConfig& config)
     : ekf_config_(ekf_config),
+      config_(config),
       ekf_(stepping_config(ekf_config)),
       history_(config),
       states_(history_.slots()) {}
@@ -42,16 +44,30 @@ FusionOutcome DelayedFusion::restore(double t, const Pose2& pose, const Eigen::M
   return history_.restore(t, pose, covariance, *this);
 }
 
-FusionOutcome DelayedFusion::step(const FusionEvent& event, const Odometry* velocity, double t_before,
-                                  std::size_t before, std::size_t after) {
+void DelayedFusion::rebased(std::size_t slot, double /*t*/, double unknown_seconds) {
+  State& state = states_[slot];
+  if (!state.initialized) return;
+  ekf_.reset(state.pose, state.covariance);
+  ekf_.inflate(unknown_motion_variance(config_, unknown_seconds));
+  state.covariance = ekf_.covariance();
+}
+
+FusionOutcome DelayedFusion::step(const FusionEvent& event, const Odometry* velocity, double held_until,
+                                  double t_before, std::size_t before, std::size_t after) {
   State& state = states_[after];
   state = states_[before];
   if (state.initialized)
     ekf_.reset(state.pose, state.covariance);
   else
     ekf_ = PoseEkf(stepping_config(ekf_config_));
-  // Motion model X_{k+1} = X_k + R3(theta_k) U_k dt with the velocity that held since t_before.
-  if (velocity && t_before != kNever && event.t > t_before) ekf_.predict(*velocity, event.t - t_before);
+  // Motion model X_{k+1} = X_k + R3(theta_k) U_k dt with the velocity that held since t_before,
+  // while it held; after that, no odometry came: the motion is unknown, the covariance grows.
+  if (velocity && t_before != kNever && event.t > t_before) {
+    const double held = std::min(event.t, held_until) - t_before;
+    if (held > 0.0) ekf_.predict(*velocity, held);
+    const double unknown = event.t - std::max(t_before, held_until);
+    if (unknown > 0.0) ekf_.inflate(unknown_motion_variance(config_, unknown));
+  }
   const FusionOutcome outcome = event.is_estimate() ? correct(event, state) : FusionOutcome::Predicted;
   state.initialized = ekf_.initialized();
   if (state.initialized) {

@@ -20,6 +20,13 @@ bool is_covariance(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
+Eigen::Vector3d unknown_motion_variance(const DelayedFusionConfig& config, double seconds) {
+  const double t = std::max(seconds, 0.0);
+  const double position = config.gap_max_speed * t;
+  const double heading = std::min(config.gap_max_turn_rate * t, M_PI);
+  return {position * position, position * position, heading * heading};
+}
+
 FusionHistory::FusionHistory(const DelayedFusionConfig& config)
     : config_(config), base_time_(kNever), last_odometry_time_(kNever) {
   config_.capacity = std::max<std::size_t>(config_.capacity, 2);
@@ -60,7 +67,9 @@ FusionOutcome FusionHistory::add_odometry(double t, const Odometry& odometry, Fi
     entries_.clear();
     free_all_slots_except(base_.slot);
     base_time_ = last_odometry_time_ = t;
-    filter.rebased(base_.slot, t);
+    // The robot walked on while its samples were dropped: as long as they span, and one sample
+    // period before the first (taken as the timeout: unknown either way).
+    filter.rebased(base_.slot, t, std::max(t - first_unplaceable_, 0.0) + config_.odometry_timeout);
   }
   FusionEvent event;
   event.t = t;
@@ -70,7 +79,7 @@ FusionOutcome FusionHistory::add_odometry(double t, const Odometry& odometry, Fi
                                 : jumped                ? FusionOutcome::Jumped
                                                         : insert(event, filter);
   if (outcome == FusionOutcome::Backwards || outcome == FusionOutcome::TooOld || jumped) {
-    ++unplaceable_odometry_;
+    if (unplaceable_odometry_++ == 0) first_unplaceable_ = t;
   } else {
     unplaceable_odometry_ = 0;
     last_odometry_time_ = t;
@@ -142,8 +151,12 @@ void FusionHistory::replay(std::size_t from, Filter& filter) {
     const Odometry* velocity = before.hold.known ? &before.hold.velocity
                                : is_odometry     ? &entry.event.odometry
                                                  : nullptr;
-    entry.outcome = filter.step(entry.event, velocity, t_before, before.slot, entry.after.slot);
-    entry.after.hold = is_odometry ? Hold{true, entry.event.odometry} : before.hold;
+    // A sample's velocity holds for odometry_timeout; the first sample's own (guessed backwards
+    // over the time before it) has no end.
+    const double held_until = before.hold.known ? before.hold.since + config_.odometry_timeout
+                                                : std::numeric_limits<double>::infinity();
+    entry.outcome = filter.step(entry.event, velocity, held_until, t_before, before.slot, entry.after.slot);
+    entry.after.hold = is_odometry ? Hold{true, entry.event.odometry, entry.event.t} : before.hold;
   }
   last_replayed_ = entries_.size() - from;
 }

@@ -11,6 +11,9 @@ namespace ilm {
 namespace {
 
 constexpr double kNever = -std::numeric_limits<double>::infinity();
+/// A cloud whose variance on some axis is this many times the estimate's (5 sigma) cannot be
+/// weighed by it with N particles (ParticleFusion::correct).
+constexpr double kWidePrior = 25.0;
 
 const ParticleFusionConfig& validated(const ParticleFusionConfig& config) {
   config.validate();
@@ -21,6 +24,7 @@ const ParticleFusionConfig& validated(const ParticleFusionConfig& config) {
 
 ParticleFusion::ParticleFusion(const ParticleFusionConfig& config, const DelayedFusionConfig& history)
     : config_(validated(config)),
+      history_config_(history),
       n_(static_cast<std::size_t>(config_.particles)),
       history_(history),
       states_(history_.slots()),
@@ -74,12 +78,19 @@ void ParticleFusion::copy_state(std::size_t before, std::size_t after) {
   if (states_[before].initialized) std::copy_n(slot(before), n_, slot(after));
 }
 
-FusionOutcome ParticleFusion::step(const FusionEvent& event, const Odometry* velocity,
+void ParticleFusion::rebased(std::size_t index, double t, double unknown_seconds) {
+  State& state = states_[index];
+  state.time = t;
+  if (state.initialized)
+    spread(slot(index), state.rng, unknown_motion_variance(history_config_, unknown_seconds));
+}
+
+FusionOutcome ParticleFusion::step(const FusionEvent& event, const Odometry* velocity, double held_until,
                                    double /*t_before: the particles keep their own time*/, std::size_t before,
                                    std::size_t after) {
   copy_state(before, after);
   State& state = states_[after];
-  const FusionOutcome outcome = apply(event, velocity, state, slot(after));
+  const FusionOutcome outcome = apply(event, velocity, held_until, state, slot(after));
   if (outcome == FusionOutcome::Gated || outcome == FusionOutcome::Invalid) {
     // The estimate leaves particles, generator and time as they were (only the rejection count
     // moves), so a filter that never saw it would be in the same state.
@@ -90,11 +101,16 @@ FusionOutcome ParticleFusion::step(const FusionEvent& event, const Odometry* vel
   return outcome;
 }
 
-FusionOutcome ParticleFusion::apply(const FusionEvent& event, const Odometry* velocity, State& state,
-                                    FusionParticle* p) {
-  // Motion model X_{k+1} = X_k + R3(theta_k) U_k dt with the velocity that held since state.time.
-  if (state.initialized && velocity && state.time != kNever && event.t > state.time)
-    predict(p, state.rng, *velocity, event.t - state.time);
+FusionOutcome ParticleFusion::apply(const FusionEvent& event, const Odometry* velocity, double held_until,
+                                    State& state, FusionParticle* p) {
+  // Motion model X_{k+1} = X_k + R3(theta_k) U_k dt with the velocity that held since state.time,
+  // while it held; after that, no odometry came: the motion is unknown, the cloud spreads.
+  if (state.initialized && velocity && state.time != kNever && event.t > state.time) {
+    const double held = std::min(event.t, held_until) - state.time;
+    if (held > 0.0) predict(p, state.rng, *velocity, held);
+    const double unknown = event.t - std::max(state.time, held_until);
+    if (unknown > 0.0) spread(p, state.rng, unknown_motion_variance(history_config_, unknown));
+  }
   state.time = std::max(state.time, event.t);
   if (!event.is_estimate()) return FusionOutcome::Predicted;
   if (event.kind == FusionEvent::Kind::Restore || !state.initialized) {
@@ -127,6 +143,18 @@ FusionOutcome ParticleFusion::correct(const FusionEvent& event, State& state, Fu
     return FusionOutcome::Gated;
   }
   state.consecutive_rejections = 0;
+  if (((cloud.diagonal().array() > kWidePrior * event.r.diagonal().array())).any()) {
+    // After a time of unknown motion (no odometry) or a relocalization the cloud is far wider than
+    // the estimate: a handful of particles, or one, would land in the estimate's likelihood and
+    // take all the weight, and the resampled cloud would sit on them. Its moments and the estimate
+    // give the Gaussian posterior (the EKF's correction), and the cloud is redrawn from it.
+    const Eigen::Matrix3d k = cloud * lu.inverse();
+    const Eigen::Vector3d dx = k * innovation;
+    const Pose2 posterior{mean.x + dx.x(), mean.y + dx.y(), wrap_angle(mean.theta + dx.z())};
+    const Eigen::Matrix3d i_k = Eigen::Matrix3d::Identity() - k;
+    scatter(p, state.rng, posterior, i_k * cloud * i_k.transpose() + k * event.r * k.transpose());
+    return FusionOutcome::Applied;
+  }
   weigh(p, state.rng, event.z, event.r.inverse());
   return FusionOutcome::Applied;
 }

@@ -70,6 +70,17 @@ void ParticleFusion::predict(FusionParticle* p, FastRng& rng, const Odometry& u,
   }
 }
 
+void ParticleFusion::spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) const {
+  const double sx = std::sqrt(std::max(variance.x(), 0.0)), sy = std::sqrt(std::max(variance.y(), 0.0));
+  const double st = std::sqrt(std::max(variance.z(), 0.0));
+  for (std::size_t i = 0; i < n_; ++i) {
+    Pose2& x = p[i].pose;
+    x.x += sx * rng.normal();
+    x.y += sy * rng.normal();
+    x.theta = wrap_angle(x.theta + st * rng.normal());
+  }
+}
+
 void ParticleFusion::scatter(FusionParticle* p, FastRng& rng, const Pose2& centre,
                              const Eigen::Matrix3d& covariance) {
   // Draws from N(centre, covariance); a covariance that is not positive definite (reset() does not

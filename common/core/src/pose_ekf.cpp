@@ -44,6 +44,14 @@ void PoseEkf::predict_step(const Odometry& u, double dt) {
   covariance_ = f * covariance_ * f.transpose() + q;
 }
 
+void PoseEkf::inflate(const Eigen::Vector3d& variance) {
+  if (!initialized_ || !variance.allFinite()) return;
+  covariance_(0, 0) += std::max(variance.x(), 0.0);
+  covariance_(1, 1) += std::max(variance.y(), 0.0);
+  const double heading = covariance_(2, 2) + std::max(variance.z(), 0.0);
+  covariance_(2, 2) = std::min(heading, std::max(covariance_(2, 2), M_PI * M_PI));
+}
+
 CorrectionOutcome PoseEkf::correct(const Pose2& z, const Eigen::Matrix3d& r) {
   if (!z.is_finite() || !r.allFinite()) return CorrectionOutcome::Invalid;
   if (!initialized_) {

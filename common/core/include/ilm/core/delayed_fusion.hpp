@@ -55,13 +55,15 @@ class DelayedFusion : public PoseFusion, private FusionHistory::Filter {
 
   const State& current() const { return states_[history_.newest_slot()]; }
   // FusionHistory::Filter
-  FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double t_before, std::size_t before,
-                     std::size_t after) override;
-  void rebased(std::size_t, double) override {}  // the EKF state carries no time
+  FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double held_until, double t_before,
+                     std::size_t before, std::size_t after) override;
+  /// The EKF state carries no time: only the covariance grows for the unknown motion.
+  void rebased(std::size_t slot, double t, double unknown_seconds) override;
   /// The correction of `state` (predicted to the estimate's stamp) by an estimate or a restore.
   FusionOutcome correct(const FusionEvent& event, State& state);
 
   EkfConfig ekf_config_;
+  DelayedFusionConfig config_;
   PoseEkf ekf_;
   FusionHistory history_;
   std::vector<State> states_;  ///< by history slot

@@ -36,14 +36,28 @@ struct DelayedFusionConfig {
   /// [s] an estimate stamped this far after the newest event is malformed (a bogus stamp would
   /// otherwise move the window past all odometry to come).
   double max_estimate_lead = 0.5;
-  /// [s] odometry stamped this long after the previous sample is not integrated (one bogus stamp
-  /// would move the robot by kilometres): dropped as Jumped.
-  double max_odometry_gap = 1.0;
+  /// [s] odometry stamped this long after the previous sample is not placed (a bogus stamp would
+  /// move the whole window past the odometry to come): dropped as Jumped. A shorter gap is bridged
+  /// as the odometry timeout says.
+  double max_odometry_gap = 10.0;
+  /// [s] an odometry sample's velocity holds for at most this long after its stamp (a few lost
+  /// best-effort samples). For the time beyond it that passes without odometry (a stalled walking
+  /// engine or state estimator), up to the next event, the robot's motion is unknown but bounded:
+  /// the state does not move, and its covariance grows by (gap_max_speed * t)^2 per axis and
+  /// (gap_max_turn_rate * t)^2 in heading (at most pi^2), so that the next estimate is not gated out
+  /// as implausible. The same growth covers the odometry dropped before a rebase. > 0.
+  double odometry_timeout = 0.25;
+  double gap_max_speed = 2.0;      ///< [m/s] >= 0; the tracker's jump test assumes the same bound
+  double gap_max_turn_rate = 6.0;  ///< [rad/s] >= 0
   /// After this many odometry samples in a row that cannot be placed (backwards, too old or
   /// jumped: the source's clock really jumped), the new timeline is taken: the history is dropped
   /// and the current state continues from the next sample, without integrating the jump.
   int rebase_after = 100;
 };
+
+/// The variance (x [m^2], y [m^2], theta [rad^2]) a state gains in `seconds` of unknown motion
+/// (DelayedFusionConfig::odometry_timeout); the heading's at most pi^2.
+Eigen::Vector3d unknown_motion_variance(const DelayedFusionConfig& config, double seconds);
 
 /// One input of a fusion filter.
 struct FusionEvent {
@@ -68,13 +82,16 @@ class FusionHistory {
    public:
     /// Writes into slot `after` the state after `event`, from the state in slot `before`, which is
     /// stamped t_before [s] (-inf before any event). `velocity` is the one that held from t_before
-    /// to event.t: the last odometry sample's; before the first sample, this sample's, the best
-    /// guess for the gap (a restored state is stamped before this instance's odometry); nullptr
-    /// for an estimate before any odometry.
-    virtual FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double t_before,
-                               std::size_t before, std::size_t after) = 0;
-    /// The history was dropped for a new timeline: the state in `slot` now refers to time t.
-    virtual void rebased(std::size_t slot, double t) = 0;
+    /// to event.t, but only until `held_until` [s] (the odometry timeout after its sample's stamp;
+    /// +inf when it has no end): the last odometry sample's; before the first sample, this
+    /// sample's, the best guess for the gap (a restored state is stamped before this instance's
+    /// odometry); nullptr for an estimate before any odometry. From held_until to event.t the
+    /// motion is unknown: unknown_motion_variance.
+    virtual FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double held_until,
+                               double t_before, std::size_t before, std::size_t after) = 0;
+    /// The history was dropped for a new timeline: the state in `slot` now refers to time t, and
+    /// the robot moved unseen for `unknown_seconds` (the odometry that could not be placed).
+    virtual void rebased(std::size_t slot, double t, double unknown_seconds) = 0;
 
    protected:
     ~Filter() = default;
@@ -105,6 +122,7 @@ class FusionHistory {
   struct Hold {
     bool known = false;
     Odometry velocity;
+    double since = 0.0;  ///< [s] the sample's stamp
   };
   /// Where a state is kept, and the velocity that holds after it.
   struct StateRef {
@@ -132,10 +150,11 @@ class FusionHistory {
   DelayedFusionConfig config_;
   std::vector<Entry> entries_;  ///< sorted by t; capacity reserved once
   std::vector<std::size_t> free_slots_;
-  StateRef base_;                 ///< the state before the oldest entry
-  double base_time_;              ///< [s] time of base_
-  double last_odometry_time_;     ///< [s] for the backwards check, survives trimming
-  int unplaceable_odometry_ = 0;  ///< odometry samples in a row dropped as backwards, old, jumped
+  StateRef base_;                   ///< the state before the oldest entry
+  double base_time_;                ///< [s] time of base_
+  double last_odometry_time_;       ///< [s] for the backwards check, survives trimming
+  int unplaceable_odometry_ = 0;    ///< odometry samples in a row dropped as backwards, old, jumped
+  double first_unplaceable_ = 0.0;  ///< [s] stamp of the first of them
   std::size_t last_replayed_ = 0;
 };
 

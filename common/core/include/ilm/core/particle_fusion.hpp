@@ -11,7 +11,11 @@
 //   - systematic (low-variance) resampling (Probabilistic Robotics Table 4.4) when the effective
 //     sample size 1 / sum(w^2) drops below resample_threshold * N;
 //   - Mahalanobis gating of z against the cloud's weighted mean and covariance plus R, and a reset
-//     to N(z, R) after reset_after_rejections gated estimates in a row (the EKF fusion's rule).
+//     to N(z, R) after reset_after_rejections gated estimates in a row (the EKF fusion's rule);
+//   - time without odometry (PoseFusion's contract) spreads every particle by its own draw of the
+//     unknown motion's variance; a cloud that is then far wider than an estimate (5 sigma on some
+//     axis) is not weighed by it (a few particles would take all the weight) but redrawn from the
+//     Gaussian posterior of its moments and the estimate, the EKF's correction.
 // pose() is the weighted mean (circular mean of theta), covariance() the weighted covariance.
 //
 // Delayed estimates: the same bounded, time-ordered history of events as DelayedFusion
@@ -114,20 +118,24 @@ class ParticleFusion final : public PoseFusion, private FusionHistory::Filter {
   /// The state `before` with its particles, copied into slot `after`.
   void copy_state(std::size_t before, std::size_t after);
   // FusionHistory::Filter
-  FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double t_before, std::size_t before,
-                     std::size_t after) override;
-  void rebased(std::size_t slot, double t) override { states_[slot].time = t; }
-  FusionOutcome apply(const FusionEvent& event, const Odometry* velocity, State& state, FusionParticle* p);
+  FusionOutcome step(const FusionEvent& event, const Odometry* velocity, double held_until, double t_before,
+                     std::size_t before, std::size_t after) override;
+  void rebased(std::size_t slot, double t, double unknown_seconds) override;
+  FusionOutcome apply(const FusionEvent& event, const Odometry* velocity, double held_until, State& state,
+                      FusionParticle* p);
   FusionOutcome correct(const FusionEvent& event, State& state, FusionParticle* p);
   void update_moments();
 
   // The filter steps (particle_fusion_filter.cpp), on the N particles at p.
   void predict(FusionParticle* p, FastRng& rng, const Odometry& u, double dt) const;
+  /// Moves every particle by its own draw of N(0, diag(variance)): unknown motion (no odometry).
+  void spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) const;
   void scatter(FusionParticle* p, FastRng& rng, const Pose2& centre, const Eigen::Matrix3d& covariance);
   void weigh(FusionParticle* p, FastRng& rng, const Pose2& z, const Eigen::Matrix3d& r_inverse);
   void resample(FusionParticle* p, FastRng& rng);
 
   ParticleFusionConfig config_;
+  DelayedFusionConfig history_config_;
   std::size_t n_ = 0;  ///< particles per set
   FusionHistory history_;
   std::vector<State> states_;         ///< by history slot

@@ -41,6 +41,10 @@ class PoseEkf {
 
   /// Integrates odometry for dt seconds (ignored before initialization or when not finite).
   void predict(const Odometry& u, double dt);
+  /// Adds `variance` (x, y, theta) to the covariance's diagonal without moving the pose: time of
+  /// unknown motion (no odometry). The heading's variance grows to pi^2 at most (a heading
+  /// spread over the whole circle is as uncertain as it gets). Ignored before initialization.
+  void inflate(const Eigen::Vector3d& variance);
   /// Fuses a pose measurement with covariance R.
   CorrectionOutcome correct(const Pose2& z, const Eigen::Matrix3d& measurement_covariance);
 

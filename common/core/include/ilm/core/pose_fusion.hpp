@@ -4,7 +4,13 @@
 // used a particle filter at RoboCup 2024) from its configuration. Both take estimates stamped with
 // their frame's exposure time, older than the newest odometry, and place them at that stamp.
 //
-// Odometry is a zero-order hold: a sample stamped t gives the velocity from t until the next one.
+// Odometry is a zero-order hold: a sample stamped t gives the velocity from t until the next one,
+// for at most DelayedFusionConfig::odometry_timeout. For the time beyond that which passes without
+// odometry (a stalled walking engine or state estimator), judged by the stamps of the state and
+// the next sample or estimate, the robot's motion is unknown but bounded: the pose stays where it
+// is and its covariance grows by (gap_max_speed t)^2 per axis and (gap_max_turn_rate t)^2 in
+// heading (at most pi^2), so that the next correct estimate passes the gate. Odometry dropped
+// before a rebase onto a new timeline grows it likewise.
 // Implementations return an outcome for every input (no exceptions) and allocate nothing per call.
 
 #include <Eigen/Core>

@@ -1,0 +1,151 @@
+// Faults injected into the running simulated pipeline (real processes over loopback DDS), the
+// fast part of tools/fault_matrix.sh (docs/robustness.md): the odometry source stalled, a process
+// killed, a process stopped, an odometry gap while the camera goes on. After each one the fused
+// pose must be back within 0.3 m of the truth within 2 s of the fault's end. Domains 212-215.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "fault_observer.hpp"
+#include "ilm/dds/shm_segments.hpp"
+#include "pipeline_processes.hpp"
+#include "temp_dir.hpp"
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+using test::FaultObserver;
+
+constexpr double kBound = 0.3;     ///< [m] "back within 0.3 m of the truth"
+constexpr double kRecovery = 2.0;  ///< [s] "within 2 s of the fault's end"
+
+struct Pipeline {
+  Pipeline(int domain, const TempDir& dir, const std::vector<std::string>& sim_args = {})
+      : participant(domain, dds::default_profiles_path(), "test_faults"), observer(participant) {
+    for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"}) {
+      std::vector<std::string> argv = test::pipeline_command(name, domain, dir.path("fusion.json"));
+      if (std::string(name) == "ilm-sim") argv.insert(argv.end(), sim_args.begin(), sim_args.end());
+      processes[name] = std::make_unique<ChildProcess>(argv);
+    }
+  }
+  /// Waits until the robot walks (it stands 2 s on the touch line) with a settled fused pose.
+  void settle() {
+    ASSERT_TRUE(test::eventually([&] { return observer.errors().size() > 100; }, 15s)) << "never localized";
+    std::this_thread::sleep_for(5s);
+    const double now = dds::now_seconds();
+    const auto before = observer.errors_between(now - 2.0, now);
+    ASSERT_GT(before.size(), 100u);
+    ASSERT_LT(FaultObserver::max_error(before), kBound) << "not settled before the fault";
+  }
+  /// After a fault that ended at `end` [s, system clock]: the error is within the bound from
+  /// kRecovery on (judged over 2 s more), printed with the largest error since `start`.
+  void expect_recovered(const char* fault, double start, double end) {
+    ASSERT_TRUE(test::eventually([&] { return dds::now_seconds() > end + kRecovery + 2.0; }, 20s));
+    const double during = FaultObserver::max_error(observer.errors_between(start, end + kRecovery));
+    const auto after = observer.errors_between(end + kRecovery, end + kRecovery + 2.0);
+    const double back = observer.back_within(kBound, end, end + kRecovery + 2.0);
+    std::cout << fault << ": largest error " << during << " m; back within " << kBound << " m for good "
+              << back << " s after the fault's end; max " << FaultObserver::max_error(after)
+              << " m from 2 s after it (" << after.size() << " states)\n";
+    EXPECT_GT(after.size(), 100u) << "fusion publishes too little after the fault";
+    EXPECT_LT(FaultObserver::max_error(after), kBound) << fault << ": not back within 0.3 m within 2 s";
+  }
+  /// True when a health sample of `process` in [from, to) said `state`; its detail in `detail`.
+  bool health_said(const std::string& process, msg::HealthState state, double from, double to,
+                   std::string& detail) const {
+    for (const auto& h : observer.health())
+      if (h.process == process && h.state == state && h.arrival >= from && h.arrival < to) {
+        detail = h.detail;
+        return true;
+      }
+    return false;
+  }
+
+  dds::Participant participant;
+  FaultObserver observer;
+  std::map<std::string, std::unique_ptr<ChildProcess>> processes;
+};
+
+// A stalled walking engine or state estimator (here the whole simulator: odometry and camera):
+// fusion's state must grow uncertain for the time that passes without odometry, take the solver's
+// next good fix, and say so in its health meanwhile.
+TEST(Faults, OdometrySourceStoppedForTwoSecondsIsBackWithinTwoSecondsAndHealthSaysDegraded) {
+  constexpr int kDomain = 212;
+  const TempDir dir;
+  Pipeline pipeline(kDomain, dir);
+  pipeline.settle();
+  const double start = dds::now_seconds();
+  pipeline.processes["ilm-sim"]->signal(SIGSTOP);
+  std::this_thread::sleep_for(2s);
+  pipeline.processes["ilm-sim"]->signal(SIGCONT);
+  const double end = dds::now_seconds();
+  pipeline.expect_recovered("odometry source stopped 2 s", start, end);
+  std::string detail;
+  EXPECT_TRUE(pipeline.health_said("ilm-fusion", msg::HEALTH_DEGRADED, start, end + 0.5, detail))
+      << "fusion's health did not say degraded while no odometry came";
+  EXPECT_NE(detail.find("odometry"), std::string::npos) << detail;
+  std::cout << "fusion's health during the stall: " << detail << "\n";
+  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+}
+
+// A crashed solver, started again at once (as ilm-launch's restart: on-failure does): fusion
+// dead-reckons on odometry meanwhile and takes the new instance's fixes.
+TEST(Faults, SolverKilledAndStartedAgainIsBackWithinTwoSeconds) {
+  constexpr int kDomain = 213;
+  const TempDir dir;
+  Pipeline pipeline(kDomain, dir);
+  pipeline.settle();
+  const double start = dds::now_seconds();
+  pipeline.processes["ilm-solver"]->signal(SIGKILL);
+  ASSERT_TRUE(pipeline.processes["ilm-solver"]->wait_for_exit(2s));
+  pipeline.processes["ilm-solver"] =
+      std::make_unique<ChildProcess>(test::pipeline_command("ilm-solver", kDomain));
+  const double end = dds::now_seconds();
+  pipeline.expect_recovered("solver killed and started again", start, end);
+  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+  pipeline.processes.clear();  // the killed instance's shared memory is ours to remove
+  dds::remove_orphaned_shm_segments();
+}
+
+// Fusion itself stopped for 3 s (a process starved or stopped by a debugger): on SIGCONT it finds
+// odometry 3 s newer than its state, grows the covariance for the gap and takes the next fix.
+TEST(Faults, FusionStoppedForThreeSecondsIsBackWithinTwoSeconds) {
+  constexpr int kDomain = 214;
+  const TempDir dir;
+  Pipeline pipeline(kDomain, dir);
+  pipeline.settle();
+  const double start = dds::now_seconds();
+  pipeline.processes["ilm-fusion"]->signal(SIGSTOP);
+  std::this_thread::sleep_for(3s);
+  pipeline.processes["ilm-fusion"]->signal(SIGCONT);
+  const double end = dds::now_seconds();
+  pipeline.expect_recovered("fusion stopped 3 s", start, end);
+  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+}
+
+// The state estimator alone stalls for 2 s (ilm-sim --fault-signals, SIGUSR1) while the camera
+// goes on: fusion fuses the fixes without odometry, and says degraded.
+TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysDegraded) {
+  constexpr int kDomain = 215;
+  const TempDir dir;
+  Pipeline pipeline(kDomain, dir, {"--fault-signals", "--fault-odometry-gap", "2"});
+  pipeline.settle();
+  const double start = dds::now_seconds();
+  pipeline.processes["ilm-sim"]->signal(SIGUSR1);
+  std::this_thread::sleep_for(2s);
+  const double end = dds::now_seconds();
+  pipeline.expect_recovered("odometry gap 2 s", start, end);
+  std::string detail;
+  EXPECT_TRUE(pipeline.health_said("ilm-fusion", msg::HEALTH_DEGRADED, start, end + 0.5, detail))
+      << "fusion's health did not say degraded while no odometry came";
+  std::cout << "fusion's health during the gap: " << detail << "\n";
+  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+}
+
+}  // namespace
+}  // namespace ilm
