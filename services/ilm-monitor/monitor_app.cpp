@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "ilm/dds/convert.hpp"
 #include "ilm/log/log_io.hpp"
@@ -153,9 +154,16 @@ void MonitorApp::on_fused(const msg::FusedState& s) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("fused_state");
-  if (!state_.stats.add_fused(dds::to_seconds(s.stamp()), dds::from_msg(s.pose()), s.localized(),
-                              s.last_frame_id(), arrival))
+  const double t = dds::to_seconds(s.stamp());
+  const Pose2 pose = dds::from_msg(s.pose());
+  if (!state_.stats.add_fused(t, pose, s.localized(), s.last_frame_id(), arrival)) {
     ++state_.malformed;
+    return;
+  }
+  // The truth of this stamp came first (the simulator writes it before the odometry sample).
+  if (s.localized())
+    if (const std::optional<Pose2> truth = state_.stats.truth_at_or_before(t))
+      state_.errors.add(arrival, pose, *truth);
 }
 
 void MonitorApp::on_truth(const msg::GroundTruth& s) {

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "error_series.hpp"
 #include "frame_gaps.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/run_statistics.hpp"
@@ -60,6 +61,8 @@ struct MonitorSnapshot {
   std::map<std::string, ProcessStatus> processes;
   std::vector<std::pair<double, Odometry>> odometry;  ///< (stamp [s], velocities) in arrival order
   unsigned long long malformed = 0;                   ///< samples skipped as non-finite or unknown
+  /// The fused position error per 100 ms of arrival (snapshot() only).
+  ErrorSeries errors;
   unsigned long long recorded_frames = 0, recorded_odometry = 0;
   /// The solver of each run of pose_estimate samples (the first one included): (arrival [s]
   /// system clock, solver). pose_estimate is EXCLUSIVE, so the monitor, like fusion, sees only the

@@ -127,6 +127,7 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   }
   report["processes"] = processes;
   report["team"] = team_report(snapshot);
+  report["error_series"] = snapshot.errors.to_json();
   return report;
 }
 
