@@ -4,9 +4,11 @@
 // pose must be back within 0.3 m of the truth within 2 s of the fault's end. Domains 212-215.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "fault_observer.hpp"
@@ -129,17 +131,43 @@ TEST(Faults, FusionStoppedForThreeSecondsIsBackWithinTwoSeconds) {
 }
 
 // The state estimator alone stalls for 2 s (ilm-sim --fault-signals, SIGUSR1) while the camera
-// goes on: fusion fuses the fixes without odometry, and says degraded.
+// goes on: fusion fuses the fixes without odometry, and says degraded; the monitor's report
+// carries the error series that shows it.
 TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysDegraded) {
   constexpr int kDomain = 215;
   const TempDir dir;
   Pipeline pipeline(kDomain, dir, {"--fault-signals", "--fault-odometry-gap", "2"});
+  // The monitor records the error series a fault run is analysed from (tools/fault_matrix.py).
+  ChildProcess monitor({test::service_binary("ilm-monitor"), "--domain", std::to_string(kDomain), "--out",
+                        dir.path("run"), "--no-live"});
   pipeline.settle();
   const double start = dds::now_seconds();
   pipeline.processes["ilm-sim"]->signal(SIGUSR1);
   std::this_thread::sleep_for(2s);
   const double end = dds::now_seconds();
   pipeline.expect_recovered("odometry gap 2 s", start, end);
+  monitor.signal(SIGTERM);
+  ASSERT_TRUE(monitor.wait_for_exit(10s)) << "the monitor did not stop";
+  std::ifstream report_file(dir.path("run/report.json"));
+  ASSERT_TRUE(report_file) << "no report";
+  const nlohmann::json series = nlohmann::json::parse(report_file).at("error_series");
+  EXPECT_DOUBLE_EQ(series.at("period_s").get<double>(), 0.1);
+  const double series_start = series.at("start_s").get<double>();
+  const auto& errors = series.at("max_position_error_m");
+  ASSERT_GT(errors.size(), 100u);
+  // The camera went on during the gap: fused states in every bin of it, and within 0.3 m from
+  // 2 s after it, as the test's own observer saw.
+  int in_gap = 0, after = 0;
+  for (std::size_t k = 0; k < errors.size(); ++k) {
+    const double t = series_start + 0.1 * static_cast<double>(k);
+    if (t >= start + 0.2 && t < end - 0.2 && !errors[k].is_null()) ++in_gap;
+    if (t >= end + kRecovery && t < end + kRecovery + 2.0 && !errors[k].is_null()) {
+      ++after;
+      EXPECT_LT(errors[k].get<double>(), kBound) << "bin at " << t - end << " s after the gap";
+    }
+  }
+  EXPECT_GE(in_gap, 14) << "bins of the gap without a fused state";
+  EXPECT_GE(after, 18);
   std::string detail;
   EXPECT_TRUE(pipeline.health_said("ilm-fusion", msg::HEALTH_DEGRADED, start, end + 0.5, detail))
       << "fusion's health did not say degraded while no odometry came";
