@@ -69,3 +69,7 @@ if(ILM_BUILD_SERVICES)
     endif()
   endforeach()
 endif()
+
+# Fuzz tests: seeded, bounded runs of the file readers, the services' sample handlers and their
+# RTPS ports (tests/fuzz/, docs/fuzzing.md).
+add_subdirectory(fuzz)

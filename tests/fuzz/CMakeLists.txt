@@ -1,0 +1,17 @@
+# Seeded fuzz tests (docs/fuzzing.md): a short run in every preset's ctest, a long one by
+# environment (ILM_FUZZ_SECONDS, ILM_FUZZ_ITERATIONS, ILM_FUZZ_SEED). Label `fuzz`.
+
+# The readers of files: the JSON-lines log and every YAML loader.
+add_executable(test_fuzz_log test_fuzz_log.cpp)
+target_link_libraries(test_fuzz_log PRIVATE ilm_log GTest::gtest_main ilm_warnings)
+target_compile_definitions(test_fuzz_log PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 ILM_LOCALIZE_BINARY="$<TARGET_FILE:ilm-localize>")
+add_dependencies(test_fuzz_log ilm-localize)
+gtest_discover_tests(test_fuzz_log DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
+
+add_executable(test_fuzz_config test_fuzz_config.cpp)
+# yaml-cpp directly too: the mutations edit the parsed files.
+target_link_libraries(test_fuzz_config PRIVATE ilm_config yaml-cpp GTest::gtest_main ilm_warnings)
+target_compile_definitions(test_fuzz_config PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_config DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
+
