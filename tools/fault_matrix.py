@@ -35,7 +35,7 @@ def analyse(series, start, end):
     """(largest error since start, recovery [s] after end or None, largest error before start).
     Not recovered unless fused states still come in the run's last seconds (from TARGET + 2 s
     after the end of the fault): a pipeline that stopped is not back."""
-    before = [e for t, e in series if start - 3.0 <= t < start]
+    before = [e for t, e in series if start - 3.0 <= t and t + 0.1 <= start]  # bins ended before it
     during = [e for t, e in series if t >= start]
     largest = max(during) if during else None
     after = [(t, e) for t, e in series if t >= end]

@@ -12,7 +12,9 @@
 # the processes that died unexpectedly.
 #
 #   tools/fault_matrix.sh [--soak-minutes N] [--domain D] [--build DIR] [--out DIR] [--only REGEX]
+#                         [--filter ekf|particle]
 #
+# --filter: ilm-fusion's fusion.filter (a copy of config/localizer/ilm.yaml with it set; default ekf).
 # Defaults: a 10-minute soak, domain 216, build/release, runs/fault-matrix-<time>. Build first
 # (deploy/build.sh, or cmake --build <DIR>). Takes about 9 minutes plus the soak.
 set -euo pipefail
@@ -23,6 +25,7 @@ domain=216
 build=build/release
 out=""
 only="."
+filter=ekf
 while [ $# -gt 0 ]; do
   case "$1" in
     --soak-minutes) soak_minutes="$2"; shift 2 ;;
@@ -30,7 +33,8 @@ while [ $# -gt 0 ]; do
     --build) build="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --filter) filter="$2"; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -45,7 +49,7 @@ done
 
 # The deployment as config/deploy/sim.yaml, but ilm-sim obeys the fault signals (off by default).
 deployment="$out/sim_faults.yaml"
-python3 - "$deployment" <<'EOF'
+python3 - "$deployment" "$filter" "$out/localizer.yaml" <<'EOF'
 import sys, yaml
 with open("config/deploy/sim.yaml") as f:
     d = yaml.safe_load(f)
@@ -53,6 +57,13 @@ d["name"] = "fault"
 for p in d["processes"]:
     if p["command"] == "ilm-sim":
         p["args"] = list(p.get("args", [])) + ["--fault-signals"]
+    if p["command"] == "ilm-fusion" and sys.argv[2] != "ekf":
+        with open("config/localizer/ilm.yaml") as f:
+            localizer = yaml.safe_load(f)
+        localizer["fusion"]["filter"] = sys.argv[2]
+        with open(sys.argv[3], "w") as f:
+            yaml.safe_dump(localizer, f)
+        p["args"] = ["--config", sys.argv[3]]
 with open(sys.argv[1], "w") as f:
     yaml.safe_dump(d, f)
 EOF

@@ -53,9 +53,9 @@ TEST_P(FusionGap, TwoSecondsWithoutOdometryGrowTheCovarianceAndTheNextFixPassesT
   // Nothing for 2 s while the robot walks on 1 m; then the source resumes.
   ASSERT_EQ(fusion->add_odometry(4.0, kWalk), FusionOutcome::Predicted) << "the gap is dropped";
   // The velocity held for the timeout (0.125 m), then nothing is known: the pose stays put (the
-  // particle cloud's mean is a sample of 200 particles spread by 3.5 m: within 0.8 m).
-  const bool particle = GetParam() == FusionFilter::Particle;
-  EXPECT_NEAR(fusion->pose().x, before.x + 0.125, particle ? 0.8 : 0.05);
+  // particle cloud spreads by 3.5 m around it, its mean where it was).
+  EXPECT_NEAR(fusion->pose().x, before.x + 0.125, 0.05);
+  EXPECT_NEAR(fusion->pose().y, before.y, 0.05);
   const double unknown = 2.0 - config.odometry_timeout;
   const double position_variance = std::pow(config.gap_max_speed * unknown, 2);
   // The particle cloud's covariance is a sample of 200: within a few tens of per cent.

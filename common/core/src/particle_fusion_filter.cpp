@@ -70,14 +70,25 @@ void ParticleFusion::predict(FusionParticle* p, FastRng& rng, const Odometry& u,
   }
 }
 
-void ParticleFusion::spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) const {
+void ParticleFusion::spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) {
+  // The draws' weighted mean is taken out (as scatter() centres its sample), so that the cloud's
+  // mean stays where the pose is held: spread by metres, N draws would otherwise move it by
+  // sqrt(variance / N), 0.7 m for 200 particles after 5 s.
   const double sx = std::sqrt(std::max(variance.x(), 0.0)), sy = std::sqrt(std::max(variance.y(), 0.0));
   const double st = std::sqrt(std::max(variance.z(), 0.0));
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    scratch_[i].pose = {sx * rng.normal(), sy * rng.normal(), st * rng.normal()};
+    mean += p[i].weight * Eigen::Vector3d(scratch_[i].pose.x, scratch_[i].pose.y, scratch_[i].pose.theta);
+    total += p[i].weight;
+  }
+  if (total > 0.0) mean /= total;
   for (std::size_t i = 0; i < n_; ++i) {
     Pose2& x = p[i].pose;
-    x.x += sx * rng.normal();
-    x.y += sy * rng.normal();
-    x.theta = wrap_angle(x.theta + st * rng.normal());
+    x.x += scratch_[i].pose.x - mean.x();
+    x.y += scratch_[i].pose.y - mean.y();
+    x.theta = wrap_angle(x.theta + scratch_[i].pose.theta - mean.z());
   }
 }
 

@@ -128,8 +128,9 @@ class ParticleFusion final : public PoseFusion, private FusionHistory::Filter {
 
   // The filter steps (particle_fusion_filter.cpp), on the N particles at p.
   void predict(FusionParticle* p, FastRng& rng, const Odometry& u, double dt) const;
-  /// Moves every particle by its own draw of N(0, diag(variance)): unknown motion (no odometry).
-  void spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) const;
+  /// Moves every particle by its own draw of N(0, diag(variance)), the draws' weighted mean taken
+  /// out: unknown motion (no odometry).
+  void spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance);
   void scatter(FusionParticle* p, FastRng& rng, const Pose2& centre, const Eigen::Matrix3d& covariance);
   void weigh(FusionParticle* p, FastRng& rng, const Pose2& z, const Eigen::Matrix3d& r_inverse);
   void resample(FusionParticle* p, FastRng& rng);
