@@ -15,3 +15,19 @@ target_link_libraries(test_fuzz_config PRIVATE ilm_config yaml-cpp GTest::gtest_
 target_compile_definitions(test_fuzz_config PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_fuzz_config DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
 
+# The services: their sample handlers over loopback DDS, and their RTPS ports with raw datagrams.
+if(ILM_BUILD_SERVICES)
+  get_property(ILM_SERVICE_TARGETS GLOBAL PROPERTY ILM_SERVICE_TARGETS)
+  foreach(test_name test_fuzz_handlers test_fuzz_udp)
+    add_executable(${test_name} ${test_name}.cpp)
+    target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_dds nlohmann_json::nlohmann_json GTest::gtest_main
+                                               ilm_warnings)
+    target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
+                                                    ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    foreach(service ${ILM_SERVICE_TARGETS})
+      add_dependencies(${test_name} ${service})
+    endforeach()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
+  endforeach()
+endif()

@@ -1,0 +1,569 @@
+// The services' sample handlers under random well-typed samples at extreme values, over real DDS on
+// loopback: each service runs as its own process (as deployed), the test writes to every topic it
+// reads. First a burst where every sample of its robot is invalid: the service's `dropped` counter
+// must grow by exactly what it `received`. Then a seeded random burst (extreme_samples.hpp): the
+// process stays alive, keeps reporting health, counts at least the invalid samples that reached
+// it, takes in no other robot's samples, and afterwards still does its job on current input.
+// Domains 224-228.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "extreme_samples.hpp"
+#include "fuzz_budget.hpp"
+#include "service_under_fuzz.hpp"
+
+// Fast DDS 2.9.1 (Debian's build) deletes its statistics readers through the base class with a
+// sized delete, which AddressSanitizer reports as new-delete-type-mismatch when a DataReader is
+// deleted. The mismatch is inside the library; every other check stays on.
+extern "C" const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
+
+namespace ilm {
+namespace {
+
+using namespace std::chrono_literals;
+using fuzz::Counters;
+using fuzz::Sent;
+using fuzz::ServiceUnderFuzz;
+
+constexpr const char* kRobot = "robot1";
+
+std::string source_path(const std::string& relative) {
+  return std::string(ILM_SOURCE_DIR) + "/" + relative;
+}
+
+template <class Writer>
+bool all_matched(const std::vector<Writer*>& writers) {
+  for (const Writer* w : writers)
+    if (w->matched() == 0) return false;
+  return true;
+}
+
+/// Spacing between two writes: the services' readers keep 1-10 samples, best effort.
+void pace() {
+  std::this_thread::sleep_for(2ms);
+}
+
+/// Three landmarks of the adult-size field seen from the centre spot facing +x: a frame any solver
+/// can answer.
+std::vector<msg::LandmarkDetection> plain_frame() {
+  std::vector<msg::LandmarkDetection> items(3);
+  items[0].type(msg::LANDMARK_X), items[0].x(0.0), items[0].y(0.75), items[0].confidence(1.0);
+  items[1].type(msg::LANDMARK_X), items[1].x(0.0), items[1].y(-0.75), items[1].confidence(1.0);
+  items[2].type(msg::LANDMARK_T), items[2].x(0.0), items[2].y(3.0), items[2].confidence(1.0);
+  return items;
+}
+
+msg::Landmarks landmarks(const std::string& robot, unsigned long long frame, const msg::TimeStamp& stamp,
+                         const std::vector<msg::LandmarkDetection>& items) {
+  msg::Landmarks s;
+  s.robot_id(robot);
+  s.frame_id(frame);
+  s.stamp(stamp);
+  s.items(items);
+  return s;
+}
+
+msg::FusedState extreme_fused(std::mt19937& rng, const std::string& robot, double now) {
+  msg::FusedState f;
+  f.robot_id(robot);
+  f.stamp(fuzz::extreme_stamp(rng, now));
+  f.pose(fuzz::extreme_pose(rng));
+  f.covariance(fuzz::extreme_covariance(rng));
+  f.localized(fuzz::chance(rng, 0.7));
+  f.last_solver(fuzz::extreme_text(rng));
+  f.last_estimate_stamp(fuzz::extreme_stamp(rng, now));
+  f.last_frame_id(rng());
+  return f;
+}
+
+msg::PoseEstimate extreme_estimate(std::mt19937& rng, const std::string& robot, double now,
+                                   bool far_ahead = true) {
+  msg::PoseEstimate e;
+  bool unknown = false;
+  e.robot_id(robot);
+  e.stamp(fuzz::extreme_stamp(rng, now, far_ahead));
+  e.frame_id(rng());
+  e.solver(fuzz::extreme_text(rng));
+  e.status(fuzz::chance(rng, 0.7) ? msg::POSE_OK : fuzz::extreme_enum<msg::PoseStatus>(rng, 8, unknown));
+  e.pose(fuzz::extreme_pose(rng));
+  e.covariance(fuzz::extreme_covariance(rng));
+  e.mean_error(fuzz::extreme_double(rng));
+  e.inliers(static_cast<std::uint32_t>(rng()));
+  e.iterations(static_cast<std::uint32_t>(rng()));
+  e.solve_time_us(fuzz::extreme_double(rng));
+  return e;
+}
+
+/// Writes `sample` and tallies it: `invalid` says whether the service must drop it.
+template <class W, class T>
+void send(W& writer, const T& sample, bool own, bool invalid, Sent& sent) {
+  if (!writer.write(sample)) {
+    ++sent.refused;
+    return;
+  }
+  if (!own) {
+    ++sent.other;
+  } else {
+    ++sent.own;
+    if (invalid) ++sent.invalid;
+  }
+  pace();
+}
+
+// ---- ilm-solver and ilm-amcl: landmarks, fused_state, control (and odometry for aMCL) ----------
+
+void fuzz_solver(const std::string& service, int domain) {
+  ServiceUnderFuzz s(
+      {test::service_binary(service), "--domain", std::to_string(domain), "--robot-id", kRobot}, domain,
+      service);
+  dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> frames(s.participant(), "landmarks");
+  dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(s.participant(), "fused_state");
+  dds::Writer<msg::Control, msg::ControlPubSubType> control(s.participant(), "control");
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
+  std::mutex mutex;
+  unsigned long long last_answered = 0;
+  dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(
+      s.participant(), "pose_estimate", [&](const msg::PoseEstimate& e, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        last_answered = std::max(last_answered, static_cast<unsigned long long>(e.frame_id()));
+      });
+  const bool amcl = service == "ilm-amcl";
+  ASSERT_TRUE(
+      test::eventually([&] { return frames.matched() > 0 && control.matched() > 0 && s.latest(); }, 15s))
+      << service << " did not match within 15 s";
+
+  // Every frame carries an enumerator no IDL defines: each one received is dropped.
+  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
+  ASSERT_TRUE(c0);
+  Sent all_invalid;
+  for (unsigned long long k = 1; k <= 30; ++k) {
+    auto items = plain_frame();
+    items[k % 3].type(static_cast<msg::LandmarkType>(77));
+    send(frames, landmarks(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
+    std::this_thread::sleep_for(10ms);
+  }
+  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c1) << service << " sent no health after the malformed frames";
+  EXPECT_GT(c1->received, c0->received) << "no frame reached " << service;
+  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
+      << "every malformed frame counted: " << fuzz::describe(all_invalid, *c0, *c1);
+
+  fuzz::Budget budget("handlers." + service, 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;  // landmarks only: they are what `received` counts
+  Sent side;  // the other topics
+  unsigned long long frame_id = 100;
+  while (budget.next()) {
+    const double now = dds::now_seconds();
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    const std::size_t topic = fuzz::pick(rng, 20);
+    if (topic < 13) {
+      fuzz::DetectionItems items = fuzz::extreme_items(rng);
+      send(frames, landmarks(robot, ++frame_id, fuzz::extreme_stamp(rng, now), items.items), own,
+           items.unknown_type, sent);
+    } else if (topic < 16) {
+      send(fused, extreme_fused(rng, robot, now), own, false, side);
+    } else if (topic < 18) {
+      send(control, fuzz::extreme_control(rng, robot, now), own, false, side);
+    } else if (amcl) {
+      send(odometry, fuzz::extreme_odometry(rng, robot, now), own, false, side);
+    }
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << service << " stopped reporting health after the random samples";
+  ASSERT_TRUE(s.child().running()) << service << " died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + std::to_string(side.own + side.other) +
+                " fused_state/control/odometry samples");
+  // aMCL's `dropped` also counts malformed odometry, which `received` does not.
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent, /*dropped_at_most_received=*/!amcl), "");
+
+  // Still answering: current frames (after at most FrameTimeline's 10 off its timeline) are solved.
+  const unsigned long long first = frame_id + 1;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        frames.write(landmarks(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        std::lock_guard<std::mutex> lock(mutex);
+        return last_answered >= first;
+      },
+      10s))
+      << service << " answers no current frame after the fuzz";
+}
+
+TEST(FuzzHandlers, SolverCountsRejectsAndKeepsSolving) {
+  fuzz_solver("ilm-solver", 225);
+}
+
+TEST(FuzzHandlers, AmclCountsRejectsAndKeepsSolving) {
+  fuzz_solver("ilm-amcl", 226);
+}
+
+// ---- ilm-perception: detections ----------------------------------------------------------------
+
+TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
+  constexpr int kDomain = 224;
+  ServiceUnderFuzz s(
+      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
+      kDomain, "ilm-perception");
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
+  std::atomic<unsigned long long> last_published{0};
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
+      s.participant(), "landmarks",
+      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
+  ASSERT_TRUE(
+      test::eventually([&] { return detections.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
+  const auto frame = [](const std::string& robot, unsigned long long id, const msg::TimeStamp& stamp,
+                        const std::vector<msg::LandmarkDetection>& items) {
+    msg::Detections d;
+    d.robot_id(robot);
+    d.frame_id(id);
+    d.stamp(stamp);
+    d.items(items);
+    return d;
+  };
+
+  // One NaN detection per frame: each frame received drops exactly one detection.
+  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
+  ASSERT_TRUE(c0);
+  Sent all_invalid;
+  for (unsigned long long k = 1; k <= 30; ++k) {
+    auto items = plain_frame();
+    items[k % 3].x(std::nan(""));
+    send(detections, frame(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
+    std::this_thread::sleep_for(10ms);
+  }
+  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c1);
+  EXPECT_GT(c1->received, c0->received);
+  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
+      << "every NaN detection counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
+
+  fuzz::Budget budget("handlers.ilm-perception", 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;
+  unsigned long long id = 100;
+  while (budget.next()) {
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    fuzz::DetectionItems items = fuzz::extreme_items(rng);
+    // A malformed detection is dropped from an accepted frame, and a frame out of order whole:
+    // either way at least one drop is counted.
+    send(detections, frame(robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), false), items.items),
+         own, items.malformed, sent);
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << "ilm-perception stopped reporting health";
+  ASSERT_TRUE(s.child().running()) << "ilm-perception died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + c2->detail);
+  // `dropped` counts detections and frames, so it may exceed the frames received.
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent, /*dropped_at_most_received=*/false), "");
+
+  // Still filtering: a current, clean frame comes out on `landmarks`.
+  const unsigned long long first = id + 1;
+  EXPECT_TRUE(test::eventually(
+      [&] {
+        detections.write(frame(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        return last_published >= first;
+      },
+      5s))
+      << "ilm-perception publishes no current frame after the fuzz: " << s.latest()->detail;
+}
+
+// ---- ilm-fusion: odometry, pose_estimate, control -------------------------------------------
+
+TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
+  constexpr int kDomain = 227;
+  ServiceUnderFuzz s({test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--robot-id",
+                      kRobot, "--config", source_path("config/localizer/ilm.yaml"), "--state-file", ""},
+                     kDomain, "ilm-fusion");
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
+  dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(s.participant(), "pose_estimate");
+  dds::Writer<msg::Control, msg::ControlPubSubType> control(s.participant(), "control");
+  std::atomic<double> last_state{0.0};
+  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused(
+      s.participant(), "fused_state",
+      [&](const msg::FusedState&, const dds::fdds::SampleInfo&) { last_state = dds::now_seconds(); });
+  ASSERT_TRUE(test::eventually(
+      [&] { return odometry.matched() > 0 && estimates.matched() > 0 && fused.matched() > 0 && s.latest(); },
+      15s));
+
+  // NaN velocities and POSE_OK estimates with a NaN pose: each one received is dropped.
+  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
+  ASSERT_TRUE(c0);
+  Sent all_invalid;
+  std::mt19937 plain_rng(1);
+  for (int k = 0; k < 20; ++k) {
+    msg::Odometry o = fuzz::extreme_odometry(plain_rng, kRobot, dds::now_seconds());
+    o.stamp(dds::to_stamp(dds::now_seconds()));
+    o.v_forward(std::nan(""));
+    send(odometry, o, true, true, all_invalid);
+    msg::PoseEstimate e;
+    e.robot_id(kRobot);
+    e.stamp(dds::to_stamp(dds::now_seconds()));
+    e.status(msg::POSE_OK);
+    e.pose(fuzz::extreme_pose(plain_rng));
+    e.pose().theta(std::nan(""));
+    e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
+    send(estimates, e, true, true, all_invalid);
+    std::this_thread::sleep_for(10ms);
+  }
+  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c1);
+  EXPECT_GT(c1->received, c0->received);
+  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
+      << "every NaN sample counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
+
+  fuzz::Budget budget("handlers.ilm-fusion", 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;
+  while (budget.next()) {
+    const double now = dds::now_seconds();
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    if (fuzz::chance(rng, 0.6)) {
+      const msg::Odometry o = fuzz::extreme_odometry(rng, robot, now, /*far_ahead=*/false);
+      send(odometry, o, own, !fuzz::velocities_finite(o), sent);
+    } else {
+      const msg::PoseEstimate e = extreme_estimate(rng, robot, now, /*far_ahead=*/false);
+      send(estimates, e, own, e.status() == msg::POSE_OK && !fuzz::is_finite(e.pose()), sent);
+    }
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << "ilm-fusion stopped reporting health";
+  ASSERT_TRUE(s.child().running()) << "ilm-fusion died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + c2->detail);
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent), "");
+
+  // Commands at extreme values (fusion counts only the ones it applies, so no bound here).
+  for (int k = 0; k < 100; ++k) {
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    control.write(fuzz::extreme_control(rng, robot, dds::now_seconds()));
+    pace();
+  }
+  ASSERT_TRUE(s.health_after(dds::now_seconds())) << "ilm-fusion stopped reporting health after the commands";
+  ASSERT_TRUE(s.child().running()) << "ilm-fusion died on a command";
+
+  // Still fusing: current odometry gives a fused state.
+  const double after = dds::now_seconds();
+  EXPECT_TRUE(test::eventually(
+      [&] {
+        msg::Odometry o;
+        o.robot_id(kRobot);
+        o.stamp(dds::to_stamp(dds::now_seconds()));
+        o.v_forward(0.1);
+        odometry.write(o);
+        return last_state > after;
+      },
+      5s))
+      << "ilm-fusion publishes no fused state for current odometry after the fuzz: " << s.latest()->detail;
+}
+
+// ---- ilm-monitor: every topic ---------------------------------------------------------------
+
+/// The monitor publishes no health: its report counts what it skipped. Every landmarks frame,
+/// odometry sample, fused state and ground truth of its robot sent here is malformed (an unknown
+/// enumerator or a NaN), so `malformed_samples` must be exactly the sum of those topics' counts;
+/// detections, pose estimates and health samples at extreme values only must not break it.
+TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
+  constexpr int kDomain = 228;
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("ilm_fuzz_monitor_" + std::to_string(getpid()));
+  std::filesystem::remove_all(out);
+  ServiceUnderFuzz s({test::service_binary("ilm-monitor"), "--domain", std::to_string(kDomain), "--robot-id",
+                      kRobot, "--out", out.string(), "--no-live"},
+                     kDomain, "ilm-monitor");
+  dds::Participant& p = s.participant();
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(p, "detections");
+  dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> frames(p, "landmarks");
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(p, "odometry");
+  dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(p, "pose_estimate");
+  dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(p, "fused_state");
+  dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> truth(p, "sim/ground_truth");
+  dds::Writer<msg::Health, msg::HealthPubSubType> health(p, "health");
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        return detections.matched() > 0 && frames.matched() > 0 && odometry.matched() > 0 &&
+               estimates.matched() > 0 && fused.matched() > 0 && truth.matched() > 0 && health.matched() > 0;
+      },
+      15s));
+
+  fuzz::Budget budget("handlers.ilm-monitor", 1000, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent malformed, other;
+  unsigned long long id = 0;
+  const double nan = std::nan("");
+  while (budget.next()) {
+    const double now = dds::now_seconds();
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    switch (fuzz::pick(rng, 7)) {
+      case 0: {
+        fuzz::DetectionItems items = fuzz::extreme_items(rng);
+        if (items.items.empty()) items.items = plain_frame();
+        if (!items.unknown_type) items.items[0].y(nan);
+        send(frames, landmarks(robot, ++id, fuzz::extreme_stamp(rng, now), items.items), own, true,
+             malformed);
+        break;
+      }
+      case 1: {
+        msg::Odometry o = fuzz::extreme_odometry(rng, robot, now);
+        o.yaw_rate(nan);
+        send(odometry, o, own, true, malformed);
+        break;
+      }
+      case 2: {
+        msg::FusedState f = extreme_fused(rng, robot, now);
+        f.pose().x(nan);
+        send(fused, f, own, true, malformed);
+        break;
+      }
+      case 3: {
+        msg::GroundTruth g;
+        g.robot_id(robot);
+        g.stamp(fuzz::extreme_stamp(rng, now));
+        g.pose(fuzz::extreme_pose(rng));
+        g.pose().theta(nan);
+        send(truth, g, own, true, malformed);
+        break;
+      }
+      case 4: {
+        msg::Detections d;
+        d.robot_id(robot);
+        d.frame_id(fuzz::chance(rng, 0.5) ? ++id : rng());
+        d.stamp(fuzz::extreme_stamp(rng, now));
+        d.items(fuzz::extreme_items(rng).items);
+        send(detections, d, own, false, other);
+        break;
+      }
+      case 5:
+        send(estimates, extreme_estimate(rng, robot, now), own, false, other);
+        break;
+      default: {
+        bool unknown = false;
+        msg::Health h;
+        h.process(fuzz::chance(rng, 0.5) ? "ilm-solver" : fuzz::extreme_text(rng));
+        h.robot_id(robot);
+        h.stamp(fuzz::extreme_stamp(rng, now));
+        h.state(fuzz::extreme_enum<msg::HealthState>(rng, 5, unknown));
+        h.detail(std::string(fuzz::pick(rng, 257), 'd'));
+        h.received(rng() * 0x100000001ull);
+        h.published(fuzz::chance(rng, 0.5) ? 0 : ~0ull);
+        h.dropped(rng());
+        send(health, h, own, false, other);
+      }
+    }
+  }
+  std::this_thread::sleep_for(500ms);  // the last samples in flight
+  ASSERT_TRUE(s.child().running()) << "ilm-monitor died";
+  s.child().signal(SIGTERM);
+  const std::optional<int> status = s.child().wait_for_exit(20s);
+  ASSERT_TRUE(status) << "ilm-monitor did not stop within 20 s of SIGTERM";
+  ASSERT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "ilm-monitor ended with status " << *status;
+  std::ifstream in(out / "report.json");
+  ASSERT_TRUE(in) << "no report.json in " << out;
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_FALSE(report.is_discarded()) << "report.json is not JSON";
+  const auto count = [&](const char* topic) { return report["counts"].value(topic, 0ull); };
+  const unsigned long long received =
+      count("landmarks") + count("odometry") + count("fused_state") + count("sim/ground_truth");
+  budget.report(std::to_string(malformed.own) + " malformed samples of its robot sent, " +
+                std::to_string(received) + " received, " + report["malformed_samples"].dump() +
+                " counted malformed; " + std::to_string(other.own + other.other) + " others, " +
+                std::to_string(malformed.refused + other.refused) + " refused by the writer");
+  EXPECT_GT(received, 0u);
+  EXPECT_LE(received, malformed.own);
+  EXPECT_EQ(report.value("malformed_samples", 0ull), received) << "every malformed sample counted";
+  std::filesystem::remove_all(out);
+}
+
+// ---- What the fuzz found (enable when fixed) -------------------------------------------------
+
+/// One frame stamped far ahead (2038) raises DetectionFilter's newest time for good: every later,
+/// current frame is stale, and perception publishes nothing more until restarted.
+TEST(FuzzHandlers, DISABLED_PerceptionRecoversFromOneFrameStampedFarAhead) {
+  constexpr int kDomain = 224;
+  ServiceUnderFuzz s(
+      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
+      kDomain, "ilm-perception");
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
+  std::atomic<unsigned long long> last_published{0};
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
+      s.participant(), "landmarks",
+      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
+  ASSERT_TRUE(test::eventually([&] { return detections.matched() > 0 && out.matched() > 0; }, 15s));
+  unsigned long long id = 0;
+  const auto send_frame = [&](const msg::TimeStamp& stamp) {
+    msg::Detections d;
+    d.robot_id(kRobot);
+    d.frame_id(++id);
+    d.stamp(stamp);
+    d.items(plain_frame());
+    detections.write(d);
+  };
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        send_frame(dds::to_stamp(dds::now_seconds()));
+        return last_published > 0;
+      },
+      5s));
+  msg::TimeStamp far_ahead;
+  far_ahead.sec(std::numeric_limits<std::int32_t>::max());
+  send_frame(far_ahead);
+  std::this_thread::sleep_for(100ms);
+  const unsigned long long first = id + 1;
+  EXPECT_TRUE(test::eventually(
+      [&] {
+        send_frame(dds::to_stamp(dds::now_seconds()));
+        return last_published >= first;
+      },
+      5s))
+      << "no current frame published after one stamped " << far_ahead.sec() << " s";
+}
+
+/// One odometry sample stamped far ahead (2038) after a fix: the EKF predicts over the gap in
+/// max_prediction_step steps, billions of them, holding fusion's lock; health and fused_state stop.
+TEST(FuzzHandlers, DISABLED_FusionSurvivesOneOdometrySampleStampedFarAhead) {
+  constexpr int kDomain = 227;
+  ServiceUnderFuzz s({test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--robot-id",
+                      kRobot, "--config", source_path("config/localizer/ilm.yaml"), "--state-file", ""},
+                     kDomain, "ilm-fusion");
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
+  dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(s.participant(), "pose_estimate");
+  ASSERT_TRUE(
+      test::eventually([&] { return odometry.matched() > 0 && estimates.matched() > 0 && s.latest(); }, 15s));
+  std::this_thread::sleep_for(2500ms);  // the resume window
+  const auto odometry_at = [&](const msg::TimeStamp& stamp) {
+    msg::Odometry o;
+    o.robot_id(kRobot);
+    o.stamp(stamp);
+    o.v_forward(0.1);
+    odometry.write(o);
+    std::this_thread::sleep_for(10ms);
+  };
+  odometry_at(dds::to_stamp(dds::now_seconds()));
+  msg::PoseEstimate e;
+  e.robot_id(kRobot);
+  e.stamp(dds::to_stamp(dds::now_seconds()));
+  e.status(msg::POSE_OK);
+  e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
+  estimates.write(e);
+  std::this_thread::sleep_for(100ms);
+  odometry_at(dds::to_stamp(dds::now_seconds()));
+  msg::TimeStamp far_ahead;
+  far_ahead.sec(std::numeric_limits<std::int32_t>::max());
+  odometry_at(far_ahead);
+  e.stamp(far_ahead);
+  estimates.write(e);
+  EXPECT_TRUE(s.health_after(dds::now_seconds(), 5s)) << "ilm-fusion stopped reporting health";
+}
+
+}  // namespace
+}  // namespace ilm
