@@ -50,8 +50,9 @@ inline bool finite(double v) {
 }
 
 /// Near `now` [s] mostly (so that the services' timelines take the samples), else anywhere; far
-/// ahead only with `far_ahead` (perception and fusion do not recover from one such stamp yet: see
-/// the DISABLED_ cases of test_fuzz_handlers.cpp).
+/// ahead only with `far_ahead` (perception does not recover from one such stamp yet, see
+/// DISABLED_PerceptionRecoversFromOneFrameStampedFarAhead; fusion's EKF may step over the gap for
+/// minutes, see DISABLED_IlmLocalizeSurvivesAHugeTimeGap).
 inline msg::TimeStamp extreme_stamp(std::mt19937& rng, double now, bool far_ahead = true) {
   msg::TimeStamp stamp = dds::to_stamp(now + std::uniform_real_distribution<double>(-0.05, 0.05)(rng));
   switch (pick(rng, 12)) {

@@ -528,42 +528,5 @@ TEST(FuzzHandlers, DISABLED_PerceptionRecoversFromOneFrameStampedFarAhead) {
       << "no current frame published after one stamped " << far_ahead.sec() << " s";
 }
 
-/// One odometry sample stamped far ahead (2038) after a fix: the EKF predicts over the gap in
-/// max_prediction_step steps, billions of them, holding fusion's lock; health and fused_state stop.
-TEST(FuzzHandlers, DISABLED_FusionSurvivesOneOdometrySampleStampedFarAhead) {
-  constexpr int kDomain = 227;
-  ServiceUnderFuzz s({test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--robot-id",
-                      kRobot, "--config", source_path("config/localizer/ilm.yaml"), "--state-file", ""},
-                     kDomain, "ilm-fusion");
-  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
-  dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(s.participant(), "pose_estimate");
-  ASSERT_TRUE(
-      test::eventually([&] { return odometry.matched() > 0 && estimates.matched() > 0 && s.latest(); }, 15s));
-  std::this_thread::sleep_for(2500ms);  // the resume window
-  const auto odometry_at = [&](const msg::TimeStamp& stamp) {
-    msg::Odometry o;
-    o.robot_id(kRobot);
-    o.stamp(stamp);
-    o.v_forward(0.1);
-    odometry.write(o);
-    std::this_thread::sleep_for(10ms);
-  };
-  odometry_at(dds::to_stamp(dds::now_seconds()));
-  msg::PoseEstimate e;
-  e.robot_id(kRobot);
-  e.stamp(dds::to_stamp(dds::now_seconds()));
-  e.status(msg::POSE_OK);
-  e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
-  estimates.write(e);
-  std::this_thread::sleep_for(100ms);
-  odometry_at(dds::to_stamp(dds::now_seconds()));
-  msg::TimeStamp far_ahead;
-  far_ahead.sec(std::numeric_limits<std::int32_t>::max());
-  odometry_at(far_ahead);
-  e.stamp(far_ahead);
-  estimates.write(e);
-  EXPECT_TRUE(s.health_after(dds::now_seconds(), 5s)) << "ilm-fusion stopped reporting health";
-}
-
 }  // namespace
 }  // namespace ilm

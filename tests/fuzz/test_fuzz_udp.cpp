@@ -27,6 +27,11 @@ struct Target {
   int domain;
 };
 
+/// The service's name in test output, instead of the struct's bytes.
+void PrintTo(const Target& target, std::ostream* os) {
+  *os << target.service;
+}
+
 class FuzzUdp : public ::testing::TestWithParam<Target> {};
 
 TEST_P(FuzzUdp, ServiceSurvivesRawDatagramsAndKeepsWorking) {
