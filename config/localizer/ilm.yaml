@@ -169,6 +169,10 @@ tracker:
   # When a frame does not fit from the guess, retry from the same position with this many headings
   # (a robot that turned while it saw too little). 0 or 1 disables it. Integer in [0, 360].
   heading_hypotheses: 8
+  # Without a fused prior, after this long [s] without a fix the robot may face anywhere: the fix
+  # from the held heading competes with those from the heading_hypotheses other headings, the
+  # lowest error wins (docs/robustness.md, ilm-sim stopped 3 s). 0 = never. >= 0.
+  search_headings_after_gap: 1.5
   # A retried heading is accepted only with at least this many matches (integer >= 3) and a mean
   # error [m] below confident_max_mean_error (> 0).
   confident_min_inliers: 5

@@ -42,6 +42,7 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(c.tracker.relocalize_anywhere, t.relocalize_anywhere);
   EXPECT_EQ(c.tracker.relocalization_confirmations, t.relocalization_confirmations);
   EXPECT_EQ(c.tracker.heading_hypotheses, t.heading_hypotheses);
+  EXPECT_DOUBLE_EQ(c.tracker.search_headings_after_gap, t.search_headings_after_gap);
   EXPECT_EQ(c.tracker.confident_min_inliers, t.confident_min_inliers);
   EXPECT_DOUBLE_EQ(c.tracker.confident_max_mean_error, t.confident_max_mean_error);
   EXPECT_DOUBLE_EQ(c.tracker.single_landmark.gate, t.single_landmark.gate);

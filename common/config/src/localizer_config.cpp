@@ -56,8 +56,8 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   map.reject_unknown_keys({"enabled", "detection_noise", "residual_noise_factor", "residual_floor",
                            "lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
                            "heading_margin", "prior_gate", "relocalize_anywhere",
-                           "relocalization_confirmations", "heading_hypotheses", "confident_min_inliers",
-                           "confident_max_mean_error", "single_landmark"});
+                           "relocalization_confirmations", "heading_hypotheses", "search_headings_after_gap",
+                           "confident_min_inliers", "confident_max_mean_error", "single_landmark"});
   if (map.has("enabled")) out.enabled = map.boolean("enabled");
   read_number(map, "detection_noise", 0.0, Bound::AtLeast, out.detection_noise);
   read_number(map, "residual_noise_factor", 0.0, Bound::Above, out.residual_noise_factor);
@@ -72,6 +72,7 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   if (map.has("relocalize_anywhere")) out.relocalize_anywhere = map.boolean("relocalize_anywhere");
   read_integer(map, "relocalization_confirmations", 1, 1000, out.relocalization_confirmations);
   read_integer(map, "heading_hypotheses", 0, 360, out.heading_hypotheses);
+  read_number(map, "search_headings_after_gap", 0.0, Bound::AtLeast, out.search_headings_after_gap);
   read_integer(map, "confident_min_inliers", 3, 4096, out.confident_min_inliers);
   read_number(map, "confident_max_mean_error", 0.0, Bound::Above, out.confident_max_mean_error);
   if (map.has("single_landmark")) {

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ilm/core/pose_estimation.hpp"
 
@@ -138,6 +139,9 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
   // Never negative: the caller may have moved to a new timeline (a restarted replay).
   const double dt = has_prior ? 0.0 : std::max(0.0, t - pose_time_);
   solver_.solve(observations.data(), static_cast<int>(observations.size()), guess, update_.result);
+  // TrackerConfig::search_headings_after_gap.
+  if (!has_prior && config_.search_headings_after_gap > 0.0 && dt > config_.search_headings_after_gap)
+    best_of_headings(observations, guess, dt);
   // One landmark (single_landmark_fix.hpp), only while tracking: when lost, the prior is what the
   // frames contradicted, and one landmark matched near it would only confirm it.
   if (has_prior && state_ == TrackState::Tracking && observations.size() == 1 &&
@@ -210,6 +214,24 @@ bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior,
   if (ldlt.info() != Eigen::Success) return false;
   const double d_sq = d.dot(ldlt.solve(d));
   return std::isfinite(d_sq) && d_sq >= 0.0 && d_sq <= config_.prior_gate;
+}
+
+// Of the fix from the held heading and those from the other heading_hypotheses, the one with the
+// lowest mean error that passes the tests of a first fix (three matches at least: two fit any
+// heading).
+void Tracker::best_of_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
+  const int n = config_.heading_hypotheses;
+  double best_error =
+      update_.result.ok() ? update_.result.mean_error : std::numeric_limits<double>::infinity();
+  for (int h = 1; h < n; ++h) {
+    const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
+    solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
+    if (!retry_scratch_.ok() || retry_scratch_.inliers < 3 || !explained_by_noise(retry_scratch_) ||
+        retry_scratch_.mean_error >= best_error || !acceptable(retry_scratch_, guess, dt, false))
+      continue;
+    best_error = retry_scratch_.mean_error;
+    std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
+  }
 }
 
 bool Tracker::retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {

@@ -54,6 +54,11 @@ struct TrackerConfig {
   /// When a frame does not fit from the last pose, retry from the last position with this many
   /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
   int heading_hypotheses = 8;
+  /// [s] without a fused prior, after this long without a fix the robot may face anywhere: the fix
+  /// from the held heading competes with those from the other heading_hypotheses, the lowest error
+  /// wins (after ilm-sim stopped 3 s, a robot that had turned at a corner got a fix 2.8 m off from
+  /// its held heading, consistent frame after frame, and was never back). 0 = never.
+  double search_headings_after_gap = 1.5;
   /// A "confident" fix, required for a retried heading and for a local fix while lost (when the
   /// motion limit is off): at least this many matches ...
   int confident_min_inliers = 5;
@@ -112,6 +117,7 @@ class Tracker {
   bool pair_order_is_decided(const std::vector<Observation>& observations, const SolveResult& result,
                              const Pose2& reference, double dt, bool reference_is_prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
+  void best_of_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   bool retry_nearby(const std::vector<Observation>& observations, const Pose2& guess, double dt,
                     const Pose2* prior, const Eigen::Matrix3d* prior_covariance);
   void accept(double t, bool clears_rejections = true);
