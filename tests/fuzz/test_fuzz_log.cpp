@@ -225,19 +225,16 @@ TEST(FuzzLog, IlmLocalizeCountsEveryMalformedLine) {
       std::string line = fuzz::chance(budget.rng(), 0.5) ? mutate_line(budget.rng(), lines[k]) : lines[k];
       for (char& c : line)
         if (c == '\n') c = ' ';  // one record per line, as the file is read back
-      // A record far off the log's timeline makes the EKF's prediction loop for hours (see
-      // DISABLED_IlmLocalizeSurvivesAHugeTimeGap); kept out until that is fixed.
-      if (const std::optional<double> t = record_time(line); t && std::abs(*t) > 1000.0) {
-        line = lines[k];
-        ++time_jumps;
-      }
+      // Records far off the log's timeline stay in: the EKF bounds its prediction steps
+      // (IlmLocalizeSurvivesAHugeTimeGap).
+      if (const std::optional<double> t = record_time(line); t && std::abs(*t) > 1000.0) ++time_jumps;
       std::string why;
       ASSERT_TRUE(check_line(line, tally, why)) << why;
       out << line << '\n';
     }
   }
-  budget.report(tally.summary() + " (" + std::to_string(time_jumps) + " time jumps left out), written to " +
-                log_path.string());
+  budget.report(tally.summary() + " (" + std::to_string(time_jumps) +
+                " records far off the timeline), written to " + log_path.string());
   const auto [status, text] = run_localize(log_path, 90);
   ASSERT_NE(status, 124) << "ilm-localize did not finish within 90 s on " << log_path;
   ASSERT_EQ(status, 0) << "ilm-localize failed on " << log_path << ":\n"
@@ -248,9 +245,9 @@ TEST(FuzzLog, IlmLocalizeCountsEveryMalformedLine) {
 }
 
 /// What the fuzz found: after the EKF has a pose, one odometry sample stamped far ahead (a clock
-/// jump, a corrupt stamp) makes PoseEkf::predict loop over the gap in max_prediction_step steps;
-/// from about 4.5e15 s on `dt -= h` no longer changes dt and the loop never ends. Enable when fixed.
-TEST(FuzzLog, DISABLED_IlmLocalizeSurvivesAHugeTimeGap) {
+/// jump, a corrupt stamp) made PoseEkf::predict loop over the gap in max_prediction_step steps;
+/// from about 4.5e15 s on `dt -= h` no longer changed dt and the loop never ended.
+TEST(FuzzLog, IlmLocalizeSurvivesAHugeTimeGap) {
   const std::vector<std::string> lines = sample_lines();
   const std::filesystem::path dir = work_dir("gap");
   {
