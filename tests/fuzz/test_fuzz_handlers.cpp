@@ -484,11 +484,12 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
   std::filesystem::remove_all(out);
 }
 
-// ---- What the fuzz found (enable when fixed) -------------------------------------------------
+// ---- What the fuzz found ---------------------------------------------------------------------
 
-/// One frame stamped far ahead (2038) raises DetectionFilter's newest time for good: every later,
-/// current frame is stale, and perception publishes nothing more until restarted.
-TEST(FuzzHandlers, DISABLED_PerceptionRecoversFromOneFrameStampedFarAhead) {
+/// One frame stamped far ahead (2038) raised DetectionFilter's newest time for good: every later,
+/// current frame was stale, and perception published nothing more until restarted. Now it follows
+/// the current frames again once they span more than the filter's max_age (1 s).
+TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
   constexpr int kDomain = 224;
   ServiceUnderFuzz s(
       {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},

@@ -120,6 +120,41 @@ TEST(DetectionFilter, BackwardsAndStaleFramesAreDroppedWhole) {
   EXPECT_EQ(f.totals().dropped_detections(), 0u) << "detections of dropped frames are not double counted";
 }
 
+// One frame stamped far ahead (a corrupt stamp), or the clock stepped back: the current frames are
+// stale against the newest stamp, but they advance among themselves. Once they span more than
+// max_age they are the timeline again; the filter is blind for max_age at most, not for good.
+TEST(DetectionFilter, StaleFramesThatAdvanceForMoreThanMaxAgeRestartTheTimeline) {
+  for (const double newest : {2.2e9, 15.0}) {  // a frame in 2038; the clock 5 s back from 15 s
+    DetectionFilterConfig config;
+    config.max_age = 0.5;
+    DetectionFilter f(config);
+    EXPECT_EQ(f.filter(9.0, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Accepted);
+    EXPECT_EQ(f.filter(newest, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Accepted);
+    int stale = 0;
+    double t = 10.0;  // steps of 1/16 s, exact in binary
+    for (; f.filter(t, {obs(1, 1)}, DetectionFrame::Camera).status == FrameStatus::Stale; t += 0.0625)
+      ++stale;
+    SCOPED_TRACE(newest);
+    EXPECT_EQ(stale, 9);  // 10.0 to 10.5: a span of 0.5 s, not more than max_age
+    EXPECT_EQ(f.totals().timeline_restarts, 1u);
+    EXPECT_EQ(f.filter(t + 0.0625, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Accepted);
+    EXPECT_EQ(f.filter(t - 0.1, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Backwards);
+  }
+}
+
+// Reordered or repeated old frames do not advance: they stay stale however many arrive.
+TEST(DetectionFilter, OldFramesThatDoNotAdvanceStayStale) {
+  DetectionFilterConfig config;
+  config.max_age = 0.5;
+  DetectionFilter f(config);
+  EXPECT_EQ(f.filter(10.0, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Accepted);
+  for (int i = 0; i < 100; ++i) {
+    const double t = 8.0 + 0.2 * (i % 3);  // 8.0, 8.2, 8.4, 8.0, ...: in order they span 0.4 s at most
+    EXPECT_EQ(f.filter(t, {obs(1, 1)}, DetectionFrame::Camera).status, FrameStatus::Stale) << i;
+  }
+  EXPECT_EQ(f.totals().timeline_restarts, 0u);
+}
+
 TEST(DetectionFilter, OversizedFramesOverflowWithoutReallocating) {
   DetectionFilterConfig config;
   config.max_detections = 4;

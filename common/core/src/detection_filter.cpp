@@ -73,6 +73,20 @@ DetectionDrop DetectionFilter::check(const Observation& d, DetectionFrame frame,
   return DetectionDrop::Count;
 }
 
+// Stale frames that advance among themselves by more than max_age are a timeline, not reordered
+// samples: the clock stepped back, or the newest stamp was one corrupt frame far ahead (stamped in
+// 2038, it made every later frame stale until a restart). The filter follows them from there,
+// blind for max_age at most. A NaN stamp never starts or extends a run.
+bool DetectionFilter::restarts_timeline(double t) {
+  if (!std::isfinite(t)) return false;
+  if (!stale_run_ || t < stale_run_last_) {
+    stale_run_ = true;
+    stale_run_first_ = t;
+  }
+  stale_run_last_ = t;
+  return t - stale_run_first_ > config_.max_age;
+}
+
 const DetectionFilterResult& DetectionFilter::filter(double t, const std::vector<Observation>& detections,
                                                      DetectionFrame frame) {
   result_.kept.clear();
@@ -81,10 +95,15 @@ const DetectionFilterResult& DetectionFilter::filter(double t, const std::vector
   // A NaN stamp compares false everywhere and is treated as stale.
   if (!(t >= newest_t_)) {
     const bool stale = !(t >= newest_t_ - config_.max_age);
-    result_.status = stale ? FrameStatus::Stale : FrameStatus::Backwards;
-    ++(stale ? totals_.frames_stale : totals_.frames_backwards);
-    return result_;
+    if (stale && restarts_timeline(t)) {
+      ++totals_.timeline_restarts;
+    } else {
+      result_.status = stale ? FrameStatus::Stale : FrameStatus::Backwards;
+      ++(stale ? totals_.frames_stale : totals_.frames_backwards);
+      return result_;
+    }
   }
+  stale_run_ = false;
   newest_t_ = t;
   result_.status = FrameStatus::Accepted;
   ++totals_.frames_accepted;

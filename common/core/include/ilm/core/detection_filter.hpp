@@ -64,6 +64,7 @@ struct DetectionFilterResult {
 /// Counters since construction.
 struct DetectionFilterTotals {
   unsigned long long frames_accepted = 0, frames_backwards = 0, frames_stale = 0;
+  unsigned long long timeline_restarts = 0;  ///< stale frames taken as a new timeline (detection_filter.cpp)
   DetectionDropCounts dropped{};
   unsigned long long dropped_detections() const;
   unsigned long long dropped_frames() const { return frames_backwards + frames_stale; }
@@ -88,6 +89,10 @@ class DetectionFilter {
 
   DetectionFilterConfig config_;
   double newest_t_ = -std::numeric_limits<double>::infinity();
+  bool restarts_timeline(double t);
+  // A run of consecutive stale frames (restarts_timeline()).
+  bool stale_run_ = false;
+  double stale_run_first_ = 0.0, stale_run_last_ = 0.0;
   DetectionFilterResult result_;
   DetectionFilterTotals totals_;
 };
