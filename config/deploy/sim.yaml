@@ -19,6 +19,9 @@ processes:
   # the run and writes report.json, log.jsonl and trajectory.png into the run folder.
   - command: ilm-monitor
     pass_out_dir: true
+    # A monitor that dies must not end the localization it watches; a restarted one records and
+    # reports from its start on (into the same run folder).
+    restart: on-failure
   - command: ilm-fusion
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
