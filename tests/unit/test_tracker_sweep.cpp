@@ -244,31 +244,38 @@ TEST(TrackerSweep, BetterThanPlainIlmOverTheSweep) {
 
 // The defects an outside check found, each as it was reported.
 
+/// Both modes on the same frames of `s`, and a line saying how each did.
+struct Comparison {
+  Score tracked, plain;
+  std::string text;
+};
+Comparison compare(const Scenario& s) {
+  const Recording rec = record(s);
+  Comparison c{localize(rec, s, true, false), localize(rec, s, false, false), {}};
+  c.text = describe(s) + ": tracker " + summary(c.tracked) + "; plain " + summary(c.plain);
+  return c;
+}
+
 // Noiseless frames through the centre spot, no odometry, the prior 0.3 m and 0.1 rad off: exact
 // fixes there were rejected by the mirror test (a pose and its mirror are close in position near the
 // centre, and the held heading was not used), then a wrong matching 0.31 m off on average was taken
-// and followed, up to 3.4 m from the truth. Every localized frame must be exact.
+// and followed, up to 3.4 m from the truth. Every localized frame must be exact. (Noiseless frames
+// without odometry draw nothing at random: one run is every run.)
 TEST(TrackerDefects, CentreSpotWithoutOdometryNoiseless) {
-  for (const unsigned seed : {1u, 2u, 3u}) {
-    const Scenario s{{110.0, 7.0, false}, Noise::None, Path::CentreSpot, false, seed};
-    const Recording rec = record(s);
-    const Score tracked = localize(rec, s, true, false), plain = localize(rec, s, false, false);
-    SCOPED_TRACE(describe(s) + ": tracker " + summary(tracked) + "; plain " + summary(plain));
-    EXPECT_LT(tracked.worst_error, 1e-6);
-    EXPECT_GE(tracked.correct, plain.correct);
-    EXPECT_GE(tracked.localized, 0.9 * tracked.frames);
-  }
+  const Comparison c = compare({{110.0, 7.0, false}, Noise::None, Path::CentreSpot, false, 1});
+  SCOPED_TRACE(c.text);
+  EXPECT_LT(c.tracked.worst_error, 1e-6);
+  EXPECT_GE(c.tracked.correct, c.plain.correct);
+  EXPECT_GE(c.tracked.localized, 0.9 * c.tracked.frames);
 }
 
 // The same walk with the paper's noise: plain ILM localized more frames and more accurately.
 TEST(TrackerDefects, CentreSpotWithoutOdometryPaperNoise) {
   for (const unsigned seed : {1u, 2u, 3u}) {
-    const Scenario s{{110.0, 7.0, false}, Noise::Paper, Path::CentreSpot, false, seed};
-    const Recording rec = record(s);
-    const Score tracked = localize(rec, s, true, false), plain = localize(rec, s, false, false);
-    SCOPED_TRACE(describe(s) + ": tracker " + summary(tracked) + "; plain " + summary(plain));
-    EXPECT_GE(tracked.correct, plain.correct);
-    EXPECT_LE(tracked.rmse(), plain.rmse());
+    const Comparison c = compare({{110.0, 7.0, false}, Noise::Paper, Path::CentreSpot, false, seed});
+    SCOPED_TRACE(c.text);
+    EXPECT_GE(c.tracked.correct, c.plain.correct);
+    EXPECT_LE(c.tracked.rmse(), c.plain.rmse());
   }
 }
 
@@ -277,12 +284,10 @@ TEST(TrackerDefects, CentreSpotWithoutOdometryPaperNoise) {
 // lost the robot for good (4.2 m RMSE) where plain ILM localized 77 % of the frames exactly.
 TEST(TrackerDefects, NarrowPanningCameraNoiseless) {
   for (const Path path : {Path::CentreSpot, Path::RandomWalk, Path::GoalAreas}) {
-    const Scenario s{{58.0, 7.0, true}, Noise::None, path, false, 1};
-    const Recording rec = record(s);
-    const Score tracked = localize(rec, s, true, false), plain = localize(rec, s, false, false);
-    SCOPED_TRACE(describe(s) + ": tracker " + summary(tracked) + "; plain " + summary(plain));
-    EXPECT_LT(tracked.worst_error, 1e-6);
-    EXPECT_GE(tracked.correct, plain.correct);
+    const Comparison c = compare({{58.0, 7.0, true}, Noise::None, path, false, 1});
+    SCOPED_TRACE(c.text);
+    EXPECT_LT(c.tracked.worst_error, 1e-6);
+    EXPECT_GE(c.tracked.correct, c.plain.correct);
   }
 }
 
