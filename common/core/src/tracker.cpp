@@ -109,16 +109,20 @@ bool Tracker::explained_by_noise(const SolveResult& r) const {
 
 bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt,
                          bool reference_is_prior) const {
-  if (!r.ok() || !explained_by_noise(r)) return false;
-  const double distance = position_distance(r.pose, reference);
-  if (mirror_is_nearer(r.pose, reference, reference_is_prior || held_heading_is_valid(dt))) return false;
+  return r.ok() && explained_by_noise(r) && plausible_motion(r.pose, reference, dt, reference_is_prior);
+}
+
+bool Tracker::plausible_motion(const Pose2& pose, const Pose2& reference, double dt,
+                               bool reference_is_prior) const {
+  const double distance = position_distance(pose, reference);
+  if (mirror_is_nearer(pose, reference, reference_is_prior || held_heading_is_valid(dt))) return false;
   dt = std::max(0.0, dt);
   // Both the fix and the reference carry the detector's noise: two correct fixes of a robot that
   // stood still lie up to about twice the noise apart (a jump margin of exact detections alone
   // rejected 1 in 20 correct frames with the paper's noise).
   const double margin = config_.jump_margin + 2.0 * config_.detection_noise;
   return distance <= std::min(config_.max_speed * dt + margin, config_.max_jump) &&
-         heading_distance(r.pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
+         heading_distance(pose, reference) <= config_.max_turn_rate * dt + config_.heading_margin;
 }
 
 void Tracker::accept(double t, bool clears_rejections) {
@@ -186,15 +190,17 @@ bool Tracker::pair_order_is_decided(const std::vector<Observation>& observations
                                     const Pose2& reference, double dt, bool reference_is_prior) const {
   const Match& a = r.matches[0];
   const Match& b = r.matches[1];
-  if (observations[a.observation].type != observations[b.observation].type) return true;
+  // Distinct types fix the order; a fix the noise does not explain is rejected whatever its order.
+  if (observations[a.observation].type != observations[b.observation].type || !explained_by_noise(r))
+    return true;
   const Eigen::Vector2d body[2] = {observations[a.observation].p_body, observations[b.observation].p_body};
   const Eigen::Vector2d world[2] = {solver_.map().landmarks()[b.landmark].p_world,
                                     solver_.map().landmarks()[a.landmark].p_world};
   const PoseFit swapped = estimate_pose(solver_.config().estimator, body, world, nullptr, 2);
-  if (swapped.status != PoseFitStatus::Ok) return true;
-  SolveResult other = r;  // only the pose differs for the tests of acceptable()
-  other.pose = swapped.pose;
-  return !acceptable(other, reference, dt, reference_is_prior);
+  // The swapped fit has the same residuals (two points fit exactly either way up to their
+  // separation's noise), so only its motion can rule it out.
+  return swapped.status != PoseFitStatus::Ok ||
+         !plausible_motion(swapped.pose, reference, dt, reference_is_prior);
 }
 
 // TrackerConfig::prior_gate: the fused prior is current (the motion since the last fix is in it),
@@ -253,11 +259,11 @@ bool Tracker::retry_headings(const std::vector<Observation>& observations, const
 }
 
 // A frame whose fix from the guess is a wrong matching (residuals the detection noise does not
-// explain) may fit from a guess nearby: after a stretch of
-// frames with one landmark or none the guess has drifted, and ILM converges to the matching nearest
-// it. Plain ILM recovers there by taking the wrong fix and solving the next frame from it; the
-// tracker instead retries from guesses around its own, within what the motion limits allow, and
-// takes the best fix that passes every test a first fix would, with lower residuals.
+// explain) may fit from a guess nearby: after a stretch of frames with one landmark or none the
+// guess has drifted, and ILM converges to the matching nearest it. Plain ILM recovers there by
+// taking the wrong fix and solving the next frame from it; the tracker instead retries from 48
+// guesses around its own (0.5 and 1 m away, 8 directions, 3 headings) and takes the fix with the
+// lowest residuals that passes every test a first fix would.
 bool Tracker::retry_nearby(const std::vector<Observation>& observations, const Pose2& guess, double dt,
                            const Pose2* prior, const Eigen::Matrix3d* prior_covariance) {
   if (!update_.result.ok() || explained_by_noise(update_.result)) return false;

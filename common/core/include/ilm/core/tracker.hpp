@@ -110,6 +110,8 @@ class Tracker {
   bool acceptable(const SolveResult& result, const Pose2& reference, double dt,
                   bool reference_is_prior) const;
   bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool use_heading) const;
+  /// The motion tests of acceptable(): the mirror, the jump and the turn since the reference.
+  bool plausible_motion(const Pose2& pose, const Pose2& reference, double dt, bool reference_is_prior) const;
   bool consistent_with_prior(const SolveResult& result, const Pose2& prior,
                              const Eigen::Matrix3d* prior_covariance) const;
   /// A two-match fix of two landmarks of one type: true when the reference rules out matching them
