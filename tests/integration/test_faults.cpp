@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
 
 #include "fault_observer.hpp"
 #include "ilm/dds/shm_segments.hpp"
@@ -57,6 +58,17 @@ struct Pipeline {
     EXPECT_GT(after.size(), 100u) << "fusion publishes too little after the fault";
     EXPECT_LT(FaultObserver::max_error(after), kBound) << fault << ": not back within 0.3 m within 2 s";
   }
+  /// SIGSTOP `process` for `duration`, then SIGCONT; the fault's start and end [s, system clock].
+  std::pair<double, double> stop_for(const std::string& process, std::chrono::milliseconds duration) {
+    const double start = dds::now_seconds();
+    processes[process]->signal(SIGSTOP);
+    std::this_thread::sleep_for(duration);
+    processes[process]->signal(SIGCONT);
+    return {start, dds::now_seconds()};
+  }
+  void expect_all_running() const {
+    for (const auto& [name, process] : processes) EXPECT_TRUE(process->running()) << name << " died";
+  }
   /// True when a health sample of `process` in [from, to) said `state`; its detail in `detail`.
   bool health_said(const std::string& process, msg::HealthState state, double from, double to,
                    std::string& detail) const {
@@ -81,18 +93,14 @@ TEST(Faults, OdometrySourceStoppedForTwoSecondsIsBackWithinTwoSecondsAndHealthSa
   const TempDir dir;
   Pipeline pipeline(kDomain, dir);
   pipeline.settle();
-  const double start = dds::now_seconds();
-  pipeline.processes["ilm-sim"]->signal(SIGSTOP);
-  std::this_thread::sleep_for(2s);
-  pipeline.processes["ilm-sim"]->signal(SIGCONT);
-  const double end = dds::now_seconds();
+  const auto [start, end] = pipeline.stop_for("ilm-sim", 2s);
   pipeline.expect_recovered("odometry source stopped 2 s", start, end);
   std::string detail;
   EXPECT_TRUE(pipeline.health_said("ilm-fusion", msg::HEALTH_DEGRADED, start, end + 0.5, detail))
       << "fusion's health did not say degraded while no odometry came";
   EXPECT_NE(detail.find("odometry"), std::string::npos) << detail;
   std::cout << "fusion's health during the stall: " << detail << "\n";
-  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+  pipeline.expect_all_running();
 }
 
 // A crashed solver, started again at once (as ilm-launch's restart: on-failure does): fusion
@@ -109,7 +117,7 @@ TEST(Faults, SolverKilledAndStartedAgainIsBackWithinTwoSeconds) {
       std::make_unique<ChildProcess>(test::pipeline_command("ilm-solver", kDomain));
   const double end = dds::now_seconds();
   pipeline.expect_recovered("solver killed and started again", start, end);
-  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+  pipeline.expect_all_running();
   pipeline.processes.clear();  // the killed instance's shared memory is ours to remove
   dds::remove_orphaned_shm_segments();
 }
@@ -121,13 +129,9 @@ TEST(Faults, FusionStoppedForThreeSecondsIsBackWithinTwoSeconds) {
   const TempDir dir;
   Pipeline pipeline(kDomain, dir);
   pipeline.settle();
-  const double start = dds::now_seconds();
-  pipeline.processes["ilm-fusion"]->signal(SIGSTOP);
-  std::this_thread::sleep_for(3s);
-  pipeline.processes["ilm-fusion"]->signal(SIGCONT);
-  const double end = dds::now_seconds();
+  const auto [start, end] = pipeline.stop_for("ilm-fusion", 3s);
   pipeline.expect_recovered("fusion stopped 3 s", start, end);
-  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+  pipeline.expect_all_running();
 }
 
 // The state estimator alone stalls for 2 s (ilm-sim --fault-signals, SIGUSR1) while the camera
@@ -172,7 +176,7 @@ TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysD
   EXPECT_TRUE(pipeline.health_said("ilm-fusion", msg::HEALTH_DEGRADED, start, end + 0.5, detail))
       << "fusion's health did not say degraded while no odometry came";
   std::cout << "fusion's health during the gap: " << detail << "\n";
-  for (auto& [name, process] : pipeline.processes) EXPECT_TRUE(process->running()) << name << " died";
+  pipeline.expect_all_running();
 }
 
 }  // namespace
