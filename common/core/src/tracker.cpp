@@ -227,35 +227,24 @@ bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior,
 // heading).
 void Tracker::best_of_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
   const int n = config_.heading_hypotheses;
-  double best_error =
+  const double first_error =
       update_.result.ok() ? update_.result.mean_error : std::numeric_limits<double>::infinity();
-  for (int h = 1; h < n; ++h) {
-    const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
-    solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
-    if (!retry_scratch_.ok() || retry_scratch_.inliers < 3 || !explained_by_noise(retry_scratch_) ||
-        retry_scratch_.mean_error >= best_error || !acceptable(retry_scratch_, guess, dt, false))
-      continue;
-    best_error = retry_scratch_.mean_error;
-    std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
-  }
+  keep_best_fix(
+      observations, n - 1, [&](int i) { return other_heading(guess, i + 1, n); }, first_error,
+      [&](const SolveResult& r) {
+        return r.inliers >= 3 && explained_by_noise(r) && acceptable(r, guess, dt, false);
+      });
 }
 
 bool Tracker::retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
   const int n = config_.heading_hypotheses;
   if (n <= 1 || static_cast<int>(observations.size()) < config_.confident_min_inliers) return false;
-  bool found = false;
-  double best_error = config_.confident_max_mean_error;
-  for (int h = 1; h < n; ++h) {
-    const Pose2 hypothesis{guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
-    solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
-    if (!confident(retry_scratch_) || retry_scratch_.mean_error >= best_error ||
-        !acceptable(retry_scratch_, guess, dt, false))  // the heading is what is in doubt
-      continue;
-    best_error = retry_scratch_.mean_error;
-    std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
-    found = true;
-  }
-  return found;
+  return keep_best_fix(
+      observations, n - 1, [&](int i) { return other_heading(guess, i + 1, n); },
+      config_.confident_max_mean_error,
+      [&](const SolveResult& r) {
+        return confident(r) && acceptable(r, guess, dt, false);  // the heading is what is in doubt
+      });
 }
 
 // A frame whose fix from the guess is a wrong matching (residuals the detection noise does not
@@ -268,29 +257,41 @@ bool Tracker::retry_nearby(const std::vector<Observation>& observations, const P
                            const Pose2* prior, const Eigen::Matrix3d* prior_covariance) {
   if (!update_.result.ok() || explained_by_noise(update_.result)) return false;
   const double radius = std::min(config_.max_jump, 1.0);
+  constexpr double kTurns[3] = {0.0, -0.35, 0.35};
+  // Guess i: ring i / 24 + 1 (radius / 2 apart), direction (i % 24) / 3 of 8, turn i % 3.
+  const auto nearby = [&](int i) {
+    const double a = M_PI / 4.0 * ((i % 24) / 3), r = radius * (i / 24 + 1) / 2.0;
+    return Pose2{guess.x + r * std::cos(a), guess.y + r * std::sin(a),
+                 wrap_angle(guess.theta + kTurns[i % 3])};
+  };
+  return keep_best_fix(observations, 48, nearby, update_.result.mean_error, [&](const SolveResult& r) {
+    if (!explained_by_noise(r)) return false;
+    if (!acceptable(r, guess, dt, prior != nullptr) &&
+        !(prior && consistent_with_prior(r, *prior, prior_covariance)))
+      return false;
+    return r.inliers != 2 || pair_order_is_decided(observations, r, guess, dt, prior != nullptr);
+  });
+}
+
+// Solves the frame from guess_at(0 .. count - 1) and keeps in update_.result the fix with the lowest
+// mean error under `best_error` that `passes` (the first of equal ones). Both result buffers are
+// swapped, never copied: no allocation.
+template <typename GuessAt, typename Passes>
+bool Tracker::keep_best_fix(const std::vector<Observation>& observations, int count, const GuessAt& guess_at,
+                            double best_error, const Passes& passes) {
   bool found = false;
-  double best_error = update_.result.mean_error;
-  for (int ring = 1; ring <= 2; ++ring)
-    for (int k = 0; k < 8; ++k)
-      for (const double turn : {0.0, -0.35, 0.35}) {
-        const double a = M_PI / 4.0 * k, r = radius * ring / 2.0;
-        const Pose2 hypothesis{guess.x + r * std::cos(a), guess.y + r * std::sin(a),
-                               wrap_angle(guess.theta + turn)};
-        solver_.solve(observations.data(), static_cast<int>(observations.size()), hypothesis, retry_scratch_);
-        if (!retry_scratch_.ok() || !explained_by_noise(retry_scratch_) ||
-            retry_scratch_.mean_error >= best_error)
-          continue;
-        if (!acceptable(retry_scratch_, guess, dt, prior != nullptr) &&
-            !(prior && consistent_with_prior(retry_scratch_, *prior, prior_covariance)))
-          continue;
-        if (retry_scratch_.inliers == 2 &&
-            !pair_order_is_decided(observations, retry_scratch_, guess, dt, prior != nullptr))
-          continue;
-        best_error = retry_scratch_.mean_error;
-        std::swap(retry_scratch_, update_.result);  // keeps both buffers: no allocation
-        found = true;
-      }
+  for (int i = 0; i < count; ++i) {
+    solver_.solve(observations.data(), static_cast<int>(observations.size()), guess_at(i), retry_scratch_);
+    if (!retry_scratch_.ok() || retry_scratch_.mean_error >= best_error || !passes(retry_scratch_)) continue;
+    best_error = retry_scratch_.mean_error;
+    std::swap(retry_scratch_, update_.result);
+    found = true;
+  }
   return found;
+}
+
+Pose2 Tracker::other_heading(const Pose2& guess, int h, int n) {
+  return {guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {

@@ -120,6 +120,11 @@ class Tracker {
                              const Pose2& reference, double dt, bool reference_is_prior) const;
   bool retry_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
   void best_of_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt);
+  template <typename GuessAt, typename Passes>
+  bool keep_best_fix(const std::vector<Observation>& observations, int count, const GuessAt& guess_at,
+                     double best_error, const Passes& passes);
+  /// `guess` turned by h / n of a full turn.
+  static Pose2 other_heading(const Pose2& guess, int h, int n);
   bool retry_nearby(const std::vector<Observation>& observations, const Pose2& guess, double dt,
                     const Pose2* prior, const Eigen::Matrix3d* prior_covariance);
   void accept(double t, bool clears_rejections = true);
