@@ -9,6 +9,7 @@
 
 #include "ilm/core/amcl.hpp"  // low_variance_resample, effective_sample_size
 #include "ilm/core/particle_fusion.hpp"
+#include "prediction_steps.hpp"
 
 namespace ilm {
 namespace {
@@ -53,10 +54,9 @@ void ParticleFusionConfig::validate() const {
 
 void ParticleFusion::predict(FusionParticle* p, FastRng& rng, const Odometry& u, double dt) const {
   // Paper, "Filtering": X_{k+1} = X_k + R3(theta_k) U_k dt, plus per-particle noise of variance
-  // q dt per axis (PoseEkf::predict_step's process noise), in steps of at most max_prediction_step.
-  while (dt > 0.0) {
-    const double h = std::min(dt, config_.max_prediction_step);
-    dt -= h;
+  // q dt per axis (PoseEkf::predict_step's process noise), in steps of at most max_prediction_step
+  // (prediction_steps.hpp).
+  detail::for_each_prediction_step(dt, config_.max_prediction_step, [&](double h) {
     const double sigma_position = std::sqrt(config_.position_noise_density * h);
     const double sigma_heading = std::sqrt(config_.heading_noise_density * h);
     for (std::size_t i = 0; i < n_; ++i) {
@@ -67,7 +67,7 @@ void ParticleFusion::predict(FusionParticle* p, FastRng& rng, const Odometry& u,
       const double turned = u.yaw_rate * h + sigma_heading * rng.normal();
       x.theta = std::abs(turned) < M_PI ? wrap_near(x.theta + turned) : wrap_angle(x.theta + turned);
     }
-  }
+  });
 }
 
 void ParticleFusion::spread(FusionParticle* p, FastRng& rng, const Eigen::Vector3d& variance) {

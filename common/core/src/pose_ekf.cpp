@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "prediction_steps.hpp"
+
 namespace ilm {
 
 bool Odometry::is_finite() const {
@@ -21,16 +23,7 @@ void PoseEkf::reset(const Pose2& pose, const Eigen::Matrix3d& covariance) {
 
 void PoseEkf::predict(const Odometry& u, double dt) {
   if (!initialized_ || !u.is_finite() || !std::isfinite(dt) || dt <= 0.0) return;
-  // At most kMaxPredictionSteps steps: a sample stamped far ahead (a corrupt or stepped clock,
-  // 1e7 s) took minutes of steps, and from about 4.5e15 s `dt -= h` no longer changed dt at all.
-  constexpr int kMaxPredictionSteps = 1000;
-  double step = config_.max_prediction_step > 0.0 ? config_.max_prediction_step : dt;
-  step = std::max(step, dt / kMaxPredictionSteps);
-  for (int i = 0; i < kMaxPredictionSteps && dt > 0.0; ++i) {
-    const double h = i + 1 == kMaxPredictionSteps ? dt : std::min(dt, step);
-    predict_step(u, h);
-    dt -= h;
-  }
+  detail::for_each_prediction_step(dt, config_.max_prediction_step, [&](double h) { predict_step(u, h); });
 }
 
 void PoseEkf::predict_step(const Odometry& u, double dt) {
