@@ -490,7 +490,7 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
 /// current frame was stale, and perception published nothing more until restarted. Now it follows
 /// the current frames again once they span more than the filter's max_age (1 s).
 TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
-  constexpr int kDomain = 233;  // its own: ctest may run it beside the perception fuzz case (224)
+  constexpr int kDomain = 223;  // its own: ctest may run it beside the perception fuzz case (224)
   ServiceUnderFuzz s(
       {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
       kDomain, "ilm-perception");
