@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(ilm_localization VERSION 0.1.0 LANGUAGES CXX)
 
-# Layered targets (see ../shared/DESIGN.md and README.md):
+# Layered targets (docs/architecture.md):
 #   ilm_core    common/core    the algorithms; links Eigen only
 #   ilm_sim     common/sim     camera and noise model for generators and tests; links ilm_core
 #   ilm_config  common/config  YAML -> typed config structs with validation; links yaml-cpp

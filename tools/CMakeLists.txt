@@ -27,12 +27,12 @@ if(ILM_BUILD_SERVICES)
                                                 ilm_warnings)
 endif()
 if(ILM_BUILD_SERVICES)
-  # Operator commands on `control`: primary solver, relocalize, set pose (issue 4).
+  # Operator commands on `control`: primary solver, relocalize, set pose (docs/services.md).
   add_executable(ilm-ctl ilm-ctl/main.cpp)
   target_link_libraries(ilm-ctl PRIVATE ilm_dds CLI11::CLI11 spdlog::spdlog ilm_warnings)
 endif()
 if(ILM_BUILD_SERVICES)
-  # The team network's discovery server (config/dds/two_host_discovery.xml, issue 6).
+  # The team network's discovery server (config/dds/two_host_discovery.xml, docs/deployments.md).
   add_executable(ilm-discovery-server ilm-discovery-server/main.cpp)
   target_link_libraries(ilm-discovery-server PRIVATE ilm_dds CLI11::CLI11 spdlog::spdlog ilm_warnings)
   target_compile_definitions(ilm-discovery-server PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -52,7 +52,7 @@ target_include_directories(ilm-experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(ilm-experiments PRIVATE ilm_core ilm_sim opencv_core opencv_imgproc opencv_imgcodecs
                                               CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json ilm_warnings)
 
-# Floors under the pipeline's latency on this machine (tools/latency_probes.sh, README "Speed").
+# Floors under the pipeline's latency (tools/latency_probes.sh, docs/performance.md).
 add_executable(sleep_lag latency-probes/sleep_lag.cpp)
 target_link_libraries(sleep_lag PRIVATE ilm_core CLI11::CLI11 nlohmann_json::nlohmann_json ilm_warnings)
 add_executable(syscall_cost latency-probes/syscall_cost.cpp)

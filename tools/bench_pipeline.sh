@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Speed of the running service set (issue 3, "Speed"; targets: latency p50 < 0.5 ms and p99 < 2 ms
-# at 100 Hz, the solver keeps up with >= 2 kHz of observations):
+# Speed of the running service set (docs/performance.md; targets: latency p50 < 0.5 ms and p99 <
+# 2 ms at 100 Hz, the solver keeps up with >= 2 kHz of observations):
 #  1. end-to-end latency: the simulated pipeline (config/deploy/sim.yaml) for DURATION s; the
 #     monitor measures, per frame, the observation stamp to the fused_state that includes it, and
 #     the same stamp to the frame's detections, landmarks and pose_estimate samples (breakdown);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Accuracy of ilm-localize on simulated logs of every trajectory, with and without odometry, with
 # the paper's detection noise and with a detector that also makes mistakes. Prints a Markdown table
-# (the one in README.md). Usage: tools/evaluate_trajectories.sh [SEED] (build first: deploy/build.sh)
+# (the one in docs/accuracy.md). Usage: tools/evaluate_trajectories.sh [SEED] (build first:
+# deploy/build.sh)
 #
 # tools/evaluate_trajectories.sh --amcl [SEED] instead compares ILM + odometry EKF with the aMCL
 # baseline (ilm-localize --solver amcl, 200 particles) on the paper's field-test shapes C, X and

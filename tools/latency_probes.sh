@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Where the pipeline's latency goes on this machine (README, "Speed"): the floors under every hop.
+# Where the pipeline's latency goes (docs/performance.md): the floors under every hop.
 #  0. syscall_cost: the price of the cheapest system call and of a clock read;
 #  1. sleep_lag: how late a thread that sleeps until a deadline wakes (ilm-sim spins the last 0.3 ms);
 #  2. udp_pingpong: a plain UDP datagram between two processes on 127.0.0.1, one way, and the

@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Default DDS profiles of the ILM service set: every participant keeps its traffic on this machine
-  (../shared/DESIGN.md, "Network rule"): Fast DDS's builtin transports are off, the only transport
-  is UDPv4 restricted to 127.0.0.1 (see the participant for why not shared memory too), discovery
-  goes to initial peers on loopback and never to multicast. The domain id is not here: each process takes it from its command line
-  (-domain) so that every test runs on its own domain.
+  (docs/deployments.md, "The default: loopback only"): Fast DDS's builtin transports are off, the
+  only transport is UDPv4 restricted to 127.0.0.1 (see the participant for why not shared memory
+  too), discovery goes to initial peers on loopback and never to multicast (Fast DDS's defaults
+  would send discovery multicast out of every interface). The domain id is not here: each process
+  takes it from its command line (option domain) so that every test runs on its own domain.
 
   The QoS of each topic is in topics.xml beside this file, shared by every deployment.
 -->
@@ -26,11 +27,10 @@
     <participant profile_name="ilm_participant" is_default_profile="true">
       <rtps>
         <!-- UDP on 127.0.0.1 only. With the shared-memory transport beside it, Fast DDS 2.9 sends
-             every user sample on both transports to a reader on this host (measured: the UDP
-             packet count and the SHM dump both carry each sample), which made the pipeline's
-             end-to-end latency 25-30 % worse here (tools/bench_pipeline.sh: p50 1.66-1.76 ms with
-             both, 1.26-1.35 ms with UDP alone, other work on the machine). An SHM-only profile is
-             as fast but no other DDS vendor could then read the topics. -->
+             every user sample on both transports to a reader on this host (the UDP packet count
+             and the SHM dump both carry each sample), which makes the pipeline slower
+             (docs/deployments.md). An SHM-only profile is no faster than UDP alone, and no other
+             DDS vendor could then read the topics. -->
         <userTransports>
           <transport_id>ilm_udp_loopback</transport_id>
         </userTransports>
@@ -43,7 +43,7 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
           <discovery_config>
-            <!-- A vanished process is noticed after 2 s instead of Fast DDS's 20 s (NETWORK.md). -->
+            <!-- A vanished process is noticed after 2 s, not at Fast DDS's default 20 s lease. -->
             <leaseDuration><sec>2</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   QoS of every topic of the ILM service set, the same in every deployment: writers and readers
-  state both sides (Fast DDS defaults differ between them) and follow the topic table of
-  DESIGN.md. Profile names are the topic names. A participant loads this file beside its own
+  state both sides (Fast DDS defaults differ between them); docs/topics-and-qos.md has the table
+  and the reasons. Profile names are the topic names. A participant loads this file beside its own
   participant profile (loopback.xml, two_host.xml, two_host_discovery.xml: transports, discovery,
   addresses), see common/dds/include/ilm/dds/participant.hpp.
 -->
@@ -39,10 +39,10 @@
     </data_reader>
 
     <!-- pose_estimate: reliable, keep last 1, EXCLUSIVE ownership with a 200 ms deadline on both
-         sides (hot swap between solvers, issue 4). Every solver publishes one estimate per frame
-         (20 Hz); readers take only the strongest writer's samples, and when that writer misses its
-         deadline (killed, stalled) the reader drops its ownership and takes the next writer's:
-         DESIGN.md measured 0.2 s this way, against 20 s with liveliness alone. The strength is
+         sides (hot swap between solvers, docs/services.md). Every solver publishes one estimate per
+         frame (20 Hz); readers take only the strongest writer's samples, and when that writer
+         misses its deadline (killed, stalled) the reader drops its ownership and takes the next
+         writer's, without waiting for the participant lease to expire. The strength is
          each solver's own (option strength, changed at run time by a CONTROL_SWAP_SOLVER command);
          0 here is the strength of any other writer of this profile (tests). Ownership kind must be
          the same on writer and reader or they do not match: every pose_estimate endpoint takes
@@ -56,11 +56,10 @@
       </qos>
       <!-- The writer keeps the last 10 (0.5 s at 20 Hz), so that a sample the reader has not yet
            acknowledged can still be repaired when the next one is written; with depth 1 the writer
-           dropped it and readers counted it lost (seen once in a clean-clone test run). Readers keep
-           only the newest. -->
+           could drop it and readers counted it lost. Readers keep only the newest. -->
       <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
-           default 3 s heartbeat (NETWORK.md) -->
+           default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="pose_estimate">
@@ -76,11 +75,11 @@
     <data_writer profile_name="fused_state">
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
       <!-- The writer keeps the last 10 (0.1 s at 100 Hz) so that a sample not yet acknowledged can
-           be repaired after the next one is written; with depth 1 a busy machine's reader counted
-           one lost (clean-shutdown test under a parallel build). Readers keep only the newest. -->
+           be repaired after the next one is written; with depth 1 a busy machine's reader could
+           count one lost. Readers keep only the newest. -->
       <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
-           default 3 s heartbeat (NETWORK.md) -->
+           default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="fused_state">
@@ -93,7 +92,7 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
-           default 3 s heartbeat (NETWORK.md) -->
+           default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="health">
@@ -115,7 +114,7 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
-           default 3 s heartbeat (NETWORK.md) -->
+           default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="sim/ground_truth">
@@ -128,7 +127,7 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
-           default 3 s heartbeat (NETWORK.md) -->
+           default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="control">
@@ -136,18 +135,18 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
 
-    <!-- team/pose (tracker issue 7): each robot's fusion publishes its pose for its teammates and
-         the bench at 10 Hz, in the DDS partition "team_<team>" (set on the Publisher and
-         Subscriber in code: common/dds/include/ilm/dds/team.hpp), so two teams on one domain never
-         match. Best effort and volatile: a lost sample is replaced 0.1 s later by a newer one, and
-         an old pose is worth nothing to a late joiner. KEEP_LAST 1 per instance: the type is keyed
-         by robot_id, so a reader holds the newest pose of every robot, never a backlog. Lifespan
-         0.5 s (five publication periods): a sample older than that is removed from the writer's
-         and the reader's history, so a robot that vanished (killed, out of the network) drops out
-         of its teammates' view within about half a second instead of at the 2 s participant
-         lease; TeammatePoses also drops a teammate whose stamp is older than 0.5 s. Lifespan is
-         measured from the source timestamp, so it assumes the robots' clocks agree to well under
-         0.5 s. -->
+    <!-- team/pose (team sharing, docs/team-and-security.md): each robot's fusion publishes its
+         pose for its teammates and the bench at 10 Hz, in the DDS partition "team_<team>" (set on
+         the Publisher and Subscriber in code: common/dds/include/ilm/dds/team.hpp), so two teams on
+         one domain never match. Best effort and volatile: a lost sample is replaced 0.1 s later by
+         a newer one, and an old pose is worth nothing to a late joiner. KEEP_LAST 1 per instance:
+         the type is keyed by robot_id, so a reader holds the newest pose of every robot, never a
+         backlog. Lifespan 0.5 s (five publication periods): a sample older than that is removed
+         from the writer's and the reader's history, so a robot that vanished (killed, out of the
+         network) drops out of its teammates' view within about half a second instead of at the 2 s
+         participant lease; TeammatePoses also drops a teammate whose stamp is older than 0.5 s.
+         Lifespan is measured from the source timestamp, so it assumes the robots' clocks agree to
+         well under 0.5 s. -->
     <data_writer profile_name="team/pose">
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability>

@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Robot and laptop (issue 6): the participant profile of a deployment over a real network, with
-  unicast discovery between known hosts. Never the default: config/deploy/robot.yaml and
-  laptop.yaml select it. The addresses are not here, they differ per machine: every process reads
-  them from the environment (common/dds/include/ilm/dds/host_network.hpp):
+  Robot and laptop (docs/deployments.md): the participant profile of a deployment over a real
+  network, with unicast discovery between known hosts. Never the default: config/deploy/robot.yaml
+  and laptop.yaml select it. The addresses are not here, they differ per machine: every process
+  reads them from the environment (common/dds/include/ilm/dds/host_network.hpp):
 
     ILM_DDS_ADDRESS=10.0.0.11  ILM_DDS_PEERS=10.0.0.20  ilm-launch config/deploy/robot.yaml
 
@@ -12,11 +12,12 @@
   initial peers; no multicast is ever sent. A process started from this file without
   ILM_DDS_ADDRESS refuses to start, since Fast DDS would otherwise use every interface.
 
-  Detection (NETWORK.md, measured on this machine): a participant lease of 2 s (announced every
-  0.5 s) drops a peer 2 s into a link cut and re-matches within 0.5 s of its return; the
-  200 ms deadline on pose_estimate (topics.xml) switches fusion to the onboard solver long before
-  that; reliable writers heartbeat every 100 ms, so a sample lost on the link is repaired within
-  about 100 ms. Topic QoS: topics.xml beside this file.
+  Detection: a participant lease of 2 s (announced every 0.5 s; Fast DDS's default is 20 s) drops
+  a peer 2 s into a link cut and re-matches it when the link returns; the 200 ms deadline on
+  pose_estimate (topics.xml) switches fusion to the onboard solver long before that (measured in
+  docs/deployments.md, "Tested over a real link"); reliable writers heartbeat every 100 ms, so a
+  sample lost on the link is repaired at the next heartbeat. Topic QoS: topics.xml beside this
+  file.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -1,4 +1,4 @@
-# What runs offboard, on the laptop beside the field (issue 6; README, "Robot and laptop"): the
+# What runs offboard, on the laptop beside the field (docs/deployments.md, "Robot and laptop"): the
 # primary solver and the operator's monitor. Run it on the laptop with
 #   ILM_DDS_ADDRESS=<laptop IP> ILM_DDS_PEERS=<robot IP> build/release/tools/ilm-launch config/deploy/laptop.yaml
 # while config/deploy/robot.yaml runs on the robot. The solver reads the robot's landmarks and

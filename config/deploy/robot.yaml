@@ -1,4 +1,4 @@
-# What runs on the robot when the primary solver runs offboard (issue 6; README, "Robot and
+# What runs on the robot when the primary solver runs offboard (docs/deployments.md, "Robot and
 # laptop"): perception, fusion, an onboard ILM solver as the backup, and, in simulation, ilm-sim in
 # place of the robot's camera and state estimator (on a real robot, delete the ilm-sim entry: the
 # vision and the walking engine publish detections and odometry). Run it on the robot with

@@ -2,7 +2,7 @@
 # camera and state estimator, ilm-perception turns detections into landmarks, ilm-solver runs ILM
 # and ilm-fusion fuses its estimates with odometry. Run it with
 #   build/release/tools/ilm-launch config/deploy/sim.yaml --duration 60
-# Keys (see tools/ilm-launch and README.md, "DDS services"):
+# Keys (see tools/ilm-launch and docs/services.md, "ilm-launch"):
 #   name        the run folder's prefix (runs/<name>-<time>/)
 #   domain      DDS domain of every process (--domain overrides)
 #   duration    [s] stop after this; 0 = until Ctrl-C (--duration overrides)

@@ -1,8 +1,9 @@
-# The simulated robot with both solvers (issue 4, hot swap): ilm-solver is primary, ilm-amcl
-# runs beside it as the backup. pose_estimate has EXCLUSIVE ownership (config/dds/loopback.xml):
-# fusion and the monitor take the estimates of the strongest live solver (--strength) and fall
-# back to the other within 250 ms when it dies or stops; the restarted ILM solver takes over
-# again. The monitor's report.json has pose_source_changes and failover_gap_ms. Run it with
+# The simulated robot with both solvers (hot swap, docs/services.md): ilm-solver is primary,
+# ilm-amcl runs beside it as the backup. pose_estimate has EXCLUSIVE ownership
+# (config/dds/topics.xml): fusion and the monitor take the estimates of the strongest live solver
+# (--strength) and fall back to the other within 250 ms when it dies or stops; the restarted ILM
+# solver takes over again. The monitor's report.json has pose_source_changes and failover_gap_ms.
+# Run it with
 #   build/release/tools/ilm-launch config/deploy/sim_failover.yaml --duration 60
 # and, from another terminal, try
 #   pkill -KILL -x ilm-solver                                  (a crash: amcl takes over)

@@ -1,12 +1,13 @@
-# A simulated team of three robots on one machine and one DDS domain (tracker issue 7, team
-# sharing): each robot has its own simulator, perception adapter, ILM solver and fusion, keyed by
-# its --robot-id (every robot-specific topic carries robot_id as its key, and every service reads
-# only its own robot's samples). Each fusion shares its fused pose on `team/pose` in the DDS
-# partition team_<team> (--team, default team1; --team-rate, default 10 Hz), where every teammate
-# reads it (ilm::dds::TeammatePoses, common/dds/include/ilm/dds/team.hpp). The monitor records
-# robot1's topics and, with --team, watches the whole team on team/pose: per robot the accuracy of
-# its team/pose against its ground truth and the age of its newest pose (report.json `team`), one
-# line per robot in the live view, and every robot's tracks in trajectory.png. Run it with
+# A simulated team of three robots on one machine and one DDS domain (team sharing,
+# docs/team-and-security.md): each robot has its own simulator, perception adapter, ILM solver and
+# fusion, keyed by its --robot-id (every robot-specific topic carries robot_id as its key, and every
+# service reads only its own robot's samples). Each fusion shares its fused pose on `team/pose` in
+# the DDS partition team_<team> (--team, default team1; --team-rate, default 10 Hz), where every
+# teammate reads it (ilm::dds::TeammatePoses, common/dds/include/ilm/dds/team.hpp). The monitor
+# records robot1's topics and, with --team, watches the whole team on team/pose: per robot the
+# accuracy of its team/pose against its ground truth and the age of its newest pose (report.json
+# `team`), one line per robot in the live view, and every robot's tracks in trajectory.png. Run it
+# with
 #   build/release/tools/ilm-launch config/deploy/sim_team.yaml --duration 60
 # Keys as in config/deploy/sim.yaml; `name` gives each entry its own prefix and log file (the
 # command is the same service three times). Health samples are keyed by the process name, so each

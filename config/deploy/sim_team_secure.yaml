@@ -1,8 +1,9 @@
-# The simulated team of config/deploy/sim_team.yaml with DDS-Security on (issue 7): every process
-# authenticates with its member's certificate (robot1..robot3; the monitor as the bench laptop),
-# and team/pose is access-controlled and encrypted in the partition team_bitbots; an intruder on
-# the domain reads and injects nothing (tests/integration/test_security.cpp). Create the team's
-# files once (rerunnable; the keys stay out of git):
+# The simulated team of config/deploy/sim_team.yaml with DDS-Security on
+# (docs/team-and-security.md): every process authenticates with its member's certificate
+# (robot1..robot3; the monitor as the bench laptop), and team/pose is access-controlled and
+# encrypted in the partition team_bitbots; an intruder on the domain reads and injects nothing
+# (tests/integration/test_security.cpp). Create the team's files once (rerunnable; the keys stay out
+# of git):
 #   deploy/security/make-certs.sh deploy/security/team.example.yaml
 # then run
 #   build/release/tools/ilm-launch config/deploy/sim_team_secure.yaml --duration 60

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make-certs.sh: the DDS-Security files of one team (tracker issue 7, teammate pose sharing).
+# make-certs.sh: the DDS-Security files of one team (docs/team-and-security.md).
 #
 #   make-certs.sh TEAM.yaml [--out DIR] [--force] [--not-before YYYYMMDDHHMMSS] [--not-after YYYYMMDDHHMMSS]
 #
@@ -10,8 +10,8 @@
 #   <name>_cert.pem, <name>_key.pem    per member, subject CN=<name>,O=<team>, signed by the team CA
 #   governance_team.xml/.smime         authentication required; team/* topics access controlled and
 #                                      encrypted; every other topic open (robot-local traffic stays
-#                                      plain and cheap: NETWORK.md measured 3.5 -> 16 ms set-up and
-#                                      2x latency with everything encrypted)
+#                                      plain and cheap: what encrypting everything costs is in
+#                                      docs/performance.md)
 #   governance_all.xml/.smime          every topic access controlled and encrypted, discovery and
 #                                      liveliness protected
 #   permissions_<name>.xml/.smime      grants for governance_team (team/pose only)
@@ -374,7 +374,7 @@ done
 
 # --- signatures ------------------------------------------------------------------------------------
 # S/MIME text output, which Fast DDS reads with SMIME_read_PKCS7; -outform PEM makes participant
-# creation fail with a generic error (NETWORK.md).
+# creation fail with a generic error.
 for xml in "$OUT_DIR"/governance_team.xml "$OUT_DIR"/governance_all.xml "$OUT_DIR"/permissions_*.xml; do
   quiet openssl smime -sign -text -in "$xml" -out "${xml%.xml}.smime" -signer "$CA_CERT" -inkey "$CA_KEY"
 done

@@ -1,7 +1,7 @@
 #pragma once
 // Everything that crosses the loopback interface while the object lives, as raw frames (an
 // AF_PACKET socket on "lo", like tcpdump -i lo), so that a test can ask whether some bytes ever
-// went over the wire in clear (issue 7: an encrypted pose never does). Needs root (CAP_NET_RAW).
+// went over the wire in clear (an encrypted pose never does). Needs root (CAP_NET_RAW).
 
 #include <arpa/inet.h>
 #include <linux/if_ether.h>

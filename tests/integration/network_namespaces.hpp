@@ -1,6 +1,6 @@
 #pragma once
-// A robot host and a laptop host on one machine (issue 6): two network namespaces joined by a veth
-// pair, as in ../shared/NETWORK.md. The veth is created inside the namespaces, so it never exists
+// A robot host and a laptop host on one machine (docs/deployments.md): two network namespaces
+// joined by a veth pair. The veth is created inside the namespaces, so it never exists
 // in the machine's own namespace; the addresses are the private test network 10.231.<subnet>.0/24,
 // used by nothing else; both namespaces, and every process still running in them, are removed
 // when the object goes (also when the test fails). A link cut and packet loss are iptables rules

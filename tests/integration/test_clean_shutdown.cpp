@@ -1,4 +1,4 @@
-// Clean shutdown of every service (issue 3, "Robustness"): on SIGINT and on SIGTERM each process
+// Clean shutdown of every service (docs/services.md): on SIGINT and on SIGTERM each process
 // of the simulated pipeline exits with status 0 within 2 s, leaves no Fast DDS shared-memory
 // segment behind, and no sample was lost on the reliable topics while it ran. This test runs
 // alone (RUN_SERIAL in tests/CMakeLists.txt): any other test's killed process would leave

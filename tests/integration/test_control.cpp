@@ -1,6 +1,6 @@
-// Operator commands reach fusion as well as the solvers (issue 4): `ilm-ctl set-pose` moves the
-// fused state to the commanded pose at once (before, fusion gated the solver's estimates from the
-// new pose out as implausible and kept the old one), and `ilm-ctl relocalize` makes the fused
+// Operator commands reach fusion as well as the solvers (docs/services.md): `ilm-ctl set-pose` moves
+// the fused state to the commanded pose at once (otherwise fusion would gate the solver's estimates
+// from the new pose out as implausible and keep the old one), and `ilm-ctl relocalize` makes the fused
 // state vague, so that no solver takes it as its guess and the first global fix is accepted; the
 // pipeline then localizes again. Real processes over loopback DDS, domain 179.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Hot swap between the solvers as real processes over loopback DDS (issue 4): ilm-solver
+// Hot swap between the solvers as real processes over loopback DDS (docs/services.md): ilm-solver
 // (strength 20) and ilm-amcl (strength 10) both answer every frame; pose_estimate's EXCLUSIVE
 // ownership with a 200 ms deadline lets the readers follow the strongest live one. Killed with
 // SIGKILL, the ILM solver is replaced by aMCL within 250 ms and takes over again when restarted;
@@ -26,10 +26,10 @@ using test::ChildProcess;
 /// reader of both sees it (SwapObserver::fusion_delay). Fusion publishes on every odometry sample
 /// (100 Hz) and predicts through a swap, so it answers each within a few milliseconds; a fusion
 /// that waited for a solver through a failover would hold them for 200 ms or more. The bound
-/// leaves room for the stalls this 2-core VM gives any process now and then (a sleeping thread
-/// waking 20 ms late; fusion once answering 21 ms late with no swap under way): the measured
-/// figures are printed. The fused_state arrival gaps are printed too, but not bounded: they
-/// include the simulator's own stalls (one of 117 ms, its odometry writes as late as its state).
+/// leaves room for the stalls a loaded 2-core machine gives any process now and then, with or
+/// without a swap: the measured figures are printed (docs/services.md). The fused_state arrival
+/// gaps are printed too, but not bounded: they include the simulator's own stalls (its odometry
+/// writes as late as its state).
 constexpr double kMaxFusionDelay = 0.1;  // [s]
 
 std::vector<std::string> solver_command(const std::string& name, int domain, int strength) {
@@ -162,8 +162,8 @@ class SwapObserver {
   /// What fusion made of each odometry sample that arrived here in [t0, t1]: fusion publishes a
   /// fused_state at the sample's stamp for every one, so `missing` counts the samples without one
   /// and `max_delay` [s] is the longest time from the sample's arrival here to that state's. Unlike
-  /// the arrival gaps this leaves out the simulator's own jitter (its writes are late by up to tens
-  /// of milliseconds now and then on this VM, with or without a swap).
+  /// the arrival gaps this leaves out the simulator's own jitter (its writes are late now and then
+  /// on a loaded machine, with or without a swap).
   struct FusionDelay {
     double max_delay = 0.0;
     int samples = 0;
@@ -371,7 +371,7 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   std::this_thread::sleep_for(4s);
   // The restarted solver learns the kept command a moment after its writer exists (discovery,
   // then the durable sample): its first estimates may still go out at full strength, and then it
-  // lowers itself (2-50 ms, ownership.hpp). From 1 s after the restart aMCL must be primary for good.
+  // lowers itself (ilm/dds/ownership.hpp). From 1 s after the restart aMCL must be primary for good.
   const std::optional<double> ilm_after_restart = observer.first_from("ilm", restart_time);
   EXPECT_TRUE(observer.only_from("amcl", restart_time + 1.0))
       << "the restarted ILM solver took over although the operator made aMCL primary";

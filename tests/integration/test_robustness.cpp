@@ -1,4 +1,4 @@
-// Robustness of the service set as real processes over loopback DDS (issue 3, "Robustness"):
+// Robustness of the service set as real processes over loopback DDS (docs/services.md):
 // any start order, a late joiner, fusion killed and restarted, garbage injected into a running
 // pipeline. Each test on its own domain (180-182).
 #include <gtest/gtest.h>
@@ -118,8 +118,8 @@ TEST(Robustness, FusionKilledMidRunResumesFromItsCheckpointWhileTheSolverKeepsRu
   const AccuracyStats after_settling = observer.accuracy(settled);
   EXPECT_GT(after.count(), 200);
   // Right after the restart the state is the checkpoint's, published with its covariance grown for
-  // the ~1.6 s nobody fused (0.5 m/s: 0.8 m), while the robot walked and turned on: measured up
-  // to 1.3 m in the first second, before the solver's estimates reach the new instance.
+  // the time nobody fused (0.5 m/s), while the robot walked and turned on: over a metre off in
+  // the first second, before the solver's estimates reach the new instance (docs/services.md).
   EXPECT_LT(after.max_position(), 1.5);
   EXPECT_GT(after_settling.count(), 300);
   EXPECT_LT(after_settling.position_rmse(), 0.15);

@@ -1,4 +1,4 @@
-// DDS-Security with real processes over loopback (issue 7): a team's files from
+// DDS-Security with real processes over loopback (docs/team-and-security.md): a team's files from
 // deploy/security/make-certs.sh, the services secured through the environment (what ilm-launch's
 // `security:` section sets), and participants of this test as the intruders: one without
 // security, one with a certificate from another CA (same team name, same subjects). They read

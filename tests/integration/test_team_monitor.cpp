@@ -1,4 +1,4 @@
-// The bench monitor watching a whole team (tracker issue 7): three simulated robots, each its own
+// The bench monitor watching a whole team (docs/team-and-security.md): three simulated robots, each its own
 // ilm-sim, ilm-perception, ilm-solver and ilm-fusion sharing team/pose in team1's partition, as
 // real processes on one domain (176), and `ilm-monitor --team team1`. Its report.json must hold
 // every robot of the team with the accuracy of its team/pose against its ground truth and the age

@@ -1,4 +1,4 @@
-// Team sharing (tracker issue 7): three simulated robots, each its own ilm-sim, ilm-perception,
+// Team sharing (docs/team-and-security.md): three simulated robots, each its own ilm-sim, ilm-perception,
 // ilm-solver and ilm-fusion as real processes on one domain (173), publish team/pose; this test
 // holds each robot's view of its teammates (ilm::dds::TeammatePoses with that robot's id, what a
 // behaviour process on the robot would use) and checks that every teammate is held, fresh and

@@ -1,5 +1,5 @@
 // The robot and laptop deployments (config/deploy/robot.yaml, laptop.yaml) run for real on two
-// hosts (issue 6): network namespaces joined by a veth pair (network_namespaces.hpp), each host
+// hosts (docs/deployments.md): network namespaces joined by a veth pair (network_namespaces.hpp), each host
 // running its deployment through ilm-launch with config/dds/two_host.xml and its addresses in
 // ILM_DDS_ADDRESS / ILM_DDS_PEERS. The robot's onboard recorder (its ilm-monitor) sees every
 // topic of the robot, also while the link is down; its report.json is what the tests assert on:
@@ -136,7 +136,7 @@ std::string source_at(const json& report, double time) {
 /// [s] long enough for both hosts to discover each other, the simulator to start (1 s) and the
 /// offboard solver to localize and own pose_estimate.
 constexpr double kSettle = 6.0;
-constexpr double kMaxRmse = 0.25;  // [m] the issue's bound over a run
+constexpr double kMaxRmse = 0.25;  // [m] the product's bound over a run
 /// [s] fused_state must keep flowing through every switch (odometry prediction): a gap as long as
 /// the 200 ms deadline would mean fusion waited for a solver. Scheduling on this 2-core machine
 /// alone gives gaps of a few odometry periods under ctest.

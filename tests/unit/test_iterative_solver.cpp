@@ -118,7 +118,7 @@ TEST(IterativeSolver, StopsWhenTheMatchingNoLongerChanges) {
 
 // Paper, "ILM vs ICP": from a poor guess, one-to-one matching converges more often than nearest
 // neighbour, because ICP lets several observations take the same landmark. Measured here with
-// typed matching on both sides (tools/benchmarks and README give the numbers per offset).
+// typed matching on both sides (ilm-convergence gives the rates per offset: docs/accuracy.md).
 class IlmAgainstIcp : public ::testing::TestWithParam<double> {};
 
 TEST_P(IlmAgainstIcp, ConvergesFromMoreGuesses) {

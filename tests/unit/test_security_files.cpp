@@ -1,7 +1,7 @@
-// DDS-Security files (tracker issue 7): deploy/security/make-certs.sh writes a set that
+// DDS-Security files (docs/team-and-security.md): deploy/security/make-certs.sh writes a set that
 // check_security_files() passes and Fast DDS accepts, and every fault that Fast DDS reports only
 // as "Cannot create participant due to initialization error" is named by file and reason.
-// Each ctest case is its own process, so each generates only the sets it uses (about 2 s each).
+// Each ctest case is its own process, so each generates only the sets it uses.
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -35,7 +35,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const std::string kSecurityDir = std::string(ILM_SOURCE_DIR) + "/deploy/security/";
-constexpr fdds::DomainId_t kDomain = 200;  // this test's own domain (DESIGN.md, network rule)
+constexpr fdds::DomainId_t kDomain = 200;  // this test's own domain (loopback only)
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -210,7 +210,7 @@ TEST(SecurityFiles, ApplySecuritySetsAbsoluteFileUris) {
 // --- Fast DDS itself ------------------------------------------------------------------------------
 
 /// Builtin transports off, one UDPv4 transport on 127.0.0.1 and a loopback initial peer: no packet
-/// may leave this machine (DESIGN.md, network rule).
+/// may leave this machine (docs/deployments.md, loopback only).
 fdds::DomainParticipantQos loopback_qos() {
   using eprosima::fastrtps::rtps::IPLocator;
   fdds::DomainParticipantQos qos;

@@ -1,4 +1,4 @@
-// The teammate table behind ilm::dds::TeammatePoses (team/pose, tracker issue 7): who is held,
+// The teammate table behind ilm::dds::TeammatePoses (team/pose, docs/team-and-security.md): who is held,
 // for how long, which samples are refused and why, and the published quality figure. The time is
 // passed in, so nothing here waits.
 #include <gtest/gtest.h>

@@ -78,8 +78,8 @@ INSTANTIATE_TEST_SUITE_P(Shapes, FusedOnTrajectories,
                          [](const auto& test_info) { return std::string(test_info.param); });
 
 // Frame by frame, without odometry, on the paper's simulated rectangle with its +-0.5 m noise:
-// about 0.25-0.35 m (DESIGN.md). (Without odometry a robot that turns while it sees fewer than
-// three landmarks can lose its heading; README, "Limits".)
+// about 0.3 m (docs/accuracy.md). (Without odometry a robot that turns while it sees fewer than
+// two landmarks can lose its heading; docs/algorithm.md, "Limits".)
 TEST(Tracker, FrameByFrameOnThePapersRectangle) {
   const RunStats stats = run_trajectory("rectangle", sim::DetectionNoise{}, FusionMode::Off, 19);
   EXPECT_GE(stats.error.count(), stats.frames * 85 / 100);

@@ -1,5 +1,6 @@
 // Speed of the aMCL baseline against ILM (paper, "Field Test": aMCL with 200 particles took 11.4 ms,
-// about ten times ILM; the target is ILM at least 50x faster than one aMCL update).
+// about ten times ILM; the product's target is ILM at least 50x faster than one aMCL update;
+// docs/performance.md).
 // Frames: the ones bench_localization.cpp times ILM on (AdultSize map, 8-12 visible landmarks with
 // the paper's +-0.5 m noise, seed 42), each with its own particle cloud around the guess 0.5 m off.
 #include <benchmark/benchmark.h>

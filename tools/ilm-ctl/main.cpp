@@ -1,4 +1,4 @@
-// ilm-ctl: sends one operator command on `control` (issue 4) and exits once the solvers have it.
+// ilm-ctl: sends one operator command on `control` and exits once the solvers have it (docs/services.md).
 //
 //   ilm-ctl [--domain N] [--robot-id ID] [--dds-profiles FILE] [--readers N] [--timeout S] COMMAND
 //     primary SOLVER       make SOLVER ("ilm", "amcl": pose_estimate.solver) the primary solver

@@ -1,6 +1,6 @@
 // ilm-cyclone-echo: reads a topic of the service set with Eclipse Cyclone DDS, another vendor than
 // the services' Fast DDS, and prints every sample as one JSON line. It is the check behind "plain
-// IDL, so another vendor's DDS can read every topic" (README, "DDS services"): its types come from
+// IDL, so another vendor's DDS can read every topic" (docs/topics-and-qos.md): its types come from
 // idl/ilm_msgs.idl through Cyclone's own IDL compiler, and it links no Fast DDS.
 //
 //   ilm-cyclone-echo --topic fused_state|pose_estimate|odometry|landmarks [--domain N]

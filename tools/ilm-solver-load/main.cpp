@@ -2,7 +2,7 @@
 // frames at a fixed rate and measures what comes back on `pose_estimate`: how many frames were
 // answered and how long each answer took. With `landmarks` best effort and keep-last-1, a solver
 // that cannot keep up does not queue: it skips frames, so "no backlog" means every frame answered
-// (issue 3, "Speed": the solver keeps up with at least 2 kHz). Prints one JSON line.
+// (the target: at least 2 kHz; docs/performance.md, "The running system"). Prints one JSON line.
 //
 //   ilm-solver-load --domain N --rate HZ [--duration S] [--robot-id ID] [--seed N]
 #include <CLI/CLI.hpp>

@@ -356,17 +356,16 @@ bool IterativeSolver::Impl::drop_outliers(Pose2& pose, MatchingMode mode, std::v
   return true;
 }
 
-// Identical matching is run when it could change the answer: when an observation is unmatched,
-// an outlier was dropped, the typed answer would be rejected (mean error over max_mean_error), or
-// the type-agnostic assignment at the typed pose differs from the typed matching. Otherwise the
-// typed answer is a fixed point of Algorithm 1 with identical matching (one more iteration from it
+// Identical matching is run when it could change the answer: when an observation is unmatched, an
+// outlier was dropped, the typed answer would be rejected (mean error over max_mean_error), or the
+// type-agnostic assignment at the typed pose differs from the typed matching. Otherwise the typed
+// answer is a fixed point of Algorithm 1 with identical matching (one more iteration from it
 // matches the same way and estimates the same pose) and good enough to keep, so the second run is
-// skipped. On the benchmark frames this runs it on 9 % of the frames instead of 36 % (when the
-// test was "every observation holds its nearest landmark of any type"), and still on every frame
-// where identical matching gives the lower error. A rejected typed answer still gets the second
-// run: from the guess it may find a far better matching that is not a fixed point near the typed
-// pose. (With hard detections this localized 0.7-1.7 % more frames of tools/evaluate_trajectories.sh
-// than the fixed-point test alone; README, "Departure" under ILM.)
+// skipped. This condition is weaker than "every observation holds its nearest landmark of any
+// type", so the second run happens on fewer frames; on the benchmark frames it still happens on
+// every frame where identical matching gives the lower error. A rejected typed answer still gets
+// the second run: from the guess it may find a far better matching that is not a fixed point near
+// the typed pose (docs/algorithm.md, "ILM", Departure).
 bool IterativeSolver::Impl::typed_result_is_consistent(const Run& typed) {
   if (typed.status != SolveStatus::Ok || typed.outliers_dropped || typed.score > config.max_mean_error)
     return false;

@@ -28,7 +28,7 @@ struct ProcessSpec {
   std::optional<int> nice;
 };
 
-/// DDS-Security for every dds process of a deployment (issue 7), one switch: `enabled`.
+/// DDS-Security for every dds process of a deployment, one switch: `enabled` (docs/team-and-security.md).
 struct SecuritySpec {
   bool enabled = false;
   std::string dir;             ///< deploy/security/make-certs.sh's output for the team

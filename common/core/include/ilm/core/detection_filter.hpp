@@ -1,5 +1,5 @@
 #pragma once
-// The perception adapter's filtering (DESIGN.md, "Processes and topics": detections -> landmarks):
+// The perception adapter's filtering (ilm-perception: detections -> landmarks, docs/services.md):
 // camera-to-body transform, sanity checks on every detection, confidence and range filters, and
 // rejection of whole frames that arrive out of order or too late. A pure function of its config and
 // the newest frame time seen; no allocation per frame after construction (the output buffer is sized

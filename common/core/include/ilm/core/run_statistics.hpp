@@ -1,8 +1,8 @@
 #pragma once
-// Statistics of a live run as the monitor sees it (README, "DDS services"): fused states against
-// ground truth at the same stamp, frame-to-fused latency, the longest gap between fused states and
-// the solver's time per frame. Pure C++ (Eigen via Pose2) so that it is unit-tested without DDS;
-// the caller serializes access (one mutex in the monitor).
+// Statistics of a live run as the monitor sees it (docs/services.md, "ilm-monitor"): fused states
+// against ground truth at the same stamp, frame-to-fused latency, the longest gap between fused
+// states and the solver's time per frame. Pure C++ (Eigen via Pose2) so that it is unit-tested
+// without DDS; the caller serializes access (one mutex in the monitor).
 
 #include <algorithm>
 #include <cmath>

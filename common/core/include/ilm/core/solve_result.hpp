@@ -1,5 +1,5 @@
 #pragma once
-// The value every solve returns (no exceptions on the hot path; DESIGN.md, "Style").
+// The value every solve returns: results, not exceptions, on the hot path (docs/algorithm.md).
 
 #include <Eigen/Core>
 #include <string_view>

@@ -1,8 +1,9 @@
 #pragma once
-// The teammates a robot knows about (tracker issue 7, team sharing): the newest `team/pose` of
-// each other robot of the team, with its age, and the quality figure a robot publishes with its
-// own pose. Pure logic, no DDS and no clock: the caller passes the time, so that the unit tests
-// can check the age and drop rules without timing (ilm::dds::TeammatePoses is the DDS side).
+// The teammates a robot knows about (team sharing, docs/team-and-security.md): the newest
+// `team/pose` of each other robot of the team, with its age, and the quality figure a robot
+// publishes with its own pose. Pure logic, no DDS and no clock: the caller passes the time, so that
+// the unit tests can check the age and drop rules without timing (ilm::dds::TeammatePoses is the
+// DDS side).
 
 #include <Eigen/Core>
 #include <cstddef>

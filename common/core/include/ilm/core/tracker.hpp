@@ -4,7 +4,8 @@
 // A frame whose estimate is implausible (an error status, or a jump the robot cannot have made
 // since the last accepted frame) is rejected; after `lost_after_rejections` rejections in a row the
 // tracker is Lost and relocalizes over the whole field. Taking every estimate as the next prior
-// loses the robot for good after a few bad frames (DESIGN.md, measured with a reference ILM).
+// (plain mode, `enabled` false) can follow a wrong fix for good after a few bad frames;
+// docs/tracker-sweep.md measures the tracker's rules against plain mode.
 
 #include <optional>
 #include <vector>
