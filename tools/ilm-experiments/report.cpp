@@ -112,9 +112,8 @@ std::string render_report(const Options& options, const nlohmann::json& machine,
       << "Written by `ilm-experiments" << (options.quick ? " --quick" : "") << " --seed " << options.seed
       << "` (tools/ilm-experiments) on " << machine.value("date", "") << " in " << number(total_seconds, 3)
       << " s. Paper: Hou et al., *Fast and Robust Localization for Humanoid Soccer Robot via Iterative "
-         "Landmark Matching* (`shared/paper/ilm-paper.tex`); its times were measured on an Intel Core "
-         "i7-13650HX laptop, most likely in Python (its 0.9 ms per frame is the order a Python reference "
-         "needs, see DESIGN.md), ours in C++.\n\n";
+         "Landmark Matching*; its times were measured on an Intel Core i7-13650HX laptop, most likely in "
+         "Python (its 0.9 ms per frame is the order a Python reference needs), ours in C++.\n\n";
   out << markdown_table({"machine", "value"},
                         {{"CPU model (/proc/cpuinfo)", machine.value("cpu_model", "")},
                          {"cores", std::to_string(machine.value("cores", 0))},
