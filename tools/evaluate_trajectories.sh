@@ -7,7 +7,7 @@
 # baseline (ilm-localize --solver amcl, 200 particles) on the paper's field-test shapes C, X and
 # zigzag (paper, "Field Test"), paper and hard detections, with each one's time per frame.
 # tools/evaluate_trajectories.sh --fusion [SEED] compares the two PoseFusion filters behind the same
-# ILM tracker (ilm-localize --fusion ekf, DelayedFusion, and --fusion particle, ParticleFusion with
+# ILM tracker (ilm-localize --fusion ekf, EkfFusion, and --fusion particle, ParticleFusion with
 # 200 particles) on C, X and zigzag, paper and hard detections, with each one's time per frame.
 # ILM_BIN=DIR takes the binaries from DIR instead of build/release/tools.
 set -euo pipefail
@@ -41,7 +41,7 @@ if [ "$mode" = amcl ]; then
   exit 0
 fi
 if [ "$mode" = fusion ]; then
-  echo "| trajectory | detections | ILM + EKF (DelayedFusion) | EKF heading | time per frame | ILM + particle filter (200) | PF heading | time per frame |"
+  echo "| trajectory | detections | ILM + EKF (EkfFusion) | EKF heading | time per frame | ILM + particle filter (200) | PF heading | time per frame |"
   echo "|---|---|---|---|---|---|---|---|"
   for shape in c x zigzag; do
     for noise in paper hard; do

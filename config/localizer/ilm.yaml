@@ -212,7 +212,7 @@ ekf:
 # arrives late at its frame's stamp and replay the later odometry (ilm::PoseFusion,
 # common/core/include/ilm/core/pose_fusion_factory.hpp).
 fusion:
-  # ekf:      DelayedFusion, the EKF of the ekf: section above
+  # ekf:      EkfFusion, the EKF of the ekf: section above
   # particle: ParticleFusion, the particle filter of particle: below
   filter: ekf
   # While no odometry comes (a stalled walking engine or state estimator, lost samples), for both

@@ -36,8 +36,8 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-DelayedFusionConfig fusion_config(const FusionAppConfig& config) {
-  DelayedFusionConfig out;
+FusionHistoryConfig fusion_config(const FusionAppConfig& config) {
+  FusionHistoryConfig out;
   out.buffer_seconds = config.buffer_seconds;
   // Odometry at 100 Hz plus estimates from two solvers at up to 75 Hz each, with some slack.
   out.capacity = static_cast<std::size_t>(std::ceil(config.buffer_seconds * 250.0)) + 16;

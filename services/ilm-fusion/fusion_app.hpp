@@ -1,6 +1,6 @@
 #pragma once
 // ilm-fusion's DDS side: `odometry` and `pose_estimate` in, through the core's PoseFusion that the
-// config's `fusion.filter` selects (DelayedFusion: the EKF on the paper's motion model, "Filtering";
+// config's `fusion.filter` selects (EkfFusion: the EKF on the paper's motion model, "Filtering";
 // ParticleFusion: the particle filter; both replay late estimates), `fused_state` out on
 // every odometry sample and after every fused estimate, `health` on request. Everything that arrives is
 // checked by the core; malformed, stale and out-of-buffer samples are dropped and counted, never fused.

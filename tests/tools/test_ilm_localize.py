@@ -197,7 +197,7 @@ def case_amcl_solver(a):
 
 def case_fusion_filters(a):
     """--fusion ekf|particle fuses with the core's PoseFusion filters. On the sample log and on the
-    field-test shapes (C, X, zigzag), DelayedFusion reproduces the built-in EKF, the particle filter's
+    field-test shapes (C, X, zigzag), EkfFusion reproduces the built-in EKF, the particle filter's
     fused position RMSE is within 20 % of the EKF's, its runs repeat (seeded), and the config file's
     fusion.filter: particle selects it without the option."""
     logs = [("sample", os.path.join(a.source, "tests/data/sample_log.jsonl"))]
@@ -213,7 +213,7 @@ def case_fusion_filters(a):
         pf, n = rmse(outputs_of(p.stdout), frames, "fused")
         print(f"{name}: fused position RMSE built-in EKF {builtin:.4f} m, --fusion ekf {ekf:.4f} m, "
               f"--fusion particle {pf:.4f} m over {n}/{len(frames)} frames")
-        expect(abs(ekf - builtin) < 0.005, f"{name}: DelayedFusion {ekf:.4f} m vs the built-in EKF {builtin:.4f} m")
+        expect(abs(ekf - builtin) < 0.005, f"{name}: EkfFusion {ekf:.4f} m vs the built-in EKF {builtin:.4f} m")
         expect(n >= 0.95 * len(frames), f"{name}: only {n} of {len(frames)} frames have a fused pose")
         expect(pf < 1.2 * ekf, f"{name}: particle filter {pf:.4f} m vs EKF {ekf:.4f} m")
         expect("ILM + odometry particle filter" in p.stderr, f"{name}: no particle filter summary")

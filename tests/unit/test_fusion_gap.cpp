@@ -1,5 +1,5 @@
 // The PoseFusion contract for time without odometry (a stalled walking engine or state estimator),
-// for both filters (DelayedFusion, the EKF, and ParticleFusion): a sample's velocity holds for the
+// for both filters (EkfFusion, the EKF, and ParticleFusion): a sample's velocity holds for the
 // odometry timeout, and for the time beyond it the pose stays where it is while its covariance
 // grows by the robot's maximum speed and turn rate, so that the solver's next correct fix is fused
 // instead of being gated out as implausible; a rebased timeline grows it likewise.
@@ -23,7 +23,7 @@ const Odometry kWalk{0.5, 0.0, 0.0};  ///< [m/s] straight along the body x axis
 
 class FusionGap : public ::testing::TestWithParam<FusionFilter> {
  protected:
-  std::unique_ptr<PoseFusion> make(const DelayedFusionConfig& history = {}) const {
+  std::unique_ptr<PoseFusion> make(const FusionHistoryConfig& history = {}) const {
     PoseFusionConfig config;
     config.filter = GetParam();
     config.history = history;
@@ -43,7 +43,7 @@ class FusionGap : public ::testing::TestWithParam<FusionFilter> {
 };
 
 TEST_P(FusionGap, TwoSecondsWithoutOdometryGrowTheCovarianceAndTheNextFixPassesTheGate) {
-  const DelayedFusionConfig config;  // timeout 0.25 s, 2 m/s, 6 rad/s
+  const FusionHistoryConfig config;  // timeout 0.25 s, 2 m/s, 6 rad/s
   auto fusion = make(config);
   fusion->add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   walk(*fusion, 0.0, 2.0);
@@ -77,7 +77,7 @@ TEST_P(FusionGap, TwoSecondsWithoutOdometryGrowTheCovarianceAndTheNextFixPassesT
 TEST_P(FusionGap, WithoutTheGrowthTheRightFixIsGatedOut) {
   // With no growth, a 3 s gap leaves the state as sure of itself as before, 1.4 m behind: the
   // solver's right fix is refused as implausible (what the stalled pipeline did).
-  DelayedFusionConfig config;
+  FusionHistoryConfig config;
   config.gap_max_speed = 0.0;
   config.gap_max_turn_rate = 0.0;
   auto fusion = make(config);
@@ -139,7 +139,7 @@ TEST_P(FusionGap, AFixDeliveredLateIntoTheGapGivesTheStampOrderResult) {
 }
 
 TEST_P(FusionGap, ARebasedTimelineGrowsTheCovarianceForTheDroppedOdometry) {
-  DelayedFusionConfig config;
+  FusionHistoryConfig config;
   config.rebase_after = 100;
   auto fusion = make(config);
   fusion->add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
@@ -158,14 +158,14 @@ TEST_P(FusionGap, ARebasedTimelineGrowsTheCovarianceForTheDroppedOdometry) {
 TEST(FusionGapConfig, TheShippedFileStatesTheDefaultsAndTheFilterGetsThem) {
   const LocalizerConfig shipped =
       load_localizer_config(std::string(ILM_SOURCE_DIR) + "/config/localizer/ilm.yaml");
-  const DelayedFusionConfig defaults;
+  const FusionHistoryConfig defaults;
   EXPECT_EQ(shipped.fusion.odometry_timeout, defaults.odometry_timeout);
   EXPECT_EQ(shipped.fusion.max_speed, defaults.gap_max_speed);
   EXPECT_EQ(shipped.fusion.max_turn_rate, defaults.gap_max_turn_rate);
   const TempDir dir;
   const LocalizerConfig c = load_localizer_config(
       dir.write("fusion.yaml", "fusion:\n  odometry_timeout: 0.5\n  max_speed: 1.0\n  max_turn_rate: 0\n"));
-  const PoseFusionConfig fusion = pose_fusion_config(c, DelayedFusionConfig{});
+  const PoseFusionConfig fusion = pose_fusion_config(c, FusionHistoryConfig{});
   EXPECT_EQ(fusion.history.odometry_timeout, 0.5);
   EXPECT_EQ(fusion.history.gap_max_speed, 1.0);
   EXPECT_EQ(fusion.history.gap_max_turn_rate, 0.0);

@@ -84,7 +84,7 @@ TEST(LocalizerConfig, FusionSectionSelectsAndConfiguresTheParticleFilter) {
   EXPECT_EQ(c.fusion.particle.reset_after_rejections, 4);
   EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, 9.0);
   // The factory builds what the file chose, with the process's history window.
-  DelayedFusionConfig history;
+  FusionHistoryConfig history;
   history.buffer_seconds = 1.0;
   const PoseFusionConfig pc = pose_fusion_config(c, history);
   EXPECT_EQ(pc.filter, FusionFilter::Particle);
@@ -94,7 +94,7 @@ TEST(LocalizerConfig, FusionSectionSelectsAndConfiguresTheParticleFilter) {
   const auto* pf = dynamic_cast<const ParticleFusion*>(fusion.get());
   ASSERT_NE(pf, nullptr);
   EXPECT_EQ(pf->particle_count(), 64);
-  EXPECT_NE(dynamic_cast<const DelayedFusion*>(make_pose_fusion(LocalizerConfig{}).get()), nullptr);
+  EXPECT_NE(dynamic_cast<const EkfFusion*>(make_pose_fusion(LocalizerConfig{}).get()), nullptr);
 }
 
 TEST(LocalizerConfig, SectionKeysAreApplied) {

@@ -1,5 +1,5 @@
 // ParticleFusion (paper, "Filtering": the particle-filter alternative to the EKF fusion): it tracks
-// like DelayedFusion on exact data, a late estimate gives exactly the stamp-order result (the random
+// like EkfFusion on exact data, a late estimate gives exactly the stamp-order result (the random
 // stream is part of the replayed state), implausible estimates are gated and repeated ones reset
 // the cloud, malformed input changes nothing, a seed repeats a run, the config names a bad field,
 // and steady-state updates allocate nothing. Accuracy on simulated trajectories:
@@ -28,8 +28,8 @@ const Eigen::Matrix3d kR = Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal();
 
 /// For tests that integrate sparse odometry samples (0.5-1 s apart): every velocity holds until
 /// the next sample (test_fusion_gap.cpp tests the odometry timeout).
-DelayedFusionConfig sparse_odometry() {
-  DelayedFusionConfig config;
+FusionHistoryConfig sparse_odometry() {
+  FusionHistoryConfig config;
   config.odometry_timeout = 1e9;
   return config;
 }
@@ -48,14 +48,14 @@ TEST(ParticleFusion, TracksLikeTheEkfOnExactData) {
   // Monte Carlo error (a few cm with 200 particles) is all that separates them.
   const auto events = curving_walk(6.0, 0.0, 0.0);
   ParticleFusion pf;
-  DelayedFusion ekf;
+  EkfFusion ekf;
   double max_apart = 0.0, max_heading_apart = 0.0, max_error = 0.0;
   int compared = 0;
   EXPECT_EQ(deliver_late(pf, events, 0.0, kR), 0);
   deliver_late(ekf, events, 0.0, kR);
   // Again, step by step, to compare along the way.
   ParticleFusion pf2;
-  DelayedFusion ekf2;
+  EkfFusion ekf2;
   for (const FusionEvent& e : events) {
     if (e.is_estimate) {
       pf2.add_estimate(e.t, e.z, kR);
@@ -182,7 +182,7 @@ TEST(ParticleFusion, OdometryGoingBackwardsIsDropped) {
 }
 
 TEST(ParticleFusion, EstimatesOlderThanTheWindowAreTooOld) {
-  DelayedFusionConfig history;
+  FusionHistoryConfig history;
   history.buffer_seconds = 1.0;
   ParticleFusion pf({}, history);
   pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
@@ -271,7 +271,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ParticleFusion, TheFactoryBuildsTheChosenFilter) {
   PoseFusionConfig config;
-  EXPECT_NE(dynamic_cast<DelayedFusion*>(make_pose_fusion(config).get()), nullptr);
+  EXPECT_NE(dynamic_cast<EkfFusion*>(make_pose_fusion(config).get()), nullptr);
   config.filter = FusionFilter::Particle;
   config.particle.particles = 50;
   const auto fusion = make_pose_fusion(config);

@@ -1,4 +1,4 @@
-// ParticleFusion against DelayedFusion on the simulator's trajectories (paper, "Simulation" and
+// ParticleFusion against EkfFusion on the simulator's trajectories (paper, "Simulation" and
 // "Field Test" shapes): odometry at 100 Hz with the paper's drift (uniform +-0.02 m, +-0.02 rad per
 // 10 ms), 20 Hz frames with the paper's +-0.5 m detection noise localized by the iterative solver
 // from a tracker-like guess, each estimate delivered 60 ms late with its covariance. Both filters
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ilm/core/accuracy.hpp"
-#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/core/ekf_fusion.hpp"
 #include "ilm/core/iterative_solver.hpp"
 #include "ilm/core/particle_fusion.hpp"
 #include "ilm/sim/camera.hpp"
@@ -82,7 +82,7 @@ TEST_P(ParticleFusionOnTrajectories, PositionRmseWithinTwentyPercentOfTheEkf) {
   ASSERT_TRUE(shape.has_value());
   const Stream stream = simulate(*shape, 17);
   ASSERT_GT(stream.estimates.size(), 200u);
-  DelayedFusion ekf;
+  EkfFusion ekf;
   ParticleFusion pf;
   int ekf_applied = 0, pf_applied = 0;
   const AccuracyStats e = run(ekf, stream, 0.06, ekf_applied);
@@ -112,7 +112,7 @@ TEST(ParticleFusionOnTrajectories, SyntheticGaussianEstimatesOnACurvingWalk) {
   // odometry: both filters are fed the same late stream; the same 20 % bound.
   const auto events = test::curving_walk(20.0, 0.1, 0.2, 5);
   const Eigen::Matrix3d r = Eigen::Vector3d(0.04 / 3.0, 0.04 / 3.0, 0.0016 / 3.0).asDiagonal();
-  DelayedFusion ekf;
+  EkfFusion ekf;
   ParticleFusion pf;
   AccuracyStats e, p;
   test::deliver_late(ekf, events, 0.1, r, [&](const test::FusionEvent& o) {

@@ -1,5 +1,5 @@
 // Speed of the two fusion filters behind PoseFusion (paper, "Filtering"): ParticleFusion with 200
-// particles beside DelayedFusion (the EKF), both with a full 2 s history (odometry at 100 Hz and an
+// particles beside EkfFusion (the EKF), both with a full 2 s history (odometry at 100 Hz and an
 // estimate every 50 ms before timing starts). Cases: one odometry sample (motion update of every
 // particle, history bookkeeping), one estimate stamped at the newest odometry (gate, weights,
 // resampling when due) and one estimate 100 ms late (the same plus the replay of 10 odometry

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's framework (paper, "Localization Framework" and "Filtering") with the fusion filter
-// chosen by configuration: the core's Tracker plus a PoseFusion (DelayedFusion, the EKF, or
+// chosen by configuration: the core's Tracker plus a PoseFusion (EkfFusion, the EKF, or
 // ParticleFusion), in the order FusedLocalizer uses: the fused pose is each frame's guess, an
 // accepted frame is fused, a relocalized one restarts the filter at the frame's stamp. This is what
 // the fusion service does with the same filters, so `ilm-localize --fusion ekf|particle` compares them.

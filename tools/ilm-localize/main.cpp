@@ -8,7 +8,7 @@
 // `--solver amcl` localizes the same log with the augmented Monte Carlo localization baseline
 // (paper, "Field Test"; the config file's amcl: section) fed by the log's odometry and frames.
 // `--fusion ekf|particle` fuses with the core's PoseFusion filters instead of FusedLocalizer's EKF:
-// DelayedFusion or ParticleFusion (the config file's fusion: section), as the fusion service does.
+// EkfFusion or ParticleFusion (the config file's fusion: section), as the fusion service does.
 // `--tracker off` is plain mode: the paper's framework without the tracker's rules (every ILM fix
 // taken, the last fix the next guess; tracker.enabled in the config file), to compare the two.
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--fuse", fuse, "fuse odometry in an EKF: auto (when the log has odometry), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--fusion", fusion_filter,
-                 "fuse with a PoseFusion filter: ekf (DelayedFusion) or particle (ParticleFusion, the config "
+                 "fuse with a PoseFusion filter: ekf (EkfFusion) or particle (ParticleFusion, the config "
                  "file's fusion.particle); default: the built-in EKF, or particle when the config file's "
                  "fusion.filter says so")
       ->check(CLI::IsMember({"ekf", "particle"}));

@@ -184,7 +184,7 @@ LocalizerConfig load_localizer_config(const std::string& path) {
   return config;
 }
 
-PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const DelayedFusionConfig& history) {
+PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const FusionHistoryConfig& history) {
   PoseFusionConfig out;
   out.filter = config.fusion.filter;
   out.ekf = config.ekf;
@@ -197,7 +197,7 @@ PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const Delayed
 }
 
 std::unique_ptr<PoseFusion> make_pose_fusion(const LocalizerConfig& config,
-                                             const DelayedFusionConfig& history) {
+                                             const FusionHistoryConfig& history) {
   return make_pose_fusion(pose_fusion_config(config, history));
 }
 

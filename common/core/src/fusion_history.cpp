@@ -20,14 +20,14 @@ bool is_covariance(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
-Eigen::Vector3d unknown_motion_variance(const DelayedFusionConfig& config, double seconds) {
+Eigen::Vector3d unknown_motion_variance(const FusionHistoryConfig& config, double seconds) {
   const double t = std::max(seconds, 0.0);
   const double position = config.gap_max_speed * t;
   const double heading = std::min(config.gap_max_turn_rate * t, M_PI);
   return {position * position, position * position, heading * heading};
 }
 
-FusionHistory::FusionHistory(const DelayedFusionConfig& config)
+FusionHistory::FusionHistory(const FusionHistoryConfig& config)
     : config_(config), base_time_(kNever), last_odometry_time_(kNever) {
   config_.capacity = std::max<std::size_t>(config_.capacity, 2);
   entries_.reserve(config_.capacity);

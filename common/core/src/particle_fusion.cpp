@@ -22,7 +22,7 @@ const ParticleFusionConfig& validated(const ParticleFusionConfig& config) {
 
 }  // namespace
 
-ParticleFusion::ParticleFusion(const ParticleFusionConfig& config, const DelayedFusionConfig& history)
+ParticleFusion::ParticleFusion(const ParticleFusionConfig& config, const FusionHistoryConfig& history)
     : config_(validated(config)),
       history_config_(history),
       n_(static_cast<std::size_t>(config_.particles)),

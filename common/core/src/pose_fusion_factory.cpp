@@ -21,7 +21,7 @@ std::optional<FusionFilter> fusion_filter_from_string(std::string_view name) {
 std::unique_ptr<PoseFusion> make_pose_fusion(const PoseFusionConfig& config) {
   if (config.filter == FusionFilter::Particle)
     return std::make_unique<ParticleFusion>(config.particle, config.history);
-  return std::make_unique<DelayedFusion>(config.ekf, config.history);
+  return std::make_unique<EkfFusion>(config.ekf, config.history);
 }
 
 }  // namespace ilm

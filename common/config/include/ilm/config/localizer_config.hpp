@@ -23,11 +23,11 @@ struct FusionSelection {
   FusionFilter filter = FusionFilter::Ekf;  ///< `ekf` (settings in the ekf: section) or `particle`
   ParticleFusionConfig particle;            ///< fusion.particle
   /// While no odometry comes: fusion.odometry_timeout [s], fusion.max_speed [m/s] and
-  /// fusion.max_turn_rate [rad/s] (DelayedFusionConfig's odometry_timeout, gap_max_speed,
+  /// fusion.max_turn_rate [rad/s] (FusionHistoryConfig's odometry_timeout, gap_max_speed,
   /// gap_max_turn_rate; the fusion service's health says degraded after the timeout).
-  double odometry_timeout = DelayedFusionConfig{}.odometry_timeout;
-  double max_speed = DelayedFusionConfig{}.gap_max_speed;
-  double max_turn_rate = DelayedFusionConfig{}.gap_max_turn_rate;
+  double odometry_timeout = FusionHistoryConfig{}.odometry_timeout;
+  double max_speed = FusionHistoryConfig{}.gap_max_speed;
+  double max_turn_rate = FusionHistoryConfig{}.gap_max_turn_rate;
 };
 
 struct LocalizerConfig {
@@ -42,9 +42,9 @@ LocalizerConfig load_localizer_config(const std::string& path);
 
 /// The core's fusion config of `config` with the history window `history` (the process's own
 /// setting: how late its estimates arrive); the odometry timeout and motion bounds are the config's.
-PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const DelayedFusionConfig& history = {});
-/// The fusion filter `config` selects: DelayedFusion or ParticleFusion.
+PoseFusionConfig pose_fusion_config(const LocalizerConfig& config, const FusionHistoryConfig& history = {});
+/// The fusion filter `config` selects: EkfFusion or ParticleFusion.
 std::unique_ptr<PoseFusion> make_pose_fusion(const LocalizerConfig& config,
-                                             const DelayedFusionConfig& history = {});
+                                             const FusionHistoryConfig& history = {});
 
 }  // namespace ilm

@@ -4,7 +4,7 @@
 // integrated when it arrives. FusionHistory keeps a bounded, time-ordered history of events
 // (odometry samples and pose estimates), places a late one at its stamp and replays the later ones
 // through the filter, so that the result equals that of a filter fed every event in stamp order.
-// It owns the rules both DelayedFusion (the EKF) and ParticleFusion follow: input validation, the
+// It owns the rules both EkfFusion (the EKF) and ParticleFusion follow: input validation, the
 // window and capacity, the odometry checks (backwards, jumped, rebase) and the zero-order hold of
 // the odometry velocity.
 //
@@ -24,9 +24,9 @@
 
 namespace ilm {
 
-/// The history's settings; named after DelayedFusion, its first user, and taken by ParticleFusion
-/// too.
-struct DelayedFusionConfig {
+/// The history's settings, shared by EkfFusion and ParticleFusion: the window of late estimates
+/// and the checks on odometry.
+struct FusionHistoryConfig {
   double buffer_seconds = 2.0;  ///< [s] history kept for replay; older estimates are rejected
   /// Events kept at most (odometry at 100 Hz plus estimates at up to 100 Hz over 2 s fit in 512);
   /// when full, the oldest is dropped and the effective window gets shorter.
@@ -56,8 +56,8 @@ struct DelayedFusionConfig {
 };
 
 /// The variance (x [m^2], y [m^2], theta [rad^2]) a state gains in `seconds` of unknown motion
-/// (DelayedFusionConfig::odometry_timeout); the heading's at most pi^2.
-Eigen::Vector3d unknown_motion_variance(const DelayedFusionConfig& config, double seconds);
+/// (FusionHistoryConfig::odometry_timeout); the heading's at most pi^2.
+Eigen::Vector3d unknown_motion_variance(const FusionHistoryConfig& config, double seconds);
 
 /// One input of a fusion filter.
 struct FusionEvent {
@@ -97,7 +97,7 @@ class FusionHistory {
     ~Filter() = default;
   };
 
-  explicit FusionHistory(const DelayedFusionConfig& config);
+  explicit FusionHistory(const FusionHistoryConfig& config);
 
   /// Forgets every event. The returned slot (the newest state's, still holding it) is the state
   /// at time t, which the caller writes.
@@ -147,7 +147,7 @@ class FusionHistory {
   /// Every slot but `keep` is free again (the history was dropped).
   void free_all_slots_except(std::size_t keep);
 
-  DelayedFusionConfig config_;
+  FusionHistoryConfig config_;
   std::vector<Entry> entries_;  ///< sorted by t; capacity reserved once
   std::vector<std::size_t> free_slots_;
   StateRef base_;                   ///< the state before the oldest entry

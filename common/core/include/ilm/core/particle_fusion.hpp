@@ -1,7 +1,7 @@
 #pragma once
 // Odometry/pose fusion with a particle filter (paper, "Filtering": "Two commonly used filters are
 // [the] EKF and [the] Particle Filter"; the team used a particle filter at RoboCup 2024), the
-// alternative to DelayedFusion behind the same PoseFusion interface. State (x, y, theta), N
+// alternative to EkfFusion behind the same PoseFusion interface. State (x, y, theta), N
 // weighted particles:
 //   - motion update: every particle follows the paper's model X + R3(theta) U dt with its own
 //     Gaussian noise of the EKF's densities (variance q dt per axis), so the two filters share one
@@ -18,12 +18,12 @@
 //     Gaussian posterior of its moments and the estimate, the EKF's correction.
 // pose() is the weighted mean (circular mean of theta), covariance() the weighted covariance.
 //
-// Delayed estimates: the same bounded, time-ordered history of events as DelayedFusion
-// (FusionHistory and its DelayedFusionConfig: window, capacity, odometry checks, rebase), with
+// Delayed estimates: the same bounded, time-ordered history of events as EkfFusion
+// (FusionHistory and its FusionHistoryConfig: window, capacity, odometry checks, rebase), with
 // after every event the particle set and the random generator's state. A late estimate rolls back to the
 // particles of its stamp, is weighed there and the later odometry is replayed, drawing the same random
 // numbers that a filter fed in stamp order draws: the result is that filter's, exactly, and gating, the
-// rejection counter and TooOld behave as in DelayedFusion. Shifting the estimate forward by the
+// rejection counter and TooOld behave as in EkfFusion. Shifting the estimate forward by the
 // odometry integrated since its stamp would need no particle history, but it is an approximation:
 // R has to be inflated by the odometry noise of the interval (linearized), and each particle is
 // judged by where it is now rather than where it was at the stamp, so the result depends on the
@@ -76,7 +76,7 @@ struct FusionParticle {
 class ParticleFusion final : public PoseFusion, private FusionHistory::Filter {
  public:
   /// Throws std::invalid_argument for an invalid config. Allocates every buffer.
-  explicit ParticleFusion(const ParticleFusionConfig& config = {}, const DelayedFusionConfig& history = {});
+  explicit ParticleFusion(const ParticleFusionConfig& config = {}, const FusionHistoryConfig& history = {});
 
   FusionOutcome add_odometry(double t, const Odometry& odometry) override;
   FusionOutcome add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r) override;
@@ -136,7 +136,7 @@ class ParticleFusion final : public PoseFusion, private FusionHistory::Filter {
   void resample(FusionParticle* p, FastRng& rng);
 
   ParticleFusionConfig config_;
-  DelayedFusionConfig history_config_;
+  FusionHistoryConfig history_config_;
   std::size_t n_ = 0;  ///< particles per set
   FusionHistory history_;
   std::vector<State> states_;         ///< by history slot

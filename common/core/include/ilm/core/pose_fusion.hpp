@@ -1,11 +1,11 @@
 #pragma once
 // The fusion of odometry with pose estimates (paper, "Filtering") behind one interface, so that a
-// process can take the EKF (DelayedFusion) or the particle filter (ParticleFusion; the paper's team
+// process can take the EKF (EkfFusion) or the particle filter (ParticleFusion; the paper's team
 // used a particle filter at RoboCup 2024) from its configuration. Both take estimates stamped with
 // their frame's exposure time, older than the newest odometry, and place them at that stamp.
 //
 // Odometry is a zero-order hold: a sample stamped t gives the velocity from t until the next one,
-// for at most DelayedFusionConfig::odometry_timeout. For the time beyond that which passes without
+// for at most FusionHistoryConfig::odometry_timeout. For the time beyond that which passes without
 // odometry (a stalled walking engine or state estimator), judged by the stamps of the state and
 // the next sample or estimate, the robot's motion is unknown but bounded: the pose stays where it
 // is and its covariance grows by (gap_max_speed t)^2 per axis and (gap_max_turn_rate t)^2 in

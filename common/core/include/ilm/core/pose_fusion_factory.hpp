@@ -6,7 +6,7 @@
 #include <optional>
 #include <string_view>
 
-#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/core/ekf_fusion.hpp"
 #include "ilm/core/particle_fusion.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/pose_fusion.hpp"
@@ -14,7 +14,7 @@
 namespace ilm {
 
 enum class FusionFilter {
-  Ekf,       ///< DelayedFusion: the EKF with a replayed history
+  Ekf,       ///< EkfFusion: the EKF with a replayed history
   Particle,  ///< ParticleFusion: the particle filter with a replayed history
 };
 
@@ -26,7 +26,7 @@ struct PoseFusionConfig {
   FusionFilter filter = FusionFilter::Ekf;
   EkfConfig ekf;                  ///< filter == Ekf
   ParticleFusionConfig particle;  ///< filter == Particle
-  DelayedFusionConfig history;    ///< both: the window of late estimates and the odometry checks
+  FusionHistoryConfig history;    ///< both: the window of late estimates and the odometry checks
 };
 
 /// Throws std::invalid_argument for an invalid particle config (while configuring only).

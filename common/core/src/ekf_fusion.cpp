@@ -1,4 +1,4 @@
-#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/core/ekf_fusion.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -17,14 +17,14 @@ EkfConfig stepping_config(EkfConfig config) {
 
 }  // namespace
 
-DelayedFusion::DelayedFusion(const EkfConfig& ekf_config, const DelayedFusionConfig& config)
+EkfFusion::EkfFusion(const EkfConfig& ekf_config, const FusionHistoryConfig& config)
     : ekf_config_(ekf_config),
       config_(config),
       ekf_(stepping_config(ekf_config)),
       history_(config),
       states_(history_.slots()) {}
 
-void DelayedFusion::reset(const Pose2& pose, const Eigen::Matrix3d& covariance, double t) {
+void EkfFusion::reset(const Pose2& pose, const Eigen::Matrix3d& covariance, double t) {
   State& state = states_[history_.reset(t)];
   state = State{};
   state.initialized = true;
@@ -32,19 +32,19 @@ void DelayedFusion::reset(const Pose2& pose, const Eigen::Matrix3d& covariance, 
   state.covariance = covariance;
 }
 
-FusionOutcome DelayedFusion::add_odometry(double t, const Odometry& odometry) {
+FusionOutcome EkfFusion::add_odometry(double t, const Odometry& odometry) {
   return history_.add_odometry(t, odometry, *this);
 }
 
-FusionOutcome DelayedFusion::add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r) {
+FusionOutcome EkfFusion::add_estimate(double t, const Pose2& z, const Eigen::Matrix3d& r) {
   return history_.add_estimate(t, z, r, *this);
 }
 
-FusionOutcome DelayedFusion::restore(double t, const Pose2& pose, const Eigen::Matrix3d& covariance) {
+FusionOutcome EkfFusion::restore(double t, const Pose2& pose, const Eigen::Matrix3d& covariance) {
   return history_.restore(t, pose, covariance, *this);
 }
 
-void DelayedFusion::rebased(std::size_t slot, double /*t*/, double unknown_seconds) {
+void EkfFusion::rebased(std::size_t slot, double /*t*/, double unknown_seconds) {
   State& state = states_[slot];
   if (!state.initialized) return;
   ekf_.reset(state.pose, state.covariance);
@@ -52,8 +52,8 @@ void DelayedFusion::rebased(std::size_t slot, double /*t*/, double unknown_secon
   state.covariance = ekf_.covariance();
 }
 
-FusionOutcome DelayedFusion::step(const FusionEvent& event, const Odometry* velocity, double held_until,
-                                  double t_before, std::size_t before, std::size_t after) {
+FusionOutcome EkfFusion::step(const FusionEvent& event, const Odometry* velocity, double held_until,
+                              double t_before, std::size_t before, std::size_t after) {
   State& state = states_[after];
   state = states_[before];
   if (state.initialized)
@@ -77,7 +77,7 @@ FusionOutcome DelayedFusion::step(const FusionEvent& event, const Odometry* velo
   return outcome;
 }
 
-FusionOutcome DelayedFusion::correct(const FusionEvent& event, State& state) {
+FusionOutcome EkfFusion::correct(const FusionEvent& event, State& state) {
   if (event.kind == FusionEvent::Kind::Restore) {
     ekf_.reset(event.z, event.r);
     state.consecutive_rejections = 0;

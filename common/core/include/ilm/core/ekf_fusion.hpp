@@ -21,9 +21,9 @@
 
 namespace ilm {
 
-class DelayedFusion : public PoseFusion, private FusionHistory::Filter {
+class EkfFusion : public PoseFusion, private FusionHistory::Filter {
  public:
-  explicit DelayedFusion(const EkfConfig& ekf_config = {}, const DelayedFusionConfig& config = {});
+  explicit EkfFusion(const EkfConfig& ekf_config = {}, const FusionHistoryConfig& config = {});
 
   /// Odometry measured at time t [s].
   FusionOutcome add_odometry(double t, const Odometry& odometry) override;
@@ -63,7 +63,7 @@ class DelayedFusion : public PoseFusion, private FusionHistory::Filter {
   FusionOutcome correct(const FusionEvent& event, State& state);
 
   EkfConfig ekf_config_;
-  DelayedFusionConfig config_;
+  FusionHistoryConfig config_;
   PoseEkf ekf_;
   FusionHistory history_;
   std::vector<State> states_;  ///< by history slot

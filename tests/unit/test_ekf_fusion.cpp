@@ -1,4 +1,4 @@
-// DelayedFusion (paper, "Filtering", with measurement delay): a late estimate replayed through the
+// EkfFusion (paper, "Filtering", with measurement delay): a late estimate replayed through the
 // buffered odometry gives what a filter fed every event in stamp order gives (the oracle below),
 // estimates older than the buffer and odometry running backwards are dropped without touching the
 // state, malformed input is refused, and steady-state updates allocate nothing.
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "ilm/core/delayed_fusion.hpp"
+#include "ilm/core/ekf_fusion.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {
@@ -24,8 +24,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// For tests that integrate sparse odometry samples (0.5-1 s apart): every velocity holds until
 /// the next sample (test_fusion_gap.cpp tests the odometry timeout).
-DelayedFusionConfig sparse_odometry() {
-  DelayedFusionConfig config;
+FusionHistoryConfig sparse_odometry() {
+  FusionHistoryConfig config;
   config.odometry_timeout = 1e9;
   return config;
 }
@@ -83,7 +83,7 @@ std::vector<Event> curving_walk() {
 
 /// Delivers the events with every estimate `delay` seconds late (after the odometry up to its
 /// stamp + delay), then the remaining estimates at the end.
-void deliver_late(DelayedFusion& fusion, const std::vector<Event>& events, double delay) {
+void deliver_late(EkfFusion& fusion, const std::vector<Event>& events, double delay) {
   std::vector<Event> pending;
   for (const Event& e : events) {
     if (e.is_estimate) {
@@ -104,11 +104,11 @@ void deliver_late(DelayedFusion& fusion, const std::vector<Event>& events, doubl
   for (const Event& e : pending) fusion.add_estimate(e.t, e.z, kR);
 }
 
-TEST(DelayedFusion, LateEstimatesGiveTheStampOrderResult) {
+TEST(EkfFusion, LateEstimatesGiveTheStampOrderResult) {
   const auto events = curving_walk();
   Eigen::Matrix3d expected_cov;
   const Pose2 expected = stamp_order_filter(events, &expected_cov);
-  DelayedFusion fusion;
+  EkfFusion fusion;
   deliver_late(fusion, events, 0.3);
   ASSERT_TRUE(fusion.initialized());
   EXPECT_POSE_NEAR(fusion.pose(), expected, 1e-9, 1e-9);
@@ -116,10 +116,10 @@ TEST(DelayedFusion, LateEstimatesGiveTheStampOrderResult) {
   EXPECT_GT(fusion.last_replayed(), 1u) << "the last estimate should have been replayed";
 }
 
-TEST(DelayedFusion, ReplayDiffersFromApplyingTheEstimateNow) {
+TEST(EkfFusion, ReplayDiffersFromApplyingTheEstimateNow) {
   // The point of the replay: applying a 0.3 s old pose at the current time would pull the state
   // back along the walk. Here the estimate is exact, so the replayed pose stays near the truth.
-  DelayedFusion fusion;
+  EkfFusion fusion;
   const Odometry walk{1.0, 0.0, 0.0};
   ASSERT_EQ(fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR), FusionOutcome::Reset);
   for (int k = 0; k <= 100; ++k) fusion.add_odometry(0.01 * k, walk);
@@ -130,9 +130,9 @@ TEST(DelayedFusion, ReplayDiffersFromApplyingTheEstimateNow) {
   EXPECT_EQ(fusion.last_replayed(), 31u);  // the estimate and the 30 odometry samples after it
 }
 
-TEST(DelayedFusion, EstimatesArrivingOutOfOrderGiveTheStampOrderResult) {
+TEST(EkfFusion, EstimatesArrivingOutOfOrderGiveTheStampOrderResult) {
   const auto events = curving_walk();
-  DelayedFusion fusion;
+  EkfFusion fusion;
   std::vector<Event> estimates;
   for (const Event& e : events)
     if (e.is_estimate)
@@ -153,10 +153,10 @@ TEST(DelayedFusion, EstimatesArrivingOutOfOrderGiveTheStampOrderResult) {
   EXPECT_LT((fusion.covariance() - expected_cov).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST(DelayedFusion, EstimatesOlderThanTheBufferAreRejected) {
-  DelayedFusionConfig config;
+TEST(EkfFusion, EstimatesOlderThanTheBufferAreRejected) {
+  FusionHistoryConfig config;
   config.buffer_seconds = 1.0;
-  DelayedFusion fusion({}, config);
+  EkfFusion fusion({}, config);
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   for (int k = 0; k <= 300; ++k) fusion.add_odometry(0.01 * k, {0.5, 0.0, 0.0});
   const Pose2 before = fusion.pose();
@@ -171,8 +171,8 @@ TEST(DelayedFusion, EstimatesOlderThanTheBufferAreRejected) {
   EXPECT_LE(fusion.buffered(), 110u);
 }
 
-TEST(DelayedFusion, OdometryGoingBackwardsIsDropped) {
-  DelayedFusion fusion({}, sparse_odometry());
+TEST(EkfFusion, OdometryGoingBackwardsIsDropped) {
+  EkfFusion fusion({}, sparse_odometry());
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   ASSERT_EQ(fusion.add_odometry(0.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
   ASSERT_EQ(fusion.add_odometry(1.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
@@ -185,10 +185,10 @@ TEST(DelayedFusion, OdometryGoingBackwardsIsDropped) {
   EXPECT_NEAR(fusion.pose().x, 1.5, 1e-9);
 }
 
-TEST(DelayedFusion, ABogusOdometryStampIsDroppedAndARealClockJumpIsTakenAfterAWhile) {
-  DelayedFusionConfig config = sparse_odometry();
+TEST(EkfFusion, ABogusOdometryStampIsDroppedAndARealClockJumpIsTakenAfterAWhile) {
+  FusionHistoryConfig config = sparse_odometry();
   config.rebase_after = 50;
-  DelayedFusion fusion({}, config);
+  EkfFusion fusion({}, config);
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   for (int k = 0; k <= 100; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   // One stamp 5000 s ahead would otherwise integrate 5 km of walking.
@@ -206,8 +206,8 @@ TEST(DelayedFusion, ABogusOdometryStampIsDroppedAndARealClockJumpIsTakenAfterAWh
   EXPECT_EQ(fusion.add_estimate(1e6, {0.0, 0.0, 0.0}, kR), FusionOutcome::Invalid);
 }
 
-TEST(DelayedFusion, MalformedInputIsRefusedAndLeavesTheStateAlone) {
-  DelayedFusion fusion;
+TEST(EkfFusion, MalformedInputIsRefusedAndLeavesTheStateAlone) {
+  EkfFusion fusion;
   fusion.add_estimate(0.0, {1.0, 2.0, 0.5}, kR);
   fusion.add_odometry(0.0, {0.3, 0.0, 0.0});
   const Pose2 before = fusion.pose();
@@ -228,10 +228,10 @@ TEST(DelayedFusion, MalformedInputIsRefusedAndLeavesTheStateAlone) {
   EXPECT_EQ(fusion.buffered(), 2u);
 }
 
-TEST(DelayedFusion, GatesAFarEstimateAndResetsAfterRepeatedRejections) {
+TEST(EkfFusion, GatesAFarEstimateAndResetsAfterRepeatedRejections) {
   EkfConfig ekf;
   ekf.reset_after_rejections = 3;
-  DelayedFusion fusion(ekf);
+  EkfFusion fusion(ekf);
   fusion.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
   for (int k = 0; k <= 100; ++k) fusion.add_odometry(0.01 * k, {0.0, 0.0, 0.0});
   // The counter survives replays: every estimate below is late, so each one rolls the filter back.
@@ -243,8 +243,8 @@ TEST(DelayedFusion, GatesAFarEstimateAndResetsAfterRepeatedRejections) {
   EXPECT_NEAR(fusion.pose().x, 10.0, 1e-9);
 }
 
-TEST(DelayedFusion, FirstLateEstimateInitializesAtItsStampAndReplays) {
-  DelayedFusion fusion;
+TEST(EkfFusion, FirstLateEstimateInitializesAtItsStampAndReplays) {
+  EkfFusion fusion;
   for (int k = 0; k <= 100; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   EXPECT_FALSE(fusion.initialized());
   EXPECT_EQ(fusion.add_estimate(0.6, {2.0, 1.0, 0.0}, kR), FusionOutcome::Reset);
@@ -252,8 +252,8 @@ TEST(DelayedFusion, FirstLateEstimateInitializesAtItsStampAndReplays) {
   EXPECT_POSE_NEAR(fusion.pose(), (Pose2{2.4, 1.0, 0.0}), 1e-9, 1e-12);
 }
 
-TEST(DelayedFusion, ResetRestoresAStateAndForgetsTheHistory) {
-  DelayedFusion fusion({}, sparse_odometry());
+TEST(EkfFusion, ResetRestoresAStateAndForgetsTheHistory) {
+  EkfFusion fusion({}, sparse_odometry());
   for (int k = 0; k <= 50; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   fusion.reset({3.0, -1.0, M_PI / 2.0}, kR, 10.0);
   EXPECT_TRUE(fusion.initialized());
@@ -264,8 +264,8 @@ TEST(DelayedFusion, ResetRestoresAStateAndForgetsTheHistory) {
   EXPECT_POSE_NEAR(fusion.pose(), (Pose2{3.0, -0.5, M_PI / 2.0}), 1e-9, 1e-12);
 }
 
-TEST(DelayedFusion, RestoredStateIsPlacedAtItsStampAndOdometryReplayedFromIt) {
-  DelayedFusion fusion;
+TEST(EkfFusion, RestoredStateIsPlacedAtItsStampAndOdometryReplayedFromIt) {
+  EkfFusion fusion;
   for (int k = 0; k <= 100; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   ASSERT_FALSE(fusion.initialized());
   // A previous instance's state of 0.5 s, 12 m from anything seen: taken as it is, not gated.
@@ -274,17 +274,17 @@ TEST(DelayedFusion, RestoredStateIsPlacedAtItsStampAndOdometryReplayedFromIt) {
   EXPECT_EQ(fusion.restore(0.5, {kNaN, 0.0, 0.0}, kR), FusionOutcome::Invalid);
 }
 
-TEST(DelayedFusion, TheGapBeforeTheFirstOdometryIsBridgedWithItsVelocity) {
+TEST(EkfFusion, TheGapBeforeTheFirstOdometryIsBridgedWithItsVelocity) {
   // A restored state of 0.5 s, and this process's odometry starting only at 0.8 s.
-  DelayedFusion fusion;
+  EkfFusion fusion;
   ASSERT_EQ(fusion.restore(0.5, {12.0, 0.0, 0.0}, kR), FusionOutcome::Reset);
   for (int k = 80; k <= 100; ++k) fusion.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
   EXPECT_POSE_NEAR(fusion.pose(), (Pose2{12.5, 0.0, 0.0}), 1e-9, 1e-12);
 }
 
-TEST(DelayedFusion, SteadyStateAllocatesNothing) {
+TEST(EkfFusion, SteadyStateAllocatesNothing) {
   const auto events = curving_walk();
-  DelayedFusion fusion;
+  EkfFusion fusion;
   deliver_late(fusion, events, 0.0);  // warm up; the buffer is full after 2 s
   const long before = test::allocation_count.load();
   for (int k = 301; k < 1000; ++k) {
