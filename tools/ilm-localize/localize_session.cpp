@@ -86,42 +86,40 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+namespace {
+
+std::unique_ptr<PoseFusion> make_fusion(const EkfConfig& ekf_config,
+                                        const std::optional<PoseFusionConfig>& filter) {
+  if (filter) return make_pose_fusion(*filter);
+  return std::make_unique<InOrderEkfFusion>(ekf_config);
+}
+
+}  // namespace
+
 LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
                                  const TrackerConfig& tracker_config, const EkfConfig& ekf_config,
                                  std::optional<Pose2> initial, FusionMode fusion,
-                                 const std::optional<PoseFusionConfig>& filter) {
+                                 const std::optional<PoseFusionConfig>& filter)
+    : localizer_(map, config, tracker_config, fusion, make_fusion(ekf_config, filter)) {
+  if (filter)
+    filter_name_ = filter->filter == FusionFilter::Particle ? "particle filter" : "EKF (delayed fusion)";
   // A user-given start is trusted to about half a metre and 0.3 rad.
   const Eigen::Matrix3d initial_covariance = Eigen::Vector3d(0.25, 0.25, 0.1).asDiagonal();
-  if (filter) {
-    filtered_ = std::make_unique<FilterLocalizer>(map, config, tracker_config, fusion, *filter);
-    filter_name_ = filter->filter == FusionFilter::Particle ? "particle filter" : "EKF (delayed fusion)";
-    if (initial) filtered_->set_pose(*initial, initial_covariance, 0.0);
-  } else {
-    fused_ = std::make_unique<FusedLocalizer>(map, config, tracker_config, fusion, ekf_config);
-    if (initial) fused_->set_pose(*initial, initial_covariance, 0.0);
-  }
+  if (initial) localizer_.set_pose(*initial, initial_covariance, 0.0);
 }
 
 SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const std::string& source) {
-  SessionSummary summary =
-      filtered_ ? run_with(*filtered_, in, out, source) : run_with(*fused_, in, out, source);
-  summary.fusion_filter = filter_name_;
-  return summary;
-}
-
-template <typename Localizer>
-SessionSummary LocalizeSession::run_with(Localizer& localizer, std::istream& in, std::ostream& out,
-                                         const std::string& source) {
   SessionSummary summary;
+  summary.fusion_filter = filter_name_;
   double solve_seconds = 0.0;
-  const auto on_odometry = [&](const log::OdometryRecord& r) { localizer.add_odometry(r.t, r.odometry); };
+  const auto on_odometry = [&](const log::OdometryRecord& r) { localizer_.add_odometry(r.t, r.odometry); };
   const auto on_frame = [&](const log::FrameRecord& frame) {
     const auto start = std::chrono::steady_clock::now();
-    const TrackUpdate& u = localizer.add_frame(frame.t, frame.landmarks);
+    const TrackUpdate& u = localizer_.add_frame(frame.t, frame.landmarks);
     solve_seconds += seconds_since(start);
 
-    const std::optional<Pose2> fused = localizer.fused_pose();
-    nlohmann::json j = frame_output(frame.t, u, localizer.tracker().pose());
+    const std::optional<Pose2> fused = localizer_.fused_pose();
+    nlohmann::json j = frame_output(frame.t, u, localizer_.tracker().pose());
     if (fused) j["fused"] = log::to_json(*fused);
     out << j.dump() << '\n';
 
@@ -132,7 +130,7 @@ SessionSummary LocalizeSession::run_with(Localizer& localizer, std::istream& in,
     }
   };
   read_log(in, source, summary, on_odometry, on_frame);
-  summary.fusion = localizer.fusing();
+  summary.fusion = localizer_.fusing();
   summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
   return summary;
 }

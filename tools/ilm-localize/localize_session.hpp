@@ -1,7 +1,8 @@
 #pragma once
 // The loop of ilm-localize: reads log records, feeds them to a FusedLocalizer (the paper's
-// framework, in the core), to the same framework with a PoseFusion filter (--fusion ekf|particle:
-// FilterLocalizer) or to the aMCL baseline (--solver amcl) and writes one JSON line per frame.
+// framework, in the core: with its in-order EKF, or with the service's PoseFusion filter that
+// --fusion ekf|particle names) or to the aMCL baseline (--solver amcl) and writes one JSON line per
+// frame.
 
 #include <iosfwd>
 #include <map>
@@ -9,10 +10,10 @@
 #include <optional>
 #include <string>
 
-#include "filter_localizer.hpp"
 #include "ilm/core/accuracy.hpp"
 #include "ilm/core/amcl.hpp"
 #include "ilm/core/fused_localizer.hpp"
+#include "ilm/core/pose_fusion_factory.hpp"
 
 namespace ilm {
 
@@ -33,8 +34,8 @@ struct SessionSummary {
 
 class LocalizeSession {
  public:
-  /// With `filter`, the frames are fused by that PoseFusion (FilterLocalizer); without it by the
-  /// FusedLocalizer's own EKF with `ekf_config`.
+  /// With `filter`, the frames are fused by that PoseFusion filter (make_pose_fusion); without it
+  /// by InOrderEkfFusion with `ekf_config`.
   LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
                   const EkfConfig& ekf_config, std::optional<Pose2> initial, FusionMode fusion,
                   const std::optional<PoseFusionConfig>& filter = std::nullopt);
@@ -44,12 +45,7 @@ class LocalizeSession {
   SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
 
  private:
-  template <typename Localizer>
-  SessionSummary run_with(Localizer& localizer, std::istream& in, std::ostream& out,
-                          const std::string& source);
-
-  std::unique_ptr<FusedLocalizer> fused_;
-  std::unique_ptr<FilterLocalizer> filtered_;
+  FusedLocalizer localizer_;
   std::string filter_name_ = "EKF";
 };
 

@@ -7,8 +7,8 @@
 // also fused with it in the paper's EKF ("Filtering") and the fused pose is reported beside ILM's.
 // `--solver amcl` localizes the same log with the augmented Monte Carlo localization baseline
 // (paper, "Field Test"; the config file's amcl: section) fed by the log's odometry and frames.
-// `--fusion ekf|particle` fuses with the core's PoseFusion filters instead of FusedLocalizer's EKF:
-// EkfFusion or ParticleFusion (the config file's fusion: section), as the fusion service does.
+// `--fusion ekf|particle` fuses with the fusion service's filters instead of the in-order EKF
+// (InOrderEkfFusion): EkfFusion or ParticleFusion (the config file's fusion: section).
 // `--tracker off` is plain mode: the paper's framework without the tracker's rules (every ILM fix
 // taken, the last fix the next guess; tracker.enabled in the config file), to compare the two.
 #include <spdlog/sinks/stdout_color_sinks.h>

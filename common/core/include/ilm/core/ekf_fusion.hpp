@@ -7,7 +7,7 @@
 // the state before it, corrects there, and re-predicts through the later events to now. The result
 // equals that of a filter fed every event in stamp order.
 //
-// Odometry is a zero-order hold, as in FusedLocalizer: a sample stamped t gives the velocity from
+// Odometry is a zero-order hold, as PoseFusion says: a sample stamped t gives the velocity from
 // t until the next sample. No allocation after construction.
 
 #include <Eigen/Core>
