@@ -1,8 +1,8 @@
-// ParticleFusion (paper, "Filtering": the particle-filter alternative to the EKF fusion): it tracks
-// like EkfFusion on exact data, a late estimate gives exactly the stamp-order result (the random
-// stream is part of the replayed state), implausible estimates are gated and repeated ones reset
-// the cloud, malformed input changes nothing, a seed repeats a run, the config names a bad field,
-// and steady-state updates allocate nothing. Accuracy on simulated trajectories:
+// ParticleFusion's own cases (paper, "Filtering": the particle-filter alternative to the EKF
+// fusion; the PoseFusion contract both filters pass: test_pose_fusion_contract.cpp): it tracks like
+// EkfFusion on exact data, malformed input leaves the random stream alone, reset centres the cloud,
+// a seed repeats a run, it resamples when the weights degenerate, the config names a bad field, and
+// the factory builds the filter the config chooses. Accuracy on simulated trajectories:
 // test_particle_fusion_tracking.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,28 +11,20 @@
 #include <limits>
 #include <stdexcept>
 
-#include "allocation_counter.hpp"
+#include "fusion_test_helpers.hpp"
+#include "ilm/core/ekf_fusion.hpp"
 #include "ilm/core/particle_fusion.hpp"
 #include "ilm/core/pose_fusion_factory.hpp"
-#include "particle_fusion_helpers.hpp"
 
 namespace ilm {
 namespace {
 
 using test::curving_walk;
 using test::deliver_late;
-using test::FusionEvent;
+using test::WalkEvent;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const Eigen::Matrix3d kR = Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal();
-
-/// For tests that integrate sparse odometry samples (0.5-1 s apart): every velocity holds until
-/// the next sample (test_fusion_gap.cpp tests the odometry timeout).
-FusionHistoryConfig sparse_odometry() {
-  FusionHistoryConfig config;
-  config.odometry_timeout = 1e9;
-  return config;
-}
 
 bool same_particles(const ParticleFusion& a, const ParticleFusion& b) {
   for (int i = 0; i < a.particle_count(); ++i) {
@@ -56,7 +48,7 @@ TEST(ParticleFusion, TracksLikeTheEkfOnExactData) {
   // Again, step by step, to compare along the way.
   ParticleFusion pf2;
   EkfFusion ekf2;
-  for (const FusionEvent& e : events) {
+  for (const WalkEvent& e : events) {
     if (e.is_estimate) {
       pf2.add_estimate(e.t, e.z, kR);
       ekf2.add_estimate(e.t, e.z, kR);
@@ -82,135 +74,34 @@ TEST(ParticleFusion, TracksLikeTheEkfOnExactData) {
         << "axis " << k;
 }
 
-TEST(ParticleFusion, LateEstimatesGiveExactlyTheStampOrderResult) {
-  // Tolerance 0: the replay after a late estimate repeats the same operations on the same particles
-  // with the same random stream that a filter fed in stamp order runs, so the result is bitwise equal.
-  const auto events = curving_walk(3.0, 0.05, 0.1);
-  ParticleFusion in_order, late;
-  EXPECT_EQ(deliver_late(in_order, events, 0.0, kR), 0);
-  EXPECT_EQ(deliver_late(late, events, 0.1, kR), 0);
-  EXPECT_GT(late.last_replayed(), 1u) << "the last estimate should have been replayed";
-  EXPECT_POSE_NEAR(late.pose(), in_order.pose(), 0.0, 0.0);
-  EXPECT_EQ(late.covariance(), in_order.covariance());
-  EXPECT_TRUE(same_particles(late, in_order));
-}
-
-TEST(ParticleFusion, ALateEstimateIsPlacedAtItsStampNotAppliedNow) {
-  ParticleFusion pf;
-  ASSERT_EQ(pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR), FusionOutcome::Reset);
-  for (int k = 0; k <= 100; ++k) pf.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
-  // The robot walked 1 m; an estimate of 0.705 s saying x = 0.705 agrees. Applied now it would pull
-  // the mean back by more than half of the 0.3 m (gain 0.055 / 0.095), to about 0.83 m.
-  ASSERT_EQ(pf.add_estimate(0.705, {0.705, 0.0, 0.0}, kR), FusionOutcome::Applied);
-  EXPECT_NEAR(pf.pose().x, 1.0, 0.05);
-  EXPECT_NEAR(pf.time(), 1.0, 1e-12);
-  EXPECT_EQ(pf.last_replayed(), 31u);  // the estimate and the 30 odometry samples after it
-}
-
-TEST(ParticleFusion, GatesAFarEstimateAndResetsAfterRepeatedRejections) {
-  ParticleFusionConfig config;
-  config.reset_after_rejections = 3;
-  ParticleFusion pf(config);
-  pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
-  for (int k = 0; k <= 100; ++k) pf.add_odometry(0.01 * k, {0.0, 0.0, 0.0});
-  const Pose2 before = pf.pose();
-  // Every estimate below is late, so each one rolls the filter back: the counter is replayed state.
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(pf.add_estimate(0.5 + 0.1 * i, {10.0, 0.0, 0.0}, kR), FusionOutcome::Gated);
-    EXPECT_POSE_NEAR(pf.pose(), before, 1e-12, 1e-12);
-  }
-  EXPECT_EQ(pf.add_estimate(0.9, {10.0, 0.0, 0.0}, kR), FusionOutcome::Reset);
-  EXPECT_NEAR(pf.pose().x, 10.0, 0.05);
-  // A plausible estimate after the reset is applied again.
-  EXPECT_EQ(pf.add_estimate(1.0, {10.05, 0.0, 0.0}, kR), FusionOutcome::Applied);
-}
-
-TEST(ParticleFusion, OneOutlierTenMetresOffIsGatedAndChangesNothing) {
-  ParticleFusion pf;
-  const auto events = curving_walk(2.0, 0.05, 0.1);
-  deliver_late(pf, events, 0.0, kR);
-  const Pose2 before = pf.pose();
-  const Eigen::Matrix3d cov_before = pf.covariance();
-  const Pose2 far{before.x + 10.0, before.y, before.theta};
-  EXPECT_EQ(pf.add_estimate(pf.time(), far, kR), FusionOutcome::Gated);
-  EXPECT_POSE_NEAR(pf.pose(), before, 0.0, 0.0);
-  EXPECT_EQ(pf.covariance(), cov_before);
-}
-
-TEST(ParticleFusion, MalformedInputIsRefusedAndLeavesTheStateAlone) {
+TEST(ParticleFusion, MalformedInputDrawsNothingFromTheRandomStream) {
+  // The contract: malformed input leaves the state alone. Here: it leaves every particle and the
+  // random stream alone too, so that the next steps stay identical to a twin's.
   ParticleFusion pf, twin;
   for (ParticleFusion* f : {&pf, &twin}) {
     f->add_estimate(0.0, {1.0, 2.0, 0.5}, kR);
     f->add_odometry(0.0, {0.3, 0.0, 0.0});
   }
-  const Pose2 before = pf.pose();
   EXPECT_EQ(pf.add_odometry(0.1, {kNaN, 0.0, 0.0}), FusionOutcome::Invalid);
-  EXPECT_EQ(pf.add_odometry(kNaN, {0.0, 0.0, 0.0}), FusionOutcome::Invalid);
   EXPECT_EQ(pf.add_odometry(0.1, {11.0, 0.0, 0.0}), FusionOutcome::Invalid);
-  EXPECT_EQ(pf.add_odometry(0.1, {0.0, 0.0, 25.0}), FusionOutcome::Invalid);
   EXPECT_EQ(pf.add_estimate(0.0, {kNaN, 2.0, 0.5}, kR), FusionOutcome::Invalid);
-  EXPECT_EQ(pf.add_estimate(kNaN, {1.0, 2.0, 0.5}, kR), FusionOutcome::Invalid);
-  Eigen::Matrix3d nan_r = kR;
-  nan_r(1, 1) = kNaN;
-  EXPECT_EQ(pf.add_estimate(0.0, {1.0, 2.0, 0.5}, nan_r), FusionOutcome::Invalid);
   Eigen::Matrix3d indefinite = kR;
   indefinite(2, 2) = -0.01;
   EXPECT_EQ(pf.add_estimate(0.0, {1.0, 2.0, 0.5}, indefinite), FusionOutcome::Invalid);
   EXPECT_EQ(pf.restore(0.0, {1.0, kNaN, 0.5}, kR), FusionOutcome::Invalid);
   EXPECT_EQ(pf.add_estimate(100.0, {1.0, 2.0, 0.5}, kR), FusionOutcome::Invalid) << "stamp far ahead";
-  EXPECT_POSE_NEAR(pf.pose(), before, 0.0, 0.0);
-  EXPECT_EQ(pf.buffered(), 2u);
   EXPECT_TRUE(same_particles(pf, twin));
-  // Nothing was drawn from the random stream either: the next steps stay identical to the twin's.
   for (ParticleFusion* f : {&pf, &twin}) f->add_odometry(0.5, {0.3, 0.0, 0.0});
   EXPECT_TRUE(same_particles(pf, twin));
 }
-
-TEST(ParticleFusion, OdometryGoingBackwardsIsDropped) {
-  ParticleFusion pf({}, sparse_odometry());
-  pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
-  ASSERT_EQ(pf.add_odometry(0.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
-  ASSERT_EQ(pf.add_odometry(1.0, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
-  const Pose2 before = pf.pose();
-  EXPECT_EQ(pf.add_odometry(0.5, {-1.0, 0.0, 0.0}), FusionOutcome::Backwards);
-  EXPECT_POSE_NEAR(pf.pose(), before, 0.0, 0.0);
-  EXPECT_NEAR(pf.time(), 1.0, 1e-12);
-  EXPECT_EQ(pf.add_odometry(5000.0, {1.0, 0.0, 0.0}), FusionOutcome::Jumped);
-  // The zero-order hold keeps the velocity of the sample at 1.0 s, not the dropped ones.
-  ASSERT_EQ(pf.add_odometry(1.5, {1.0, 0.0, 0.0}), FusionOutcome::Predicted);
-  EXPECT_NEAR(pf.pose().x, 1.5, 0.1);
-}
-
-TEST(ParticleFusion, EstimatesOlderThanTheWindowAreTooOld) {
-  FusionHistoryConfig history;
-  history.buffer_seconds = 1.0;
-  ParticleFusion pf({}, history);
-  pf.add_estimate(0.0, {0.0, 0.0, 0.0}, kR);
-  for (int k = 0; k <= 300; ++k) pf.add_odometry(0.01 * k, {0.5, 0.0, 0.0});
-  const Pose2 before = pf.pose();
-  EXPECT_EQ(pf.add_estimate(1.5, {0.75, 0.2, 0.0}, kR), FusionOutcome::TooOld);
-  EXPECT_POSE_NEAR(pf.pose(), before, 0.0, 0.0);
-  EXPECT_EQ(pf.add_estimate(2.5, {1.25, 0.2, 0.0}, kR), FusionOutcome::Applied);
-  EXPECT_LE(pf.buffered(), 110u);
-}
-
-TEST(ParticleFusion, RestoreAndResetPlaceTheCloud) {
-  ParticleFusion pf({}, sparse_odometry());
+TEST(ParticleFusion, ResetCentresTheCloudOnThePose) {
+  ParticleFusion pf;
   for (int k = 0; k <= 100; ++k) pf.add_odometry(0.01 * k, {1.0, 0.0, 0.0});
-  ASSERT_FALSE(pf.initialized());
-  EXPECT_EQ(pf.restore(0.5, {12.0, 0.0, 0.0}, kR), FusionOutcome::Reset);
-  EXPECT_NEAR(pf.pose().x, 12.5, 0.05);
   pf.reset({3.0, -1.0, M_PI / 2.0}, kR, 10.0);
-  EXPECT_EQ(pf.buffered(), 0u);
   // Centred on it: exact in x and y; theta is a circular mean of a linearly centred spread.
   EXPECT_POSE_NEAR(pf.pose(), (Pose2{3.0, -1.0, M_PI / 2.0}), 1e-9, 1e-3);
   EXPECT_NEAR(pf.covariance()(0, 0), kR(0, 0), 0.5 * kR(0, 0));
-  EXPECT_EQ(pf.add_estimate(9.0, {3.0, -1.0, M_PI / 2.0}, kR), FusionOutcome::TooOld);
-  pf.add_odometry(10.0, {1.0, 0.0, 0.0});
-  pf.add_odometry(10.5, {1.0, 0.0, 0.0});
-  EXPECT_POSE_NEAR(pf.pose(), (Pose2{3.0, -0.5, M_PI / 2.0}), 0.1, 0.1);
 }
-
 TEST(ParticleFusion, TheSameSeedRepeatsARunAndAnotherSeedDoesNot) {
   const auto events = curving_walk(2.0, 0.05, 0.1);
   ParticleFusionConfig other;
@@ -282,21 +173,6 @@ TEST(ParticleFusion, TheFactoryBuildsTheChosenFilter) {
   EXPECT_THROW(make_pose_fusion(config), std::invalid_argument);
   EXPECT_EQ(fusion_filter_from_string("particle"), FusionFilter::Particle);
   EXPECT_EQ(fusion_filter_from_string("pf"), std::nullopt);
-}
-
-TEST(ParticleFusion, SteadyStateAllocatesNothing) {
-  const auto events = curving_walk(3.0, 0.05, 0.1);
-  ParticleFusion pf;
-  deliver_late(pf, events, 0.0, kR);  // warm up; the 2 s window is full after 2 s
-  const long before = test::allocation_count.load();
-  for (int k = 301; k < 1000; ++k) {
-    pf.add_odometry(0.01 * k, {0.5, 0.0, 0.1});
-    if (k % 10 == 0) pf.add_estimate(0.01 * k - 0.1, pf.pose(), kR);
-    if (k % 97 == 0) pf.add_estimate(0.01 * k, {pf.pose().x + 10.0, 0.0, 0.0}, kR);  // gated
-  }
-  pf.reset(pf.pose(), kR, 10.0);
-  pf.add_odometry(10.01, {0.5, 0.0, 0.1});
-  EXPECT_EQ(test::allocation_count.load() - before, 0);
 }
 
 }  // namespace

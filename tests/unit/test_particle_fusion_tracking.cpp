@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fusion_test_helpers.hpp"
 #include "ilm/core/accuracy.hpp"
 #include "ilm/core/ekf_fusion.hpp"
 #include "ilm/core/iterative_solver.hpp"
@@ -17,7 +18,6 @@
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"
-#include "particle_fusion_helpers.hpp"
 
 namespace ilm {
 namespace {
@@ -30,7 +30,7 @@ struct Stream {
     Pose2 z;
     Eigen::Matrix3d r;
   };
-  std::vector<test::FusionEvent> odometry;  ///< with the truth at each stamp
+  std::vector<test::WalkEvent> odometry;  ///< with the truth at each stamp
   std::vector<Estimate> estimates;
 };
 
@@ -64,7 +64,7 @@ AccuracyStats run(PoseFusion& fusion, const Stream& stream, double delay, int& a
   std::size_t next = 0;
   applied = 0;
   for (std::size_t k = 0; k < stream.odometry.size(); ++k) {
-    const test::FusionEvent& o = stream.odometry[k];
+    const test::WalkEvent& o = stream.odometry[k];
     fusion.add_odometry(o.t, o.u);
     for (; next < stream.estimates.size() && stream.estimates[next].t + delay <= o.t + 1e-9; ++next) {
       const auto& e = stream.estimates[next];
@@ -115,10 +115,10 @@ TEST(ParticleFusionOnTrajectories, SyntheticGaussianEstimatesOnACurvingWalk) {
   EkfFusion ekf;
   ParticleFusion pf;
   AccuracyStats e, p;
-  test::deliver_late(ekf, events, 0.1, r, [&](const test::FusionEvent& o) {
+  test::deliver_late(ekf, events, 0.1, r, [&](const test::WalkEvent& o) {
     if (o.t > 1.0) e.add(ekf.pose(), o.truth);
   });
-  test::deliver_late(pf, events, 0.1, r, [&](const test::FusionEvent& o) {
+  test::deliver_late(pf, events, 0.1, r, [&](const test::WalkEvent& o) {
     if (o.t > 1.0) p.add(pf.pose(), o.truth);
   });
   std::printf("curving walk: EKF position RMSE %.3f m, PF %.3f m\n", e.position_rmse(), p.position_rmse());

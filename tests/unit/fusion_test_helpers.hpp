@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the ParticleFusion tests: readable outcome names and an event stream of a curving walk.
+// Shared by the fusion filters' tests: readable outcome names and an event stream of a curving walk.
 
 #include <ostream>
 #include <random>
@@ -21,7 +21,8 @@ inline void PrintTo(FusionOutcome o, std::ostream* os) {
 
 namespace ilm::test {
 
-struct FusionEvent {
+/// One input of a fusion filter in a test's stream, with the true pose at its stamp.
+struct WalkEvent {
   double t;
   bool is_estimate;
   Odometry u;
@@ -32,10 +33,10 @@ struct FusionEvent {
 /// `seconds` of a curving walk: odometry at 100 Hz (forward speed with uniform +-`odometry_noise`
 /// [m/s]) and estimates of the true pose every 0.1 s, the first at 0.25 s, with uniform
 /// +-`estimate_noise` [m] (and a fifth of it [rad]).
-inline std::vector<FusionEvent> curving_walk(double seconds, double odometry_noise, double estimate_noise,
-                                             unsigned seed = kDefaultSeed) {
+inline std::vector<WalkEvent> curving_walk(double seconds, double odometry_noise, double estimate_noise,
+                                           unsigned seed = kDefaultSeed) {
   std::mt19937 rng = make_rng(seed);
-  std::vector<FusionEvent> events;
+  std::vector<WalkEvent> events;
   Pose2 truth{1.0, -2.0, 0.3};
   const Odometry u{0.5, 0.05, 0.4};
   const int steps = static_cast<int>(seconds * 100.0 + 0.5);
@@ -59,11 +60,11 @@ inline std::vector<FusionEvent> curving_walk(double seconds, double odometry_noi
 /// its stamp + delay), the remaining estimates at the end; `after_odometry(t)` runs after each
 /// odometry sample and its estimates. Returns the number of outcomes that were not expected.
 template <typename Fusion, typename AfterOdometry>
-int deliver_late(Fusion& fusion, const std::vector<FusionEvent>& events, double delay,
-                 const Eigen::Matrix3d& r, AfterOdometry after_odometry) {
-  std::vector<FusionEvent> pending;
+int deliver_late(Fusion& fusion, const std::vector<WalkEvent>& events, double delay, const Eigen::Matrix3d& r,
+                 AfterOdometry after_odometry) {
+  std::vector<WalkEvent> pending;
   int unexpected = 0;
-  for (const FusionEvent& e : events) {
+  for (const WalkEvent& e : events) {
     if (e.is_estimate) {
       pending.push_back(e);
       continue;
@@ -80,14 +81,14 @@ int deliver_late(Fusion& fusion, const std::vector<FusionEvent>& events, double 
     }
     after_odometry(e);
   }
-  for (const FusionEvent& e : pending) fusion.add_estimate(e.t, e.z, r);
+  for (const WalkEvent& e : pending) fusion.add_estimate(e.t, e.z, r);
   return unexpected;
 }
 
 template <typename Fusion>
-int deliver_late(Fusion& fusion, const std::vector<FusionEvent>& events, double delay,
+int deliver_late(Fusion& fusion, const std::vector<WalkEvent>& events, double delay,
                  const Eigen::Matrix3d& r) {
-  return deliver_late(fusion, events, delay, r, [](const FusionEvent&) {});
+  return deliver_late(fusion, events, delay, r, [](const WalkEvent&) {});
 }
 
 }  // namespace ilm::test
