@@ -7,7 +7,7 @@
 // the state before it, corrects there, and re-predicts through the later events to now. The result
 // equals that of a filter fed every event in stamp order.
 //
-// Odometry is a zero-order hold, as in FusedLocalizer: a sample stamped t gives the velocity from
+// Odometry is a zero-order hold, as PoseFusion says: a sample stamped t gives the velocity from
 // t until the next sample. No allocation after construction.
 
 #include <Eigen/Core>
@@ -21,9 +21,9 @@
 
 namespace ilm {
 
-class DelayedFusion : public PoseFusion, private FusionHistory::Filter {
+class EkfFusion : public PoseFusion, private FusionHistory::Filter {
  public:
-  explicit DelayedFusion(const EkfConfig& ekf_config = {}, const DelayedFusionConfig& config = {});
+  explicit EkfFusion(const EkfConfig& ekf_config = {}, const FusionHistoryConfig& config = {});
 
   /// Odometry measured at time t [s].
   FusionOutcome add_odometry(double t, const Odometry& odometry) override;
@@ -63,7 +63,7 @@ class DelayedFusion : public PoseFusion, private FusionHistory::Filter {
   FusionOutcome correct(const FusionEvent& event, State& state);
 
   EkfConfig ekf_config_;
-  DelayedFusionConfig config_;
+  FusionHistoryConfig config_;
   PoseEkf ekf_;
   FusionHistory history_;
   std::vector<State> states_;  ///< by history slot
