@@ -10,11 +10,12 @@ AmclApp::AmclApp(dds::Participant& participant, const FieldMap& map, const AmclC
                  std::string robot_id)
     : robot_id_(std::move(robot_id)),
       amcl_(map, amcl_config),
-      odometry_reader_(participant, "odometry",
-                       [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }) {}
+      odometry_reader_(
+          participant, "odometry",
+          [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); },
+          dds::for_robot(robot_id_)) {}
 
 void AmclApp::on_odometry(const msg::Odometry& sample) {
-  if (sample.robot_id() != robot_id_) return;  // a teammate's odometry
   const double t = dds::to_seconds(sample.stamp());
   const Odometry u = dds::from_msg(sample);
   std::lock_guard<std::mutex> lock(mutex_);

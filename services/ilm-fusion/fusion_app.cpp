@@ -7,24 +7,9 @@
 
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
-#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
-
-Eigen::Matrix3d from_msg(const std::array<double, 9>& row_major) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = row_major[static_cast<std::size_t>(3 * r + c)];
-  return m;
-}
-
-std::array<double, 9> to_msg(const Eigen::Matrix3d& m) {
-  std::array<double, 9> row_major{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) row_major[static_cast<std::size_t>(3 * r + c)] = m(r, c);
-  return row_major;
-}
 
 /// diag(sigma_xy^2, sigma_xy^2, sigma_theta^2)
 Eigen::Matrix3d pose_covariance(double sigma_xy, double sigma_theta) {
@@ -53,14 +38,20 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       participant_(participant),
       fusion_(make_pose_fusion(localizer, fusion_config(config))),
       odometry_timeout_(localizer.fusion.odometry_timeout),
-      health_(participant, "health"),
+      health_(participant, config.process_name, config.robot_id),
       swap_keeper_(participant, "control"),
-      estimates_(participant, "pose_estimate",
-                 [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); }),
-      odometry_(participant, "odometry",
-                [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); }),
-      control_(participant, "control",
-               [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); }) {
+      estimates_(
+          participant, "pose_estimate",
+          [this](const msg::PoseEstimate& s, const dds::fdds::SampleInfo&) { on_estimate(s); },
+          dds::for_robot(config.robot_id)),
+      odometry_(
+          participant, "odometry",
+          [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); },
+          dds::for_robot(config.robot_id)),
+      control_(
+          participant, "control",
+          [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); },
+          dds::for_robot(config.robot_id)) {
   // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
   // predicted from it (resume_from says why it is placed now, not at its stamp).
   if (checkpoint && checkpoint->robot_id == config_.robot_id) {
@@ -79,12 +70,14 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
   }
   // fused_state is transient local: a late-joining reader gets the writer's last sample; a newer
   // state from a previous instance that is still running replaces the checkpoint's.
-  previous_.emplace(participant, "fused_state",
-                    [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_previous(s); });
+  previous_.emplace(
+      participant, "fused_state",
+      [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_previous(s); },
+      dds::for_robot(config_.robot_id));
 }
 
 void FusionApp::on_control(const msg::Control& sample) {
-  if (sample.robot_id() != config_.robot_id || !dds::control_is_current(sample, dds::now_seconds())) return;
+  if (!dds::control_is_current(sample, dds::now_seconds())) return;
   if (sample.command() == msg::CONTROL_SWAP_SOLVER) {
     keep_swap(sample);
     return;
@@ -95,7 +88,7 @@ void FusionApp::on_control(const msg::Control& sample) {
     case msg::CONTROL_SET_POSE: {
       const Pose2 pose = dds::from_msg(sample.pose());
       if (!pose.is_finite()) {
-        ++dropped_;
+        health_.count_dropped();
         return;
       }
       // The operator knows the pose to a few centimetres (placement by hand): the solver's next
@@ -115,7 +108,7 @@ void FusionApp::on_control(const msg::Control& sample) {
     case msg::CONTROL_SWAP_SOLVER:
       return;  // keep_swap()
   }
-  ++received_;
+  health_.count_received();
 }
 
 void FusionApp::keep_swap(const msg::Control& sample) {
@@ -209,9 +202,8 @@ std::optional<TeamPoseState> FusionApp::team_state() const {
 }
 
 void FusionApp::on_previous(const msg::FusedState& previous) {
-  if (previous.robot_id() != config_.robot_id) return;  // a teammate's state
   const Pose2 pose = dds::from_msg(previous.pose());
-  const Eigen::Matrix3d covariance = from_msg(previous.covariance());
+  const Eigen::Matrix3d covariance = dds::covariance_from_msg(previous.covariance());
   const double t = dds::to_seconds(previous.stamp());
   if (!previous.localized()) return;  // a state never localized carries a meaningless pose
   std::lock_guard<std::mutex> lock(mutex_);
@@ -231,7 +223,7 @@ msg::FusedState FusionApp::fused_state() const {
   s.stamp(dds::to_stamp(fusion_->time()));
   s.localized(fusion_->initialized());
   s.pose(dds::to_msg(fusion_->pose()));
-  s.covariance(to_msg(fusion_->covariance()));
+  s.covariance(dds::covariance_to_msg(fusion_->covariance()));
   s.last_solver(last_solver_);
   s.last_estimate_stamp(last_estimate_stamp_);
   s.last_frame_id(last_frame_id_);
@@ -239,15 +231,14 @@ msg::FusedState FusionApp::fused_state() const {
 }
 
 void FusionApp::on_odometry(const msg::Odometry& sample) {
-  if (sample.robot_id() != config_.robot_id) return;  // a teammate's odometry
-  ++received_;
+  health_.count_received();
   msg::FusedState state;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // NaN, implausible velocities, a stamp before the previous sample: dropped, not integrated.
     if (fusion_->add_odometry(dds::to_seconds(sample.stamp()), dds::from_msg(sample)) !=
         FusionOutcome::Predicted) {
-      ++dropped_;
+      health_.count_dropped();
       return;
     }
     odometry_seen_ = true;
@@ -255,12 +246,11 @@ void FusionApp::on_odometry(const msg::Odometry& sample) {
     if (resuming_) return;  // nothing is published in the resume window
     state = fused_state();
   }
-  if (fused_->write(state)) ++published_;  // exists: resuming_ was false
+  if (fused_->write(state)) health_.count_published();  // exists: resuming_ was false
 }
 
 void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
-  if (sample.robot_id() != config_.robot_id) return;  // a teammate's estimate
-  ++received_;
+  health_.count_received();
   if (sample.status() != msg::POSE_OK) {  // the solver could not localize this frame
     ++ignored_;
     return;
@@ -276,11 +266,12 @@ void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
   // monitor measures the frame's latency) without waiting up to one odometry period. The state is
   // stamped with the newest event, usually the odometry sample already published: the same
   // instant, now corrected.
-  if (fused_->write(state)) ++published_;
+  if (fused_->write(state)) health_.count_published();
 }
 
 bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
-  switch (fusion_->add_estimate(t, dds::from_msg(sample.pose()), from_msg(sample.covariance()))) {
+  switch (
+      fusion_->add_estimate(t, dds::from_msg(sample.pose()), dds::covariance_from_msg(sample.covariance()))) {
     case FusionOutcome::Applied:
     case FusionOutcome::Reset:
       ++applied_;
@@ -298,10 +289,10 @@ bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
       return false;
     case FusionOutcome::TooOld:
       ++too_old_;
-      ++dropped_;
+      health_.count_dropped();
       return false;
     default:  // NaN pose, covariance not positive definite
-      ++dropped_;
+      health_.count_dropped();
       return false;
   }
 }
@@ -334,8 +325,7 @@ void FusionApp::publish_health(msg::HealthState state, const std::string& detail
   const std::string text = detail + resumed + solver + ": applied " + std::to_string(applied_) + ", gated " +
                            std::to_string(gated_) + ", not ok " + std::to_string(ignored_) + ", too old " +
                            std::to_string(too_old_);
-  health_.write(dds::make_health(config_.process_name, config_.robot_id, state, text,
-                                 {received_.load(), published_.load(), dropped_.load()}));
+  health_.publish(state, text);
 }
 
 }  // namespace ilm

@@ -14,6 +14,7 @@
 #include "ilm/config/localizer_config.hpp"
 #include "ilm/core/pose_fusion.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "state_file.hpp"
 #include "team_sharing.hpp"
@@ -62,7 +63,7 @@ class FusionApp {
 
   /// True when the state came from a previous instance (its DDS sample or its checkpoint file).
   bool resumed() const;
-  unsigned long long published() const { return published_; }
+  unsigned long long published() const { return health_.published(); }
 
  private:
   void on_previous(const msg::FusedState& previous);
@@ -101,11 +102,10 @@ class FusionApp {
   double last_odometry_arrival_ = 0.0;
   mutable bool odometry_gap_open_ = false;
   mutable double odometry_gap_s_ = 0.0;
-  std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
   std::atomic<unsigned long long> applied_{0}, gated_{0}, ignored_{0}, too_old_{0};
   // Created when the resume window closes, so that the window's reader only matches other writers.
   std::optional<dds::Writer<msg::FusedState, msg::FusedStatePubSubType>> fused_;
-  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
+  dds::HealthReporter health_;
   /// The operator's last CONTROL_SWAP_SOLVER, kept on `control` (transient local) by this
   /// long-lived process: the command's own sample dies with ilm-ctl, so a solver started later
   /// would not know it, and a restarted ILM solver would take over against the operator's choice.

@@ -8,6 +8,11 @@
 #include "ilm/log/log_io.hpp"
 
 namespace ilm {
+namespace {
+
+using Info = dds::fdds::SampleInfo;
+
+}  // namespace
 
 const std::vector<std::string>& monitored_topics() {
   static const std::vector<std::string> topics{"detections",  "landmarks",        "odometry", "pose_estimate",
@@ -17,13 +22,25 @@ const std::vector<std::string>& monitored_topics() {
 
 MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& config)
     : config_(config),
-      detections_(participant, "detections", [this](const msg::Detections& s) { on_detections(s); }),
-      landmarks_(participant, "landmarks", [this](const msg::Landmarks& s) { on_landmarks(s); }),
-      odometry_(participant, "odometry", [this](const msg::Odometry& s) { on_odometry(s); }),
-      estimates_(participant, "pose_estimate", [this](const msg::PoseEstimate& s) { on_estimate(s); }),
-      fused_(participant, "fused_state", [this](const msg::FusedState& s) { on_fused(s); }),
-      truth_(participant, "sim/ground_truth", [this](const msg::GroundTruth& s) { on_truth(s); }),
-      health_(participant, "health", [this](const msg::Health& s) { on_health(s); }) {
+      detections_(
+          participant, "detections", [this](const msg::Detections& s, const Info&) { on_detections(s); },
+          dds::for_robot(config.robot_id)),
+      landmarks_(
+          participant, "landmarks", [this](const msg::Landmarks& s, const Info&) { on_landmarks(s); },
+          dds::for_robot(config.robot_id)),
+      odometry_(
+          participant, "odometry", [this](const msg::Odometry& s, const Info&) { on_odometry(s); },
+          dds::for_robot(config.robot_id)),
+      estimates_(
+          participant, "pose_estimate", [this](const msg::PoseEstimate& s, const Info&) { on_estimate(s); },
+          dds::for_robot(config.robot_id)),
+      fused_(
+          participant, "fused_state", [this](const msg::FusedState& s, const Info&) { on_fused(s); },
+          dds::for_robot(config.robot_id)),
+      // Every robot's truth with a team (its team/pose track's accuracy), and every process's health.
+      truth_(participant, "sim/ground_truth",
+             [this](const msg::GroundTruth& s, const Info&) { on_truth(s); }),
+      health_(participant, "health", [this](const msg::Health& s, const Info&) { on_health(s); }) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& topic : monitored_topics()) state_.counts[topic] = 0;
   // Opened after the readers exist but before any callback can write (they take the mutex).
@@ -87,7 +104,6 @@ void MonitorApp::count(const std::string& topic) {
 }
 
 void MonitorApp::on_detections(const msg::Detections& s) {
-  if (s.robot_id() != config_.robot_id) return;
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("detections");
@@ -96,7 +112,6 @@ void MonitorApp::on_detections(const msg::Detections& s) {
 }
 
 void MonitorApp::on_landmarks(const msg::Landmarks& s) {
-  if (s.robot_id() != config_.robot_id) return;
   const double arrival = dds::now_seconds(), t = dds::to_seconds(s.stamp());
   log::FrameRecord frame;
   frame.t = t;
@@ -120,7 +135,6 @@ void MonitorApp::on_landmarks(const msg::Landmarks& s) {
 }
 
 void MonitorApp::on_odometry(const msg::Odometry& s) {
-  if (s.robot_id() != config_.robot_id) return;
   log::OdometryRecord record{dds::to_seconds(s.stamp()), dds::from_msg(s)};
   std::lock_guard<std::mutex> lock(mutex_);
   count("odometry");
@@ -136,7 +150,6 @@ void MonitorApp::on_odometry(const msg::Odometry& s) {
 }
 
 void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
-  if (s.robot_id() != config_.robot_id) return;
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("pose_estimate");
@@ -150,7 +163,6 @@ void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
 }
 
 void MonitorApp::on_fused(const msg::FusedState& s) {
-  if (s.robot_id() != config_.robot_id) return;
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("fused_state");

@@ -24,9 +24,9 @@
 #include "frame_gaps.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/core/run_statistics.hpp"
+#include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
-#include "monitor_reader.hpp"
 #include "team_tracks.hpp"
 
 namespace ilm {
@@ -121,13 +121,13 @@ class MonitorApp {
   TeamTracks team_tracks_;
   std::ofstream log_;
   // Readers last: destroyed first, so no callback runs into a half-destroyed app.
-  MonitorReader<msg::Detections, msg::DetectionsPubSubType> detections_;
-  MonitorReader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
-  MonitorReader<msg::Odometry, msg::OdometryPubSubType> odometry_;
-  MonitorReader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
-  MonitorReader<msg::FusedState, msg::FusedStatePubSubType> fused_;
-  MonitorReader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
-  MonitorReader<msg::Health, msg::HealthPubSubType> health_;
+  dds::Reader<msg::Detections, msg::DetectionsPubSubType> detections_;
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
+  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
+  dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
+  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
+  dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
+  dds::Reader<msg::Health, msg::HealthPubSubType> health_;
   // The team reader and its poller: stopped and destroyed first, in the destructor.
   std::unique_ptr<dds::TeammatePoses> team_;
   std::mutex poll_mutex_;

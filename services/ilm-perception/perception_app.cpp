@@ -5,7 +5,6 @@
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
-#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -19,18 +18,19 @@ PerceptionApp::PerceptionApp(dds::Participant& participant, const DetectionFilte
                              const PerceptionAppConfig& config)
     : config_(config),
       filter_(filter_config),
+      health_(participant, config.process_name, config.robot_id),
       landmarks_(participant, "landmarks"),
-      odometry_(participant, "odometry"),
-      health_(participant, "health") {
+      odometry_(participant, "odometry") {
   observations_.reserve(filter_config.max_detections);
   if (config_.read_detections)
-    detections_.emplace(participant, "detections",
-                        [this](const msg::Detections& s, const dds::fdds::SampleInfo&) { on_detections(s); });
+    detections_.emplace(
+        participant, "detections",
+        [this](const msg::Detections& s, const dds::fdds::SampleInfo&) { on_detections(s); },
+        dds::for_robot(config_.robot_id));
 }
 
 void PerceptionApp::on_detections(const msg::Detections& sample) {
-  if (sample.robot_id() != config_.robot_id) return;  // a teammate's camera: not ours, not dropped
-  ++received_;
+  health_.count_received();
   const double t = dds::to_seconds(sample.stamp());
   std::lock_guard<std::mutex> lock(mutex_);
   observations_.clear();
@@ -44,7 +44,7 @@ void PerceptionApp::on_detections(const msg::Detections& sample) {
 
 void PerceptionApp::process_frame(double t, unsigned long long frame_id,
                                   const std::vector<Observation>& detections, DetectionFrame frame) {
-  ++received_;
+  health_.count_received();
   std::lock_guard<std::mutex> lock(mutex_);
   const DetectionFilterResult& r = filter_.filter(t, detections, frame);
   if (r.status == FrameStatus::Accepted) publish_frame(dds::to_stamp(t), frame_id, r.kept);
@@ -67,7 +67,7 @@ void PerceptionApp::publish_frame(const msg::TimeStamp& stamp, unsigned long lon
   }
   // An accepted frame is published even when nothing survived: the solvers learn that the robot
   // looked and saw nothing usable, instead of waiting on a silent topic.
-  if (landmarks_.write(out)) ++published_;
+  if (landmarks_.write(out)) health_.count_published();
 }
 
 void PerceptionApp::publish_odometry(double t, const Odometry& odometry) {
@@ -91,22 +91,14 @@ std::string PerceptionApp::detail_locked() const {
 }
 
 void PerceptionApp::publish_health(msg::HealthState state, const std::string& note) {
-  dds::HealthCounters counters;
+  unsigned long long dropped = 0;  // the filter counts them
   std::string detail;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    counters.dropped = filter_.totals().dropped_detections() + filter_.totals().dropped_frames();
+    dropped = filter_.totals().dropped_detections() + filter_.totals().dropped_frames();
     detail = note + "; " + detail_locked();
   }
-  counters.received = received_;
-  counters.published = published_;
-  health_.write(dds::make_health(config_.process_name, config_.robot_id, state, detail, counters));
-}
-
-void PerceptionApp::flush_health(std::chrono::milliseconds timeout) {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-  health_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-      static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)));
+  health_.publish(state, detail, dropped);
 }
 
 bool PerceptionApp::wait_for_subscriber(std::chrono::milliseconds timeout,

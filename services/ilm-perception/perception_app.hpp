@@ -13,6 +13,7 @@
 #include "ilm/core/detection_filter.hpp"
 #include "ilm/core/pose_ekf.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
@@ -37,11 +38,11 @@ class PerceptionApp {
   /// Publishes this process's `health` sample (counters since start, per-reason drops in detail).
   void publish_health(msg::HealthState state, const std::string& note);
   /// Waits until every matched health reader has the last health sample, so it survives our exit.
-  void flush_health(std::chrono::milliseconds timeout);
+  void flush_health(std::chrono::milliseconds timeout) { health_.flush(timeout); }
   /// Waits up to `timeout` for a `landmarks` reader; false when none matched.
   bool wait_for_subscriber(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) const;
 
-  unsigned long long frames_published() const { return published_; }
+  unsigned long long frames_published() const { return health_.published(); }
 
  private:
   void on_detections(const msg::Detections& sample);
@@ -53,10 +54,10 @@ class PerceptionApp {
   std::mutex mutex_;  // guards the filter and the scratch buffer (listener and replay threads)
   DetectionFilter filter_;
   std::vector<Observation> observations_;
-  std::atomic<unsigned long long> received_{0}, published_{0}, odometry_published_{0};
+  std::atomic<unsigned long long> odometry_published_{0};
+  dds::HealthReporter health_;  ///< received and published: frames (odometry only in the detail)
   dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
-  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
   // Reader last: destroyed first, so no callback runs into a half-destroyed app.
   std::optional<dds::Reader<msg::Detections, msg::DetectionsPubSubType>> detections_;
 };

@@ -9,80 +9,29 @@
 //           [--range M] [--fov DEG] [--dds-profiles FILE] ...   (--help lists them all)
 //
 // Settings come from --config (config/services/sim.yaml), overridden by the command line.
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
-
-#include <CLI/CLI.hpp>
-#include <csignal>
-
 #include "ilm/config/field_config.hpp"
-#include "ilm/dds/participant.hpp"
-#include "ilm/dds/shutdown.hpp"
-#include "sim_app.hpp"
 #include "sim_options.hpp"
-
-namespace {
-
-ilm::SimFaults* g_faults = nullptr;  // for the signal handler: it only raises the flags
-
-void on_fault_signal(int sig) {
-  if (!g_faults) return;
-  if (sig == SIGUSR1) ++g_faults->gap_requests;
-  if (sig == SIGUSR2) ++g_faults->burst_requests;
-  if (sig == SIGRTMIN) ++g_faults->steps_forward;
-  if (sig == SIGRTMIN + 1) ++g_faults->steps_back;
-}
-
-}  // namespace
+#include "sim_service.hpp"
 
 int main(int argc, char** argv) {
   using namespace ilm;
-  ilm::dds::ShutdownSignal shutdown;  // before any thread exists
-  CLI::App cli{"ILM field simulator: a robot's detections, odometry and ground truth over DDS."};
+  ilm::dds::ServiceOptions defaults;
+  defaults.process_name = "ilm-sim";
+  ilm::dds::ServiceSpec spec{"ILM field simulator: a robot's detections, odometry and ground truth over DDS.",
+                             ""};
+  spec.duration_option = false;  // --robot-id and --duration are settings of its config (sim_options.hpp)
+  ilm::dds::Service service(spec, defaults);
   SimOptions options;
-  add_sim_options(cli, options);
-  // Fault injection for tools/fault_matrix.sh (docs/robustness.md); off by default, and then the
-  // signals keep their default action.
+  add_sim_options(service.cli(), options);
   bool fault_signals = false;
-  static SimFaults faults;
-  cli.add_flag("--fault-signals", fault_signals,
-               "obey SIGUSR1 (odometry gap), SIGUSR2 (burst of late duplicates), SIGRTMIN / SIGRTMIN+1 "
-               "(every stamp later / earlier by --fault-clock-step)");
-  cli.add_option("--fault-odometry-gap", faults.odometry_gap, "[s] SIGUSR1's gap")->capture_default_str();
-  cli.add_option("--fault-clock-step", faults.clock_step, "[s] SIGRTMIN's step")->capture_default_str();
-  cli.add_option("--fault-burst", faults.burst,
-                 "odometry samples SIGUSR2 writes again (and a fifth as frames)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  CLI11_PARSE(cli, argc, argv);
-  spdlog::set_default_logger(spdlog::stderr_color_mt(options.process_name));
-
-  try {
+  static SimFaults faults;  // the signal handler's: lives as long as the process
+  add_fault_options(service.cli(), faults, fault_signals);
+  return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const SimConfig config = resolve_sim_config(options);
     const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                               : load_field_map(config.field);
-    ilm::dds::Participant participant(options.domain, options.profiles, options.process_name);
-    SimApp app(participant, map, config, options.process_name);
-    if (fault_signals) {
-      g_faults = &faults;
-      app.set_faults(&faults);
-      struct sigaction action {};
-      action.sa_handler = on_fault_signal;
-      sigemptyset(&action.sa_mask);
-      for (const int sig : {SIGUSR1, SIGUSR2, SIGRTMIN, SIGRTMIN + 1}) sigaction(sig, &action, nullptr);
-      spdlog::warn(
-          "fault signals on (SIGUSR1 odometry gap {} s, SIGUSR2 burst {}, SIGRTMIN/+1 clock step {} s)",
-          faults.odometry_gap, faults.burst, faults.clock_step);
-    }
-    spdlog::info("robot '{}' on domain {}: shape {}, seed {}, {} Hz frames, {} Hz odometry, {}",
-                 config.robot_id, options.domain, config.shape, config.seed, config.frame_rate,
-                 config.odometry_rate,
-                 std::isfinite(app.stop_time()) ? fmt::format("stopping at t={:.3f} s", app.stop_time())
-                                                : std::string("until SIGINT/SIGTERM"));
-    app.run(shutdown);
-    return 0;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
+    const ilm::dds::ServiceOptions& shared = context.options();
+    return std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
+                                        fault_signals ? &faults : nullptr, shared.domain);
+  });
 }

@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
-#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -115,7 +114,7 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
       detections_(participant, "detections"),
       odometry_(participant, "odometry"),
       ground_truth_(participant, "sim/ground_truth"),
-      health_(participant, "health") {
+      health_(participant, process_name_, config.robot_id) {
   // Its own stream, so that the odometry noise does not depend on how many detections were drawn.
   std::seed_seq odometry_seed{config.seed, 0x0d0u};
   odometry_rng_.seed(odometry_seed);
@@ -147,10 +146,8 @@ bool SimApp::take_faults(std::int64_t t_ns) {
 }
 
 void SimApp::count(bool written) {
-  if (written)
-    ++published_;
-  else
-    ++failed_;
+  // A simulator takes nothing in; `dropped` counts the samples its writers refused.
+  health_.count_write(written);
 }
 
 msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
@@ -194,8 +191,7 @@ msg::Detections SimApp::make_frame(std::int64_t t_ns, const sim::TrajectorySampl
 }
 
 void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
-  // A simulator takes nothing in; `dropped` counts the samples its writers refused.
-  health_.write(dds::make_health(process_name_, config_.robot_id, state, detail, {0, published_, failed_}));
+  health_.publish(state, detail);
 }
 
 void SimApp::run(dds::ShutdownSignal& shutdown) {
@@ -264,7 +260,7 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     }
   }
   publish_health(msg::HEALTH_STOPPING, "stopping after " + std::to_string(frames_) + " frames");
-  spdlog::info("stopping after {} frames, {} samples published", frames_, published_);
+  spdlog::info("stopping after {} frames, {} samples published", frames_, health_.published());
 }
 
 }  // namespace ilm

@@ -19,6 +19,7 @@
 #include "ilm/config/sim_config.hpp"
 #include "ilm/core/field_map.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/shutdown.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
@@ -60,7 +61,7 @@ class SimApp {
   const sim::Trajectory& trajectory() const { return trajectory_; }
 
   unsigned long long frames_published() const { return frames_; }
-  unsigned long long samples_published() const { return published_; }
+  unsigned long long samples_published() const { return health_.published(); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -90,11 +91,11 @@ class SimApp {
   std::int64_t clock_offset_ns_ = 0, odometry_gap_end_ns_ = 0;
   std::deque<msg::Odometry> recent_odometry_;
   std::deque<msg::Detections> recent_frames_;
-  unsigned long long frames_ = 0, published_ = 0, failed_ = 0;
+  unsigned long long frames_ = 0;
   dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> ground_truth_;
-  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
+  dds::HealthReporter health_;
 };
 
 }  // namespace ilm

@@ -1,7 +1,5 @@
 #include "sim_options.hpp"
 
-#include "ilm/dds/participant.hpp"
-
 namespace ilm {
 namespace {
 
@@ -25,13 +23,10 @@ std::string shape_list() {
 }  // namespace
 
 void add_sim_options(CLI::App& cli, SimOptions& o) {
-  o.profiles = dds::default_profiles_path();
-  cli.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
-  cli.add_option("--dds-profiles", o.profiles, "Fast DDS XML profiles (default: loopback only)")
-      ->envname("ILM_DDS_PROFILES");
   cli.add_option("--config", o.config_path, "sim YAML (config/services/sim.yaml); default built-in");
-  cli.add_option("--process-name", o.process_name, "name in health.process")->capture_default_str();
 
+  // --robot-id and --duration are keys of the sim's config (its file may set them), not the
+  // shared options of ilm/dds/service.hpp; their names, help and variables are the same.
   add_setting(cli, o, "--robot-id", &SimConfig::robot_id, "robot id of every sample")
       ->envname("ILM_ROBOT_ID");
   add_setting(cli, o, "--field", &SimConfig::field, "field YAML; default RoboCup AdultSize");

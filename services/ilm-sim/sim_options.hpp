@@ -1,7 +1,7 @@
 #pragma once
-// ilm-sim's command line: one option per SimConfig key (frame_rate -> --frame-rate) plus the
-// process's own (--domain, --dds-profiles, --config, --process-name). A value given on the
-// command line overrides the --config file's.
+// ilm-sim's command line: one option per SimConfig key (frame_rate -> --frame-rate) and --config,
+// beside the shared --domain, --dds-profiles and --process-name (ilm/dds/service.hpp). A value
+// given on the command line overrides the --config file's.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -13,11 +13,8 @@
 namespace ilm {
 
 struct SimOptions {
-  int domain = 0;
-  std::string profiles;     ///< Fast DDS XML profiles
   std::string config_path;  ///< empty: built-in defaults
-  std::string process_name = "ilm-sim";
-  SimConfig given;  ///< the values of the SimConfig options (meaningful where given)
+  SimConfig given;          ///< the values of the SimConfig options (meaningful where given)
   std::vector<std::function<void(SimConfig&)>> overrides;  ///< copy what was given into a config
 };
 

@@ -8,7 +8,6 @@
 #include "ilm/core/ilm_config.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
-#include "ilm/dds/health.hpp"
 
 namespace ilm {
 
@@ -17,23 +16,28 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
     : identity_(identity),
       algorithm_(algorithm),
       ownership_(identity.solver_name, identity.strength),
+      health_(participant, identity.process_name, identity.robot_id),
       estimates_(participant, "pose_estimate",
                  [this](dds::fdds::DataWriterQos& qos) { ownership_.configure(qos); }),
-      health_(participant, "health"),
       switcher_(ownership_, estimates_.get()),
-      fused_(participant, "fused_state",
-             [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); }),
-      landmarks_(participant, "landmarks",
-                 [this](const msg::Landmarks& s, const dds::fdds::SampleInfo&) { on_landmarks(s); }),
-      control_(participant, "control",
-               [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); }),
+      fused_(
+          participant, "fused_state",
+          [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); },
+          dds::for_robot(identity.robot_id)),
+      landmarks_(
+          participant, "landmarks",
+          [this](const msg::Landmarks& s, const dds::fdds::SampleInfo&) { on_landmarks(s); },
+          dds::for_robot(identity.robot_id)),
+      control_(
+          participant, "control",
+          [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); },
+          dds::for_robot(identity.robot_id)),
       watch_(participant, identity.robot_id, identity.solver_name, [this] { on_primary_lost(); }) {
   // As many as a frame may hold by default: a usual frame allocates nothing.
   observations_.reserve(static_cast<std::size_t>(IlmConfig{}.max_observations));
 }
 
 void SolverNode::on_fused_state(const msg::FusedState& sample) {
-  if (sample.robot_id() != identity_.robot_id) return;  // a teammate's state
   // Only a localized, sharp state is a guess (fused_prior.hpp says why).
   const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -47,21 +51,20 @@ const dds::FusedPrior* SolverNode::usable_prior_at(double t) const {
 }
 
 void SolverNode::on_landmarks(const msg::Landmarks& sample) {
-  if (sample.robot_id() != identity_.robot_id) return;  // a teammate's frame
-  ++received_;
+  health_.count_received();
   const double t = dds::to_seconds(sample.stamp());
   std::lock_guard<std::mutex> lock(mutex_);
   // An unknown landmark enumerator, a non-finite stamp, or a frame older than the last one (stale
   // or reordered): dropped and counted, never solved.
   if (!dds::from_msg(sample, observations_) || !std::isfinite(t) || timeline_.off(t)) {
-    ++dropped_;
+    health_.count_dropped();
     return;
   }
   const SolverFrame frame{
       t, observations_, sample, identity_.robot_id, identity_.solver_name, std::chrono::steady_clock::now()};
   const SolverAnswer answer = algorithm_.solve(frame, usable_prior_at(t));
   if (answer.invalid_input) {
-    ++dropped_;
+    health_.count_dropped();
   } else {
     timeline_.take(t);
     last_frame_stamp_ = t;
@@ -70,7 +73,7 @@ void SolverNode::on_landmarks(const msg::Landmarks& sample) {
 }
 
 void SolverNode::on_control(const msg::Control& sample) {
-  if (sample.robot_id() != identity_.robot_id || !dds::control_is_current(sample, dds::now_seconds())) return;
+  if (!dds::control_is_current(sample, dds::now_seconds())) return;
   std::lock_guard<std::mutex> lock(mutex_);
   switch (sample.command()) {
     case msg::CONTROL_SWAP_SOLVER:
@@ -96,14 +99,14 @@ void SolverNode::on_control(const msg::Control& sample) {
 }
 
 void SolverNode::publish(const msg::PoseEstimate& estimate) {
-  if (estimates_.write(estimate)) ++published_;
+  if (estimates_.write(estimate)) health_.count_published();
   last_estimate_.sent(estimate);
 }
 
 void SolverNode::on_primary_lost() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (const msg::PoseEstimate* estimate = last_estimate_.take_for_resend())
-    if (estimates_.write(*estimate)) ++published_;
+    if (estimates_.write(*estimate)) health_.count_published();
 }
 
 int SolverNode::strength() const {
@@ -111,10 +114,8 @@ int SolverNode::strength() const {
 }
 
 void SolverNode::publish_health(msg::HealthState state, const std::string& detail) {
-  const unsigned long long dropped = dropped_.load() + algorithm_.dropped_inputs();
-  health_.write(dds::make_health(identity_.process_name, identity_.robot_id, state,
-                                 detail + ", ownership strength " + std::to_string(strength()),
-                                 {received_.load(), published_.load(), dropped}));
+  health_.publish(state, detail + ", ownership strength " + std::to_string(strength()),
+                  algorithm_.dropped_inputs());
 }
 
 }  // namespace ilm

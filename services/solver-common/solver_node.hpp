@@ -7,7 +7,6 @@
 // CONTROL_SWAP_SOLVER sets its writer's ownership strength (dds/ownership.hpp), CONTROL_SET_POSE
 // and CONTROL_RELOCALIZE go to the algorithm.
 
-#include <atomic>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -16,6 +15,7 @@
 #include "ilm/core/frame_timeline.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/fused_prior.hpp"
+#include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/ownership.hpp"
 #include "ilm/dds/primary_watch.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -39,7 +39,7 @@ class SolverNode {
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
 
-  unsigned long long frames_solved() const { return published_; }
+  unsigned long long frames_solved() const { return health_.published(); }
   /// The ownership strength its pose_estimate writer has now.
   int strength() const;
 
@@ -60,7 +60,7 @@ class SolverNode {
 
   SolverIdentity identity_;
   SolverAlgorithm& algorithm_;
-  mutable std::mutex mutex_;              // guards the algorithm and everything below up to the counters
+  mutable std::mutex mutex_;              // guards the algorithm and everything below up to the health
   std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot
   double ignore_prior_until_ = 0.0;       ///< [s] frame stamps; see kIgnorePriorAfterCommand
   double last_frame_stamp_ = 0.0;         ///< [s] stamp of the last frame taken (for a set pose)
@@ -68,9 +68,8 @@ class SolverNode {
   dds::SolverOwnership ownership_;
   std::vector<Observation> observations_;
   dds::LastEstimate last_estimate_;  ///< the newest one sent, for on_primary_lost()
-  std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
+  dds::HealthReporter health_;
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
-  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
   dds::OwnershipSwitcher switcher_;  // after the writer it changes: stopped before it is deleted
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed node.
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;

@@ -5,9 +5,9 @@
 //   <solver> [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
 //            [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
 //
-// It parses that, loads the field and the localizer YAML, creates the participant, the algorithm
-// and the solver node, publishes `health` once a second until SIGINT/SIGTERM (or --duration), and
-// deletes every DDS entity on the way out. Errors are logged and exit 1.
+// It is a service of the shared skeleton (ilm/dds/service.hpp): it adds the solver's options,
+// loads the field and the localizer YAML, creates the algorithm and the solver node, and publishes
+// `health` once a second until SIGINT/SIGTERM (or --duration). Errors are logged and exit 1.
 
 #include <functional>
 #include <memory>

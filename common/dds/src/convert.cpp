@@ -19,6 +19,20 @@ msg::TimeStamp to_stamp(double seconds) {
   return stamp;
 }
 
+std::array<double, 9> covariance_to_msg(const Eigen::Matrix3d& covariance) {
+  std::array<double, 9> row_major{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) row_major[static_cast<std::size_t>(3 * r + c)] = covariance(r, c);
+  return row_major;
+}
+
+Eigen::Matrix3d covariance_from_msg(const std::array<double, 9>& row_major) {
+  Eigen::Matrix3d covariance;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) covariance(r, c) = row_major[static_cast<std::size_t>(3 * r + c)];
+  return covariance;
+}
+
 msg::TimeStamp stamp_from_ns(std::int64_t ns) {
   constexpr std::int64_t kNsPerSecond = 1000000000;
   msg::TimeStamp stamp;
@@ -118,8 +132,7 @@ msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robo
   e.solver(solver);
   e.status(to_msg(result.status));
   e.pose(to_msg(result.pose));
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) e.covariance()[static_cast<std::size_t>(3 * r + c)] = result.covariance(r, c);
+  e.covariance(covariance_to_msg(result.covariance));
   e.mean_error(result.mean_error);
   e.inliers(static_cast<uint32_t>(result.inliers));
   e.iterations(static_cast<uint32_t>(result.iterations));
@@ -157,8 +170,7 @@ msg::PoseEstimate to_estimate(const AmclEstimate& estimate, int observations, co
   const double floors[3] = {min_sigma * min_sigma, min_sigma * min_sigma,
                             min_heading_sigma * min_heading_sigma};
   for (int k = 0; k < 3; ++k) c(k, k) += std::max(0.0, floors[k] - c(k, k));
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) e.covariance()[static_cast<std::size_t>(3 * r + col)] = c(r, col);
+  e.covariance(covariance_to_msg(c));
   e.mean_error(0.0);  // no matching error: a particle filter weighs, it does not fit
   e.inliers(static_cast<uint32_t>(estimate.observations_used));
   e.iterations(1);

@@ -13,8 +13,7 @@ std::optional<FusedPrior> usable_prior(const msg::FusedState& state) {
   const bool sharp = c[0] + c[4] <= 2.0 * FusedPrior::kMaxPositionSigma * FusedPrior::kMaxPositionSigma &&
                      c[8] <= FusedPrior::kMaxHeadingSigma * FusedPrior::kMaxHeadingSigma;
   if (!state.localized() || !sharp || !pose.is_finite() || !std::isfinite(t)) return std::nullopt;
-  Eigen::Matrix3d covariance;
-  for (int i = 0; i < 9; ++i) covariance(i / 3, i % 3) = c[i];
+  const Eigen::Matrix3d covariance = covariance_from_msg(c);
   if (!covariance.allFinite()) return std::nullopt;
   return FusedPrior{pose, t, covariance};
 }

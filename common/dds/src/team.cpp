@@ -38,10 +38,7 @@ msg::TeamPose to_msg(const TeammateSample& s) {
   out.team(s.team);
   out.stamp(to_stamp(s.stamp));
   out.pose(to_msg(s.pose));
-  std::array<double, 9> covariance{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) covariance[static_cast<std::size_t>(3 * r + c)] = s.covariance(r, c);
-  out.covariance(covariance);
+  out.covariance(covariance_to_msg(s.covariance));
   out.quality(s.quality);
   out.localized(s.localized);
   out.active_solver(s.active_solver);
@@ -56,8 +53,7 @@ TeammateSample from_msg(const msg::TeamPose& s) {
   out.team = s.team().to_string();
   out.stamp = to_seconds(s.stamp());
   out.pose = from_msg(s.pose());
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out.covariance(r, c) = s.covariance()[static_cast<std::size_t>(3 * r + c)];
+  out.covariance = covariance_from_msg(s.covariance());
   out.quality = s.quality();
   out.localized = s.localized();
   out.active_solver = s.active_solver().to_string();

@@ -2,6 +2,7 @@
 // Conversions between the IDL types (ilm_msgs.idl) and the core's. Values are copied as they are:
 // checking them is the receiver's job (the core gives a defined status for every bad value).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +29,11 @@ double now_seconds();
 
 msg::Pose2D to_msg(const Pose2& pose);
 Pose2 from_msg(const msg::Pose2D& pose);
+
+/// A 3 x 3 pose covariance (x, y, theta) as the IDL's row-major double[9], and back: the one
+/// conversion every topic with a covariance (pose_estimate, fused_state, team/pose) uses.
+std::array<double, 9> covariance_to_msg(const Eigen::Matrix3d& covariance);
+Eigen::Matrix3d covariance_from_msg(const std::array<double, 9>& row_major);
 
 /// nullopt for an enumerator no other vendor's writer should send (the sample is then malformed).
 std::optional<ilm::LandmarkType> from_msg(msg::LandmarkType type);

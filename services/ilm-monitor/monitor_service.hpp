@@ -1,0 +1,43 @@
+#pragma once
+// ilm-monitor as a service of the shared skeleton (ilm/dds/service.hpp): the app recording into
+// the run folder, the live view once a second, and at the stop the report, the figure and the
+// summary lines on stdout. The monitor publishes no health of its own: it is the one reading it.
+
+#include <string>
+
+#include "ilm/core/field_map.hpp"
+#include "ilm/dds/service.hpp"
+#include "live_view.hpp"
+#include "monitor_app.hpp"
+
+namespace ilm {
+
+/// ilm-monitor's own options, beside the shared ones.
+struct MonitorOptions {
+  std::string out_dir = ".";  ///< run folder for report.json, log.jsonl, trajectory.png
+  std::string field_path;     ///< field YAML for the figure; empty: RoboCup AdultSize
+  std::string team;           ///< team whose robots to watch on team/pose; empty: none
+  bool no_live = false;       ///< no periodic status
+};
+
+class MonitorService : public dds::ServiceApplication {
+ public:
+  /// `field`: the one of --field (for the figure), loaded before the participant existed.
+  MonitorService(dds::Participant& participant, const MonitorOptions& options, const FieldDimensions& field,
+                 const std::string& robot_id, int domain);
+  /// Writes the report first: it is what a SIGTERM within 2 s must still leave behind.
+  void stop() override;
+
+ private:
+  /// The teammates' ages once a second, for the view and max_age_s.
+  bool tick() override;
+
+  MonitorOptions options_;
+  FieldDimensions field_;
+  std::string report_path_, log_path_, figure_path_;
+  MonitorConfig config_;
+  LiveView view_;
+  MonitorApp app_;
+};
+
+}  // namespace ilm

@@ -1,0 +1,31 @@
+#pragma once
+// ilm-sim as a service of the shared skeleton (ilm/dds/service.hpp). The simulator keeps its own
+// run loop (sim_app.hpp: ticks on a schedule computed from their index, not the skeleton's
+// periodic tick), and its settings say when it stops (--laps or --duration of its config).
+//
+// Fault injection for tools/fault_matrix.sh (docs/robustness.md): with --fault-signals, SIGUSR1,
+// SIGUSR2, SIGRTMIN and SIGRTMIN+1 raise SimFaults' flags; off by default, and then the signals
+// keep their default action.
+
+#include <CLI/CLI.hpp>
+
+#include "ilm/dds/service.hpp"
+#include "sim_app.hpp"
+
+namespace ilm {
+
+/// Adds --fault-signals and the faults' settings to `cli`; true in `enabled` when given.
+void add_fault_options(CLI::App& cli, SimFaults& faults, bool& enabled);
+
+class SimService : public dds::ServiceApplication {
+ public:
+  /// `faults`: installed as the signals' target (nullptr: no fault signals); must outlive the run.
+  SimService(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
+             const std::string& process_name, SimFaults* faults, int domain);
+  void run(dds::ShutdownSignal& shutdown, double /*duration: the config's*/) override { app_.run(shutdown); }
+
+ private:
+  SimApp app_;
+};
+
+}  // namespace ilm
