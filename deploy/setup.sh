@@ -9,7 +9,7 @@ set -euo pipefail
 #   tools     -> nlohmann-json, CLI11, spdlog
 #   tests     -> GoogleTest/GoogleMock, Google Benchmark
 #   services  -> Fast DDS (fastrtps, fastcdr, fastddsgen), OpenCV (monitor figures),
-#                OpenSSL (DDS-Security file checks; openssl and python3-yaml for make-certs.sh)
+#                OpenSSL and tinyxml2 (DDS-Security file checks; openssl and python3-yaml for make-certs.sh)
 #   tests     -> iproute2 and iptables (the two-host tests' network namespaces and packet loss)
 #   tools     -> Eclipse Cyclone DDS (cyclonedds-dev: ilm-cyclone-echo, another vendor reading the topics;
 #                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
@@ -28,6 +28,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libopencv-dev
   libssl-dev openssl
+  libtinyxml2-dev
   python3 python3-yaml
   iproute2 iptables
   cyclonedds-dev cyclonedds-tools

@@ -6,6 +6,7 @@
 #include <openssl/pkcs7.h>
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
+#include <tinyxml2.h>
 
 #include <cctype>
 #include <cstring>
@@ -159,51 +160,39 @@ std::string rfc2253_subject(X509* cert) {
   return bio_text(bio.get());
 }
 
-// --- a minimal reader for the flat, generated permissions XML ------------------------------------
-// (tinyxml2 would do, but ilm_dds does not link it; these documents have no CDATA and no nesting
-// of a tag inside itself, so tag search is exact enough.)
+// --- the governance and permissions XML, through tinyxml2 -----------------------------------------
 
-std::string without_comments(std::string xml) {
-  for (size_t begin; (begin = xml.find("<!--")) != std::string::npos;) {
-    const size_t end = xml.find("-->", begin);
-    xml.erase(begin, end == std::string::npos ? std::string::npos : end + 3 - begin);
-  }
-  return xml;
+/// The signed document parsed; fails naming `path` when it is not well-formed XML.
+std::unique_ptr<tinyxml2::XMLDocument> parse_xml(const std::string& text, const std::string& path) {
+  auto doc = std::make_unique<tinyxml2::XMLDocument>();
+  if (doc->Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
+    fail(path, std::string("signed content is not well-formed XML (") + doc->ErrorStr() + ")");
+  return doc;
 }
 
-std::string trimmed_unescaped(const std::string& text) {
-  static const std::pair<const char*, const char*> kEntities[] = {
-      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}, {"&amp;", "&"}};
-  const size_t begin = text.find_first_not_of(" \t\r\n");
-  if (begin == std::string::npos) return "";
-  std::string out = text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
-  for (const auto& [entity, plain] : kEntities) {
-    for (size_t at = out.find(entity); at != std::string::npos; at = out.find(entity, at + 1))
-      out.replace(at, std::strlen(entity), plain);  // from at + 1: "&amp;lt;" stays "&lt;"
+/// Every element named `name` below `parent`, at any depth, in document order.
+void collect_elements(const tinyxml2::XMLNode& parent, const char* name,
+                      std::vector<const tinyxml2::XMLElement*>& found) {
+  for (const tinyxml2::XMLElement* e = parent.FirstChildElement(); e; e = e->NextSiblingElement()) {
+    if (std::strcmp(e->Name(), name) == 0) found.push_back(e);
+    collect_elements(*e, name, found);
   }
-  return out;
 }
 
-/// The inner text of every <tag> or <tag attributes...> element, in document order.
-std::vector<std::string> elements(const std::string& xml, const std::string& tag) {
-  std::vector<std::string> found;
-  const std::string open = "<" + tag, close = "</" + tag + ">";
-  for (size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
-    const size_t after = at + open.size();
-    if (after >= xml.size() || (xml[after] != '>' && !std::isspace(static_cast<unsigned char>(xml[after]))))
-      continue;  // <grants> is not <grant>
-    const size_t body = xml.find('>', after);
-    const size_t end = body == std::string::npos ? body : xml.find(close, body);
-    if (end == std::string::npos) break;
-    found.push_back(xml.substr(body + 1, end - body - 1));
-  }
+std::vector<const tinyxml2::XMLElement*> elements(const tinyxml2::XMLNode& parent, const char* name) {
+  std::vector<const tinyxml2::XMLElement*> found;
+  collect_elements(parent, name, found);
   return found;
 }
 
-std::optional<std::string> first_element(const std::string& xml, const std::string& tag) {
-  const std::vector<std::string> found = elements(xml, tag);
+/// The text of the first element `name` below `parent`, without surrounding white space.
+std::optional<std::string> first_text(const tinyxml2::XMLNode& parent, const char* name) {
+  const std::vector<const tinyxml2::XMLElement*> found = elements(parent, name);
   if (found.empty()) return std::nullopt;
-  return trimmed_unescaped(found.front());
+  const std::string text = found.front()->GetText() ? found.front()->GetText() : "";
+  const size_t begin = text.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return std::string();
+  return text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
 }
 
 /// A permissions time as Fast DDS 2.9 reads it: "%Y-%m-%dT%T" through std::mktime, i.e. in this
@@ -217,9 +206,10 @@ std::time_t permissions_time(const std::string& text, const std::string& path, c
   return std::mktime(&time);
 }
 
-void check_grant_validity(const std::string& grant, const std::string& path, const std::string& subject) {
-  const std::optional<std::string> begin = first_element(grant, "not_before");
-  const std::optional<std::string> end = first_element(grant, "not_after");
+void check_grant_validity(const tinyxml2::XMLElement& grant, const std::string& path,
+                          const std::string& subject) {
+  const std::optional<std::string> begin = first_text(grant, "not_before");
+  const std::optional<std::string> end = first_text(grant, "not_after");
   if (!begin || !end) fail(path, "grant for " + subject + " has no <validity><not_before>/<not_after>");
   const std::time_t now = std::time(nullptr);
   if (now < permissions_time(*begin, path, "not_before"))
@@ -234,13 +224,14 @@ void check_grant_validity(const std::string& grant, const std::string& path, con
 /// Fast DDS needs the RFC 2253 order (CN first); "C=..., O=..., CN=..." or "/O=.../CN=..." fail.
 void check_permissions(const std::string& xml, const std::string& path, X509* cert,
                        const std::string& cert_path) {
-  if (elements(xml, "permissions").empty())
+  const std::unique_ptr<tinyxml2::XMLDocument> doc = parse_xml(xml, path);
+  if (elements(*doc, "permissions").empty())
     fail(path, "no <permissions> element (is this a governance file?)");
   const std::string subject = rfc2253_subject(cert);
   std::string seen;
-  for (const std::string& grant : elements(xml, "grant")) {
-    const std::string name = first_element(grant, "subject_name").value_or("");
-    if (name == subject) return check_grant_validity(grant, path, subject);
+  for (const tinyxml2::XMLElement* grant : elements(*doc, "grant")) {
+    const std::string name = first_text(*grant, "subject_name").value_or("");
+    if (name == subject) return check_grant_validity(*grant, path, subject);
     seen += (seen.empty() ? "\"" : ", \"") + name + "\"";
   }
   fail(path, "no grant with subject_name \"" + subject + "\" (the RFC 2253 subject of " + cert_path +
@@ -288,9 +279,9 @@ void check_security_files(const SecurityFiles& files) {
   check_issued_by(cert.get(), files.identity_certificate, identity_ca.get(), files.identity_ca);
   check_key_matches(files.private_key, cert.get(), files.identity_certificate);
 
-  const std::string governance =
-      without_comments(signed_content(files.governance, permissions_ca.get(), files.permissions_ca));
-  if (elements(governance, "domain_access_rules").empty())
+  const std::unique_ptr<tinyxml2::XMLDocument> governance = parse_xml(
+      signed_content(files.governance, permissions_ca.get(), files.permissions_ca), files.governance);
+  if (elements(*governance, "domain_access_rules").empty())
     fail(files.governance, "no <domain_access_rules> element (is this a permissions file?)");
   const std::string permissions =
       signed_content(files.permissions, permissions_ca.get(), files.permissions_ca);
