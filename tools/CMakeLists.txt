@@ -32,15 +32,9 @@ if(ILM_BUILD_SERVICES)
   target_link_libraries(ilm-ctl PRIVATE ilm_dds CLI11::CLI11 spdlog::spdlog ilm_warnings)
 endif()
 if(ILM_BUILD_SERVICES)
-  # The team network's discovery server (config/dds/two_host_discovery.xml, issue 6).
-  add_executable(ilm-discovery-server ilm-discovery-server/main.cpp)
-  target_link_libraries(ilm-discovery-server PRIVATE ilm_dds CLI11::CLI11 spdlog::spdlog ilm_warnings)
-  target_compile_definitions(ilm-discovery-server PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
-if(ILM_BUILD_SERVICES)
   # Integration tests run these too (the launcher; ilm-localize reads the monitor's recordings;
   # ilm-ctl swaps the solvers).
-  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize ilm-ctl ilm-discovery-server)
+  set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-launch ilm-localize ilm-ctl)
 endif()
 
 # The paper's experiments 1-6 with figures (OpenCV draws them; its headers are system headers so the

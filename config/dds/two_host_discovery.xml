@@ -7,7 +7,7 @@
 
     ILM_DDS_ADDRESS=10.0.0.11  ILM_DDS_DISCOVERY_SERVER=10.0.0.20:11811  ilm-launch ...
 
-  The server is tools/ilm-discovery-server, started with the same ILM_DDS_ADDRESS rule on its
+  The server is services/ilm-discovery-server, started with the same ILM_DDS_ADDRESS rule on its
   host: a server that listened on every interface would answer a client of its own host on
   127.0.0.1, and that client would never discover it (NETWORK.md). Discovery through a server
   took about 0.9 s here, against 1 ms with initial peers. Lease and heartbeats as in two_host.xml;

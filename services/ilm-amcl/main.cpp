@@ -1,13 +1,13 @@
 // ilm-amcl: the augmented Monte Carlo localization solver process (the paper's aMCL baseline),
 // a drop-in for ilm-solver. Reads `landmarks`, `odometry` and `fused_state`, publishes
 // `pose_estimate` (solver "amcl") and `health`; `control` swaps the primary solver (README,
-// "Processes and topics"; issue 4). Run it beside ilm-solver as a backup: readers take the
+// "Processes and topics"). Run it beside ilm-solver as a backup: readers take the
 // estimates of the strongest live solver (--strength) and fall back to the other within 250 ms.
 // Its command line and run loop are the solvers' shared ones (solver-common/solver_process.hpp):
 //
 //   ilm-amcl [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
 //            [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
-#include "amcl_app.hpp"
+#include "amcl_solver_algorithm.hpp"
 #include "solver_process.hpp"
 
 int main(int argc, char** argv) {
@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   process.defaults.process_name = "ilm-amcl";
   process.defaults.strength = 10;
   process.make_algorithm = [](const SolverSetup& setup) {
-    return std::make_unique<AmclApp>(setup.participant, setup.map, setup.config.amcl,
-                                     setup.identity.robot_id);
+    return std::make_unique<AmclSolverAlgorithm>(setup.participant, setup.map, setup.config.amcl,
+                                                 setup.identity.robot_id);
   };
   process.describe = [](const LocalizerConfig& config) {
     return "aMCL with " + std::to_string(config.amcl.particles) + " particles on";

@@ -4,7 +4,7 @@
 //
 //   ilm-solver [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
 //              [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
-#include "solver_app.hpp"
+#include "ilm_solver_algorithm.hpp"
 #include "solver_process.hpp"
 
 int main(int argc, char** argv) {
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   process.defaults.process_name = "ilm-solver";
   process.defaults.strength = 20;
   process.make_algorithm = [](const SolverSetup& setup) {
-    return std::make_unique<SolverApp>(setup.map, setup.config.solver, setup.config.tracker);
+    return std::make_unique<IlmSolverAlgorithm>(setup.map, setup.config.solver, setup.config.tracker);
   };
   process.describe = [](const LocalizerConfig&) { return std::string("solving"); };
   return run_solver_process(argc, argv, process);

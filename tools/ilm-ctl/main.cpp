@@ -21,6 +21,7 @@
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/service.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 int main(int argc, char** argv) {
@@ -30,10 +31,8 @@ int main(int argc, char** argv) {
   double timeout = 5.0;
   std::string robot_id = "robot1", profiles = ilm::dds::default_profiles_path(), solver;
   double x = 0.0, y = 0.0, theta = 0.0;
-  cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
-  cli.add_option("--robot-id", robot_id, "robot the command is for")->envname("ILM_ROBOT_ID");
-  cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
-      ->envname("ILM_DDS_PROFILES");
+  ilm::dds::add_domain_options(cli, domain, profiles);
+  ilm::dds::add_robot_option(cli, robot_id, "robot the command is for");
   cli.add_option("--readers", readers, "wait for this many control readers (one per solver, one in fusion)")
       ->check(CLI::Range(1, 64));
   cli.add_option("--timeout", timeout, "[s] give up when the readers are not there by then")

@@ -19,6 +19,7 @@
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/service.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/trajectory.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -66,12 +67,10 @@ int run(int argc, char** argv) {
   double rate = 1000.0, duration = 5.0;
   std::string robot_id = "robot1", profiles = dds::default_profiles_path();
   unsigned seed = 1;
-  cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->envname("ILM_DDS_DOMAIN");
+  dds::add_domain_options(cli, domain, profiles);
   cli.add_option("--rate", rate, "frames per second")->check(CLI::Range(1.0, 100000.0));
   cli.add_option("--duration", duration, "seconds of frames")->check(CLI::Range(0.1, 600.0));
   cli.add_option("--robot-id", robot_id, "robot the frames are of");
-  cli.add_option("--dds-profiles", profiles, "Fast DDS XML profiles (default: loopback only)")
-      ->envname("ILM_DDS_PROFILES");
   cli.add_option("--seed", seed, "detection noise seed");
   CLI11_PARSE(cli, argc, argv);
   try {

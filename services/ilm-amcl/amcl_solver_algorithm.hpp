@@ -23,11 +23,11 @@
 
 namespace ilm {
 
-class AmclApp final : public SolverAlgorithm {
+class AmclSolverAlgorithm final : public SolverAlgorithm {
  public:
   /// Reads `odometry` of `robot_id` from `participant` from now on.
-  AmclApp(dds::Participant& participant, const FieldMap& map, const AmclConfig& amcl_config,
-          std::string robot_id);
+  AmclSolverAlgorithm(dds::Participant& participant, const FieldMap& map, const AmclConfig& amcl_config,
+                      std::string robot_id);
 
   SolverAnswer solve(const SolverFrame& frame, const dds::FusedPrior* prior) override;
   void set_pose(const Pose2& T_world_body, double last_frame_stamp) override;
@@ -66,7 +66,7 @@ class AmclApp final : public SolverAlgorithm {
   double last_odometry_time_ = -1.0;                  ///< [s]
   int not_ok_in_a_row_ = kRestartAfterFrames;         ///< frames without an ok estimate
   std::atomic<unsigned long long> dropped_odometry_{0};
-  // Last: destroyed first, so no callback runs into a half-destroyed app.
+  // Last: destroyed first, so no callback runs into a half-destroyed algorithm.
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
 };
 

@@ -11,10 +11,11 @@
 
 namespace ilm {
 
-class SolverApp final : public SolverAlgorithm {
+class IlmSolverAlgorithm final : public SolverAlgorithm {
  public:
-  /// `map` must outlive the app: a relocalization makes a new tracker on it.
-  SolverApp(const FieldMap& map, const IlmConfig& solver_config, const TrackerConfig& tracker_config);
+  /// `map` must outlive the algorithm: a relocalization makes a new tracker on it.
+  IlmSolverAlgorithm(const FieldMap& map, const IlmConfig& solver_config,
+                     const TrackerConfig& tracker_config);
 
   SolverAnswer solve(const SolverFrame& frame, const dds::FusedPrior* prior) override;
   void set_pose(const Pose2& T_world_body, double last_frame_stamp) override;

@@ -1,16 +1,17 @@
-#include "solver_app.hpp"
+#include "ilm_solver_algorithm.hpp"
 
 #include "ilm/dds/convert.hpp"
 
 namespace ilm {
 
-SolverApp::SolverApp(const FieldMap& map, const IlmConfig& solver_config, const TrackerConfig& tracker_config)
+IlmSolverAlgorithm::IlmSolverAlgorithm(const FieldMap& map, const IlmConfig& solver_config,
+                                       const TrackerConfig& tracker_config)
     : map_(map),
       solver_config_(solver_config),
       tracker_config_(tracker_config),
       tracker_(std::in_place, map, solver_config, tracker_config) {}
 
-SolverAnswer SolverApp::solve(const SolverFrame& frame, const dds::FusedPrior* prior) {
+SolverAnswer IlmSolverAlgorithm::solve(const SolverFrame& frame, const dds::FusedPrior* prior) {
   const TrackUpdate& u = tracker_->update(frame.t, frame.observations, prior ? &prior->pose : nullptr,
                                           prior ? &prior->covariance : nullptr);
   const double solve_us = frame.solve_time_us();
@@ -19,11 +20,11 @@ SolverAnswer SolverApp::solve(const SolverFrame& frame, const dds::FusedPrior* p
           u.result.status == SolveStatus::InvalidInput};
 }
 
-void SolverApp::set_pose(const Pose2& T_world_body, double last_frame_stamp) {
+void IlmSolverAlgorithm::set_pose(const Pose2& T_world_body, double last_frame_stamp) {
   tracker_->set_pose(T_world_body, last_frame_stamp);
 }
 
-void SolverApp::relocalize() {
+void IlmSolverAlgorithm::relocalize() {
   tracker_.emplace(map_, solver_config_, tracker_config_);  // global localization again
 }
 

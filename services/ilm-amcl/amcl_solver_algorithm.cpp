@@ -1,4 +1,4 @@
-#include "amcl_app.hpp"
+#include "amcl_solver_algorithm.hpp"
 
 #include <cmath>
 
@@ -6,8 +6,8 @@
 
 namespace ilm {
 
-AmclApp::AmclApp(dds::Participant& participant, const FieldMap& map, const AmclConfig& amcl_config,
-                 std::string robot_id)
+AmclSolverAlgorithm::AmclSolverAlgorithm(dds::Participant& participant, const FieldMap& map,
+                                         const AmclConfig& amcl_config, std::string robot_id)
     : robot_id_(std::move(robot_id)),
       amcl_(map, amcl_config),
       odometry_reader_(
@@ -15,7 +15,7 @@ AmclApp::AmclApp(dds::Participant& participant, const FieldMap& map, const AmclC
           [this](const msg::Odometry& s, const dds::fdds::SampleInfo&) { on_odometry(s); },
           dds::for_robot(robot_id_)) {}
 
-void AmclApp::on_odometry(const msg::Odometry& sample) {
+void AmclSolverAlgorithm::on_odometry(const msg::Odometry& sample) {
   const double t = dds::to_seconds(sample.stamp());
   const Odometry u = dds::from_msg(sample);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -29,20 +29,20 @@ void AmclApp::on_odometry(const msg::Odometry& sample) {
   integrate_odometry_until(t - kMaxOdometryWait);
 }
 
-void AmclApp::integrate_odometry_until(double t) {
+void AmclSolverAlgorithm::integrate_odometry_until(double t) {
   while (!odometry_.empty() && odometry_.front().first <= t) {
     amcl_.add_odometry(odometry_.front().first, odometry_.front().second);
     odometry_.pop_front();
   }
 }
 
-void AmclApp::maybe_start_from(const dds::FusedPrior* prior) {
+void AmclSolverAlgorithm::maybe_start_from(const dds::FusedPrior* prior) {
   if (not_ok_in_a_row_ < kRestartAfterFrames || !prior) return;
   amcl_.initialize_around(prior->pose);
   not_ok_in_a_row_ = 0;
 }
 
-SolverAnswer AmclApp::solve(const SolverFrame& frame, const dds::FusedPrior* prior) {
+SolverAnswer AmclSolverAlgorithm::solve(const SolverFrame& frame, const dds::FusedPrior* prior) {
   std::lock_guard<std::mutex> lock(mutex_);
   integrate_odometry_until(frame.t);
   maybe_start_from(prior);
@@ -55,13 +55,13 @@ SolverAnswer AmclApp::solve(const SolverFrame& frame, const dds::FusedPrior* pri
           e.status == AmclStatus::InvalidInput};
 }
 
-void AmclApp::set_pose(const Pose2& T_world_body, double /*last_frame_stamp*/) {
+void AmclSolverAlgorithm::set_pose(const Pose2& T_world_body, double /*last_frame_stamp*/) {
   std::lock_guard<std::mutex> lock(mutex_);
   amcl_.initialize_around(T_world_body);
   not_ok_in_a_row_ = 0;  // a fused state restarts nothing until the cloud has had its chance
 }
 
-void AmclApp::relocalize() {
+void AmclSolverAlgorithm::relocalize() {
   std::lock_guard<std::mutex> lock(mutex_);
   amcl_.initialize_uniform();  // the whole field: the robot may be anywhere
   not_ok_in_a_row_ = 0;
