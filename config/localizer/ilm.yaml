@@ -161,6 +161,13 @@ tracker:
   # same change): better in 27, within 0.001 m in 3, mean -0.008 m; ILM alone (no prior) unchanged.
   # 0 = margins only. >= 0.
   prior_gate: 16.27
+  # A fused state is a prior (ilm-solver's guess, ilm-amcl's restart) only while it is sharp and
+  # current: at most prior_max_age [s] older than the frame, with an RMS position sigma of at most
+  # prior_max_position_sigma [m] and a heading sigma of at most prior_max_heading_sigma [rad]. A
+  # vague or stale state taken as certain would make the solver confirm it. All > 0.
+  prior_max_age: 0.3
+  prior_max_position_sigma: 0.5
+  prior_max_heading_sigma: 0.5
   # When lost, search the whole field (true) or only the start hypotheses (false).
   relocalize_anywhere: true
   # A whole-field relocalization is taken only once this many consecutive frames (the first

@@ -12,8 +12,9 @@
 namespace ilm {
 
 SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm,
-                       const SolverIdentity& identity)
+                       const SolverIdentity& identity, const TrackerConfig& prior_limits)
     : identity_(identity),
+      prior_limits_(prior_limits),
       algorithm_(algorithm),
       ownership_(identity.solver_name, identity.strength),
       health_(participant, identity.process_name, identity.robot_id),
@@ -39,7 +40,7 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
 
 void SolverNode::on_fused_state(const msg::FusedState& sample) {
   // Only a localized, sharp state is a guess (fused_prior.hpp says why).
-  const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample);
+  const std::optional<dds::FusedPrior> prior = dds::usable_prior(sample, prior_limits_);
   std::lock_guard<std::mutex> lock(mutex_);
   prior_ = prior;
 }

@@ -34,7 +34,9 @@ struct SolverIdentity {
 class SolverNode {
  public:
   /// `algorithm` must outlive the node: the node's readers call it until they are deleted.
-  SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity);
+  /// `prior_limits`: when a fused state is a guess (TrackerConfig::prior_max_age and the sigmas).
+  SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity,
+             const TrackerConfig& prior_limits);
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
@@ -59,6 +61,7 @@ class SolverNode {
   static constexpr double kIgnorePriorAfterCommand = 2.0;
 
   SolverIdentity identity_;
+  TrackerConfig prior_limits_;
   SolverAlgorithm& algorithm_;
   mutable std::mutex mutex_;              // guards the algorithm and everything below up to the health
   std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot

@@ -22,8 +22,10 @@ class SolverService : public dds::ServiceApplication {
   SolverService(const SolverProcess& process, FieldMap map, const LocalizerConfig& config,
                 dds::Participant& participant, const SolverIdentity& identity)
       : map_(std::move(map)),
-        algorithm_(process.make_algorithm(SolverSetup{participant, map_, config, identity})),
-        node_(participant, *algorithm_, identity) {}
+        config_(config),
+        identity_(identity),
+        algorithm_(process.make_algorithm(SolverSetup{participant, map_, config_, identity_})),
+        node_(participant, *algorithm_, identity_, config_.tracker) {}
   int strength() const { return node_.strength(); }
   void stop() override {
     node_.publish_health(msg::HEALTH_STOPPING, "stopping");
@@ -33,7 +35,10 @@ class SolverService : public dds::ServiceApplication {
  private:
   void publish_health() override { node_.publish_health(msg::HEALTH_OK, "running"); }
 
-  FieldMap map_;  // outlives the algorithm that holds it
+  // What the algorithm was made from: it may keep references to them.
+  FieldMap map_;
+  LocalizerConfig config_;
+  SolverIdentity identity_;
   // The algorithm before the node, so that it outlives the node's readers that call it.
   std::unique_ptr<SolverAlgorithm> algorithm_;
   SolverNode node_;

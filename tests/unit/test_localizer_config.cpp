@@ -37,6 +37,9 @@ TEST(LocalizerConfig, ShippedFileStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.tracker.max_turn_rate, t.max_turn_rate);
   EXPECT_DOUBLE_EQ(c.tracker.jump_margin, t.jump_margin);
   EXPECT_DOUBLE_EQ(c.tracker.prior_gate, t.prior_gate);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_max_age, t.prior_max_age);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_max_position_sigma, t.prior_max_position_sigma);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_max_heading_sigma, t.prior_max_heading_sigma);
   EXPECT_DOUBLE_EQ(c.tracker.max_jump, t.max_jump);
   EXPECT_DOUBLE_EQ(c.tracker.heading_margin, t.heading_margin);
   EXPECT_EQ(c.tracker.relocalize_anywhere, t.relocalize_anywhere);
@@ -103,7 +106,7 @@ TEST(LocalizerConfig, SectionKeysAreApplied) {
       "l.yaml",
       "max_iterations: 6\nglobal:\n  start_x_fractions: [0.25, 0.5, 0.75]\n  start_heading_offsets: [0]\n"
       "  grid_spacing: 1.0\ntracker:\n  lost_after_rejections: 3\n  relocalize_anywhere: false\n"
-      "  enabled: false\n  detection_noise: 0.1\n"
+      "  enabled: false\n  detection_noise: 0.1\n  prior_max_age: 0.2\n  prior_max_heading_sigma: 0.4\n"
       "ekf:\n  mahalanobis_gate: 0\n  reset_after_rejections: 4\n"));
   EXPECT_EQ(c.solver.max_iterations, 6);
   EXPECT_EQ(c.tracker.global.start_x_fractions, (std::vector<double>{0.25, 0.5, 0.75}));
@@ -113,6 +116,8 @@ TEST(LocalizerConfig, SectionKeysAreApplied) {
   EXPECT_FALSE(c.tracker.relocalize_anywhere);
   EXPECT_FALSE(c.tracker.enabled);
   EXPECT_DOUBLE_EQ(c.tracker.detection_noise, 0.1);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_max_age, 0.2);
+  EXPECT_DOUBLE_EQ(c.tracker.prior_max_heading_sigma, 0.4);
   EXPECT_DOUBLE_EQ(c.ekf.mahalanobis_gate, 0.0);
   EXPECT_EQ(c.ekf.reset_after_rejections, 4);
 }
@@ -149,6 +154,9 @@ INSTANTIATE_TEST_SUITE_P(
                    "global.start_x_fractions"},
         BadSection{"EmptyList", "global:\n  start_heading_offsets: []\n", "global.start_heading_offsets"},
         BadSection{"NegativeSpeed", "tracker:\n  max_speed: -1\n", "tracker.max_speed"},
+        BadSection{"ZeroPriorAge", "tracker:\n  prior_max_age: 0\n", "tracker.prior_max_age"},
+        BadSection{"NegativePriorSigma", "tracker:\n  prior_max_position_sigma: -0.5\n",
+                   "tracker.prior_max_position_sigma"},
         BadSection{"NotABoolean", "tracker:\n  relocalize_anywhere: maybe\n", "tracker.relocalize_anywhere"},
         BadSection{"ZeroNoise", "ekf:\n  position_noise_density: 0\n", "ekf.position_noise_density"},
         BadSection{"UnknownEkfKey", "ekf:\n  gate: 3\n", "ekf.gate"},

@@ -53,11 +53,27 @@ void read_global(const YamlMap& map, GlobalConfig& out) {
 }
 
 void read_tracker(const YamlMap& map, TrackerConfig& out) {
-  map.reject_unknown_keys({"enabled", "detection_noise", "residual_noise_factor", "residual_floor",
-                           "lost_after_rejections", "max_speed", "max_turn_rate", "jump_margin", "max_jump",
-                           "heading_margin", "prior_gate", "relocalize_anywhere",
-                           "relocalization_confirmations", "heading_hypotheses", "search_headings_after_gap",
-                           "confident_min_inliers", "confident_max_mean_error", "single_landmark"});
+  map.reject_unknown_keys({"enabled",
+                           "detection_noise",
+                           "residual_noise_factor",
+                           "residual_floor",
+                           "lost_after_rejections",
+                           "max_speed",
+                           "max_turn_rate",
+                           "jump_margin",
+                           "max_jump",
+                           "heading_margin",
+                           "prior_gate",
+                           "prior_max_age",
+                           "prior_max_position_sigma",
+                           "prior_max_heading_sigma",
+                           "relocalize_anywhere",
+                           "relocalization_confirmations",
+                           "heading_hypotheses",
+                           "search_headings_after_gap",
+                           "confident_min_inliers",
+                           "confident_max_mean_error",
+                           "single_landmark"});
   if (map.has("enabled")) out.enabled = map.boolean("enabled");
   read_number(map, "detection_noise", 0.0, Bound::AtLeast, out.detection_noise);
   read_number(map, "residual_noise_factor", 0.0, Bound::Above, out.residual_noise_factor);
@@ -69,6 +85,9 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   read_number(map, "max_jump", 0.0, Bound::Above, out.max_jump);
   read_number(map, "heading_margin", 0.0, Bound::AtLeast, out.heading_margin);
   read_number(map, "prior_gate", 0.0, Bound::AtLeast, out.prior_gate);
+  read_number(map, "prior_max_age", 0.0, Bound::Above, out.prior_max_age);
+  read_number(map, "prior_max_position_sigma", 0.0, Bound::Above, out.prior_max_position_sigma);
+  read_number(map, "prior_max_heading_sigma", 0.0, Bound::Above, out.prior_max_heading_sigma);
   if (map.has("relocalize_anywhere")) out.relocalize_anywhere = map.boolean("relocalize_anywhere");
   read_integer(map, "relocalization_confirmations", 1, 1000, out.relocalization_confirmations);
   read_integer(map, "heading_hypotheses", 0, 360, out.heading_hypotheses);

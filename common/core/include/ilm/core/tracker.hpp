@@ -46,7 +46,15 @@ struct TrackerConfig {
   /// filter gives it that little weight; rejecting it threw the frame's information away.
   /// 0 = the margins only.
   double prior_gate = 16.27;
-  bool relocalize_anywhere = true;  ///< when lost, search the whole field (else the start poses)
+  /// A fused state is a prior (ilm-solver's guess, ilm-amcl's restart) only while it is sharp and
+  /// current: ILM converges to the matching nearest its guess, so a vague state (a restarted
+  /// fusion bridging its outage, a long odometry-only stretch) taken as certain would make the
+  /// solver confirm it, and a stale one lags a walking robot. The tracker's own pose, kept up to
+  /// date by the frames themselves, is the better guess then.
+  double prior_max_age = 0.3;             ///< [s] of its stamp against the frame's
+  double prior_max_position_sigma = 0.5;  ///< [m] RMS of the x and y sigmas
+  double prior_max_heading_sigma = 0.5;   ///< [rad]
+  bool relocalize_anywhere = true;        ///< when lost, search the whole field (else the start poses)
   /// A pose found by the whole-field search is taken only after this many consecutive frames
   /// (the first included) agree with it: one noisy frame with a false detection can fit a wrong
   /// place, the same wrong place rarely fits the frames that follow.
