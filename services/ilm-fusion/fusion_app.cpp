@@ -278,7 +278,7 @@ bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
       // After an odometry gap, the first estimate fused with odometry flowing again ends the
       // uncertain time (the covariance grown over the gap let it pass the gate).
       if (steady_seconds() - last_odometry_arrival_ <= odometry_timeout_) odometry_gap_open_ = false;
-      // The solvers' hot swap (issue 4) shows here: which solver the fused state follows.
+      // The solvers' hot swap shows here: which solver the fused state follows.
       if (!last_solver_.empty() && last_solver_ != sample.solver().to_string()) ++solver_changes_;
       last_solver_ = sample.solver();
       last_estimate_stamp_ = sample.stamp();

@@ -70,7 +70,7 @@ class FusionApp {
   void resume_from(const FusionCheckpoint& checkpoint, double age);  // with mutex_ held
   void on_odometry(const msg::Odometry& sample);
   void on_estimate(const msg::PoseEstimate& sample);
-  /// CONTROL_SET_POSE and CONTROL_RELOCALIZE act on fusion as on the solvers (issue 4), or the
+  /// CONTROL_SET_POSE and CONTROL_RELOCALIZE act on fusion as on the solvers, or the
   /// fused state would undo them: a set pose far from it would be gated out as implausible, and a
   /// relocalizing solver would take the old, sharp fused state as its guess again.
   void on_control(const msg::Control& sample);

@@ -3,8 +3,7 @@
 // (atomically: a temporary file renamed over the old one), so that an instance started after the
 // previous one was killed (SIGKILL, a crash: no DDS writer is left to hand over its transient-local
 // sample) resumes from where the robot was instead of waiting for the solver's next good frame.
-// Issue 3, "Fusion killed and restarted mid-run resumes from the last fused state"; also the
-// operator's last solver swap, which fusion keeps for the solvers (issue 4).
+// It also holds the operator's last solver swap, which fusion keeps for the solvers.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -23,7 +22,7 @@ struct FusionCheckpoint {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
   std::string last_solver;
   unsigned long long last_frame_id = 0;
-  /// The operator's last CONTROL_SWAP_SOLVER of this run, which fusion keeps on `control` (issue 4):
+  /// The operator's last CONTROL_SWAP_SOLVER of this run, which fusion keeps on `control`:
   /// the solver it made primary ("" for none) and the command's stamp [ns since the epoch, exact:
   /// the copies of one command are told apart by it]. A restarted fusion keeps it again, so that
   /// solvers restarted with it stay as the operator left them.

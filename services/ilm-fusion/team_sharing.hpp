@@ -1,5 +1,5 @@
 #pragma once
-// ilm-fusion's `team/pose` (tracker issue 7): the robot's current fused state, published for its
+// ilm-fusion's `team/pose`: the robot's current fused state, published for its
 // teammates at a fixed rate (default 10 Hz) by a thread of its own, so that the 100 Hz odometry
 // path never waits for it (it only takes the fusion mutex for a copy, `rate` times a second).
 

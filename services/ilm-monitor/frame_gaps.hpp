@@ -1,7 +1,7 @@
 #pragma once
 // Frames a best-effort topic lost on the way to the monitor, from the gaps in frame_id: detections
-// and landmarks carry the camera frame's number, so a lossy link (issue 6: 10 % loss between the
-// robot and the laptop) shows up as missing numbers. Vendor-neutral (no DDS status is needed) and
+// and landmarks carry the camera frame's number, so a lossy link (a robot and a laptop on a
+// lossy wireless network) shows up as missing numbers. Vendor-neutral (no DDS status is needed) and
 // blind to reordering, which best-effort UDP on one link does not do here.
 
 #include <cstdint>

@@ -17,7 +17,7 @@ nlohmann::json value_or_null(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-/// The team block (tracker issue 7): per robot the accuracy of its team/pose against its ground
+/// The team block: per robot the accuracy of its team/pose against its ground
 /// truth, the age of its newest team/pose as the bench monitor's reader holds it (latest_age_s,
 /// max_age_s), and the robot's own view of its teammates as its fusion reports it in team/pose
 /// (teammates_held, oldest_teammate_age_s: the age of the oldest teammate pose the robot holds).
@@ -100,7 +100,7 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   report["lost_reliable_samples"] = lost_total;
   report["lost_reliable_samples_by_topic"] = snapshot.lost;
   report["fused_max_gap_ms"] = snapshot.stats.max_fused_gap_s() * 1e3;
-  // Hot swap between solvers (issue 4), from the pose_estimate arrivals at the monitor.
+  // Hot swap between solvers, from the pose_estimate arrivals at the monitor.
   json changes = json::array();
   for (const PoseSourceChange& change : snapshot.source_changes)
     changes.push_back({{"time", change.time}, {"solver", change.solver}, {"gap_ms", change.gap_s * 1e3}});

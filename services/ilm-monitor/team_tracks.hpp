@@ -1,5 +1,5 @@
 #pragma once
-// The whole team as the bench monitor sees it (tracker issue 7): per robot its ground truth
+// The whole team as the bench monitor sees it: per robot its ground truth
 // (sim/ground_truth, keyed by robot_id), its team/pose track and the accuracy of that track
 // against the truth at the nearest stamp, and the age of its newest team/pose at the once-a-second
 // snapshots. Pure C++ (core types only); the monitor serializes access with its mutex.

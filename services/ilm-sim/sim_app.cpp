@@ -36,10 +36,10 @@ sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
   return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
-/// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes 0.1-0.2 ms late on
-/// the machines measured (2-core VM: p50 0.15 ms, p99 0.2 ms), and every sample is stamped with its
-/// tick, so a late wake-up would be counted as latency of everything downstream of the simulator.
-/// Costs under 3 % of one core at 100 Hz odometry + 20 Hz frames.
+/// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes a fraction of a
+/// millisecond late, and every sample is stamped with its tick, so a late wake-up would be counted
+/// as latency of everything downstream of the simulator. The spin is short enough to cost little
+/// of a core at the default rates.
 constexpr auto kSpinBeforeTick = std::chrono::microseconds(300);
 
 /// Waits until `deadline` or a shutdown signal (true): sleeps on the signal to kSpinBeforeTick
@@ -224,8 +224,8 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     max_lag_ns = std::max<std::int64_t>(
         max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
     // At a shared instant the frame goes first: its way through perception, solver and fusion is
-    // the latency the monitor measures, and a write to a sleeping reader costs 0.04-0.15 ms here
-    // (the reliable ground truth the most). The ground truth follows at once, long before the
+    // the latency the monitor measures, and a write to a sleeping reader is not free
+    // (the reliable ground truth's the dearest). The ground truth follows at once, long before the
     // frame's landmarks reach the monitor (which records the frame with the truth at its stamp);
     // the odometry goes last, so that fusion gets busy with it after perception has the frame.
     const bool odometry_flows = take_faults(t_ns);

@@ -1,5 +1,5 @@
 #pragma once
-// The `health` sample every process publishes (DESIGN.md topic table): who, in which state, and
+// The `health` sample every process publishes: who, in which state, and
 // its sample counters, stamped now.
 
 #include <string>

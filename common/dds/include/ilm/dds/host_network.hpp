@@ -1,6 +1,6 @@
 #pragma once
 // Where a participant's traffic goes when the robot and the solver run on different hosts
-// (issue 6). The QoS of a two-host deployment lives in config/dds/two_host.xml or
+// (a robot and a laptop). The QoS of a two-host deployment lives in config/dds/two_host.xml or
 // two_host_discovery.xml; the addresses do not, because they differ per robot and laptop: they
 // come from the environment, so that one profile file serves every machine of a team.
 //
@@ -13,7 +13,7 @@
 //
 // A profile that names no interface (no interfaceWhiteList on its UDPv4 transport) is a two-host
 // profile, and a participant refuses to start from it without ILM_DDS_ADDRESS: Fast DDS would
-// otherwise use every interface of the machine (NETWORK.md).
+// otherwise use every interface of the machine.
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <optional>
@@ -39,9 +39,9 @@ enum class InterfaceState { Missing, NotRunning, Running };
 
 /// Whether an interface of this host carries the IPv4 `address`, and whether it is up and running
 /// (IFF_UP and IFF_RUNNING). Fast DDS drops a whitelisted interface that is not running when the
-/// participant is created, for good ("All whitelist interfaces were filtered out"): measured here,
-/// a veth is running about 0.9 s after `ip link set up`, and a participant created before that
-/// never communicates.
+/// participant is created, for good ("All whitelist interfaces were filtered out"): a veth is
+/// running only a while after `ip link set up`, and a participant created before that never
+/// communicates.
 InterfaceState interface_state(const std::string& address);
 
 /// Returns once interface_state(address) is Running; throws std::runtime_error after `timeout_s`.

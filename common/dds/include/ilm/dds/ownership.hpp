@@ -1,5 +1,5 @@
 #pragma once
-// Which solver's pose_estimate the readers take (hot swap, issue 4). The topic has EXCLUSIVE
+// Which solver's pose_estimate the readers take (hot swap between the solvers). The topic has EXCLUSIVE
 // ownership (config/dds/loopback.xml): every reader takes the samples of the strongest live writer
 // of the robot's instance, and falls back to the next one when that writer misses its 200 ms
 // deadline. A solver's strength follows from its rank (--strength N) and from the last
@@ -11,8 +11,8 @@
 // Why not simply raise the named solver's strength: Fast DDS 2.9 readers apply a writer's new
 // strength at once when the writer owns the instance (DataReaderInstance::
 // writer_update_its_ownership_strength re-elects the owner among the known strengths), but a
-// non-owner's raise only counts once its later samples carry it, which was measured here to take
-// 0.1-1.7 s (a lowered owner: 2-50 ms). With the bonus, a swap always lowers the current owner
+// non-owner's raise only counts once its later samples carry it, which can take more than a second
+// (a lowered owner's change counts much sooner). With the bonus, a swap always lowers the current owner
 // below the solver it names, and the readers switch within one frame.
 
 #include <condition_variable>

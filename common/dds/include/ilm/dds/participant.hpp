@@ -1,5 +1,5 @@
 #pragma once
-// One DomainParticipant per process (DESIGN.md: several participants in one process can deadlock
+// One DomainParticipant per process (several participants in one process can deadlock
 // on delete), created from the XML profiles so that QoS and transports live in config/dds/, not in
 // code: a participant file (loopback.xml by default; two_host.xml or two_host_discovery.xml for a
 // robot and a laptop, with the addresses from the environment: host_network.hpp) and the topic

@@ -1,11 +1,11 @@
 #pragma once
-// A backup solver's view of pose_estimate, for a faster failover (issue 4: readers switch to the
-// backup within 250 ms). When the primary dies, every EXCLUSIVE reader drops its ownership 200 ms
+// A backup solver's view of pose_estimate, for a faster failover (readers are to switch to
+// the backup within 250 ms). When the primary dies, every EXCLUSIVE reader drops its ownership 200 ms
 // (the deadline) after the primary's last sample, and then takes the next sample of any writer.
 // Both solvers answer the same 20 Hz frames, so the backup's samples arrive in step with the
 // primary's: the backup's sample of the frame at which the deadline expires arrives just before
 // or just after it, and if before, is rejected, and the readers wait one more frame (up to 250 ms
-// after the kill, measured 245 ms under load). This reader, with the same profile as fusion's,
+// after the kill). This reader, with the same profile as fusion's,
 // misses the same deadline at the same moment; the backup then publishes again its newest
 // estimate, which no reader has taken (they rejected it), so the readers switch at once.
 //

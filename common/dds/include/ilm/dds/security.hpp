@@ -1,10 +1,10 @@
 #pragma once
-// DDS-Security (tracker issue 7): the files of one member of a team, a check of those files that
+// DDS-Security: the files of one member of a team, a check of those files that
 // names the file and the reason, and the participant properties that turn the builtin plugins on.
 //
 // Why a check of our own: Fast DDS 2.9 reports every bad security file (missing, expired, signed
 // by another CA, subject_name not in RFC 2253 order, ...) with the same "Cannot create participant
-// due to initialization error" (../shared/NETWORK.md). check_security_files() finds the same faults
+// due to initialization error". check_security_files() finds the same faults
 // with OpenSSL first, so that a service can say which file is wrong and why.
 //
 // The files are those deploy/security/make-certs.sh writes; see that script for the grants.

@@ -1,5 +1,5 @@
 #pragma once
-// Whether a process runs secured, and as which team member (issue 7). Like the addresses
+// Whether a process runs secured, and as which team member. Like the addresses
 // (host_network.hpp), the switch and the identity come from the environment, which ilm-launch sets
 // from a deployment's `security:` section, so that no service needs options of its own:
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Team sharing (tracker issue 7): `team/pose` out of each robot's fusion, and the teammates' poses
+// Team sharing: `team/pose` out of each robot's fusion, and the teammates' poses
 // in, for any consumer (a behaviour process, the bench monitor).
 //
 // Both sides live in the DDS partition "team_<team>" (team_partition()), on a Publisher or
