@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
-#include "ilm/dds/health.hpp"
 
 namespace ilm {
 namespace {
@@ -37,10 +36,10 @@ sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
   return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
-/// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes 0.1-0.2 ms late on
-/// the machines measured (2-core VM: p50 0.15 ms, p99 0.2 ms), and every sample is stamped with its
-/// tick, so a late wake-up would be counted as latency of everything downstream of the simulator.
-/// Costs under 3 % of one core at 100 Hz odometry + 20 Hz frames.
+/// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes a fraction of a
+/// millisecond late, and every sample is stamped with its tick, so a late wake-up would be counted
+/// as latency of everything downstream of the simulator. The spin is short enough to cost little
+/// of a core at the default rates.
 constexpr auto kSpinBeforeTick = std::chrono::microseconds(300);
 
 /// Waits until `deadline` or a shutdown signal (true): sleeps on the signal to kSpinBeforeTick
@@ -115,7 +114,7 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
       detections_(participant, "detections"),
       odometry_(participant, "odometry"),
       ground_truth_(participant, "sim/ground_truth"),
-      health_(participant, "health") {
+      health_(participant, process_name_, config.robot_id) {
   // Its own stream, so that the odometry noise does not depend on how many detections were drawn.
   std::seed_seq odometry_seed{config.seed, 0x0d0u};
   odometry_rng_.seed(odometry_seed);
@@ -147,10 +146,8 @@ bool SimApp::take_faults(std::int64_t t_ns) {
 }
 
 void SimApp::count(bool written) {
-  if (written)
-    ++published_;
-  else
-    ++failed_;
+  // A simulator takes nothing in; `dropped` counts the samples its writers refused.
+  health_.count_write(written);
 }
 
 msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
@@ -194,8 +191,7 @@ msg::Detections SimApp::make_frame(std::int64_t t_ns, const sim::TrajectorySampl
 }
 
 void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
-  // A simulator takes nothing in; `dropped` counts the samples its writers refused.
-  health_.write(dds::make_health(process_name_, config_.robot_id, state, detail, {0, published_, failed_}));
+  health_.publish(state, detail);
 }
 
 void SimApp::run(dds::ShutdownSignal& shutdown) {
@@ -228,8 +224,8 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     max_lag_ns = std::max<std::int64_t>(
         max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
     // At a shared instant the frame goes first: its way through perception, solver and fusion is
-    // the latency the monitor measures, and a write to a sleeping reader costs 0.04-0.15 ms here
-    // (the reliable ground truth the most). The ground truth follows at once, long before the
+    // the latency the monitor measures, and a write to a sleeping reader is not free
+    // (the reliable ground truth's the dearest). The ground truth follows at once, long before the
     // frame's landmarks reach the monitor (which records the frame with the truth at its stamp);
     // the odometry goes last, so that fusion gets busy with it after perception has the frame.
     const bool odometry_flows = take_faults(t_ns);
@@ -264,7 +260,7 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     }
   }
   publish_health(msg::HEALTH_STOPPING, "stopping after " + std::to_string(frames_) + " frames");
-  spdlog::info("stopping after {} frames, {} samples published", frames_, published_);
+  spdlog::info("stopping after {} frames, {} samples published", frames_, health_.published());
 }
 
 }  // namespace ilm

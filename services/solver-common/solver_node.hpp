@@ -7,7 +7,6 @@
 // CONTROL_SWAP_SOLVER sets its writer's ownership strength (dds/ownership.hpp), CONTROL_SET_POSE
 // and CONTROL_RELOCALIZE go to the algorithm.
 
-#include <atomic>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -16,6 +15,7 @@
 #include "ilm/core/frame_timeline.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/fused_prior.hpp"
+#include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/ownership.hpp"
 #include "ilm/dds/primary_watch.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -34,12 +34,14 @@ struct SolverIdentity {
 class SolverNode {
  public:
   /// `algorithm` must outlive the node: the node's readers call it until they are deleted.
-  SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity);
+  /// `prior_limits`: when a fused state is a guess (TrackerConfig::prior_max_age and the sigmas).
+  SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity,
+             const TrackerConfig& prior_limits);
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
 
-  unsigned long long frames_solved() const { return published_; }
+  unsigned long long frames_solved() const { return health_.published(); }
   /// The ownership strength its pose_estimate writer has now.
   int strength() const;
 
@@ -59,8 +61,9 @@ class SolverNode {
   static constexpr double kIgnorePriorAfterCommand = 2.0;
 
   SolverIdentity identity_;
+  TrackerConfig prior_limits_;
   SolverAlgorithm& algorithm_;
-  mutable std::mutex mutex_;              // guards the algorithm and everything below up to the counters
+  mutable std::mutex mutex_;              // guards the algorithm and everything below up to the health
   std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot
   double ignore_prior_until_ = 0.0;       ///< [s] frame stamps; see kIgnorePriorAfterCommand
   double last_frame_stamp_ = 0.0;         ///< [s] stamp of the last frame taken (for a set pose)
@@ -68,9 +71,8 @@ class SolverNode {
   dds::SolverOwnership ownership_;
   std::vector<Observation> observations_;
   dds::LastEstimate last_estimate_;  ///< the newest one sent, for on_primary_lost()
-  std::atomic<unsigned long long> received_{0}, published_{0}, dropped_{0};
+  dds::HealthReporter health_;
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
-  dds::Writer<msg::Health, msg::HealthPubSubType> health_;
   dds::OwnershipSwitcher switcher_;  // after the writer it changes: stopped before it is deleted
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed node.
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
