@@ -14,6 +14,7 @@ set -euo pipefail
 #   tools     -> Eclipse Cyclone DDS (cyclonedds-dev: ilm-cyclone-echo, another vendor reading the topics;
 #                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
 #   tests     -> clang-format and git (the format test checks every file git lists)
+#   tests     -> pytest and Pillow (the tools tests, tests/tools/: pytest runs them, Pillow reads the figures)
 # Checked by .ci/run after the build: deploy/check-setup-packages lists every package the build found
 # that this list does not install (a machine used before may hold packages a fresh Debian 12 lacks).
 PACKAGES=(
@@ -32,6 +33,7 @@ PACKAGES=(
   iproute2 iptables
   cyclonedds-dev cyclonedds-tools
   clang-format git
+  python3-pytest python3-pil
 )
 
 missing=()
