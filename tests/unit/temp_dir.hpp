@@ -1,23 +1,23 @@
 #pragma once
 // A scratch directory for tests that write files.
 
-#include <atomic>
+#include <stdlib.h>
+
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <stdexcept>
 #include <string>
 
 namespace ilm {
 
 /// A fresh directory under the system temp dir, removed with everything in it on destruction.
+/// mkdtemp makes the name unique (tests run in parallel processes), with no random seed.
 class TempDir {
  public:
   TempDir() {
-    static std::atomic<int> counter{0};
-    const unsigned salt = std::random_device{}();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("ilm_test_config_" + std::to_string(salt) + "_" + std::to_string(counter.fetch_add(1)));
-    std::filesystem::create_directories(dir_);
+    std::string pattern = (std::filesystem::temp_directory_path() / "ilm_test_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + pattern);
+    dir_ = pattern;
   }
   ~TempDir() {
     std::error_code ec;
