@@ -22,6 +22,16 @@ endif()
 
 add_subdirectory(tools)
 
+# DDS domains: one range per test executable and tool script from tests/domains.txt.
+include(domains.cmake)
+add_test(NAME domains.table_is_valid COMMAND sh ${ILM_DOMAINS_SCRIPT})
+# The allocator's own check: a table listing an owner twice must be refused.
+add_test(NAME domains.owner_listed_twice_is_refused COMMAND sh ${ILM_DOMAINS_SCRIPT})
+set_tests_properties(domains.owner_listed_twice_is_refused PROPERTIES
+                     ENVIRONMENT ILM_DOMAINS_TABLE=${CMAKE_CURRENT_SOURCE_DIR}/data/domains_owner_twice.txt
+                     PASS_REGULAR_EXPRESSION "domains_owner_twice.txt:5: test_a is listed twice")
+set_tests_properties(domains.table_is_valid domains.owner_listed_twice_is_refused PROPERTIES LABELS unit)
+
 # Formatting: every C++ file of the project follows .clang-format. Always registered: without
 # clang-format (deploy/setup.sh installs it) the test fails and says so, rather than vanishing.
 find_program(CLANG_FORMAT clang-format)
@@ -50,6 +60,7 @@ if(ILM_BUILD_SERVICES)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ilm_test_domains(${test_name})
     foreach(service ${ILM_SERVICE_TARGETS})
       add_dependencies(${test_name} ${service})
     endforeach()
@@ -73,3 +84,4 @@ endif()
 # Fuzz tests: seeded, bounded runs of the file readers, the services' sample handlers and their
 # RTPS ports (tests/fuzz/, docs/fuzzing.md).
 add_subdirectory(fuzz)
+ilm_check_domain_owners()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Speed of the running service set (issue 3, "Speed"; targets: latency p50 < 0.5 ms and p99 < 2 ms
+# Speed of the running service set (targets: latency p50 < 0.5 ms and p99 < 2 ms
 # at 100 Hz, the solver keeps up with >= 2 kHz of observations):
 #  1. end-to-end latency: the simulated pipeline (config/deploy/sim.yaml) for DURATION s; the
 #     monitor measures, per frame, the observation stamp to the fused_state that includes it, and
@@ -8,7 +8,8 @@
 #     rate is sustained when every frame is answered (landmarks is keep-last-1: a solver that falls
 #     behind skips frames instead of queueing them).
 # Usage: tools/bench_pipeline.sh [--duration S] [--rates "500 1000 ..."] [--out DIR]
-# Loopback only (config/dds/loopback.xml), domains 210 and 211. Build first: deploy/build.sh.
+# Loopback only (config/dds/loopback.xml), on two DDS domains of its own (tests/domains.txt).
+# Build first: deploy/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 duration=30
@@ -23,11 +24,13 @@ while [ $# -gt 0 ]; do
   esac
 done
 bin=${ILM_BUILD:-build/release}
+pipeline_domain=$(tests/domains.sh tools/bench_pipeline.sh)
+solver_domain=$((pipeline_domain + 1))
 mkdir -p "$out"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
-echo "== end-to-end latency: sim pipeline for ${duration} s (domain 210)"
-"$bin/tools/ilm-launch" config/deploy/sim.yaml --duration "$duration" --domain 210 --out "$out/pipeline" \
+echo "== end-to-end latency: sim pipeline for ${duration} s (domain $pipeline_domain)"
+"$bin/tools/ilm-launch" config/deploy/sim.yaml --duration "$duration" --domain "$pipeline_domain" --out "$out/pipeline" \
   > "$out/pipeline.log" 2>&1 || { echo "pipeline run failed, see $out/pipeline.log" >&2; exit 1; }
 python3 - "$out/pipeline/report.json" <<'PY'
 import json, sys
@@ -41,15 +44,15 @@ print(f"  fused_state max {l['max']:.3f} ms; solver time p50 {r['solver_time_us'
       f"p99 {r['solver_time_us']['p99']:.1f} us")
 PY
 
-echo "== solver throughput: ilm-solver alone (domain 211), 5 s per rate"
-"$bin/services/ilm-solver/ilm-solver" --domain 211 --config config/localizer/ilm.yaml \
+echo "== solver throughput: ilm-solver alone (domain $solver_domain), 5 s per rate"
+"$bin/services/ilm-solver/ilm-solver" --domain "$solver_domain" --config config/localizer/ilm.yaml \
   --field config/field/adult_size.yaml > "$out/solver.log" 2>&1 &
 solver=$!
 trap 'kill $solver 2>/dev/null || true' EXIT
 sleep 1
 : > "$out/solver_rates.jsonl"
 for rate in $rates; do
-  "$bin/tools/ilm-solver-load" --domain 211 --rate "$rate" --duration 5 >> "$out/solver_rates.jsonl"
+  "$bin/tools/ilm-solver-load" --domain "$solver_domain" --rate "$rate" --duration 5 >> "$out/solver_rates.jsonl"
 done
 kill -INT $solver; wait $solver || true
 python3 - "$out/solver_rates.jsonl" <<'PY'

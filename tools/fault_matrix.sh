@@ -15,13 +15,13 @@
 #                         [--filter ekf|particle]
 #
 # --filter: ilm-fusion's fusion.filter (a copy of config/localizer/ilm.yaml with it set; default ekf).
-# Defaults: a 10-minute soak, domain 216, build/release, runs/fault-matrix-<time>. Build first
-# (deploy/build.sh, or cmake --build <DIR>). Takes about 9 minutes plus the soak.
+# Defaults: a 10-minute soak, its own domain (tests/domains.txt), build/release,
+# runs/fault-matrix-<time>. Build first (deploy/build.sh, or cmake --build <DIR>). Takes about 9 minutes plus the soak.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 soak_minutes=10
-domain=216
+domain=$(tests/domains.sh tools/fault_matrix.sh)
 build=build/release
 out=""
 only="."

@@ -7,7 +7,8 @@
 #  3. one frame's round trip through ilm-solver alone (ilm-solver-load at 20 Hz, the camera's rate)
 #     with pose_estimate's QoS as configured, best effort, without its deadline, and both, and the
 #     solver's context switches per frame (all its threads, voluntary + involuntary).
-# Usage: tools/latency_probes.sh [--out DIR]. Loopback only, domain 212. Build first: deploy/build.sh.
+# Usage: tools/latency_probes.sh [--out DIR]. Loopback only, on a DDS domain of its own
+# (tests/domains.txt). Build first: deploy/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="runs/probes-$(date +%Y%m%d-%H%M%S)"
@@ -18,6 +19,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 bin=${ILM_BUILD:-build/release}
+domain=$(tests/domains.sh tools/latency_probes.sh)
 mkdir -p "$out"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -49,11 +51,11 @@ switches() {  # pid -> context switches of all its threads so far
 : > "$out/solver.jsonl"
 for name in as_configured best_effort no_deadline best_effort_no_deadline; do
   profiles=$(variant "$name")
-  "$bin/services/ilm-solver/ilm-solver" --domain 212 --dds-profiles "$profiles" --config config/localizer/ilm.yaml \
+  "$bin/services/ilm-solver/ilm-solver" --domain "$domain" --dds-profiles "$profiles" --config config/localizer/ilm.yaml \
     --field config/field/adult_size.yaml > "$out/solver-$name.log" 2>&1 &
   solver=$!
   sleep 1
-  "$bin/tools/ilm-solver-load" --domain 212 --dds-profiles "$profiles" --rate 20 --duration 10 > "$out/load.json" &
+  "$bin/tools/ilm-solver-load" --domain "$domain" --dds-profiles "$profiles" --rate 20 --duration 10 > "$out/load.json" &
   load=$!
   sleep 3  # discovery is over; count 5 s of frames only
   before=$(switches $solver); sleep 5; after=$(switches $solver)

@@ -25,6 +25,7 @@ if(ILM_BUILD_SERVICES)
                                                ilm_warnings)
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ilm_test_domains(${test_name})
     foreach(service ${ILM_SERVICE_TARGETS})
       add_dependencies(${test_name} ${service})
     endforeach()

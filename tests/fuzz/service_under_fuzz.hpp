@@ -57,7 +57,7 @@ class ServiceUnderFuzz {
   /// flight and in the service's listener queues; nullopt if none comes within `timeout`.
   std::optional<Counters> health_after(double after, std::chrono::milliseconds timeout = 6s) const {
     std::optional<Counters> seen;
-    test::eventually(
+    test::wait_until(
         [&] {
           seen = latest();
           return seen && seen->stamp > after + 0.3;

@@ -4,7 +4,7 @@
 // must grow by exactly what it `received`. Then a seeded random burst (extreme_samples.hpp): the
 // process stays alive, keeps reporting health, counts at least the invalid samples that reached
 // it, takes in no other robot's samples, and afterwards still does its job on current input.
-// Domains 224-228.
+// Each test on its own domain (test::domain, tests/domains.txt).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,6 +16,7 @@
 #include "extreme_samples.hpp"
 #include "fuzz_budget.hpp"
 #include "service_under_fuzz.hpp"
+#include "test_domains.hpp"
 
 // Fast DDS 2.9.1 (Debian's build) deletes its statistics readers through the base class with a
 // sized delete, which AddressSanitizer reports as new-delete-type-mismatch when a DataReader is
@@ -45,7 +46,8 @@ bool all_matched(const std::vector<Writer*>& writers) {
   return true;
 }
 
-/// Spacing between two writes: the services' readers keep 1-10 samples, best effort.
+/// Spacing between two writes (a rate, not a wait): the services' readers keep 1-10 samples,
+/// best effort.
 void pace() {
   std::this_thread::sleep_for(2ms);
 }
@@ -136,7 +138,7 @@ void fuzz_solver(const std::string& service, int domain) {
       });
   const bool amcl = service == "ilm-amcl";
   ASSERT_TRUE(
-      test::eventually([&] { return frames.matched() > 0 && control.matched() > 0 && s.latest(); }, 15s))
+      test::wait_until([&] { return frames.matched() > 0 && control.matched() > 0 && s.latest(); }, 15s))
       << service << " did not match within 15 s";
 
   // Every frame carries an enumerator no IDL defines: each one received is dropped.
@@ -147,7 +149,7 @@ void fuzz_solver(const std::string& service, int domain) {
     auto items = plain_frame();
     items[k % 3].type(static_cast<msg::LandmarkType>(77));
     send(frames, landmarks(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
   }
   const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
   ASSERT_TRUE(c1) << service << " sent no health after the malformed frames";
@@ -187,7 +189,7 @@ void fuzz_solver(const std::string& service, int domain) {
 
   // Still answering: current frames (after at most FrameTimeline's 10 off its timeline) are solved.
   const unsigned long long first = frame_id + 1;
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         frames.write(landmarks(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()), plain_frame()));
         std::lock_guard<std::mutex> lock(mutex);
@@ -198,17 +200,17 @@ void fuzz_solver(const std::string& service, int domain) {
 }
 
 TEST(FuzzHandlers, SolverCountsRejectsAndKeepsSolving) {
-  fuzz_solver("ilm-solver", 225);
+  fuzz_solver("ilm-solver", test::domain(2));
 }
 
 TEST(FuzzHandlers, AmclCountsRejectsAndKeepsSolving) {
-  fuzz_solver("ilm-amcl", 226);
+  fuzz_solver("ilm-amcl", test::domain(3));
 }
 
 // ---- ilm-perception: detections ----------------------------------------------------------------
 
 TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
-  constexpr int kDomain = 224;
+  constexpr int kDomain = test::domain(1);
   ServiceUnderFuzz s(
       {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
       kDomain, "ilm-perception");
@@ -218,7 +220,7 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
       s.participant(), "landmarks",
       [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
   ASSERT_TRUE(
-      test::eventually([&] { return detections.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
+      test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
   const auto frame = [](const std::string& robot, unsigned long long id, const msg::TimeStamp& stamp,
                         const std::vector<msg::LandmarkDetection>& items) {
     msg::Detections d;
@@ -237,7 +239,7 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
     auto items = plain_frame();
     items[k % 3].x(std::nan(""));
     send(detections, frame(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
   }
   const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
   ASSERT_TRUE(c1);
@@ -267,7 +269,7 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
 
   // Still filtering: a current, clean frame comes out on `landmarks`.
   const unsigned long long first = id + 1;
-  EXPECT_TRUE(test::eventually(
+  EXPECT_TRUE(test::wait_until(
       [&] {
         detections.write(frame(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
         return last_published >= first;
@@ -279,7 +281,7 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
 // ---- ilm-fusion: odometry, pose_estimate, control -------------------------------------------
 
 TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
-  constexpr int kDomain = 227;
+  constexpr int kDomain = test::domain(4);
   ServiceUnderFuzz s({test::service_binary("ilm-fusion"), "--domain", std::to_string(kDomain), "--robot-id",
                       kRobot, "--config", source_path("config/localizer/ilm.yaml"), "--state-file", ""},
                      kDomain, "ilm-fusion");
@@ -290,7 +292,7 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused(
       s.participant(), "fused_state",
       [&](const msg::FusedState&, const dds::fdds::SampleInfo&) { last_state = dds::now_seconds(); });
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] { return odometry.matched() > 0 && estimates.matched() > 0 && fused.matched() > 0 && s.latest(); },
       15s));
 
@@ -312,7 +314,7 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
     e.pose().theta(std::nan(""));
     e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
     send(estimates, e, true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
   }
   const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
   ASSERT_TRUE(c1);
@@ -353,7 +355,7 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
 
   // Still fusing: current odometry gives a fused state.
   const double after = dds::now_seconds();
-  EXPECT_TRUE(test::eventually(
+  EXPECT_TRUE(test::wait_until(
       [&] {
         msg::Odometry o;
         o.robot_id(kRobot);
@@ -373,7 +375,7 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
 /// enumerator or a NaN), so `malformed_samples` must be exactly the sum of those topics' counts;
 /// detections, pose estimates and health samples at extreme values only must not break it.
 TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
-  constexpr int kDomain = 228;
+  constexpr int kDomain = test::domain(5);
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("ilm_fuzz_monitor_" + std::to_string(getpid()));
   std::filesystem::remove_all(out);
@@ -388,7 +390,7 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
   dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(p, "fused_state");
   dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> truth(p, "sim/ground_truth");
   dds::Writer<msg::Health, msg::HealthPubSubType> health(p, "health");
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         return detections.matched() > 0 && frames.matched() > 0 && odometry.matched() > 0 &&
                estimates.matched() > 0 && fused.matched() > 0 && truth.matched() > 0 && health.matched() > 0;
@@ -461,7 +463,8 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
       }
     }
   }
-  std::this_thread::sleep_for(500ms);  // the last samples in flight
+  // The last samples in flight, then alive: an absence (no crash), which no condition can wait for.
+  std::this_thread::sleep_for(500ms);
   ASSERT_TRUE(s.child().running()) << "ilm-monitor died";
   s.child().signal(SIGTERM);
   const std::optional<int> status = s.child().wait_for_exit(20s);
@@ -490,7 +493,7 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
 /// current frame was stale, and perception published nothing more until restarted. Now it follows
 /// the current frames again once they span more than the filter's max_age (1 s).
 TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
-  constexpr int kDomain = 223;  // its own: ctest may run it beside the perception fuzz case (224)
+  constexpr int kDomain = test::domain(0);
   ServiceUnderFuzz s(
       {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
       kDomain, "ilm-perception");
@@ -499,7 +502,7 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
   dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
       s.participant(), "landmarks",
       [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
-  ASSERT_TRUE(test::eventually([&] { return detections.matched() > 0 && out.matched() > 0; }, 15s));
+  ASSERT_TRUE(test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0; }, 15s));
   unsigned long long id = 0;
   const auto send_frame = [&](const msg::TimeStamp& stamp) {
     msg::Detections d;
@@ -509,7 +512,7 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
     d.items(plain_frame());
     detections.write(d);
   };
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
         return last_published > 0;
@@ -518,9 +521,11 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
   msg::TimeStamp far_ahead;
   far_ahead.sec(std::numeric_limits<std::int32_t>::max());
   send_frame(far_ahead);
+  // A spacing: the far-ahead frame is taken before a current one replaces it (keep last 1); it gets
+  // no answer to wait for.
   std::this_thread::sleep_for(100ms);
   const unsigned long long first = id + 1;
-  EXPECT_TRUE(test::eventually(
+  EXPECT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
         return last_published >= first;

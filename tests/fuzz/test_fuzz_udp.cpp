@@ -3,7 +3,7 @@
 // service has discovered, so that they reach past the header checks into its endpoints. Sent with
 // a plain UDP socket to 127.0.0.1 only, on ports found in /proc/net/udp (the service's sockets in
 // its domain's port range), bounded in count and time. Afterwards the service is alive and still
-// reports health and does its job. Domains 229-232.
+// reports health and does its job.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -11,6 +11,7 @@
 #include "fuzz_budget.hpp"
 #include "rtps_datagrams.hpp"
 #include "service_under_fuzz.hpp"
+#include "test_domains.hpp"
 
 // As in test_fuzz_handlers.cpp: a mismatch inside Fast DDS 2.9.1 when a DataReader is deleted.
 extern "C" const char* __asan_default_options() {
@@ -40,7 +41,7 @@ TEST_P(FuzzUdp, ServiceSurvivesRawDatagramsAndKeepsWorking) {
                                    std::to_string(target.domain)};
   if (target.service == "ilm-fusion") argv.insert(argv.end(), {"--state-file", ""});
   fuzz::ServiceUnderFuzz s(argv, target.domain, target.service);
-  ASSERT_TRUE(test::eventually([&] { return s.latest().has_value(); }, 15s))
+  ASSERT_TRUE(test::wait_until([&] { return s.latest().has_value(); }, 15s))
       << target.service << " sent no health within 15 s";
   // RTPS ports of the domain (DDSI-RTPS 9.6.1.1: PB 7400 + DG 250 * domain, 250 ports a domain).
   const int base = 7400 + 250 * target.domain;
@@ -68,7 +69,7 @@ TEST_P(FuzzUdp, ServiceSurvivesRawDatagramsAndKeepsWorking) {
       ++failed;  // a full socket buffer: the next ones go on
     }
     // A breath now and then: the point is malformed input, not a flood that only fills buffers.
-    if (budget.done() % 64 == 0) std::this_thread::sleep_for(1ms);
+    if (budget.done() % 64 == 0) std::this_thread::sleep_for(1ms);  // a rate, not a wait
   }
   std::string ports_text;
   for (int port : ports) ports_text += " " + std::to_string(port);
@@ -88,8 +89,10 @@ TEST_P(FuzzUdp, ServiceSurvivesRawDatagramsAndKeepsWorking) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Services, FuzzUdp,
-                         ::testing::Values(Target{"ilm-solver", 229}, Target{"ilm-perception", 230},
-                                           Target{"ilm-fusion", 231}, Target{"ilm-sim", 232}),
+                         ::testing::Values(Target{"ilm-solver", test::domain(0)},
+                                           Target{"ilm-perception", test::domain(1)},
+                                           Target{"ilm-fusion", test::domain(2)},
+                                           Target{"ilm-sim", test::domain(3)}),
                          [](const ::testing::TestParamInfo<Target>& param_info) {
                            std::string name = param_info.param.service.substr(4);
                            return name;
@@ -100,10 +103,10 @@ INSTANTIATE_TEST_SUITE_P(Services, FuzzUdp,
 /// assertion in libfastrtps 2.9.1 (RTPSStatisticsMessages.hpp:128) and aborts the service. In the
 /// robot-and-laptop deployment the ports are on the network.
 TEST(FuzzUdpFound, DISABLED_OneStatisticsSubmessageKillsAService) {
-  constexpr int kDomain = 229;
+  constexpr int kDomain = test::domain(4);
   fuzz::ServiceUnderFuzz s({test::service_binary("ilm-solver"), "--domain", std::to_string(kDomain)}, kDomain,
                            "ilm-solver");
-  ASSERT_TRUE(test::eventually([&] { return s.latest().has_value(); }, 15s));
+  ASSERT_TRUE(test::wait_until([&] { return s.latest().has_value(); }, 15s));
   const int base = 7400 + 250 * kDomain;
   const std::set<int> ports = fuzz::others_udp_ports(base, std::min(base + 249, 65535));
   ASSERT_FALSE(ports.empty());
@@ -118,6 +121,7 @@ TEST(FuzzUdpFound, DISABLED_OneStatisticsSubmessageKillsAService) {
     datagram.insert(datagram.end(), {0x01, 0x01, 0x00, 0x00});
     for (int port : ports) sender.send(port, datagram);
   }
+  // The datagrams handled, then alive: an absence (no crash), which no condition can wait for.
   std::this_thread::sleep_for(500ms);
   EXPECT_TRUE(s.child().running()) << "ilm-solver died of one datagram";
 }

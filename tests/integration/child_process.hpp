@@ -11,8 +11,9 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "wait_until.hpp"
 
 extern char** environ;
 
@@ -57,9 +58,7 @@ class ChildProcess {
   }
   /// The exit status (as from waitpid) once the process ended within `timeout`.
   std::optional<int> wait_for_exit(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (running() && std::chrono::steady_clock::now() < end)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    wait_until([this] { return !running(); }, timeout);
     return exit_status_;
   }
 
@@ -73,16 +72,5 @@ class ChildProcess {
   pid_t pid_ = -1;
   std::optional<int> exit_status_;
 };
-
-/// Polls `condition` every 10 ms until it holds or `timeout` passes.
-template <class Condition>
-bool eventually(Condition condition, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return condition();
-}
 
 }  // namespace ilm::test

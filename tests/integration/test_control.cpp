@@ -1,8 +1,8 @@
-// Operator commands reach fusion as well as the solvers (issue 4): `ilm-ctl set-pose` moves the
+// Operator commands reach fusion as well as the solvers: `ilm-ctl set-pose` moves the
 // fused state to the commanded pose at once (before, fusion gated the solver's estimates from the
 // new pose out as implausible and kept the old one), and `ilm-ctl relocalize` makes the fused
 // state vague, so that no solver takes it as its guess and the first global fix is accepted; the
-// pipeline then localizes again. Real processes over loopback DDS, domain 179.
+// pipeline then localizes again. Real processes over loopback DDS.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,6 +12,7 @@
 
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-constexpr int kDomain = 179;
+constexpr int kDomain = test::domain(0);
 
 /// Every fused state (with its position variance) and the newest ground truth.
 class ControlObserver {
@@ -88,7 +89,9 @@ TEST(Control, SetPoseMovesTheFusedStateAndRelocalizeMakesItVagueUntilLocalizedAg
   ChildProcess solver(test::pipeline_command("ilm-solver", kDomain));
   ChildProcess perception(test::pipeline_command("ilm-perception", kDomain));
   ChildProcess sim(test::pipeline_command("ilm-sim", kDomain));
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_and_sharp(); }, 15000ms)) << "never localized";
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_and_sharp(); }, 15000ms)) << "never localized";
+  // A duration of the scenario: the operator's command comes in the middle of 2 s of tracking,
+  // not at the first sharp fix.
   std::this_thread::sleep_for(2s);
 
   // The operator says the robot is 1.5 m from where it is.
@@ -98,21 +101,28 @@ TEST(Control, SetPoseMovesTheFusedStateAndRelocalizeMakesItVagueUntilLocalizedAg
   ASSERT_EQ(ilm_ctl({"set-pose", std::to_string(commanded.x), std::to_string(commanded.y),
                      std::to_string(commanded.theta)}),
             0);
-  std::this_thread::sleep_for(300ms);
   double closest = 1e9;
-  for (const auto& f : observer.fused_since(set_at)) closest = std::min(closest, distance(f.pose, commanded));
+  const auto closest_to_commanded = [&] {
+    for (const auto& f : observer.fused_since(set_at))
+      closest = std::min(closest, distance(f.pose, commanded));
+    return closest < 0.4;
+  };
   // The robot walks at most ~0.5 m/s: 0.4 m covers the command's round trip and the 300 ms.
-  EXPECT_LT(closest, 0.4) << "the fused state did not follow the set pose";
+  EXPECT_TRUE(test::wait_until(closest_to_commanded, 300ms))
+      << "the fused state did not follow the set pose: closest " << closest << " m";
 
-  // Relocalize: vague at once, then localized again near the truth.
+  // Relocalize: vague at once, then localized again near the truth. A duration of the scenario:
+  // 1 s of tracking from the set pose before the command.
   std::this_thread::sleep_for(1s);
   const double relocalize_at = dds::now_seconds();
   ASSERT_EQ(ilm_ctl({"relocalize"}), 0);
-  std::this_thread::sleep_for(300ms);
   double widest = 0.0;
-  for (const auto& f : observer.fused_since(relocalize_at)) widest = std::max(widest, f.position_variance);
-  EXPECT_GT(widest, 1.0) << "the fused state stayed sharp after relocalize";
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_and_sharp(); }, 10000ms))
+  const auto vague = [&] {
+    for (const auto& f : observer.fused_since(relocalize_at)) widest = std::max(widest, f.position_variance);
+    return widest > 1.0;
+  };
+  EXPECT_TRUE(test::wait_until(vague, 300ms)) << "the fused state stayed sharp after relocalize";
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_and_sharp(); }, 10000ms))
       << "not localized again after relocalize";
   const auto after = observer.fused_since(dds::now_seconds() - 0.2);
   ASSERT_FALSE(after.empty());

@@ -1,9 +1,9 @@
-// Hot swap between the solvers as real processes over loopback DDS (issue 4): ilm-solver
+// Hot swap between the solvers as real processes over loopback DDS: ilm-solver
 // (strength 20) and ilm-amcl (strength 10) both answer every frame; pose_estimate's EXCLUSIVE
 // ownership with a 200 ms deadline lets the readers follow the strongest live one. Killed with
 // SIGKILL, the ILM solver is replaced by aMCL within 250 ms and takes over again when restarted;
 // `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl,
-// a solver restart, and a restart of fusion and the solver together. Domains 190-192 and 201.
+// a solver restart, and a restart of fusion and the solver together.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,8 +13,10 @@
 #include <set>
 #include <thread>
 
+#include "health_watch.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -218,39 +220,48 @@ class SwapObserver {
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
 };
 
-/// The sim pipeline with both solvers, consumers first (as config/deploy/sim_failover.yaml).
+/// The sim pipeline with both solvers, consumers first (as config/deploy/sim_failover.yaml): the
+/// simulator starts once the others are up (their health reached `participant`).
 struct FailoverPipeline {
-  FailoverPipeline(int domain, const TempDir& dir) {
+  FailoverPipeline(int domain, const TempDir& dir, dds::Participant& participant) {
+    const test::HealthWatch health(participant);
     fusion = std::make_unique<ChildProcess>(fusion_command(domain, dir));
     ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain, 20));
     amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain, 10));
     perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
-    std::this_thread::sleep_for(1s);
+    if (!health.wait_for({"ilm-fusion", "ilm-solver", "ilm-amcl", "ilm-perception"}, 10s))
+      throw std::runtime_error("the failover pipeline's consumers did not start");
     sim = std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", domain));
   }
   std::unique_ptr<ChildProcess> fusion, ilm, amcl, perception, sim;
 };
 
 TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterRestart) {
-  constexpr int kDomain = 190;
+  constexpr int kDomain = test::domain(0);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
-  FailoverPipeline pipeline(kDomain, dir);
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  FailoverPipeline pipeline(kDomain, dir, participant);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
   const double run_start = dds::now_seconds();
-  // At a random phase of the 20 Hz frames: the switch time depends on it (the readers' deadline
-  // runs from the last ILM sample; the next aMCL one follows within a frame period).
-  std::this_thread::sleep_for(5s + std::chrono::milliseconds(std::random_device{}() % 50));
+  // At a phase of the 20 Hz frames drawn from a seeded generator (printed): the switch time
+  // depends on it (the readers' deadline runs from the last ILM sample; the next aMCL one follows
+  // within a frame period). The 5 s are a run of ILM alone that the check below looks at.
+  constexpr unsigned kPhaseSeed = 20240607u;
+  std::mt19937 rng(kPhaseSeed);
+  const auto phase = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 49)(rng));
+  std::printf("failover: kill at a phase of %lld ms (seed %u)\n", static_cast<long long>(phase.count()),
+              kPhaseSeed);
+  std::this_thread::sleep_for(5s + phase);
   ASSERT_TRUE(observer.only_from("ilm", run_start + 1.0)) << "the primary is not ILM before the kill";
 
   const double kill_time = dds::now_seconds();
   pipeline.ilm->signal(SIGKILL);
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
-  std::this_thread::sleep_for(3s);
+  std::this_thread::sleep_for(3s);  // the subject: 3 s with the ILM solver dead
   const double restart_time = dds::now_seconds();
   pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
-  std::this_thread::sleep_for(5s);
+  std::this_thread::sleep_for(5s);  // the subject: 5 s after the restart (take-over, then ILM stays)
 
   const std::optional<double> to_amcl = observer.first_from("amcl", kill_time);
   ASSERT_TRUE(to_amcl) << "no aMCL estimate after the kill";
@@ -289,7 +300,7 @@ int run_ctl_primary(int domain, const std::string& solver) {
 }
 
 TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
-  constexpr int kDomain = 191;
+  constexpr int kDomain = test::domain(1);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
@@ -303,9 +314,10 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
         std::lock_guard<std::mutex> lock(mutex);
         if (stamps_seen.insert(test::stamp_ms(c.stamp())).second) commands_seen.push_back(dds::now_seconds());
       });
-  FailoverPipeline pipeline(kDomain, dir);
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  FailoverPipeline pipeline(kDomain, dir, participant);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
   const double run_start = dds::now_seconds();
+  // The subject: 3 s windows, ILM primary, aMCL primary, then ILM again, each for good.
   std::this_thread::sleep_for(3s);
 
   const double to_amcl_sent = dds::now_seconds();
@@ -354,21 +366,23 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
 TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   // ilm-ctl's sample dies with it; fusion keeps the last swap on `control` (transient local), so
   // a restarted ILM solver starts demoted instead of taking over against the operator's choice.
-  constexpr int kDomain = 192;
+  constexpr int kDomain = test::domain(2);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
-  FailoverPipeline pipeline(kDomain, dir);
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
-  std::this_thread::sleep_for(2s);
+  FailoverPipeline pipeline(kDomain, dir, participant);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  std::this_thread::sleep_for(2s);  // the scenario: 2 s of ILM primary before the swap
   ASSERT_EQ(run_ctl_primary(kDomain, "amcl"), 0);
-  std::this_thread::sleep_for(1s);
+  const double swap_acked = dds::now_seconds();
+  ASSERT_TRUE(test::wait_until([&] { return observer.only_from("amcl", swap_acked + 0.3); }, 3s))
+      << "aMCL did not become primary";
   pipeline.ilm->signal(SIGKILL);
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(1s);  // the scenario: 1 s with the demoted solver dead
   const double restart_time = dds::now_seconds();
   pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
-  std::this_thread::sleep_for(4s);
+  std::this_thread::sleep_for(4s);  // the subject: aMCL stays primary through 4 s after the restart
   // The restarted solver learns the kept command a moment after its writer exists (discovery,
   // then the durable sample): its first estimates may still go out at full strength, and then it
   // lowers itself (2-50 ms, ownership.hpp). From 1 s after the restart aMCL must be primary for good.
@@ -378,9 +392,9 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   // And the operator can still hand over to the restarted solver.
   const double back_sent = dds::now_seconds();
   ASSERT_EQ(run_ctl_primary(kDomain, "ilm"), 0);
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(test::wait_until([&] { return observer.first_from("ilm", back_sent).has_value(); }, 3s))
+      << "the restarted ILM solver never became primary on command";
   const std::optional<double> ilm_from = observer.first_from("ilm", back_sent);
-  ASSERT_TRUE(ilm_from) << "the restarted ILM solver never became primary on command";
   std::printf(
       "after a swap to amcl and a restart of ilm-solver, amcl primary again for good (%s); `primary ilm` "
       "switched %.0f ms after it was sent\n",
@@ -392,24 +406,28 @@ TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
   // The robot's software crashes (fusion and the ILM solver SIGKILLed) after the operator made aMCL
   // primary: the restarted fusion keeps the swap again from its checkpoint file, so the restarted
   // ILM solver demotes itself as it would with fusion alive.
-  constexpr int kDomain = 201;
+  constexpr int kDomain = test::domain(3);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
-  FailoverPipeline pipeline(kDomain, dir);
-  ASSERT_TRUE(test::eventually([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
-  std::this_thread::sleep_for(1s);
+  FailoverPipeline pipeline(kDomain, dir, participant);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
+  std::this_thread::sleep_for(1s);  // the scenario: 1 s of ILM primary before the swap
   ASSERT_EQ(run_ctl_primary(kDomain, "amcl"), 0);
-  std::this_thread::sleep_for(1s);  // a checkpoint (every 0.1 s) holds the swap
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("amcl"); }, 3s))
+      << "fusion does not follow aMCL";
+  // Fusion's checkpoint (written every 0.1 s) holding the swap: not visible on the topics, so an
+  // allowance of 10 checkpoint periods.
+  std::this_thread::sleep_for(1s);
   pipeline.fusion->signal(SIGKILL);
   pipeline.ilm->signal(SIGKILL);
   ASSERT_TRUE(pipeline.fusion->wait_for_exit(2s));
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(1s);  // the scenario: 1 s with fusion and the solver dead
   const double restart_time = dds::now_seconds();
   pipeline.fusion = std::make_unique<ChildProcess>(fusion_command(kDomain, dir));
   pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
-  std::this_thread::sleep_for(4s);
+  std::this_thread::sleep_for(4s);  // the subject: aMCL stays primary through 4 s after the restart
   // As in the test above: the restarted solver's first estimates may win until the kept command
   // reaches it; from 1 s after the restart aMCL must be primary for good, and fusion follows it.
   EXPECT_TRUE(observer.only_from("amcl", restart_time + 1.0))

@@ -1,7 +1,7 @@
 // Faults injected into the running simulated pipeline (real processes over loopback DDS), the
 // fast part of tools/fault_matrix.sh (docs/robustness.md): the odometry source stalled, a process
 // killed, a process stopped, an odometry gap while the camera goes on. After each one the fused
-// pose must be back within 0.3 m of the truth within 2 s of the fault's end. Domains 212-215.
+// pose must be back within 0.3 m of the truth within 2 s of the fault's end.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -16,6 +16,7 @@
 #include "ilm/dds/shm_segments.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -38,8 +39,8 @@ struct Pipeline {
   }
   /// Waits until the robot walks (it stands 2 s on the touch line) with a settled fused pose.
   void settle() {
-    ASSERT_TRUE(test::eventually([&] { return observer.errors().size() > 100; }, 15s)) << "never localized";
-    std::this_thread::sleep_for(5s);
+    ASSERT_TRUE(test::wait_until([&] { return observer.errors().size() > 100; }, 15s)) << "never localized";
+    std::this_thread::sleep_for(5s);  // the scenario: the fault comes while the robot walks
     const double now = dds::now_seconds();
     const auto before = observer.errors_between(now - 2.0, now);
     ASSERT_GT(before.size(), 100u);
@@ -48,7 +49,7 @@ struct Pipeline {
   /// After a fault that ended at `end` [s, system clock]: the error is within the bound from
   /// kRecovery on (judged over 2 s more), printed with the largest error since `start`.
   void expect_recovered(const char* fault, double start, double end) {
-    ASSERT_TRUE(test::eventually([&] { return dds::now_seconds() > end + kRecovery + 2.0; }, 20s));
+    ASSERT_TRUE(test::wait_until([&] { return dds::now_seconds() > end + kRecovery + 2.0; }, 20s));
     const double during = FaultObserver::max_error(observer.errors_between(start, end + kRecovery));
     const auto after = observer.errors_between(end + kRecovery, end + kRecovery + 2.0);
     const double back = observer.back_within(kBound, end, end + kRecovery + 2.0);
@@ -62,7 +63,7 @@ struct Pipeline {
   std::pair<double, double> stop_for(const std::string& process, std::chrono::milliseconds duration) {
     const double start = dds::now_seconds();
     processes[process]->signal(SIGSTOP);
-    std::this_thread::sleep_for(duration);
+    std::this_thread::sleep_for(duration);  // the subject: the fault held for `duration`
     processes[process]->signal(SIGCONT);
     return {start, dds::now_seconds()};
   }
@@ -89,7 +90,7 @@ struct Pipeline {
 // fusion's state must grow uncertain for the time that passes without odometry, take the solver's
 // next good fix, and say so in its health meanwhile.
 TEST(Faults, OdometrySourceStoppedForTwoSecondsIsBackWithinTwoSecondsAndHealthSaysDegraded) {
-  constexpr int kDomain = 212;
+  constexpr int kDomain = test::domain(0);
   const TempDir dir;
   Pipeline pipeline(kDomain, dir);
   pipeline.settle();
@@ -106,7 +107,7 @@ TEST(Faults, OdometrySourceStoppedForTwoSecondsIsBackWithinTwoSecondsAndHealthSa
 // A crashed solver, started again at once (as ilm-launch's restart: on-failure does): fusion
 // dead-reckons on odometry meanwhile and takes the new instance's fixes.
 TEST(Faults, SolverKilledAndStartedAgainIsBackWithinTwoSeconds) {
-  constexpr int kDomain = 213;
+  constexpr int kDomain = test::domain(1);
   const TempDir dir;
   Pipeline pipeline(kDomain, dir);
   pipeline.settle();
@@ -125,7 +126,7 @@ TEST(Faults, SolverKilledAndStartedAgainIsBackWithinTwoSeconds) {
 // Fusion itself stopped for 3 s (a process starved or stopped by a debugger): on SIGCONT it finds
 // odometry 3 s newer than its state, grows the covariance for the gap and takes the next fix.
 TEST(Faults, FusionStoppedForThreeSecondsIsBackWithinTwoSeconds) {
-  constexpr int kDomain = 214;
+  constexpr int kDomain = test::domain(2);
   const TempDir dir;
   Pipeline pipeline(kDomain, dir);
   pipeline.settle();
@@ -138,7 +139,7 @@ TEST(Faults, FusionStoppedForThreeSecondsIsBackWithinTwoSeconds) {
 // goes on: fusion fuses the fixes without odometry, and says degraded; the monitor's report
 // carries the error series that shows it.
 TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysDegraded) {
-  constexpr int kDomain = 215;
+  constexpr int kDomain = test::domain(3);
   const TempDir dir;
   Pipeline pipeline(kDomain, dir, {"--fault-signals", "--fault-odometry-gap", "2"});
   // The monitor records the error series a fault run is analysed from (tools/fault_matrix.py).
@@ -147,7 +148,7 @@ TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysD
   pipeline.settle();
   const double start = dds::now_seconds();
   pipeline.processes["ilm-sim"]->signal(SIGUSR1);
-  std::this_thread::sleep_for(2s);
+  std::this_thread::sleep_for(2s);  // the subject: the 2 s odometry gap (--fault-odometry-gap 2)
   const double end = dds::now_seconds();
   pipeline.expect_recovered("odometry gap 2 s", start, end);
   monitor.signal(SIGTERM);

@@ -3,7 +3,7 @@
 // time. It publishes fused_state at the odometry rate, is not localized before the first estimate,
 // tracks the walk, applies late estimates through the replay, gates a far one, drops malformed
 // samples with a counter, stops on SIGTERM, and a new instance resumes from the old one's state.
-// Each test runs on its own DDS domain (140-149).
+// Each test runs on its own DDS domain (test::domain, tests/domains.txt).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -20,6 +20,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -74,7 +75,7 @@ class FusionHarness {
   }
 
   bool connected() {
-    return test::eventually([&] { return odometry_.matched() > 0 && fused_.matched() > 0; }, 10s);
+    return test::wait_until([&] { return odometry_.matched() > 0 && fused_.matched() > 0; }, 10s);
   }
   /// Odometry of the walk at 100 Hz, paced by the wall clock, with a little noise.
   void start_walking() {
@@ -114,7 +115,7 @@ class FusionHarness {
         now_ = t;
       }
     });
-    ASSERT_TRUE(test::eventually([&] { return !fused().empty(); }, 5s)) << "no fused_state for odometry";
+    ASSERT_TRUE(test::wait_until([&] { return !fused().empty(); }, 5s)) << "no fused_state for odometry";
   }
   void inject_bad_odometry(int count) { bad_left_ = count; }
   double now() const { return now_; }  ///< [s] stamp of the latest odometry sample sent
@@ -151,11 +152,11 @@ class FusionHarness {
   /// Sends an exact estimate until the fusion reports itself localized.
   bool localize() {
     unsigned long long id = 1;
-    return test::eventually(
+    return test::wait_until(
         [&] {
           const double t = now();
           send_estimate(t, truth(t), 0.0004, id++);
-          return test::eventually([&] { return latest() && latest()->localized(); }, 200ms);
+          return test::wait_until([&] { return latest() && latest()->localized(); }, 200ms);
         },
         5s);
   }
@@ -181,22 +182,22 @@ double error(const msg::FusedState& s) {
 }
 
 TEST(FusionService, FlowsAtOdometryRateTracksTheWalkAndStopsOnSigterm) {
-  test::ChildProcess fusion(fusion_command(140));
-  FusionHarness h(140);
+  test::ChildProcess fusion(fusion_command(test::domain(0)));
+  FusionHarness h(test::domain(0));
   ASSERT_TRUE(h.connected()) << "no DDS match with ilm-fusion within 10 s";
   h.start_walking();
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // the subject: 300 ms of odometry alone never localizes
   for (const auto& r : h.fused()) EXPECT_FALSE(r.state.localized()) << "localized before any estimate";
 
   const auto window_start = Clock::now();
-  std::this_thread::sleep_for(2s);
+  std::this_thread::sleep_for(2s);  // the subject: the rate over a 2 s window
   long in_window = 0;
   for (const auto& r : h.fused())
     if (r.at >= window_start && r.at < window_start + 2s) ++in_window;
   EXPECT_GE(in_window, 140) << "fused_state at " << in_window / 2 << " Hz for 100 Hz odometry";
 
   ASSERT_TRUE(h.localize()) << "an exact estimate did not localize the fusion";
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the subject: 0.5 s of odometry alone after the fix
   const auto s = h.latest();
   EXPECT_TRUE(s->localized());
   EXPECT_LT(error(*s), 0.05) << "fused pose does not follow the walk after an estimate";
@@ -209,22 +210,30 @@ TEST(FusionService, FlowsAtOdometryRateTracksTheWalkAndStopsOnSigterm) {
 }
 
 TEST(FusionService, LateEstimateIsAppliedAtItsStampThroughTheReplay) {
-  test::ChildProcess fusion(fusion_command(141));
-  FusionHarness h(141);
+  test::ChildProcess fusion(fusion_command(test::domain(1)));
+  FusionHarness h(test::domain(1));
   ASSERT_TRUE(h.connected());
   h.start_walking();
   // A vague first fix, 0.4 m off sideways: localized, but uncertain.
   const double t_first = h.now();
   h.send_estimate(t_first, {truth(t_first).x, truth(t_first).y + 0.4, 0.0}, 1.0, 1);
-  ASSERT_TRUE(test::eventually([&] { return h.latest()->localized(); }, 3s));
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(test::wait_until([&] { return h.latest()->localized(); }, 3s));
+  // 0.5 s of walk after the first fix (odometry stamps), so that the late estimate's stamp comes after it.
+  ASSERT_TRUE(test::wait_until([&] { return h.now() > t_first + 0.5; }, 3s)) << "odometry stopped";
   // A precise estimate of the frame observed 0.3 s ago. Applied at its stamp and re-predicted, it
   // puts the fused pose on the walk; applied now it would drag x back 0.15 m (the walk since).
   const double t_late = h.now() - 0.3;
   h.send_estimate(t_late, truth(t_late), 0.0004, 2);
-  ASSERT_TRUE(test::eventually([&] { return h.latest()->last_frame_id() == 2; }, 3s))
+  ASSERT_TRUE(test::wait_until([&] { return h.latest()->last_frame_id() == 2; }, 3s))
       << "the late estimate was not applied";
-  std::this_thread::sleep_for(100ms);
+  // 10 states (0.1 s of odometry) predicted on from the replayed one.
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        int with_it = 0;
+        for (const auto& r : h.fused()) with_it += r.state.last_frame_id() == 2;
+        return with_it >= 10;
+      },
+      3s));
   const auto s = *h.latest();
   EXPECT_NEAR(dds::to_seconds(s.last_estimate_stamp()), t_late, 1e-6);
   EXPECT_NEAR(s.pose().x(), truth(dds::to_seconds(s.stamp())).x, 0.05) << "not replayed";
@@ -232,48 +241,52 @@ TEST(FusionService, LateEstimateIsAppliedAtItsStampThroughTheReplay) {
 }
 
 TEST(FusionService, GatesAnEstimateTenMetresOff) {
-  test::ChildProcess fusion(fusion_command(142));
-  FusionHarness h(142);
+  test::ChildProcess fusion(fusion_command(test::domain(2)));
+  FusionHarness h(test::domain(2));
   ASSERT_TRUE(h.connected());
   h.start_walking();
   ASSERT_TRUE(h.localize());
-  // Stamped after the fix (an earlier stamp would come first in the replay, before the fix).
-  std::this_thread::sleep_for(500ms);
+  // Stamped after the fix (an earlier stamp would come first in the replay, before the fix): 0.5 s
+  // of walk after it (odometry stamps).
+  const double fixed_at = dds::to_seconds(h.latest()->last_estimate_stamp());
+  ASSERT_TRUE(test::wait_until([&] { return h.now() > fixed_at + 0.5; }, 3s)) << "odometry stopped";
   h.clear();
   const double t = h.now() - 0.1;
   h.send_estimate(t, {truth(t).x + 10.0, truth(t).y, 0.0}, 0.0004, 99);
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the subject: no jump during the 0.5 s after the outlier
   const auto after = h.fused();
   ASSERT_GT(after.size(), 20u);
   for (const auto& r : after) {
     EXPECT_LT(error(r.state), 0.1) << "the fused pose jumped towards a 10 m outlier";
     EXPECT_NE(r.state.last_frame_id(), 99u) << "the outlier counts as applied";
   }
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] { return h.health() && h.health()->detail().to_string().find("gated 1") != std::string::npos; },
       3s))
       << "health does not report the gated estimate";
 }
 
 TEST(FusionService, DropsMalformedSamplesCountsThemAndKeepsFlowing) {
-  test::ChildProcess fusion(fusion_command(143));
-  FusionHarness h(143);
+  test::ChildProcess fusion(fusion_command(test::domain(3)));
+  FusionHarness h(test::domain(3));
   ASSERT_TRUE(h.connected());
   h.start_walking();
   ASSERT_TRUE(h.localize());
   h.inject_bad_odometry(8);  // NaN, 15 m/s, infinite yaw rate, 1 s backwards; twice
   const double t = h.now();
   h.send_estimate(t, {kNaN, 0.0, 0.0}, 0.0004, 50);
-  std::this_thread::sleep_for(50ms);        // pose_estimate keeps the last 1: do not replace it unsent
+  // A spacing between writes: fusion's pose_estimate reader keeps the last 1, and whether it took
+  // a sample is seen only in the health counts a second later.
+  std::this_thread::sleep_for(50ms);
   h.send_estimate(t, truth(t), -0.01, 51);  // covariance not positive definite
   std::this_thread::sleep_for(50ms);
   h.send_estimate(t, truth(t), 0.0004, 52, "robot2");  // a teammate's: not ours to fuse
-  ASSERT_TRUE(test::eventually([&] { return h.health() && h.health()->dropped() >= 4; }, 4s))
+  ASSERT_TRUE(test::wait_until([&] { return h.health() && h.health()->dropped() >= 4; }, 4s))
       << "health.dropped = " << (h.health() ? h.health()->dropped() : 0) << ", expected >= 4";
   h.clear();
-  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(test::wait_until([&] { return h.fused().size() > 25u; }, 3s))
+      << "fused_state stopped flowing after malformed samples";
   const auto after = h.fused();
-  EXPECT_GT(after.size(), 25u) << "fused_state stopped flowing after malformed samples";
   for (const auto& r : after) {
     EXPECT_TRUE(r.state.localized());
     EXPECT_LT(error(r.state), 0.05) << "a malformed sample moved the fused pose";
@@ -283,21 +296,23 @@ TEST(FusionService, DropsMalformedSamplesCountsThemAndKeepsFlowing) {
 }
 
 TEST(FusionService, NewInstanceResumesFromThePreviousFusedState) {
-  auto old_fusion = std::make_unique<test::ChildProcess>(fusion_command(144));
-  FusionHarness h(144);
+  auto old_fusion = std::make_unique<test::ChildProcess>(fusion_command(test::domain(4)));
+  FusionHarness h(test::domain(4));
   ASSERT_TRUE(h.connected());
   h.start_walking();
   ASSERT_TRUE(h.localize());
   // The replacement starts while the old instance still holds its transient-local fused_state
   // (a fused_state lives in its writer: once that process is gone, so is the sample).
-  test::ChildProcess new_fusion(fusion_command(144));
+  test::ChildProcess new_fusion(fusion_command(test::domain(4)));
+  // Time for the new instance to discover the old one and read its fused_state: not visible from
+  // here (both instances write fused_state), so a fixed allowance.
   std::this_thread::sleep_for(1500ms);
   old_fusion.reset();  // SIGTERM, reaped
   h.clear();
   // No estimate from here on: only a resumed state can be localized.
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(test::wait_until([&] { return h.fused().size() > 50u; }, 3s))
+      << "the new instance publishes no fused_state";
   const auto after = h.fused();
-  ASSERT_GT(after.size(), 50u) << "the new instance publishes no fused_state";
   for (const auto& r : after) {
     EXPECT_TRUE(r.state.localized()) << "the new instance did not resume localized";
     EXPECT_LT(error(r.state), 0.1) << "the resumed pose is not the walk's";

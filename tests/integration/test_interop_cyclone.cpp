@@ -8,8 +8,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "health_watch.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -18,7 +20,7 @@ using namespace std::chrono_literals;
 using test::ChildProcess;
 using Json = nlohmann::json;
 
-constexpr int kDomain = 199;
+constexpr int kDomain = test::domain(0);
 constexpr double kEchoSeconds = 3.0;
 
 Json pose_json(const msg::Pose2D& p) {
@@ -134,12 +136,14 @@ TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) 
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_interop_cyclone");
   FastDdsSide fast_dds(participant);
+  const test::HealthWatch health(participant);
   ChildProcess fusion(test::pipeline_command("ilm-fusion", kDomain));
   ChildProcess solver(test::pipeline_command("ilm-solver", kDomain));
   ChildProcess perception(test::pipeline_command("ilm-perception", kDomain));
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(health.wait_for({"ilm-fusion", "ilm-solver", "ilm-perception"}, 10s))
+      << "the consumers did not start";
   ChildProcess sim(test::pipeline_command("ilm-sim", kDomain));
-  ASSERT_TRUE(test::eventually([&] { return fast_dds.localized(); }, 10s)) << "the pipeline never localized";
+  ASSERT_TRUE(test::wait_until([&] { return fast_dds.localized(); }, 10s)) << "the pipeline never localized";
 
   // Expected in kEchoSeconds, less the echo's start and discovery (about 0.5 s here).
   const std::map<std::string, std::size_t> at_least{
@@ -152,7 +156,18 @@ TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) 
     ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
         << "ilm-cyclone-echo --topic " << topic;
   }
-  std::this_thread::sleep_for(200ms);  // the last samples reach the Fast DDS side too
+  // The last samples reach the Fast DDS side too: wait for the last one echoed of each topic (a
+  // keep-last-1 reader may miss one, which the counts below allow for, so no assertion here).
+  const bool last_ones_seen = test::wait_until(
+      [&] {
+        for (const auto& [topic, count] : at_least) {
+          const std::vector<Json> echoed = read_lines(dir.path(topic + ".jsonl"));
+          if (!echoed.empty() && fast_dds.at(topic, identity(echoed.back())).is_null()) return false;
+        }
+        return true;
+      },
+      1s);
+  if (!last_ones_seen) std::printf("the Fast DDS side missed the last sample of a topic\n");
 
   for (const auto& [topic, count] : at_least) {
     const std::vector<Json> echoed = read_lines(dir.path(topic + ".jsonl"));

@@ -11,6 +11,7 @@
 
 #include "child_process.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -56,7 +57,7 @@ TEST(Launcher, RunsForItsDurationAndKeepsEveryProcessOutput) {
       "name: duration_test\nprocesses:\n"
       "  - command: ilm-solver\n"
       "  - name: sleeper\n    command: sleep\n    args: ['30']\n    dds: false\n",
-      "--duration 2 --domain 150");
+      "--duration 2 --domain " + std::to_string(test::domain(0)));
   const auto status = run.wait(15s);
   ASSERT_TRUE(status.has_value()) << "ilm-launch did not stop after its 2 s duration";
   EXPECT_EQ(exit_code(status), 0) << run.output();
@@ -107,9 +108,9 @@ TEST(Launcher, AnExpectedEndIsNotAFailure) {
 }
 
 TEST(Launcher, ForwardsCtrlCAndStopsEverything) {
-  LaunchRun run("processes:\n  - command: ilm-solver\n", "--domain 151");
+  LaunchRun run("processes:\n  - command: ilm-solver\n", "--domain " + std::to_string(test::domain(1)));
   ASSERT_TRUE(
-      test::eventually([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
+      test::wait_until([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
   run.launcher().signal(SIGINT);
   const auto status = run.wait(8s);
   ASSERT_TRUE(status.has_value()) << "ilm-launch did not stop after SIGINT";
@@ -147,10 +148,10 @@ TEST(Launcher, NiceSetsTheNicenessOfEveryThreadOfTheProcess) {
       "  - command: ilm-solver\n    nice: 7\n"
       "  - name: shell\n    command: sh\n    args: ['-c', 'nice; exec sleep 30']\n    dds: false\n    nice: "
       "5\n",
-      "--domain 152");
+      "--domain " + std::to_string(test::domain(2)));
   ASSERT_TRUE(
-      test::eventually([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
-  const std::vector<int> solver_threads = thread_niceness_of("--domain 152");
+      test::wait_until([&] { return run.log_of("ilm-solver").find("solving") != std::string::npos; }, 10s));
+  const std::vector<int> solver_threads = thread_niceness_of("--domain " + std::to_string(test::domain(2)));
   run.launcher().signal(SIGINT);
   ASSERT_TRUE(run.wait(8s).has_value());
   EXPECT_THAT(run.log_of("shell"), ::testing::StartsWith("5\n"));  // nice(1) without arguments prints it

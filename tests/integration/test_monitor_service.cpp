@@ -10,6 +10,7 @@
 
 #include "child_process.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -34,7 +35,7 @@ std::string deployment(const std::string& source) {
 }
 
 TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
-  constexpr int kDomain = 170;
+  constexpr int kDomain = test::domain(0);
   const TempDir dir;
   const std::string deploy = dir.write("deploy.yaml", deployment(ILM_SOURCE_DIR));
   const std::string run = dir.path("run");

@@ -20,6 +20,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/log/log_io.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -76,7 +77,7 @@ class PerceptionHarness {
   }
 
   bool connected() {
-    return test::eventually([&] { return detections_.matched() > 0 && landmarks_.matched() > 0; }, 10s);
+    return test::wait_until([&] { return detections_.matched() > 0 && landmarks_.matched() > 0; }, 10s);
   }
   void send(const std::string& robot_id, unsigned long long frame_id, double t,
             const std::vector<msg::LandmarkDetection>& detections) {
@@ -86,7 +87,9 @@ class PerceptionHarness {
     sample.stamp(dds::to_stamp(t));
     sample.items(detections);
     detections_.write(sample);
-    std::this_thread::sleep_for(30ms);  // `landmarks` keeps the last 1: let each frame through
+    // A spacing between frames, not a wait for the answer (a malformed frame gets none): `landmarks`
+    // keeps the last 1, so each frame must get through before the next.
+    std::this_thread::sleep_for(30ms);
   }
   std::vector<msg::Landmarks> landmarks() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -156,9 +159,9 @@ void expect_clean_exit(test::ChildProcess& p, std::chrono::milliseconds within) 
 
 TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
   const ScratchDir dir;
-  PerceptionHarness h(130, {"--config", dir.write("camera.yaml", kCameraConfig)});
+  PerceptionHarness h(test::domain(0), {"--config", dir.write("camera.yaml", kCameraConfig)});
   ASSERT_TRUE(h.connected()) << "no DDS match with ilm-perception within 10 s";
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&, k = 0ull]() mutable {
         ++k;
         h.send("robot1", k, 100.0 + 0.05 * static_cast<double>(k), mixed_frame());
@@ -168,7 +171,7 @@ TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
   const unsigned long long first = h.landmarks().back().frame_id() + 1000;
   for (unsigned long long k = first; k < first + 20; ++k)
     h.send("robot1", k, 200.0 + 0.05 * static_cast<double>(k - first), mixed_frame());
-  ASSERT_TRUE(test::eventually([&] { return h.landmarks().back().frame_id() == first + 19; }, 3s));
+  ASSERT_TRUE(test::wait_until([&] { return h.landmarks().back().frame_id() == first + 19; }, 3s));
   const auto frames = h.landmarks();
   EXPECT_GE(frames.size(), 15u) << "too many frames lost on loopback";
   for (const auto& f : frames) {
@@ -182,7 +185,7 @@ TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
     }
   }
   // Every frame the process published had one detection of each of the six drop reasons.
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         const auto health = h.health();
         return health && health->published() >= frames.size() &&
@@ -203,10 +206,10 @@ TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
 }
 
 TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
-  PerceptionHarness h(131, {"--max-age", "1.0"});
+  PerceptionHarness h(test::domain(1), {"--max-age", "1.0"});
   ASSERT_TRUE(h.connected());
   const std::vector<msg::LandmarkDetection> good = {detection(2.0, 1.0, 0.9)};
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         h.send("robot1", 1, 10.0, good);
         return !h.landmarks().empty();
@@ -218,7 +221,7 @@ TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
   h.send("robot2", 104, 12.0, good);  // a teammate's frame: ignored, not dropped
   for (unsigned long long k = 105; k < 115; ++k)
     h.send("robot1", k, 11.0 + 0.01 * static_cast<double>(k), good);
-  ASSERT_TRUE(test::eventually([&] { return h.landmarks().back().frame_id() >= 114; }, 3s));
+  ASSERT_TRUE(test::wait_until([&] { return h.landmarks().back().frame_id() >= 114; }, 3s));
   for (const auto& f : h.landmarks()) {
     EXPECT_NE(f.frame_id(), 102u) << "a backwards frame was published";
     EXPECT_NE(f.frame_id(), 103u) << "a stale frame was published";
@@ -228,7 +231,7 @@ TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
     ASSERT_EQ(f.items().size(), 1u);
     EXPECT_DOUBLE_EQ(f.items()[0].x(), 2.0);
   }
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         const auto health = h.health();
         return health && parse_detail(health->detail().c_str())["stale"] == 1 && health->published() >= 11;
@@ -259,8 +262,8 @@ std::string make_log(int frames, double rate, double t0) {
 TEST(PerceptionService, ReplaysALogAtItsOwnPaceAndExits) {
   const ScratchDir dir;
   // A camera pose in the config must not move replayed (already body-frame) landmarks.
-  PerceptionHarness h(132, {"--replay", dir.write("short.jsonl", make_log(40, 20.0, 50.0)), "--config",
-                            dir.write("camera.yaml", kCameraConfig)});
+  PerceptionHarness h(test::domain(2), {"--replay", dir.write("short.jsonl", make_log(40, 20.0, 50.0)),
+                                        "--config", dir.write("camera.yaml", kCameraConfig)});
   const auto start = std::chrono::steady_clock::now();
   expect_clean_exit(h.process(), 15s);
   EXPECT_GE(std::chrono::steady_clock::now() - start, 1900ms) << "40 frames at 20 Hz played faster than 2 s";
@@ -288,11 +291,11 @@ TEST(PerceptionService, ReplaysTheSampleLogAsFastAsPossible) {
     if (!log::parse_line(line, r) && r.kind == log::Record::Kind::Frame) ++log_frames;
   }
   ASSERT_GT(log_frames, 100u);
-  PerceptionHarness h(133, {"--replay", path, "--as-fast-as-possible"});
+  PerceptionHarness h(test::domain(3), {"--replay", path, "--as-fast-as-possible"});
   expect_clean_exit(h.process(), 20s);
   // `landmarks` is best effort, so the count comes from the reliable final health sample.
   ASSERT_TRUE(
-      test::eventually([&] { return h.health() && h.health()->state() == msg::HEALTH_STOPPING; }, 2s));
+      test::wait_until([&] { return h.health() && h.health()->state() == msg::HEALTH_STOPPING; }, 2s));
   EXPECT_EQ(h.health()->published(), log_frames);
   EXPECT_EQ(h.health()->dropped(), 0u) << h.health()->detail().c_str();
   EXPECT_FALSE(h.landmarks().empty());
@@ -301,8 +304,10 @@ TEST(PerceptionService, ReplaysTheSampleLogAsFastAsPossible) {
 TEST(PerceptionService, SigtermInterruptsAReplayWithinTwoSeconds) {
   const ScratchDir dir;
   std::string log = make_log(2, 20.0, 0.0) + make_log(2, 20.0, 600.0);  // a 10-minute pause
-  PerceptionHarness h(134, {"--replay", dir.write("gap.jsonl", log)});
-  ASSERT_TRUE(test::eventually([&] { return h.landmarks().size() >= 1; }, 10s));
+  PerceptionHarness h(test::domain(4), {"--replay", dir.write("gap.jsonl", log)});
+  ASSERT_TRUE(test::wait_until([&] { return h.landmarks().size() >= 1; }, 10s));
+  // Into the 10-minute pause: its start is not visible here (keep-last-1 may drop the second
+  // frame), so 0.2 s past the first, which is 0.05 s before it.
   std::this_thread::sleep_for(200ms);
   h.process().signal(SIGTERM);
   expect_clean_exit(h.process(), 2s);
@@ -321,11 +326,12 @@ std::pair<int, std::string> run_capture(const std::string& args) {
 TEST(PerceptionService, BadConfigExitsNonZeroNamingFileAndKey) {
   const ScratchDir dir;
   const std::string bad = dir.write("bad.yaml", "camera:\n  yaw: 9.0\n");
-  const auto [code, output] = run_capture("--domain 135 --config " + bad);
+  const auto [code, output] = run_capture("--domain " + std::to_string(test::domain(5)) + " --config " + bad);
   EXPECT_NE(code, 0);
   EXPECT_NE(output.find(bad), std::string::npos) << output;
   EXPECT_NE(output.find("camera.yaw"), std::string::npos) << output;
-  const auto [code2, output2] = run_capture("--domain 135 --config " + dir.write("u.yaml", "max_rnage: 3\n"));
+  const auto [code2, output2] = run_capture("--domain " + std::to_string(test::domain(5)) + " --config " +
+                                            dir.write("u.yaml", "max_rnage: 3\n"));
   EXPECT_NE(code2, 0);
   EXPECT_NE(output2.find("max_rnage"), std::string::npos) << output2;
 }

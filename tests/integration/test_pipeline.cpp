@@ -13,6 +13,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
-  constexpr int kDomain = 160;
+  constexpr int kDomain = test::domain(0);
   const TempDir dir;
   std::mutex mutex;
   std::map<std::int64_t, Pose2> truth_by_ms;  // ground truth by stamp [ms]

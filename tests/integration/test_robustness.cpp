@@ -1,6 +1,6 @@
-// Robustness of the service set as real processes over loopback DDS (issue 3, "Robustness"):
+// Robustness of the service set as real processes over loopback DDS:
 // any start order, a late joiner, fusion killed and restarted, garbage injected into a running
-// pipeline. Each test on its own domain (180-182).
+// pipeline. Each test on its own domain (test::domain).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -12,6 +12,7 @@
 #include "ilm/dds/shm_segments.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -25,7 +26,7 @@ std::unique_ptr<ChildProcess> start(const std::string& name, int domain, const s
 }
 
 TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEveryHealth) {
-  constexpr int kDomain = 180;
+  constexpr int kDomain = test::domain(0);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_robustness");
   test::PipelineObserver observer(participant);
@@ -33,10 +34,12 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
   std::vector<std::unique_ptr<ChildProcess>> processes;
   for (const char* name : {"ilm-sim", "ilm-perception", "ilm-solver", "ilm-fusion"}) {
     processes.push_back(start(name, kDomain, dir.path("fusion.json")));
-    std::this_thread::sleep_for(700ms);
+    // Running: its health (every service publishes one a second) has reached this participant.
+    ASSERT_TRUE(test::wait_until([&] { return observer.health().count(name) > 0; }, 5s))
+        << name << " not running";
   }
-  ASSERT_TRUE(test::eventually([&] { return observer.localized(); }, 10s)) << "never localized";
-  std::this_thread::sleep_for(6s);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized(); }, 10s)) << "never localized";
+  std::this_thread::sleep_for(6s);  // the subject: the accuracy over 6 s of the run
   const AccuracyStats accuracy = observer.accuracy();
   EXPECT_GT(accuracy.count(), 300);
   EXPECT_LT(accuracy.position_rmse(), 0.25);
@@ -44,6 +47,7 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
   // The robot stops: no more odometry, so fusion publishes nothing new from here on.
   processes[0]->signal(SIGTERM);
   ASSERT_TRUE(processes[0]->wait_for_exit(3s)) << "ilm-sim did not stop";
+  // The last fused states in flight: an absence of new ones, which no condition can wait for.
   std::this_thread::sleep_for(500ms);
   const auto fused = observer.fused();
   ASSERT_FALSE(fused.empty());
@@ -63,7 +67,7 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
         std::lock_guard<std::mutex> lock(mutex);
         late_health.insert(std::string(h.process()));
       });
-  const bool got_all = test::eventually(
+  const bool got_all = test::wait_until(
       [&] {
         std::lock_guard<std::mutex> lock(mutex);
         return late_state && late_health.count("ilm-perception") && late_health.count("ilm-solver") &&
@@ -80,7 +84,7 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
 }
 
 TEST(Robustness, FusionKilledMidRunResumesFromItsCheckpointWhileTheSolverKeepsRunning) {
-  constexpr int kDomain = 181;
+  constexpr int kDomain = test::domain(1);
   const TempDir dir;
   const std::string state_file = dir.path("fusion.json");
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_robustness");
@@ -88,22 +92,22 @@ TEST(Robustness, FusionKilledMidRunResumesFromItsCheckpointWhileTheSolverKeepsRu
   std::map<std::string, std::unique_ptr<ChildProcess>> processes;
   for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
     processes[name] = start(name, kDomain, state_file);
-  ASSERT_TRUE(test::eventually([&] { return observer.localized(); }, 10s)) << "never localized";
-  std::this_thread::sleep_for(5s);  // the robot is walking
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized(); }, 10s)) << "never localized";
+  std::this_thread::sleep_for(5s);  // the scenario: the robot walks 5 s before fusion is killed
 
   processes["ilm-fusion"]->signal(SIGKILL);
   ASSERT_TRUE(processes["ilm-fusion"]->wait_for_exit(2s));
   const std::size_t fused_before = observer.fused().size();
   const unsigned long long estimates_before = observer.estimates();
-  std::this_thread::sleep_for(1s);
   // The solver does not depend on fusion being alive: it goes on with its own tracker.
+  EXPECT_TRUE(test::wait_until([&] { return observer.estimates() > estimates_before + 10; }, 3s))
+      << "the solver stopped answering frames";
   EXPECT_TRUE(processes["ilm-solver"]->running());
-  EXPECT_GT(observer.estimates(), estimates_before + 10) << "the solver stopped answering frames";
 
   processes["ilm-fusion"] = start("ilm-fusion", kDomain, state_file);
-  ASSERT_TRUE(test::eventually([&] { return observer.fused().size() > fused_before + 50; }, 10s))
+  ASSERT_TRUE(test::wait_until([&] { return observer.fused().size() > fused_before + 50; }, 10s))
       << "the restarted fusion does not publish";
-  std::this_thread::sleep_for(6s);
+  std::this_thread::sleep_for(6s);  // the subject: the accuracy over 6 s after the restart
   const auto fused = observer.fused();
   ASSERT_GT(fused.size(), fused_before);
   EXPECT_TRUE(fused[fused_before].localized) << "the restarted fusion began unlocalized";
@@ -191,31 +195,42 @@ struct GarbageInjector {
 };
 
 TEST(Robustness, GarbageOnLandmarksAndOdometryIsDroppedCountedInHealthAndHarmless) {
-  constexpr int kDomain = 182;
+  constexpr int kDomain = test::domain(2);
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_robustness");
   test::PipelineObserver observer(participant);
   GarbageInjector garbage(participant);
   ChildProcess launcher({test::tool_binary("ilm-launch"), test::source_path("config/deploy/sim.yaml"),
                          "--duration", "22", "--domain", std::to_string(kDomain), "--out", dir.path("run")});
-  ASSERT_TRUE(test::eventually([&] { return observer.localized(); }, 12s)) << "never localized";
-  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(test::wait_until([&] { return observer.localized(); }, 12s)) << "never localized";
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        const auto health = observer.health();
+        return health.count("ilm-solver") && health.count("ilm-fusion");
+      },
+      5s))
+      << "no health of the solver and fusion";
   const auto before = observer.health();
-  ASSERT_TRUE(before.count("ilm-solver") && before.count("ilm-fusion"));
   const std::size_t fused_at_start = observer.fused().size();
   constexpr int kSamples = 200;  // of each topic, 4 s at 50 Hz
   for (int k = 0; k < kSamples; ++k) {
     garbage.send(k);
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(20ms);  // the garbage's rate: 50 Hz, beside the real samples
   }
-  std::this_thread::sleep_for(2500ms);  // a health sample after the last garbage
-  const auto after = observer.health();
+  auto after = observer.health();
   const auto dropped = [&](const std::string& process) {
     return after.at(process).dropped - before.at(process).dropped;
   };
   // Best effort keep-last-1 readers may miss a few when a real sample arrives at the same time.
-  EXPECT_GE(dropped("ilm-solver"), kSamples / 2) << after.at("ilm-solver").detail;
-  EXPECT_GE(dropped("ilm-fusion"), kSamples / 2) << after.at("ilm-fusion").detail;
+  // The counts come with the services' health, once a second.
+  const bool counted = test::wait_until(
+      [&] {
+        after = observer.health();
+        return dropped("ilm-solver") >= kSamples / 2 && dropped("ilm-fusion") >= kSamples / 2;
+      },
+      5s);
+  EXPECT_TRUE(counted) << "solver: " << after.at("ilm-solver").detail
+                       << "; fusion: " << after.at("ilm-fusion").detail;
   const AccuracyStats during = observer.accuracy(fused_at_start);
   EXPECT_GT(during.count(), 300);
   EXPECT_LT(during.max_position(), 0.6) << "garbage moved the pose";

@@ -1,11 +1,11 @@
-// DDS-Security with real processes over loopback (issue 7): a team's files from
+// DDS-Security with real processes over loopback: a team's files from
 // deploy/security/make-certs.sh, the services secured through the environment (what ilm-launch's
 // `security:` section sets), and participants of this test as the intruders: one without
 // security, one with a certificate from another CA (same team name, same subjects). They read
 // nothing and inject nothing; a legitimate member, the control case, does both. A capture of the
 // loopback interface shows that a marker value written in a pose never crosses it in clear, while
 // it does with security off. A service with expired or unsigned permissions refuses to start and
-// names the file. Scope team (team/pose protected) and scope all (every topic). Domains 187-189.
+// names the file. Scope team (team/pose protected) and scope all (every topic).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -24,6 +24,7 @@
 #include "loopback_capture.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -102,9 +103,10 @@ TEST_F(Security, ServiceWithExpiredOrUnsignedPermissionsRefusesToStartNamingTheF
   TempDir logs;
   // Expired: the window of make-certs.sh --not-after in the past.
   {
-    ChildProcess fusion(with_env(member_env(expired_dir(), "robot1"),
-                                 {test::service_binary("ilm-fusion"), "--domain", "187", "--duration", "5"},
-                                 logs.path("expired.log")));
+    ChildProcess fusion(with_env(
+        member_env(expired_dir(), "robot1"),
+        {test::service_binary("ilm-fusion"), "--domain", std::to_string(test::domain(0)), "--duration", "5"},
+        logs.path("expired.log")));
     const auto status = fusion.wait_for_exit(5000ms);
     ASSERT_TRUE(status.has_value()) << "ilm-fusion started with expired permissions";
     EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1);
@@ -118,9 +120,10 @@ TEST_F(Security, ServiceWithExpiredOrUnsignedPermissionsRefusesToStartNamingTheF
   const std::string dir = unsigned_dir.path("team");
   std::filesystem::copy_file(dir + "/permissions_robot1.all.xml", dir + "/permissions_robot1.all.smime",
                              std::filesystem::copy_options::overwrite_existing);
-  ChildProcess solver(with_env(member_env(dir, "robot1"),
-                               {test::service_binary("ilm-solver"), "--domain", "187", "--duration", "5"},
-                               logs.path("unsigned.log")));
+  ChildProcess solver(with_env(
+      member_env(dir, "robot1"),
+      {test::service_binary("ilm-solver"), "--domain", std::to_string(test::domain(0)), "--duration", "5"},
+      logs.path("unsigned.log")));
   const auto status = solver.wait_for_exit(5000ms);
   ASSERT_TRUE(status.has_value()) << "ilm-solver started with unsigned permissions";
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1);
@@ -136,20 +139,32 @@ int ground_truth_read(dds::Participant& participant, std::chrono::milliseconds w
     dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> reader(
         participant, "sim/ground_truth",
         [&](const msg::GroundTruth&, const dds::fdds::SampleInfo&) { ++samples; });
-    std::this_thread::sleep_for(window);
+    std::this_thread::sleep_for(
+        window);  // the subject: what arrives in the window (nothing, for an intruder)
   }
   return samples;
 }
 
+/// Waits until a participant of this process reads a first ground truth sample: the secured
+/// simulator is up (and an intruder's empty read then means something).
+bool ground_truth_flows(dds::Participant& participant) {
+  std::atomic<int> samples{0};
+  dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> reader(
+      participant, "sim/ground_truth",
+      [&](const msg::GroundTruth&, const dds::fdds::SampleInfo&) { ++samples; });
+  return test::wait_until([&] { return samples > 0; }, 10s);
+}
+
 TEST_F(Security, IntrudersReadNothingAMemberReadsEverything) {
-  constexpr int kDomain = 188;
+  constexpr int kDomain = test::domain(1);
   TempDir logs;
   ChildProcess sim(
       with_env(member_env(team_dir(), "robot1"),
                {test::service_binary("ilm-sim"), "--config", test::source_path("config/services/sim.yaml"),
                 "--domain", std::to_string(kDomain), "--duration", "30"},
                logs.path("sim.log")));
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(ground_truth_flows(*participant_as(team_dir(), "robot2", kDomain)))
+      << text_of(logs.path("sim.log"));
   int unsecured = 0, other_ca = 0, member = 0;
   {
     auto intruder = participant_as("", "", kDomain);
@@ -190,16 +205,24 @@ struct SecuredRobot1 {
 /// How many samples of robot1's team/pose a TeammatePoses reader of this process took in `window`.
 std::size_t team_poses_read(dds::Participant& participant, std::chrono::milliseconds window) {
   dds::TeammatePoses teammates(participant, kTeam, "robot2");
-  std::this_thread::sleep_for(window);
+  std::this_thread::sleep_for(window);  // the subject: what arrives in the window (nothing, for an intruder)
   return teammates.counts().received;
+}
+
+/// Waits until a participant of this process holds a first team/pose of robot1: its secured
+/// fusion shares its pose (and an intruder's empty read then means something).
+bool team_pose_flows(dds::Participant& participant) {
+  dds::TeammatePoses teammates(participant, kTeam, "robot2");
+  return test::wait_until([&] { return teammates.counts().received > 0; }, 10s);
 }
 
 TEST_F(Security, TeamPoseOfASecuredTeamReachesItsMembersOnly) {
   // The default scope: only team/* is protected; the robot's own pipeline stays plain (and cheap).
-  constexpr int kDomain = 187;
+  constexpr int kDomain = test::domain(2);
   TempDir logs;
   SecuredRobot1 robot1(kDomain, logs);
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(team_pose_flows(*participant_as(team_dir(), "robot2", kDomain, "team")))
+      << text_of(logs.path("fusion.log"));
   std::size_t unsecured = 0, other_ca = 0, member = 0;
   {
     auto intruder = participant_as("", "", kDomain, "team");
@@ -238,6 +261,8 @@ nlohmann::json monitor_report(const std::string& dir, int domain, const TempDir&
                                      "30"};
     argv.insert(argv.end(), args.begin(), args.end());
     ChildProcess monitor(Security::with_env(Security::member_env(dir, "bench", scope), argv, out + ".log"));
+    // The monitor's start-up: secured as the bench, it shows what it discovered only in its report
+    // at the end, so a fixed allowance before the writes it counts.
     std::this_thread::sleep_for(1s);
     write();
     monitor.signal(SIGTERM);
@@ -269,13 +294,13 @@ void write_ground_truth(dds::Participant& participant, double marker, std::chron
     truth.stamp(dds::to_stamp(dds::now_seconds()));
     truth.pose(dds::to_msg(Pose2{marker, 1.0, 0.5}));
     writer.write(truth);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // the writes' rate: 100 Hz
   }
 }
 
 TEST_F(Security, IntrudersInjectNothingAndNoPoseCrossesTheWireInClear) {
   if (geteuid() != 0) GTEST_SKIP() << "the capture of the loopback interface needs root";
-  constexpr int kDomain = 189;
+  constexpr int kDomain = test::domain(3);
   constexpr double kMarker = 3.1415926535897931;  // bytes that no other sample carries
   TempDir logs;
   const int from_unsecured = monitor_ground_truth(team_dir(), kDomain, logs, "unsecured", [&] {
@@ -324,13 +349,13 @@ void write_team_pose(dds::Participant& participant, const std::string& robot, do
   while (std::chrono::steady_clock::now() < end) {
     writer.publish(dds::now_seconds(), Pose2{marker, -1.0, 0.25}, Eigen::Matrix3d::Identity() * 0.01, true,
                    "ilm");
-    std::this_thread::sleep_for(50ms);
+    std::this_thread::sleep_for(50ms);  // the writes' rate: 20 Hz
   }
 }
 
 TEST_F(Security, NoIntruderInjectsATeammatePoseAndTeamPosesNeverCrossTheWireInClear) {
   if (geteuid() != 0) GTEST_SKIP() << "the capture of the loopback interface needs root";
-  constexpr int kDomain = 187;
+  constexpr int kDomain = test::domain(4);
   constexpr double kMarker = 2.7182818284590451;
   TempDir logs;
   // robot1 (scope team): its fusion holds its teammates' team/pose and reports how many.

@@ -2,7 +2,7 @@
 // health at their rates, its detections are the landmarks its camera sees from the true pose (with
 // the configured noise), the robot starts on its own touch line and follows the trajectory, a seed
 // repeats a run, SIGTERM stops it cleanly, and a bad --config is refused naming the file and key.
-// Each test runs on its own DDS domain (120-129).
+// Each test runs on its own DDS domains (test::domain, tests/domains.txt).
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -20,6 +20,7 @@
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/trajectory.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -155,10 +156,10 @@ std::int64_t sim_start_ns(const msg::Detections& frame, double frame_rate) {
 }
 
 TEST(SimService, PublishesEveryTopicAtItsRateAndStopsOnSigterm) {
-  constexpr int kDomain = 120;
+  constexpr int kDomain = test::domain(0);
   SimListener listener(kDomain);
   test::ChildProcess sim(sim_command(kDomain, {"--seed", "5", "--standing-time", "6"}));
-  ASSERT_TRUE(test::eventually([&] { return !listener.odometry().empty(); }, 10s))
+  ASSERT_TRUE(test::wait_until([&] { return !listener.odometry().empty(); }, 10s))
       << "no odometry from ilm-sim within 10 s";
   const SteadyTime first = listener.odometry().front().at;
   // Two seconds of traffic, after a quarter second for every reader to be matched.
@@ -230,12 +231,12 @@ TEST(SimService, PublishesEveryTopicAtItsRateAndStopsOnSigterm) {
 }
 
 TEST(SimService, NoiselessDetectionsAreExactlyTheVisibleLandmarksAlongTheTrajectory) {
-  constexpr int kDomain = 124;
+  constexpr int kDomain = test::domain(4);
   SimListener listener(kDomain);
   test::ChildProcess sim(
       sim_command(kDomain, {"--noise", "0", "--shape", "x", "--speed", "1.0", "--standing-time", "0.5",
                             "--frame-rate", "10", "--duration", "4", "--seed", "2"}));
-  ASSERT_TRUE(test::eventually([&] { return !listener.detections().empty(); }, 10s));
+  ASSERT_TRUE(test::wait_until([&] { return !listener.detections().empty(); }, 10s));
   const SteadyTime first = listener.detections().front().at;
   const auto status = sim.wait_for_exit(15s);
   ASSERT_TRUE(status.has_value()) << "ilm-sim --duration 4 did not stop by itself";
@@ -314,10 +315,10 @@ TEST(SimService, TheSameSeedRepeatsTheRun) {
     return args;
   };
   // Three runs side by side, each on its own domain: two with seed 42, one with seed 43.
-  SimListener la(121), lb(122), lc(123);
-  test::ChildProcess a(sim_command(121, with_seed("42")));
-  test::ChildProcess b(sim_command(122, with_seed("42")));
-  test::ChildProcess c(sim_command(123, with_seed("43")));
+  SimListener la(test::domain(1)), lb(test::domain(2)), lc(test::domain(3));
+  test::ChildProcess a(sim_command(test::domain(1), with_seed("42")));
+  test::ChildProcess b(sim_command(test::domain(2), with_seed("42")));
+  test::ChildProcess c(sim_command(test::domain(3), with_seed("43")));
   for (auto* p : {&a, &b, &c}) {
     const auto status = p->wait_for_exit(15s);
     ASSERT_TRUE(status.has_value()) << "ilm-sim --duration 3 did not stop by itself";
@@ -406,7 +407,7 @@ TEST(SimService, ABadConfigFileIsRefusedNamingTheFileAndTheKey) {
   for (const Case& c : {Case{"frame_rate: fast\n", "frame_rate"}, Case{"speed: 1\nfov_deg: 90\n", "fov_deg"},
                         Case{"miss_rate: 1.5\n", "miss_rate"}}) {
     const std::string config = dir.write("bad_sim.yaml", c.yaml);
-    const auto status = run_to_end(125, {"--config", config}, dir.path("stderr.txt"));
+    const auto status = run_to_end(test::domain(5), {"--config", config}, dir.path("stderr.txt"));
     ASSERT_TRUE(status.has_value()) << "ilm-sim did not exit on a bad config";
     EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) != 0) << c.yaml;
     const std::string err = read_text(dir.path("stderr.txt"));
@@ -414,17 +415,18 @@ TEST(SimService, ABadConfigFileIsRefusedNamingTheFileAndTheKey) {
     EXPECT_NE(err.find(std::string("'") + c.key + "'"), std::string::npos)
         << "the error does not name the key: " << err;
   }
-  const auto missing = run_to_end(125, {"--config", dir.path("none.yaml")}, dir.path("stderr.txt"));
+  const auto missing =
+      run_to_end(test::domain(5), {"--config", dir.path("none.yaml")}, dir.path("stderr.txt"));
   ASSERT_TRUE(missing.has_value());
   EXPECT_TRUE(WIFEXITED(*missing) && WEXITSTATUS(*missing) != 0);
   EXPECT_NE(read_text(dir.path("stderr.txt")).find(dir.path("none.yaml")), std::string::npos);
-  const auto bad_option = run_to_end(125, {"--frame-rate", "-1"}, dir.path("stderr.txt"));
+  const auto bad_option = run_to_end(test::domain(5), {"--frame-rate", "-1"}, dir.path("stderr.txt"));
   ASSERT_TRUE(bad_option.has_value());
   EXPECT_TRUE(WIFEXITED(*bad_option) && WEXITSTATUS(*bad_option) != 0) << "--frame-rate -1 was accepted";
 }
 
 TEST(SimService, TheCommandLineOverridesTheConfigFile) {
-  constexpr int kDomain = 126;
+  constexpr int kDomain = test::domain(6);
   const ScratchDir dir;
   const std::string config =
       dir.write("sim.yaml", "robot_id: yamlbot\nframe_rate: 5\nduration: 30\nnoise: 0\nstanding_time: 10\n");

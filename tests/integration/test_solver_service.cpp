@@ -13,6 +13,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -38,7 +39,7 @@ class SolverHarness {
         }) {}
 
   bool connected() {
-    return test::eventually([&] { return landmarks_.matched() > 0 && estimates_.matched() > 0; }, 10s);
+    return test::wait_until([&] { return landmarks_.matched() > 0 && estimates_.matched() > 0; }, 10s);
   }
   void send(const std::string& robot_id, unsigned long long frame_id, double t,
             const std::vector<msg::LandmarkDetection>& detections) {
@@ -91,15 +92,15 @@ std::vector<msg::LandmarkDetection> noiseless_frame(const Pose2& pose) {
 const Pose2 kStart{-3.5, -4.5, M_PI / 2.0};
 
 TEST(SolverService, LocalizesFramesAndStopsCleanly) {
-  SolverHarness h(111);
+  SolverHarness h(test::domain(0));
   ASSERT_TRUE(h.connected()) << "no DDS match with ilm-solver within 10 s";
   const auto frame = noiseless_frame(kStart);
   ASSERT_GT(frame.size(), 5u);
   for (unsigned long long k = 1; k <= 20; ++k) {
     h.send("robot1", k, 100.0 + 0.05 * static_cast<double>(k), frame);
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(20ms);  // the frames' rate: 50 Hz into a keep-last-1 reader
   }
-  ASSERT_TRUE(test::eventually([&] { return h.estimates().size() >= 15; }, 5s))
+  ASSERT_TRUE(test::wait_until([&] { return h.estimates().size() >= 15; }, 5s))
       << "only " << h.estimates().size() << " estimates for 20 frames";
   int ok = 0;
   for (const auto& e : h.estimates()) {
@@ -122,11 +123,11 @@ TEST(SolverService, LocalizesFramesAndStopsCleanly) {
 }
 
 TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {
-  SolverHarness h(112);
+  SolverHarness h(test::domain(1));
   ASSERT_TRUE(h.connected());
   // `landmarks` is best effort, keep last 1: wait until frames get through, and space the
   // malformed ones so that none replaces another in the solver's reader.
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         h.send("robot1", 1, 10.0, noiseless_frame(kStart));
         return !h.estimates().empty();
@@ -139,7 +140,7 @@ TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {
   const auto send_spaced = [&](const std::string& robot, unsigned long long id, double t,
                                const std::vector<msg::LandmarkDetection>& frame) {
     h.send(robot, id, t, frame);
-    std::this_thread::sleep_for(30ms);
+    std::this_thread::sleep_for(30ms);  // a spacing: a malformed frame gets no answer to wait for
   };
   send_spaced("robot1", 101, 11.0, bad_type);
   send_spaced("robot1", 102, 11.05, nan_frame);
@@ -147,7 +148,7 @@ TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {
   send_spaced("robot2", 104, 11.1, noiseless_frame(kStart));  // another robot's frame: not ours
   for (unsigned long long k = 105; k < 115; ++k)
     send_spaced("robot1", k, 11.0 + 0.05 * static_cast<double>(k - 100), noiseless_frame(kStart));
-  ASSERT_TRUE(test::eventually(
+  ASSERT_TRUE(test::wait_until(
       [&] {
         const auto estimates = h.estimates();
         return !estimates.empty() && estimates.back().frame_id() >= 114;
@@ -162,7 +163,7 @@ TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {
   }
   EXPECT_TRUE(saw_invalid) << "the NaN frame was not answered with POSE_INVALID_INPUT";
   EXPECT_EQ(h.estimates().back().status(), msg::POSE_OK);
-  ASSERT_TRUE(test::eventually([&] { return h.health() && h.health()->dropped() >= 3; }, 3s))
+  ASSERT_TRUE(test::wait_until([&] { return h.health() && h.health()->dropped() >= 3; }, 3s))
       << "health does not count the three dropped frames";
   EXPECT_TRUE(h.solver().running()) << "ilm-solver died on malformed input";
 }

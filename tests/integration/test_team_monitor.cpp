@@ -1,6 +1,6 @@
-// The bench monitor watching a whole team (tracker issue 7): three simulated robots, each its own
+// The bench monitor watching a whole team: three simulated robots, each its own
 // ilm-sim, ilm-perception, ilm-solver and ilm-fusion sharing team/pose in team1's partition, as
-// real processes on one domain (176), and `ilm-monitor --team team1`. Its report.json must hold
+// real processes on one domain, and `ilm-monitor --team team1`. Its report.json must hold
 // every robot of the team with the accuracy of its team/pose against its ground truth and the age
 // of its newest pose as the monitor's reader holds it, and its figure must be written. A second
 // monitor without --team on the same domain is the control that the team view is off by default.
@@ -14,8 +14,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "health_watch.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -23,7 +25,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-constexpr int kDomain = 176;
+constexpr int kDomain = test::domain(0);
 const std::array<std::string, 3> kRobots = {"robot1", "robot2", "robot3"};
 
 std::vector<std::string> robot_command(const std::string& service, const std::string& robot) {
@@ -54,14 +56,20 @@ TEST(TeamMonitor, ReportHasEveryRobotsAccuracyAndPoseAgeAndTheFigureIsDrawn) {
   const std::string team_run = dir.path("team"), plain_run = dir.path("plain");
   auto monitor = std::make_unique<ChildProcess>(monitor_command(team_run, true));
   auto plain_monitor = std::make_unique<ChildProcess>(monitor_command(plain_run, false));
+  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_team_monitor");
+  const test::HealthWatch health(participant);
   std::vector<std::unique_ptr<ChildProcess>> robots;
+  std::vector<std::string> consumers;
   for (const char* service : {"ilm-fusion", "ilm-solver", "ilm-perception"})
-    for (const std::string& robot : kRobots)
+    for (const std::string& robot : kRobots) {
       robots.push_back(std::make_unique<ChildProcess>(robot_command(service, robot)));
-  std::this_thread::sleep_for(1500ms);  // consumers discovered before the first frame
+      consumers.push_back(std::string(service) + "-" + robot);  // its --process-name
+    }
+  // The consumers up before the first frame.
+  ASSERT_TRUE(health.wait_for(consumers, 15s)) << "the robots' consumers did not start";
   for (const std::string& robot : kRobots)
     robots.push_back(std::make_unique<ChildProcess>(robot_command("ilm-sim", robot)));
-  std::this_thread::sleep_for(18s);
+  std::this_thread::sleep_for(18s);  // the subject: the monitors' report over an 18 s run
 
   // The monitors stop while the robots still share: the newest poses they hold are fresh.
   for (ChildProcess* m : {monitor.get(), plain_monitor.get()}) {

@@ -1,11 +1,11 @@
-// Team sharing (tracker issue 7): three simulated robots, each its own ilm-sim, ilm-perception,
-// ilm-solver and ilm-fusion as real processes on one domain (173), publish team/pose; this test
+// Team sharing: three simulated robots, each its own ilm-sim, ilm-perception,
+// ilm-solver and ilm-fusion as real processes on one domain, publish team/pose; this test
 // holds each robot's view of its teammates (ilm::dds::TeammatePoses with that robot's id, what a
 // behaviour process on the robot would use) and checks that every teammate is held, fresh and
 // where the simulator says it is; that a robot whose fusion is killed drops out of its
 // teammates' view after the lifespan; and that a writer of another team's partition on the same
-// domain is never seen (domain 173). The deployment config/deploy/sim_team.yaml runs through
-// ilm-launch on domain 174. The QoS of team/pose is checked as loaded from config/dds/topics.xml.
+// domain is never seen. The deployment config/deploy/sim_team.yaml runs through
+// ilm-launch on a domain of its own. The QoS of team/pose is checked as loaded from config/dds/topics.xml.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,9 +24,11 @@
 #include <set>
 #include <thread>
 
+#include "health_watch.hpp"
 #include "ilm/dds/team.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -34,7 +36,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-constexpr int kDomain = 173;
+constexpr int kDomain = test::domain(0);
 const std::array<std::string, 3> kRobots = {"robot1", "robot2", "robot3"};
 
 std::vector<std::string> robot_command(const std::string& service, const std::string& robot) {
@@ -118,7 +120,7 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
       s.quality = 1.0;
       s.localized = true;
       intruder.write(dds::to_msg(s));
-      std::this_thread::sleep_for(50ms);
+      std::this_thread::sleep_for(50ms);  // the intruder's rate: 20 Hz
     }
   });
   struct StopIntruder {
@@ -131,10 +133,15 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
   } stop_guard{stop_intruder, intruder_thread};
 
   std::map<std::string, std::vector<std::unique_ptr<ChildProcess>>> robots;
+  const test::HealthWatch health(participant);
+  std::vector<std::string> consumers;
   for (const char* service : {"ilm-fusion", "ilm-solver", "ilm-perception"})
-    for (const std::string& robot : kRobots)
+    for (const std::string& robot : kRobots) {
       robots[robot].push_back(std::make_unique<ChildProcess>(robot_command(service, robot)));
-  std::this_thread::sleep_for(1500ms);  // consumers discovered before the first frame
+      consumers.push_back(std::string(service) + "-" + robot);  // its --process-name
+    }
+  // The consumers up before the first frame.
+  ASSERT_TRUE(health.wait_for(consumers, 15s)) << "the robots' consumers did not start";
   for (const std::string& robot : kRobots)
     robots[robot].push_back(std::make_unique<ChildProcess>(robot_command("ilm-sim", robot)));
 
@@ -146,7 +153,7 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
     }
     return true;
   };
-  ASSERT_TRUE(test::eventually(everyone_localized, 30s)) << "the robots never all shared a localized pose";
+  ASSERT_TRUE(test::wait_until(everyone_localized, 30s)) << "the robots never all shared a localized pose";
 
   // Several moments over 5 s: every teammate held, at most 0.3 s old, near its ground truth.
   double max_age = 0.0, sum_sq = 0.0, max_error = 0.0;
@@ -178,7 +185,7 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
         max_apart["robot2-robot3"] = std::max(max_apart["robot2-robot3"],
                                               position_distance(mates[0].sample.pose, mates[1].sample.pose));
     }
-    std::this_thread::sleep_for(100ms);
+    std::this_thread::sleep_for(100ms);  // the subject: 50 moments 0.1 s apart
   }
   const double rmse = compared ? std::sqrt(sum_sq / compared) : NAN;
   std::printf(
@@ -197,7 +204,7 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
       if (ids_of(views[robot]->latest()).count("robot3")) return false;
     return true;
   };
-  ASSERT_TRUE(test::eventually(robot3_gone, 3s)) << "robot3 still held 3 s after its fusion was killed";
+  ASSERT_TRUE(test::wait_until(robot3_gone, 3s)) << "robot3 still held 3 s after its fusion was killed";
   const double drop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   std::printf("robot3 dropped out of its teammates' views %.3f s after SIGKILL of its fusion\n", drop_s);
   EXPECT_GT(drop_s, 0.3);              // held until its last sample was max_age old, not dropped at once
@@ -221,7 +228,7 @@ TEST(TeamSharing, TeammatesAreFreshAndAccurateAKilledRobotDropsOutAndAnotherTeam
 // reaches the monitor (13 keyed instances: above Fast DDS's default of 10 per reader), and a
 // bench reader of team1 holds all three robots.
 TEST(TeamSharing, SimTeamDeploymentRunsThreeRobotsThatShareTheirPoses) {
-  constexpr int kLaunchDomain = 174;
+  constexpr int kLaunchDomain = test::domain(1);
   const TempDir dir;
   dds::Participant participant(kLaunchDomain, dds::default_profiles_path(), "test_team_sharing_launch");
   dds::TeammatePoses bench(participant, "team1", "");
@@ -237,7 +244,7 @@ TEST(TeamSharing, SimTeamDeploymentRunsThreeRobotsThatShareTheirPoses) {
       seen_localized.insert(m.sample.robot_id);
       max_age = std::max(max_age, m.age);
     }
-    std::this_thread::sleep_for(100ms);
+    std::this_thread::sleep_for(100ms);  // the subject: the bench's view every 0.1 s of the 13 s run
   }
   const auto status = launcher.wait_for_exit(30s);
   ASSERT_TRUE(status.has_value()) << "ilm-launch did not end after its 14 s";

@@ -1,11 +1,11 @@
 // The robot and laptop deployments (config/deploy/robot.yaml, laptop.yaml) run for real on two
-// hosts (issue 6): network namespaces joined by a veth pair (network_namespaces.hpp), each host
+// hosts: network namespaces joined by a veth pair (network_namespaces.hpp), each host
 // running its deployment through ilm-launch with config/dds/two_host.xml and its addresses in
 // ILM_DDS_ADDRESS / ILM_DDS_PEERS. The robot's onboard recorder (its ilm-monitor) sees every
 // topic of the robot, also while the link is down; its report.json is what the tests assert on:
 // which solver fed fusion when, the gap at each switch, fused_state's longest gap, accuracy.
 // Needs root: without it (or without namespace support) every test is reported as skipped, with
-// the reason. Domains 193-198, subnets 10.231.193-198.0/24.
+// the reason. Each test on its own domain and subnet 10.231.<domain>.0/24.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +18,7 @@
 #include "network_namespaces.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -134,7 +135,9 @@ std::string source_at(const json& report, double time) {
 }
 
 /// [s] long enough for both hosts to discover each other, the simulator to start (1 s) and the
-/// offboard solver to localize and own pose_estimate.
+/// offboard solver to localize and own pose_estimate. A fixed time, not a wait on those: they
+/// happen in the hosts' namespaces, out of this process's sight (the robot's report shows them
+/// afterwards), and each run's timeline is fixed by ilm-launch --duration anyway.
 constexpr double kSettle = 6.0;
 constexpr double kMaxRmse = 0.25;  // [m] the issue's bound over a run
 /// [s] fused_state must keep flowing through every switch (odometry prediction): a gap as long as
@@ -155,7 +158,7 @@ class TwoHosts : public ::testing::Test {
 };
 
 TEST_F(TwoHosts, SteadyStateFeedsTheRobotsFusionFromTheLaptopsSolver) {
-  constexpr int kDomain = 195;
+  constexpr int kDomain = test::domain(2);
   HostPair hosts(kDomain);
   TempDir out;
   TwoHostRun run(hosts, kDomain, 12.0, out);
@@ -181,7 +184,7 @@ TEST_F(TwoHosts, SteadyStateFeedsTheRobotsFusionFromTheLaptopsSolver) {
 }
 
 TEST_F(TwoHosts, LinkCutFallsBackToTheOnboardSolverAndBack) {
-  constexpr int kDomain = 196;
+  constexpr int kDomain = test::domain(3);
   constexpr double kCut = 3.0;  // [s]
   HostPair hosts(kDomain);
   TempDir out;
@@ -189,7 +192,7 @@ TEST_F(TwoHosts, LinkCutFallsBackToTheOnboardSolverAndBack) {
   std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
   const double cut_at = system_now();
   hosts.cut();
-  std::this_thread::sleep_for(std::chrono::duration<double>(kCut));
+  std::this_thread::sleep_for(std::chrono::duration<double>(kCut));  // the subject: the link down kCut
   hosts.restore();
   const double restored_at = system_now();
   ASSERT_TRUE(run.finish()) << run.logs();
@@ -214,7 +217,7 @@ TEST_F(TwoHosts, DeadLaptopFallsBackToTheOnboardSolverAndBack) {
   // pulled power cord): were only the solver killed, ilm-launch would restart it within the
   // 200 ms deadline and fusion would not need the onboard solver at all. After 3 s the laptop's
   // deployment starts again and its solver takes over again.
-  constexpr int kDomain = 197;
+  constexpr int kDomain = test::domain(4);
   constexpr double kDown = 3.0, kAfter = 5.0;  // [s]
   HostPair hosts(kDomain);
   TempDir out;
@@ -223,7 +226,7 @@ TEST_F(TwoHosts, DeadLaptopFallsBackToTheOnboardSolverAndBack) {
   ASSERT_EQ(hosts.pids(hosts.laptop(), "ilm-solver").size(), 1u) << "the laptop runs one ilm-solver";
   const double killed_at = system_now();
   run.kill_laptop();
-  std::this_thread::sleep_for(std::chrono::duration<double>(kDown));
+  std::this_thread::sleep_for(std::chrono::duration<double>(kDown));  // the subject: the laptop down kDown
   const double relaunched_at = system_now();
   run.relaunch_laptop(kAfter + kLaptopOutlives, out.path("laptop-again"));
   ASSERT_TRUE(run.finish()) << run.logs();
@@ -248,7 +251,7 @@ TEST_F(TwoHosts, KilledLaptopSolverLeavesFusionWithoutEstimatesForUnder300ms) {
   // Only the laptop's solver is SIGKILLed: ilm-launch restarts it (restart: on-failure). Either
   // the restart beats the 200 ms deadline, or the onboard solver fills in until it is back; in
   // both cases fusion is never without an estimate for longer than the fallback's 300 ms.
-  constexpr int kDomain = 193;
+  constexpr int kDomain = test::domain(0);
   HostPair hosts(kDomain);
   TempDir out;
   TwoHostRun run(hosts, kDomain, kSettle + 5.0, out);
@@ -274,7 +277,7 @@ TEST_F(TwoHosts, KilledLaptopSolverLeavesFusionWithoutEstimatesForUnder300ms) {
 }
 
 TEST_F(TwoHosts, TenPercentLossKeepsLocalizingAndShowsInTheMonitor) {
-  constexpr int kDomain = 198;
+  constexpr int kDomain = test::domain(5);
   HostPair hosts(kDomain);
   hosts.add_loss(0.10);
   TempDir out;
@@ -299,7 +302,7 @@ TEST_F(TwoHosts, TenPercentLossKeepsLocalizingAndShowsInTheMonitor) {
 TEST_F(TwoHosts, DiscoveryServerVariantFeedsTheRobotsFusionFromTheLaptopsSolver) {
   // The team-network profile: every process is a client of ilm-discovery-server on the laptop,
   // bound to the laptop's address.
-  constexpr int kDomain = 194;
+  constexpr int kDomain = test::domain(1);
   HostPair hosts(kDomain);
   TempDir out;
   ChildProcess server({test::ip_binary(), "netns", "exec", hosts.laptop(), "env",
