@@ -47,6 +47,33 @@ endif()
 set_tests_properties(format.clang_format PROPERTIES LABELS format)
 
 # Integration tests: real service processes over loopback DDS, each test on its own domain.
+# The resources some of them share, as ctest RESOURCE_LOCKs: a test holding one never runs beside
+# another test holding it, and runs beside every other test (ctest -j2).
+#   shm_segments   /dev/shm: test_clean_shutdown checks that the pipeline left no Fast DDS segment,
+#                  and cannot tell its own from those of another test's SIGKILLed processes; so the
+#                  tests that SIGKILL services hold it too.
+#   netns_iptables the network namespaces, veth pairs and iptables rules of the two-host tests.
+#   cpu_timing     tests that time the pipeline to within a few 100 ms on the 2 cores: the two-host
+#                  switches, failover (fusion answers every best-effort odometry sample: beside
+#                  another failover pipeline a starved fusion lost 3 of 881), security (secured
+#                  pipelines must discover, authenticate and localize in seconds), the faults
+#                  (recovery within 2 s of a fault's end).
+set(ILM_INTEGRATION_LOCKS_test_clean_shutdown shm_segments)
+set(ILM_INTEGRATION_LOCKS_test_robustness shm_segments)
+set(ILM_INTEGRATION_LOCKS_test_team_sharing shm_segments)
+set(ILM_INTEGRATION_LOCKS_test_failover shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_faults shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_security cpu_timing)
+
+# Gives every test case that gtest_discover_tests finds in `target` the RESOURCE_LOCKs that follow.
+# Set from a file ctest includes after the discovered list (<target>_TESTS): the PROPERTIES of
+# gtest_discover_tests cannot carry a list of locks.
+function(ilm_resource_locks target)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/${target}_resource_locks.cmake)
+  file(WRITE ${file} "set_tests_properties(\${${target}_TESTS} PROPERTIES RESOURCE_LOCK \"${ARGN}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
+endfunction()
 if(ILM_BUILD_SERVICES)
   get_property(ILM_SERVICE_TARGETS GLOBAL PROPERTY ILM_SERVICE_TARGETS)
   file(GLOB ILM_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.cpp)
@@ -64,19 +91,9 @@ if(ILM_BUILD_SERVICES)
     foreach(service ${ILM_SERVICE_TARGETS})
       add_dependencies(${test_name} ${service})
     endforeach()
-    # The shared-memory check must not see the segments of other tests' killed processes; the
-    # two-host tests run nine processes each and measure switch times in 100s of ms; the failover
-    # tests run six each and count every odometry sample fusion answers, and odometry is best
-    # effort: beside another failover pipeline on the 2 cores, a starved fusion lost 3 of 881; the
-    # security tests run secured pipelines that must discover, authenticate and localize in seconds
-    # (beside another test on a busy host, one robot had not localized when its check came); the
-    # fault tests time the recovery after a fault to within 2 s.
-    if(test_name STREQUAL "test_clean_shutdown" OR test_name STREQUAL "test_two_hosts" OR
-       test_name STREQUAL "test_failover" OR test_name STREQUAL "test_security" OR
-       test_name STREQUAL "test_faults")
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60 RUN_SERIAL TRUE)
-    else()
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+    if(DEFINED ILM_INTEGRATION_LOCKS_${test_name})
+      ilm_resource_locks(${test_name} ${ILM_INTEGRATION_LOCKS_${test_name}})
     endif()
   endforeach()
 endif()

@@ -1,8 +1,8 @@
-// Clean shutdown of every service (issue 3, "Robustness"): on SIGINT and on SIGTERM each process
-// of the simulated pipeline exits with status 0 within 2 s, leaves no Fast DDS shared-memory
-// segment behind, and no sample was lost on the reliable topics while it ran. This test runs
-// alone (RUN_SERIAL in tests/CMakeLists.txt): any other test's killed process would leave
-// orphaned segments that this one cannot tell from its own.
+// Clean shutdown of every service: on SIGINT and on SIGTERM each process of the simulated pipeline
+// exits with status 0 within 2 s, leaves no Fast DDS shared-memory segment behind, and no sample
+// was lost on the reliable topics while it ran. It holds the resource lock shm_segments
+// (tests/CMakeLists.txt) with every test that SIGKILLs services: their killed processes leave
+// orphaned segments that this test cannot tell from its own.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include "ilm/dds/shm_segments.hpp"
 #include "pipeline_processes.hpp"
 #include "temp_dir.hpp"
+#include "test_domains.hpp"
 
 namespace ilm {
 namespace {
@@ -25,7 +26,7 @@ class CleanShutdown : public ::testing::TestWithParam<int> {};
 
 TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) {
   const int signal = GetParam();
-  const int domain = signal == SIGINT ? 185 : 186;
+  const int domain = test::domain(signal == SIGINT ? 0 : 1);
   const TempDir dir;
   const auto orphans = [] {
     const auto names = dds::orphaned_shm_segments("/dev/shm", std::chrono::seconds(0));
@@ -41,7 +42,7 @@ TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) 
     for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
       processes.emplace_back(name, std::make_unique<ChildProcess>(
                                        test::pipeline_command(name, domain, dir.path("fusion.json"))));
-    std::this_thread::sleep_for(6s);
+    std::this_thread::sleep_for(6s);  // the subject: a 6 s run, then every service's shutdown
     // Producers first, as ilm-launch does, so that no consumer misses a sample in flight.
     std::reverse(processes.begin(), processes.end());
     for (auto& [name, process] : processes) {
