@@ -53,18 +53,20 @@ set_tests_properties(format.clang_format PROPERTIES LABELS format)
 #                  and cannot tell its own from those of another test's SIGKILLed processes; so the
 #                  tests that SIGKILL services hold it too.
 #   netns_iptables the network namespaces, veth pairs and iptables rules of the two-host tests.
-#   cpu_timing     tests that time the pipeline to within a few 100 ms on the 2 cores: the two-host
-#                  switches, failover (fusion answers every best-effort odometry sample: beside
-#                  another failover pipeline a starved fusion lost 3 of 881), security (secured
-#                  pipelines must discover, authenticate and localize in seconds), the faults
-#                  (recovery within 2 s of a fault's end).
-set(ILM_INTEGRATION_LOCKS_test_clean_shutdown shm_segments)
-set(ILM_INTEGRATION_LOCKS_test_robustness shm_segments)
-set(ILM_INTEGRATION_LOCKS_test_team_sharing shm_segments)
+#   cpu_timing     the 2 cores, for the tests that run a whole pipeline (4 to 13 processes) and
+#                  time it or count its samples: two such pipelines at once starve each other
+#                  (docs/testing.md). Tests of one service, the unit, tools and fuzz tests run
+#                  beside them.
+set(ILM_INTEGRATION_LOCKS_test_clean_shutdown shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_robustness shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_team_sharing shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_failover shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_faults shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
-set(ILM_INTEGRATION_LOCKS_test_security cpu_timing)
+foreach(test_name test_security test_control test_interop_cyclone test_monitor_service test_pipeline
+                  test_team_monitor)
+  set(ILM_INTEGRATION_LOCKS_${test_name} cpu_timing)
+endforeach()
 
 # Gives every test case that gtest_discover_tests finds in `target` the RESOURCE_LOCKs that follow.
 # Set from a file ctest includes after the discovered list (<target>_TESTS): the PROPERTIES of
