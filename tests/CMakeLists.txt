@@ -22,6 +22,16 @@ endif()
 
 add_subdirectory(tools)
 
+# DDS domains: one range per test executable and tool script from tests/domains.txt.
+include(domains.cmake)
+add_test(NAME domains.table_is_valid COMMAND sh ${ILM_DOMAINS_SCRIPT})
+# The allocator's own check: a table listing an owner twice must be refused.
+add_test(NAME domains.owner_listed_twice_is_refused COMMAND sh ${ILM_DOMAINS_SCRIPT})
+set_tests_properties(domains.owner_listed_twice_is_refused PROPERTIES
+                     ENVIRONMENT ILM_DOMAINS_TABLE=${CMAKE_CURRENT_SOURCE_DIR}/data/domains_owner_twice.txt
+                     PASS_REGULAR_EXPRESSION "domains_owner_twice.txt:5: test_a is listed twice")
+set_tests_properties(domains.table_is_valid domains.owner_listed_twice_is_refused PROPERTIES LABELS unit)
+
 # Formatting: every C++ file of the project follows .clang-format. Always registered: without
 # clang-format (deploy/setup.sh installs it) the test fails and says so, rather than vanishing.
 find_program(CLANG_FORMAT clang-format)
@@ -37,6 +47,35 @@ endif()
 set_tests_properties(format.clang_format PROPERTIES LABELS format)
 
 # Integration tests: real service processes over loopback DDS, each test on its own domain.
+# The resources some of them share, as ctest RESOURCE_LOCKs: a test holding one never runs beside
+# another test holding it, and runs beside every other test (ctest -j2).
+#   shm_segments   /dev/shm: test_clean_shutdown checks that the pipeline left no Fast DDS segment,
+#                  and cannot tell its own from those of another test's SIGKILLed processes; so the
+#                  tests that SIGKILL services hold it too.
+#   netns_iptables the network namespaces, veth pairs and iptables rules of the two-host tests.
+#   cpu_timing     the 2 cores, for the tests that run a whole pipeline (4 to 13 processes) and
+#                  time it or count its samples: two such pipelines at once starve each other
+#                  (docs/testing.md). Tests of one service, the unit, tools and fuzz tests run
+#                  beside them.
+set(ILM_INTEGRATION_LOCKS_test_clean_shutdown shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_robustness shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_team_sharing shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_failover shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_faults shm_segments cpu_timing)
+set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
+foreach(test_name test_security test_control test_interop_cyclone test_monitor_service test_pipeline
+                  test_team_monitor)
+  set(ILM_INTEGRATION_LOCKS_${test_name} cpu_timing)
+endforeach()
+
+# Gives every test case that gtest_discover_tests finds in `target` the RESOURCE_LOCKs that follow.
+# Set from a file ctest includes after the discovered list (<target>_TESTS): the PROPERTIES of
+# gtest_discover_tests cannot carry a list of locks.
+function(ilm_resource_locks target)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/${target}_resource_locks.cmake)
+  file(WRITE ${file} "set_tests_properties(\${${target}_TESTS} PROPERTIES RESOURCE_LOCK \"${ARGN}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
+endfunction()
 if(ILM_BUILD_SERVICES)
   get_property(ILM_SERVICE_TARGETS GLOBAL PROPERTY ILM_SERVICE_TARGETS)
   file(GLOB ILM_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.cpp)
@@ -50,22 +89,13 @@ if(ILM_BUILD_SERVICES)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ilm_test_domains(${test_name})
     foreach(service ${ILM_SERVICE_TARGETS})
       add_dependencies(${test_name} ${service})
     endforeach()
-    # The shared-memory check must not see the segments of other tests' killed processes; the
-    # two-host tests run nine processes each and measure switch times in 100s of ms; the failover
-    # tests run six each and count every odometry sample fusion answers, and odometry is best
-    # effort: beside another failover pipeline on the 2 cores, a starved fusion lost 3 of 881; the
-    # security tests run secured pipelines that must discover, authenticate and localize in seconds
-    # (beside another test on a busy host, one robot had not localized when its check came); the
-    # fault tests time the recovery after a fault to within 2 s.
-    if(test_name STREQUAL "test_clean_shutdown" OR test_name STREQUAL "test_two_hosts" OR
-       test_name STREQUAL "test_failover" OR test_name STREQUAL "test_security" OR
-       test_name STREQUAL "test_faults")
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60 RUN_SERIAL TRUE)
-    else()
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+    if(DEFINED ILM_INTEGRATION_LOCKS_${test_name})
+      ilm_resource_locks(${test_name} ${ILM_INTEGRATION_LOCKS_${test_name}})
     endif()
   endforeach()
 endif()
@@ -73,3 +103,4 @@ endif()
 # Fuzz tests: seeded, bounded runs of the file readers, the services' sample handlers and their
 # RTPS ports (tests/fuzz/, docs/fuzzing.md).
 add_subdirectory(fuzz)
+ilm_check_domain_owners()
