@@ -21,7 +21,7 @@ std::vector<Observation> noiseless_frame(const Pose2& pose, const sim::CameraMod
 }
 
 TEST(GlobalLocalizer, PapersSixStartHypothesesOnTheOwnTouchLinesFacingTheField) {
-  GlobalConfig paper;
+  GlobalLocalizerConfig paper;
   paper.start_x_fractions = {0.25, 0.5, 0.75};
   paper.start_heading_offsets = {0.0};
   GlobalLocalizer g(adult_map(), IlmConfig{}, paper);
@@ -35,7 +35,7 @@ TEST(GlobalLocalizer, PapersSixStartHypothesesOnTheOwnTouchLinesFacingTheField) 
 }
 
 TEST(GlobalLocalizer, FindsARobotStandingOnItsTouchLine) {
-  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalConfig{});
+  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> ux(-6.0, -1.0), turn(-0.4, 0.4);
   int localized = 0;
@@ -44,7 +44,7 @@ TEST(GlobalLocalizer, FindsARobotStandingOnItsTouchLine) {
     const Pose2 truth{ux(rng), side * 4.5, -side * M_PI / 2.0 + turn(rng)};
     const auto frame = noiseless_frame(truth);
     if (frame.size() <= 5) continue;  // the paper's rule: more than five landmarks
-    const GlobalResult r = g.localize_at_start(frame);
+    const GlobalLocalizerResult r = g.localize_at_start(frame);
     ASSERT_EQ(r.status, SolveStatus::Ok) << "trial " << trial;
     EXPECT_POSE_NEAR(r.best.pose, truth, 1e-6, 1e-6);
     ++localized;
@@ -53,7 +53,7 @@ TEST(GlobalLocalizer, FindsARobotStandingOnItsTouchLine) {
 }
 
 TEST(GlobalLocalizer, WaitsForAFrameWithMoreThanFiveLandmarks) {
-  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalConfig{});
+  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
   auto frame = noiseless_frame({-3.5, -4.5, M_PI / 2.0});
   ASSERT_GT(frame.size(), 5u);
   frame.resize(5);
@@ -61,7 +61,7 @@ TEST(GlobalLocalizer, WaitsForAFrameWithMoreThanFiveLandmarks) {
 }
 
 TEST(GlobalLocalizer, AnywhereReportsTheTrueAndTheMirroredPose) {
-  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalConfig{});
+  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(-6.0, 6.0), uy(-4.0, 4.0), ut(-M_PI, M_PI);
   int tried = 0;
@@ -70,7 +70,7 @@ TEST(GlobalLocalizer, AnywhereReportsTheTrueAndTheMirroredPose) {
     const auto frame = noiseless_frame(truth);
     if (frame.size() <= 6) continue;
     ++tried;
-    const GlobalResult r = g.localize_anywhere(frame);
+    const GlobalLocalizerResult r = g.localize_anywhere(frame);
     ASSERT_EQ(r.status, SolveStatus::Ambiguous) << "trial " << trial;
     const auto has = [&](const Pose2& p) {
       return std::any_of(r.candidates.begin(), r.candidates.end(), [&](const Candidate& c) {
@@ -84,7 +84,7 @@ TEST(GlobalLocalizer, AnywhereReportsTheTrueAndTheMirroredPose) {
 }
 
 TEST(GlobalLocalizer, FrameErrorsPassThrough) {
-  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalConfig{});
+  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
   auto frame = noiseless_frame({-3.5, -4.5, M_PI / 2.0});
   frame[0].p_body.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(g.localize_anywhere(frame).status, SolveStatus::InvalidInput);

@@ -34,7 +34,7 @@ void read_number_list(const YamlMap& map, const std::string& key, double min, do
   out = values;
 }
 
-void read_global(const YamlMap& map, GlobalConfig& out) {
+void read_global(const YamlMap& map, GlobalLocalizerConfig& out) {
   map.reject_unknown_keys({"min_landmarks_exclusive", "max_mean_error", "start_x_fractions",
                            "start_heading_offsets", "start_max_x", "grid_spacing", "grid_headings",
                            "grid_max_iterations", "ambiguity_margin", "distinct_distance",

@@ -12,7 +12,7 @@ IlmConfig with_iterations(IlmConfig config, int iterations) {
   return config;
 }
 
-std::vector<Pose2> make_start_hypotheses(const FieldDimensions& d, const GlobalConfig& config) {
+std::vector<Pose2> make_start_hypotheses(const FieldDimensions& d, const GlobalLocalizerConfig& config) {
   std::vector<Pose2> poses;
   for (const double offset : config.start_heading_offsets)
     for (const double f : config.start_x_fractions) {
@@ -47,7 +47,7 @@ double rank_score(const SolveResult& r, int observation_count, double unmatched_
 }  // namespace
 
 GlobalLocalizer::GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config,
-                                 const GlobalConfig& config)
+                                 const GlobalLocalizerConfig& config)
     : solver_(map, with_iterations(solver_config, config.grid_max_iterations)),
       config_(config),
       start_hypotheses_(make_start_hypotheses(map.dimensions(), config)),
@@ -60,17 +60,17 @@ bool GlobalLocalizer::acceptable(const SolveResult& r, bool own_half_only) const
          (!own_half_only || r.pose.x <= config_.start_max_x);
 }
 
-GlobalResult GlobalLocalizer::localize_at_start(const std::vector<Observation>& observations) {
+GlobalLocalizerResult GlobalLocalizer::localize_at_start(const std::vector<Observation>& observations) {
   return localize(observations, start_hypotheses_, /*own_half_only=*/true);
 }
 
-GlobalResult GlobalLocalizer::localize_anywhere(const std::vector<Observation>& observations) {
+GlobalLocalizerResult GlobalLocalizer::localize_anywhere(const std::vector<Observation>& observations) {
   return localize(observations, grid_hypotheses_);
 }
 
-GlobalResult GlobalLocalizer::localize(const std::vector<Observation>& observations,
-                                       const std::vector<Pose2>& hypotheses, bool own_half_only) {
-  GlobalResult out;
+GlobalLocalizerResult GlobalLocalizer::localize(const std::vector<Observation>& observations,
+                                                const std::vector<Pose2>& hypotheses, bool own_half_only) {
+  GlobalLocalizerResult out;
   const int n = static_cast<int>(observations.size());
   const double unmatched_cost = solver_.config().max_match_distance > 0.0
                                     ? solver_.config().max_match_distance

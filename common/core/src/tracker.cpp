@@ -295,7 +295,7 @@ Pose2 Tracker::other_heading(const Pose2& guess, int h, int n) {
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
-  GlobalResult g =
+  GlobalLocalizerResult g =
       anywhere ? global_.localize_anywhere(observations) : global_.localize_at_start(observations);
   update_.candidates = g.candidates;
   update_.result = std::move(g.best);

@@ -12,14 +12,14 @@
 
 namespace ilm {
 
-struct GlobalConfig {
+struct GlobalLocalizerConfig {
   int min_landmarks_exclusive = 5;  ///< accept only frames with more than this many matched landmarks
   double max_mean_error = 0.5;      ///< [m] accept only a mean matching error below this
   /// Start poses: x = -fraction * field_length / 2 on both touch lines, heading into the field
   /// plus each offset. The paper's six are {0.25, 0.5, 0.75} x {0}; with those alone a robot
   /// standing between two of them sometimes converges to a wrong matching that still passes the
-  /// acceptance test (tests/unit/test_global_localizer.cpp), so the default is denser. A start
-  /// search costs a few hundred microseconds once per game.
+  /// acceptance test (tests/unit/test_global_localizer.cpp), so the default is denser (a start
+  /// search runs once per game).
   std::vector<double> start_x_fractions = {0.1, 0.25, 0.4, 0.55, 0.7, 0.85};
   std::vector<double> start_heading_offsets = {0.0, -0.4, 0.4};  ///< [rad]
   /// [m] a start solution must lie in the own half (x <= this): the rules break the symmetry there.
@@ -40,7 +40,7 @@ struct Candidate {
   double score = 0.0;  ///< [m] mean cost with unmatched observations charged (lower is better)
 };
 
-struct GlobalResult {
+struct GlobalLocalizerResult {
   SolveStatus status = SolveStatus::NotLocalized;  ///< Ok, Ambiguous, NotLocalized or a frame error
   SolveResult best;                                ///< the full result of the best hypothesis
   std::vector<Candidate> candidates;               ///< best first; two or more when Ambiguous
@@ -49,27 +49,27 @@ struct GlobalResult {
 
 class GlobalLocalizer {
  public:
-  GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config, const GlobalConfig& config);
+  GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_config, const GlobalLocalizerConfig& config);
 
   /// The start hypotheses of the rules (own half x < 0, touch lines, facing the field).
   const std::vector<Pose2>& start_hypotheses() const { return start_hypotheses_; }
   const std::vector<Pose2>& grid_hypotheses() const { return grid_hypotheses_; }
 
   /// Tries the start hypotheses (the own half breaks the symmetry, so this is never Ambiguous).
-  GlobalResult localize_at_start(const std::vector<Observation>& observations);
+  GlobalLocalizerResult localize_at_start(const std::vector<Observation>& observations);
   /// Tries the whole-field grid.
-  GlobalResult localize_anywhere(const std::vector<Observation>& observations);
+  GlobalLocalizerResult localize_anywhere(const std::vector<Observation>& observations);
   /// Tries the given hypotheses; with `own_half_only`, solutions beyond start_max_x are refused.
-  GlobalResult localize(const std::vector<Observation>& observations, const std::vector<Pose2>& hypotheses,
-                        bool own_half_only = false);
+  GlobalLocalizerResult localize(const std::vector<Observation>& observations,
+                                 const std::vector<Pose2>& hypotheses, bool own_half_only = false);
 
-  const GlobalConfig& config() const { return config_; }
+  const GlobalLocalizerConfig& config() const { return config_; }
 
  private:
   bool acceptable(const SolveResult& result, bool own_half_only) const;
 
   IterativeSolver solver_;
-  GlobalConfig config_;
+  GlobalLocalizerConfig config_;
   std::vector<Pose2> start_hypotheses_, grid_hypotheses_;
   SolveResult scratch_;
 };

@@ -4,7 +4,8 @@
 // A frame whose estimate is implausible (an error status, or a jump the robot cannot have made
 // since the last accepted frame) is rejected; after `lost_after_rejections` rejections in a row the
 // tracker is Lost and relocalizes over the whole field. Taking every estimate as the next prior
-// loses the robot for good after a few bad frames (DESIGN.md, measured with a reference ILM).
+// loses the robot for good after a few bad frames (plain mode, TrackerConfig::enabled = false;
+// tests/unit/test_tracker_sweep.cpp compares the two, docs/tracker-sweep.md has the figures).
 
 #include <optional>
 #include <vector>
@@ -65,7 +66,7 @@ struct TrackerConfig {
   double confident_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
   /// With a fused prior, a frame of one landmark gives a position fix (single_landmark_fix.hpp).
   SingleLandmarkConfig single_landmark;
-  GlobalConfig global;
+  GlobalLocalizerConfig global;
 };
 
 enum class TrackState { Initializing, Tracking, Lost };
