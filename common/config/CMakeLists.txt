@@ -1,5 +1,6 @@
 # ilm_config: YAML -> typed config structs of ilm_core, with validation errors that name the file,
-# the key and the reason. The only place that parses YAML.
+# the key and the reason. The only place that parses YAML. Also a deployment's other form, its
+# systemd units.
 file(GLOB ILM_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ilm_config STATIC ${ILM_CONFIG_SOURCES})
 target_include_directories(ilm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

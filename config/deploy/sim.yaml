@@ -10,7 +10,11 @@
 #               pass_out_dir (pass --out <run folder>), may_exit, restart (never | on-failure),
 #               max_restarts, start_delay [s], member (DDS-Security identity), nice (-20..19:
 #               the niceness of the process and all its threads; unset: the launcher's own;
-#               below 0 needs root)
+#               below 0 needs root), launch (false: not started by ilm-launch, only a systemd
+#               unit), description (one line, the unit's), systemd (unit: false for no unit;
+#               args: extra arguments of the unit only; out_dir: the unit's --out)
+#   systemd     target and description of the machine's systemd target (ilm-launch
+#               --emit-systemd DIR writes the units; see config/deploy/robot.yaml)
 name: sim
 domain: 0
 duration: 0

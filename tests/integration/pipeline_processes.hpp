@@ -2,15 +2,22 @@
 // The simulated pipeline's processes started one by one (not through ilm-launch), so that a test
 // can choose their order, kill one and start it again; and an observer that collects what a test
 // asserts on: ground truth, fused states, pose estimates and every process's health.
+//
+// The command lines are the deployments' (config/deploy/<name>.yaml, read with the loader
+// ilm-launch uses): a process added to a deployment, or an argument changed, is the tests' too.
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "child_process.hpp"
+#include "ilm/config/deploy_config.hpp"
 #include "ilm/core/accuracy.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
@@ -22,43 +29,81 @@ inline std::string source_path(const std::string& relative) {
   return std::string(ILM_SOURCE_DIR) + "/" + relative;
 }
 
-/// Command lines of the sim deployment's processes (config/deploy/sim.yaml) on `domain`.
-inline std::vector<std::string> pipeline_command(const std::string& name, int domain,
-                                                 const std::string& fusion_state_file = "") {
-  const std::string d = std::to_string(domain);
-  if (name == "ilm-sim")
-    return {service_binary(name), "--config", source_path("config/services/sim.yaml"), "--domain", d};
-  if (name == "ilm-perception")
-    return {service_binary(name), "--config", source_path("config/services/perception.yaml"), "--domain", d};
-  if (name == "ilm-solver")
-    return {service_binary(name),
-            "--config",
-            source_path("config/localizer/ilm.yaml"),
-            "--field",
-            source_path("config/field/adult_size.yaml"),
-            "--domain",
-            d};
-  if (name == "ilm-fusion")
-    return {service_binary(name), "--config",       source_path("config/localizer/ilm.yaml"), "--domain", d,
-            "--state-file",       fusion_state_file};
-  throw std::invalid_argument("not a pipeline process: " + name);
+/// config/deploy/<name>.yaml, read once per test program.
+inline const DeployConfig& deployment(const std::string& name) {
+  static std::map<std::string, DeployConfig> loaded;
+  auto it = loaded.find(name);
+  if (it == loaded.end())
+    it = loaded.emplace(name, load_deploy_config(source_path("config/deploy/" + name + ".yaml"))).first;
+  return it->second;
 }
 
-/// A robot of the simulated team of config/deploy/sim_team.yaml on `domain`: its own --robot-id
-/// and process names, fusion sharing in team1, and robot1..3 walking the rectangle, C and X with
-/// their own seeds and starts.
+/// The processes of a deployment that ilm-launch starts, by name, in its start order.
+inline std::vector<std::string> deployment_processes(const std::string& name) {
+  std::vector<std::string> names;
+  for (const ProcessSpec& p : launched_processes(deployment(name))) names.push_back(p.name);
+  return names;
+}
+
+/// Process `process` of a deployment as ilm-launch starts it on `domain` (and, with pass_out_dir,
+/// `out_dir`), with its start delay left to the test: this build's executable, and every argument
+/// that names a file of the repository made absolute, since ilm-launch runs its processes in the
+/// repository root and the tests do not.
+inline std::vector<std::string> deployment_command(const std::string& name, const std::string& process,
+                                                   int domain, const std::string& out_dir = "") {
+  namespace fs = std::filesystem;
+  const DeployConfig& d = deployment(name);
+  for (const ProcessSpec& spec : launched_processes(d)) {
+    if (spec.name != process) continue;
+    const auto in_source = [](const std::string& arg) {
+      const bool repository_file =
+          arg.find('/') != std::string::npos && fs::path(arg).is_relative() && fs::exists(source_path(arg));
+      return repository_file ? source_path(arg) : arg;
+    };
+    std::vector<std::string> argv{spec.command.find('/') != std::string::npos ? in_source(spec.command)
+                                  : fs::exists(service_binary(spec.command))  ? service_binary(spec.command)
+                                                                              : tool_binary(spec.command)};
+    for (const std::string& arg : launch_arguments(d, spec, domain, out_dir)) argv.push_back(in_source(arg));
+    return argv;
+  }
+  throw std::invalid_argument("config/deploy/" + name + ".yaml starts no process '" + process + "'");
+}
+
+/// What a test changes on a deployment's command line: fusion keeps its checkpoint in
+/// `fusion_state_file` (empty: none), never in the per-user default file; the monitor draws no
+/// live view (no terminal).
+inline std::vector<std::string> for_test(std::vector<std::string> argv, const std::string& command,
+                                         const std::string& fusion_state_file) {
+  if (command == "ilm-fusion") argv.insert(argv.end(), {"--state-file", fusion_state_file});
+  if (command == "ilm-monitor") argv.push_back("--no-live");
+  return argv;
+}
+
+/// Command line of process `name` of the sim deployment (config/deploy/sim.yaml) on `domain`.
+inline std::vector<std::string> pipeline_command(const std::string& name, int domain,
+                                                 const std::string& fusion_state_file = "") {
+  const std::vector<std::string> argv = deployment_command("sim", name, domain);
+  return for_test(argv, name, fusion_state_file);
+}
+
+/// Every process of the sim deployment, in its start order, with its name: the monitor writing
+/// into `run_dir`, fusion's checkpoint in `fusion_state_file`.
+inline std::vector<std::pair<std::string, std::vector<std::string>>> sim_pipeline_commands(
+    int domain, const std::string& run_dir, const std::string& fusion_state_file) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  for (const ProcessSpec& spec : launched_processes(deployment("sim")))
+    out.emplace_back(spec.name, for_test(deployment_command("sim", spec.name, domain, run_dir), spec.command,
+                                         fusion_state_file));
+  return out;
+}
+
+/// A robot of the simulated team of config/deploy/sim_team.yaml on `domain`: the deployment's
+/// <service>-<robot> entry (its --robot-id and process name, fusion sharing in team1, robot1..3
+/// walking the rectangle, C and X with their own seeds and starts), fusion without a checkpoint.
 inline std::vector<std::string> team_robot_command(const std::string& service, const std::string& robot,
                                                    int domain) {
-  std::vector<std::string> argv = pipeline_command(service, domain, /*fusion_state_file=*/"");
-  argv.insert(argv.end(), {"--robot-id", robot, "--process-name", service + "-" + robot});
-  if (service == "ilm-fusion") argv.insert(argv.end(), {"--team", "team1"});
-  if (service == "ilm-sim") {
-    const int k = static_cast<int>(robot.back() - '0');
-    const char* shapes[] = {"rectangle", "c", "x"};
-    argv.insert(argv.end(), {"--shape", shapes[k - 1], "--seed", std::to_string(k), "--start-x-fraction",
-                             k == 3 ? "0.7" : "0.5"});
-  }
-  return argv;
+  return for_test(deployment_command("sim_team", service + "-" + robot, domain), service,
+                  /*fusion_state_file=*/"");
 }
 
 inline std::int64_t stamp_ms(const msg::TimeStamp& stamp) {

@@ -1,4 +1,4 @@
-// Clean shutdown of every service (issue 3, "Robustness"): on SIGINT and on SIGTERM each process
+// Clean shutdown of every service (docs/robustness.md): on SIGINT and on SIGTERM each process
 // of the simulated pipeline exits with status 0 within 2 s, leaves no Fast DDS shared-memory
 // segment behind, and no sample was lost on the reliable topics while it ran. This test runs
 // alone (RUN_SERIAL in tests/CMakeLists.txt): any other test's killed process would leave
@@ -34,13 +34,10 @@ TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) 
   const std::set<std::string> orphans_before = orphans();
   {
     std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> processes;
-    processes.emplace_back(
-        "ilm-monitor", std::make_unique<ChildProcess>(std::vector<std::string>{
-                           test::service_binary("ilm-monitor"), "--domain", std::to_string(domain), "--out",
-                           dir.path("run"), "--no-live"}));
-    for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
-      processes.emplace_back(name, std::make_unique<ChildProcess>(
-                                       test::pipeline_command(name, domain, dir.path("fusion.json"))));
+    // Every process of config/deploy/sim.yaml, in its order: the monitor first.
+    for (const auto& [name, argv] :
+         test::sim_pipeline_commands(domain, dir.path("run"), dir.path("fusion.json")))
+      processes.emplace_back(name, std::make_unique<ChildProcess>(argv));
     std::this_thread::sleep_for(6s);
     // Producers first, as ilm-launch does, so that no consumer misses a sample in flight.
     std::reverse(processes.begin(), processes.end());

@@ -30,9 +30,11 @@ constexpr double kRecovery = 2.0;  ///< [s] "within 2 s of the fault's end"
 struct Pipeline {
   Pipeline(int domain, const TempDir& dir, const std::vector<std::string>& sim_args = {})
       : participant(domain, dds::default_profiles_path(), "test_faults"), observer(participant) {
-    for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"}) {
+    // config/deploy/sim.yaml's processes but the monitor (one test starts its own).
+    for (const std::string& name : test::deployment_processes("sim")) {
+      if (name == "ilm-monitor") continue;
       std::vector<std::string> argv = test::pipeline_command(name, domain, dir.path("fusion.json"));
-      if (std::string(name) == "ilm-sim") argv.insert(argv.end(), sim_args.begin(), sim_args.end());
+      if (name == "ilm-sim") argv.insert(argv.end(), sim_args.begin(), sim_args.end());
       processes[name] = std::make_unique<ChildProcess>(argv);
     }
   }

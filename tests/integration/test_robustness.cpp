@@ -1,8 +1,9 @@
-// Robustness of the service set as real processes over loopback DDS (issue 3, "Robustness"):
+// Robustness of the service set as real processes over loopback DDS (docs/robustness.md):
 // any start order, a late joiner, fusion killed and restarted, garbage injected into a running
 // pipeline. Each test on its own domain (180-182).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -29,9 +30,13 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_robustness");
   test::PipelineObserver observer(participant);
-  // The reverse of the deployment's order: each consumer joins after its producer is running.
+  // The reverse of the deployment's order (config/deploy/sim.yaml, without the monitor): each
+  // consumer joins after its producer is running.
+  std::vector<std::string> names = test::deployment_processes("sim");
+  names.erase(std::remove(names.begin(), names.end(), "ilm-monitor"), names.end());
+  std::reverse(names.begin(), names.end());
   std::vector<std::unique_ptr<ChildProcess>> processes;
-  for (const char* name : {"ilm-sim", "ilm-perception", "ilm-solver", "ilm-fusion"}) {
+  for (const std::string& name : names) {
     processes.push_back(start(name, kDomain, dir.path("fusion.json")));
     std::this_thread::sleep_for(700ms);
   }

@@ -19,3 +19,11 @@ foreach(case ${ILM_EXPERIMENTS_CASES})
                    --experiments $<TARGET_FILE:ilm-experiments> --work ${CMAKE_CURRENT_BINARY_DIR}/experiments_${case})
   set_tests_properties(tools.ilm_experiments.${case} PROPERTIES LABELS tools TIMEOUT 300)
 endforeach()
+
+# The checked-in systemd units (deploy/systemd/) are what ilm-launch --emit-systemd makes of
+# config/deploy/robot.yaml and laptop.yaml: a deployment changed without its units fails here.
+if(ILM_BUILD_SERVICES)
+  add_test(NAME tools.ilm_launch.systemd_units_match_deployments
+           COMMAND ${PROJECT_SOURCE_DIR}/deploy/systemd/generate.sh --check --launch $<TARGET_FILE:ilm-launch>)
+  set_tests_properties(tools.ilm_launch.systemd_units_match_deployments PROPERTIES LABELS tools TIMEOUT 60)
+endif()

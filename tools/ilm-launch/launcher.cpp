@@ -17,14 +17,21 @@ namespace ilm::launch {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+std::optional<fs::path> executable_in_build(const fs::path& build_dir, const std::string& command) {
+  for (const fs::path& candidate : {fs::path("services") / command / command, fs::path("tools") / command})
+    if (access((build_dir / candidate).c_str(), X_OK) == 0) return candidate;
+  return std::nullopt;
+}
+
 Launcher::Launcher(DeployConfig deployment, LaunchOptions options)
-    : deployment_(std::move(deployment)), options_(std::move(options)) {}
+    : deployment_(std::move(deployment)), options_(std::move(options)) {
+  deployment_.processes = launched_processes(deployment_);
+}
 
 std::string Launcher::resolve(const std::string& command) const {
   if (command.find('/') != std::string::npos) return fs::absolute(command).string();
-  for (const fs::path& candidate :
-       {options_.build_dir / "services" / command / command, options_.build_dir / "tools" / command})
-    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  if (const auto in_build = executable_in_build(options_.build_dir, command))
+    return (options_.build_dir / *in_build).string();
   if (const char* path = std::getenv("PATH")) {
     std::stringstream dirs(path);
     for (std::string dir; std::getline(dirs, dir, ':');)
@@ -37,11 +44,9 @@ std::string Launcher::resolve(const std::string& command) const {
 
 std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
   std::vector<std::string> argv{resolve(spec.command)};
-  if (spec.dds) argv.insert(argv.end(), {"--domain", std::to_string(options_.domain)});
-  if (spec.dds && !deployment_.dds_profiles.empty())
-    argv.insert(argv.end(), {"--dds-profiles", deployment_.dds_profiles});
-  if (spec.pass_out_dir) argv.insert(argv.end(), {"--out", options_.out_dir.string()});
-  argv.insert(argv.end(), spec.args.begin(), spec.args.end());
+  const std::vector<std::string> args =
+      launch_arguments(deployment_, spec, options_.domain, options_.out_dir.string());
+  argv.insert(argv.end(), args.begin(), args.end());
   // nice(1) sets the niceness before it execs the command, so every thread the process starts
   // (Fast DDS's receive and event threads too) runs at it; posix_spawn cannot set it. nice adds
   // to the launcher's own niceness, hence the difference. Without the privilege for a negative
@@ -56,13 +61,9 @@ std::vector<std::string> Launcher::argv_of(const ProcessSpec& spec) const {
 }
 
 std::vector<std::string> Launcher::environment_of(const ProcessSpec& spec) const {
-  const SecuritySpec& security = deployment_.security;
-  if (!spec.dds || !security.enabled) return {};
   // The member's identity and permissions (security_environment.hpp); paths absolute, since
   // the children's working directory is the repository root but a user's may not be.
-  return {"ILM_DDS_SECURITY_DIR=" + fs::absolute(security.dir).string(),
-          "ILM_DDS_SECURITY_MEMBER=" + (spec.member.empty() ? security.member : spec.member),
-          "ILM_DDS_SECURITY_SCOPE=" + security.scope, "ILM_TEAM=" + security.team};
+  return security_environment(deployment_, spec, fs::current_path());
 }
 
 void Launcher::say(const std::string& line) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,14 @@ struct LaunchOptions {
   std::filesystem::path build_dir;  ///< where services/<name>/<name> and tools/<name> live
 };
 
+/// Where `command` is in a build tree, relative to it: services/<command>/<command> or
+/// tools/<command>; nothing when it is neither.
+std::optional<std::filesystem::path> executable_in_build(const std::filesystem::path& build_dir,
+                                                         const std::string& command);
+
 class Launcher {
  public:
+  /// Starts the deployment's processes with launch: true (the others are there for their units).
   Launcher(DeployConfig deployment, LaunchOptions options);
   /// Runs until the duration, a signal, or a failure; returns the process exit code (0 or 1).
   int run(dds::ShutdownSignal& shutdown);

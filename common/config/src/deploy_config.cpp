@@ -25,9 +25,19 @@ std::vector<std::string> read_args(const YamlMap& map, const std::string& key) {
   return args;
 }
 
+SystemdProcessSpec read_systemd_process(const YamlMap& map) {
+  map.reject_unknown_keys({"unit", "args", "out_dir"});
+  SystemdProcessSpec s;
+  if (map.has("unit")) s.unit = map.boolean("unit");
+  s.args = read_args(map, "args");
+  if (map.has("out_dir")) s.out_dir = map.text("out_dir");
+  return s;
+}
+
 ProcessSpec read_process(const YamlMap& map) {
   map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
-                           "max_restarts", "start_delay", "member", "nice"});
+                           "max_restarts", "start_delay", "member", "nice", "launch", "description",
+                           "systemd"});
   ProcessSpec p;
   if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
   p.command = map.text("command");
@@ -53,6 +63,11 @@ ProcessSpec read_process(const YamlMap& map) {
     read_integer(map, "nice", -20, 19, niceness);
     p.nice = niceness;
   }
+  if (map.has("launch")) p.launch = map.boolean("launch");
+  if (map.has("description")) p.description = map.text("description");
+  if (map.has("systemd")) p.systemd = read_systemd_process(map.map("systemd"));
+  if (!p.systemd.out_dir.empty() && !p.pass_out_dir)
+    map.fail("systemd", "out_dir is for processes with pass_out_dir: true");
   return p;
 }
 
@@ -72,11 +87,22 @@ SecuritySpec read_security(const YamlMap& map) {
   return s;
 }
 
+SystemdTargetSpec read_systemd_target(const YamlMap& map) {
+  map.reject_unknown_keys({"target", "description"});
+  SystemdTargetSpec s;
+  if (map.has("target")) s.target = map.text("target");
+  if (map.has("description")) s.description = map.text("description");
+  if (!s.target.empty() && std::filesystem::path(s.target).extension() != ".target")
+    map.fail("target", "must name a systemd target (NAME.target), got '" + s.target + "'");
+  return s;
+}
+
 }  // namespace
 
 DeployConfig load_deploy_config(const std::string& path) {
   const YamlMap root(config_detail::load_yaml_file(path), path, "");
-  root.reject_unknown_keys({"name", "domain", "duration", "dds_profiles", "security", "processes"});
+  root.reject_unknown_keys(
+      {"name", "domain", "duration", "dds_profiles", "security", "systemd", "processes"});
   DeployConfig d;
   d.name = root.has("name") ? root.text("name") : std::filesystem::path(path).stem().string();
   read_integer(root, "domain", 0, 232, d.domain);
@@ -87,6 +113,10 @@ DeployConfig load_deploy_config(const std::string& path) {
       root.fail("dds_profiles", "is empty (leave the key out for the loopback default)");
   }
   if (root.has("security")) d.security = read_security(root.map("security"));
+  if (root.has("systemd")) d.systemd = read_systemd_target(root.map("systemd"));
+  if (d.systemd.target.empty()) d.systemd.target = "ilm-" + d.name + ".target";
+  if (d.systemd.description.empty())
+    d.systemd.description = "ILM localization: the " + d.name + " deployment";
   if (!root.has("processes") || !root.value("processes").IsSequence() || root.value("processes").size() == 0)
     root.fail("processes", "expected a non-empty list of processes");
   const YAML::Node list = root.value("processes");
@@ -99,7 +129,36 @@ DeployConfig load_deploy_config(const std::string& path) {
       entry.fail("member", "is required with security enabled (or set security.member)");
     d.processes.push_back(std::move(p));
   }
+  if (launched_processes(d).empty()) root.fail("processes", "has no process with launch: true");
   return d;
+}
+
+std::vector<ProcessSpec> launched_processes(const DeployConfig& deployment) {
+  std::vector<ProcessSpec> out;
+  for (const ProcessSpec& p : deployment.processes)
+    if (p.launch) out.push_back(p);
+  return out;
+}
+
+std::vector<std::string> launch_arguments(const DeployConfig& deployment, const ProcessSpec& process,
+                                          int domain, const std::string& out_dir) {
+  std::vector<std::string> args;
+  if (process.dds) args.insert(args.end(), {"--domain", std::to_string(domain)});
+  if (process.dds && !deployment.dds_profiles.empty())
+    args.insert(args.end(), {"--dds-profiles", deployment.dds_profiles});
+  if (process.pass_out_dir) args.insert(args.end(), {"--out", out_dir});
+  args.insert(args.end(), process.args.begin(), process.args.end());
+  return args;
+}
+
+std::vector<std::string> security_environment(const DeployConfig& deployment, const ProcessSpec& process,
+                                              const std::filesystem::path& root) {
+  const SecuritySpec& security = deployment.security;
+  if (!process.dds || !security.enabled) return {};
+  const std::filesystem::path dir = security.dir;
+  return {"ILM_DDS_SECURITY_DIR=" + (dir.is_absolute() ? dir : root / dir).lexically_normal().string(),
+          "ILM_DDS_SECURITY_MEMBER=" + (process.member.empty() ? security.member : process.member),
+          "ILM_DDS_SECURITY_SCOPE=" + security.scope, "ILM_TEAM=" + security.team};
 }
 
 }  // namespace ilm

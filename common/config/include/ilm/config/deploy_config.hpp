@@ -1,7 +1,10 @@
 #pragma once
 // A deployment (config/deploy/<name>.yaml): which processes ilm-launch starts, with which
-// arguments, and what their ending means. Every key is documented in config/deploy/*.yaml.
+// arguments, and what their ending means; the same file gives the systemd units of a machine
+// (systemd_units.hpp) and the integration tests' process lists. Every key is documented in
+// config/deploy/*.yaml.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +14,13 @@
 namespace ilm {
 
 enum class RestartPolicy { Never, OnFailure };
+
+/// How a process runs as a systemd unit (`ilm-launch --emit-systemd`).
+struct SystemdProcessSpec {
+  bool unit = true;               ///< false: no unit (e.g. ilm-sim, which stands in for the robot)
+  std::vector<std::string> args;  ///< appended to the unit's command line only (e.g. --no-live)
+  std::string out_dir;            ///< with pass_out_dir: the unit's --out (default /var/lib/ilm/<name>)
+};
 
 struct ProcessSpec {
   std::string name;               ///< output prefix, log file name; unique in the deployment
@@ -26,15 +36,26 @@ struct ProcessSpec {
   /// Niceness (-20 highest priority .. 19 lowest) of the process and all its threads; unset: the
   /// launcher's own. Negative values need root or CAP_SYS_NICE.
   std::optional<int> nice;
+  /// False: ilm-launch (and the tests) do not start it; it is there for its systemd unit, which
+  /// the machine's administrator enables by hand (an optional extra such as a second backup).
+  bool launch = true;
+  std::string description;  ///< one line: what it is and where it runs (the unit's Description)
+  SystemdProcessSpec systemd;
 };
 
-/// DDS-Security for every dds process of a deployment (issue 7), one switch: `enabled`.
+/// DDS-Security for every dds process of a deployment (docs/team-and-security.md), one switch: `enabled`.
 struct SecuritySpec {
   bool enabled = false;
   std::string dir;             ///< deploy/security/make-certs.sh's output for the team
   std::string scope = "team";  ///< team (team/* topics protected) or all (every topic)
   std::string team;            ///< the team (partition team_<team>)
   std::string member;          ///< the identity of processes that name none
+};
+
+/// The systemd target that starts or stops a machine's units at once.
+struct SystemdTargetSpec {
+  std::string target;       ///< e.g. ilm-robot.target (default ilm-<deployment name>.target)
+  std::string description;  ///< e.g. "ILM localization on the robot"
 };
 
 struct DeployConfig {
@@ -45,9 +66,24 @@ struct DeployConfig {
   /// default (config/dds/loopback.xml, or ILM_DDS_PROFILES).
   std::string dds_profiles;
   SecuritySpec security;
-  std::vector<ProcessSpec> processes;
+  SystemdTargetSpec systemd;
+  std::vector<ProcessSpec> processes;  ///< in start order; also those with launch: false
 };
 
 DeployConfig load_deploy_config(const std::string& path);
+
+/// The processes ilm-launch starts (launch: true), in start order.
+std::vector<ProcessSpec> launched_processes(const DeployConfig& deployment);
+
+/// The arguments ilm-launch gives a process after its executable: `--domain N` and the
+/// deployment's `--dds-profiles` (dds processes), `--out DIR` (pass_out_dir), then its own args.
+std::vector<std::string> launch_arguments(const DeployConfig& deployment, const ProcessSpec& process,
+                                          int domain, const std::string& out_dir);
+
+/// The DDS-Security identity a dds process gets, as "NAME=value" environment entries
+/// (ILM_DDS_SECURITY_DIR, _MEMBER, _SCOPE, ILM_TEAM); a relative security.dir is taken relative
+/// to `root` (the repository root). Empty when security is off or the process is not a dds one.
+std::vector<std::string> security_environment(const DeployConfig& deployment, const ProcessSpec& process,
+                                              const std::filesystem::path& root);
 
 }  // namespace ilm
