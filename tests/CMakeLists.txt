@@ -19,6 +19,10 @@ endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
 endif()
+# test_sim_offline_live runs ilm-make-sample-log and compares its log with the simulated robot.
+target_link_libraries(test_sim_offline_live PRIVATE ilm_log)
+target_compile_definitions(test_sim_offline_live PRIVATE ILM_MAKE_SAMPLE_LOG="$<TARGET_FILE:ilm-make-sample-log>")
+add_dependencies(test_sim_offline_live ilm-make-sample-log)
 
 add_subdirectory(tools)
 

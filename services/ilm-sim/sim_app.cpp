@@ -5,9 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
-#include <stdexcept>
 #include <thread>
 
 #include "ilm/dds/convert.hpp"
@@ -22,19 +20,8 @@ constexpr std::int64_t kLagWarningNs = 100000000;
 /// The IDL's bound on a Detections sequence.
 constexpr std::size_t kMaxDetections = 256;
 
-/// [ns] time of tick `k` of a stream at `rate_hz`: computed from the index, so it never drifts.
-std::int64_t tick_ns(std::int64_t k, double rate_hz) {
-  return std::llround(static_cast<double>(k) * 1e9 / rate_hz);
-}
-
 double seconds_of(std::int64_t ns) {
   return static_cast<double>(ns) * 1e-9;
-}
-
-sim::Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
-  const auto shape = sim::trajectory_shape_from_string(config.shape);
-  if (!shape) throw std::invalid_argument("unknown trajectory shape '" + config.shape + "'");
-  return sim::Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
 /// Sleeps this much short of a tick and spins the rest: a sleeping thread wakes 0.1-0.2 ms late on
@@ -65,65 +52,15 @@ bool wait_until(dds::ShutdownSignal& shutdown, std::chrono::steady_clock::time_p
 
 }  // namespace
 
-sim::TrajectoryConfig trajectory_config_of(const SimConfig& config) {
-  sim::TrajectoryConfig out;
-  out.speed = config.speed;
-  out.turn_rate = config.turn_rate;
-  out.seed = config.seed;
-  out.enter_from_touch_line = true;  // the rules' start position
-  out.standing_time = config.standing_time;
-  out.entry_x_fraction = config.start_x_fraction;
-  return out;
-}
-
-sim::CameraModel camera_of(const SimConfig& config) {
-  sim::CameraModel out;
-  out.fov_rad = config.fov * M_PI / 180.0;
-  out.max_range = config.range;
-  out.min_range = config.min_range;
-  return out;
-}
-
-sim::DetectionNoise detection_noise_of(const SimConfig& config) {
-  sim::DetectionNoise out;
-  out.position_noise = config.noise;
-  out.misclassification_rate = config.misclassification;
-  out.false_positive_rate = config.false_positives;
-  out.miss_rate = config.miss_rate;
-  return out;
-}
-
-sim::OdometryNoise odometry_noise_of(const SimConfig& config) {
-  sim::OdometryNoise out;
-  out.increment = config.odometry_noise;
-  out.reference_period = 0.01;  // the paper's 10 ms
-  return out;
-}
-
 SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
                std::string process_name)
-    : map_(map),
-      config_(config),
+    : config_(config),
       process_name_(std::move(process_name)),
-      trajectory_(make_trajectory(map, config)),
-      camera_(camera_of(config)),
-      detection_noise_(detection_noise_of(config)),
-      odometry_noise_(odometry_noise_of(config)),
-      detection_rng_(config.seed),
-      odometry_rng_(),
-      stop_time_(std::numeric_limits<double>::infinity()),
+      robot_(map, config),
       detections_(participant, "detections"),
       odometry_(participant, "odometry"),
       ground_truth_(participant, "sim/ground_truth"),
-      health_(participant, "health") {
-  // Its own stream, so that the odometry noise does not depend on how many detections were drawn.
-  std::seed_seq odometry_seed{config.seed, 0x0d0u};
-  odometry_rng_.seed(odometry_seed);
-  if (config.duration > 0.0) stop_time_ = config.duration;
-  if (config.laps > 0.0)
-    stop_time_ =
-        std::min(stop_time_, trajectory_.entry_duration() + config.laps * trajectory_.lap_duration());
-}
+      health_(participant, "health") {}
 
 msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {
   return dds::stamp_from_ns(start_ns_ + clock_offset_ns_ + t_ns);
@@ -153,9 +90,7 @@ void SimApp::count(bool written) {
     ++failed_;
 }
 
-msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth) {
-  const Odometry u =
-      sim::noisy_odometry(truth.velocity, 1.0 / config_.odometry_rate, odometry_noise_, odometry_rng_);
+msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const Odometry& u) const {
   msg::Odometry o;
   o.robot_id(config_.robot_id);
   o.stamp(stamp_of(t_ns));
@@ -173,9 +108,7 @@ msg::GroundTruth SimApp::make_truth(std::int64_t t_ns, const sim::TrajectorySamp
   return g;
 }
 
-msg::Detections SimApp::make_frame(std::int64_t t_ns, const sim::TrajectorySample& truth) {
-  const std::vector<sim::SimDetection> frame =
-      sim::observe(map_, truth.pose, camera_, detection_noise_, detection_rng_);
+msg::Detections SimApp::make_frame(std::int64_t t_ns, const std::vector<sim::SimDetection>& frame) const {
   msg::Detections d;
   d.robot_id(config_.robot_id);
   d.stamp(stamp_of(t_ns));  // the exposure time
@@ -203,26 +136,24 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
                   std::chrono::system_clock::now().time_since_epoch())
                   .count();
   const Clock::time_point start = Clock::now();
-  const std::int64_t stop_ns =
-      std::isfinite(stop_time_) ? std::llround(stop_time_ * 1e9) : std::numeric_limits<std::int64_t>::max();
-  std::int64_t odometry_k = 0, frame_k = 0, health_k = 0, max_lag_ns = 0;
+  std::int64_t health_k = 0, max_lag_ns = 0;
   for (;;) {
-    const std::int64_t t_odometry = tick_ns(odometry_k, config_.odometry_rate);
-    const std::int64_t t_frame = tick_ns(frame_k, config_.frame_rate);
     const std::int64_t t_health = health_k * kNsPerSecond;
-    const std::int64_t t_ns = std::min({t_odometry, t_frame, t_health});
-    if (t_ns >= stop_ns) break;
+    const std::int64_t t_ns = std::min(robot_.next_ns(), t_health);
+    if (t_ns >= robot_.stop_ns()) break;
     const Clock::time_point deadline = start + std::chrono::nanoseconds(t_ns);
     // The samples of this instant are drawn before it comes, so that they leave at their stamp
     // (the random draws keep their order: the output depends on the seed only).
-    const sim::TrajectorySample truth = trajectory_.at(seconds_of(t_ns));
     std::optional<msg::GroundTruth> true_pose;
     std::optional<msg::Detections> frame;
     std::optional<msg::Odometry> odometry;
-    if (t_ns == t_frame) frame = make_frame(t_ns, truth);
-    if (t_ns == t_odometry) {
-      true_pose = make_truth(t_ns, truth);
-      odometry = make_odometry(t_ns, truth);
+    if (robot_.next_ns() == t_ns) {
+      const sim::SimulatedInstant due = robot_.next();
+      if (due.frame) frame = make_frame(t_ns, *due.frame);
+      if (due.odometry) {
+        true_pose = make_truth(t_ns, due.truth);
+        odometry = make_odometry(t_ns, *due.odometry);
+      }
     }
     if (wait_until(shutdown, deadline)) break;
     max_lag_ns = std::max<std::int64_t>(
@@ -236,7 +167,6 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     if (frame) {
       count(detections_.write(*frame));
       ++frames_;
-      ++frame_k;
       if (faults_) {
         recent_frames_.push_back(*frame);
         if (recent_frames_.size() > static_cast<std::size_t>(faults_->burst / 5)) recent_frames_.pop_front();
@@ -245,7 +175,6 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     if (true_pose) count(ground_truth_.write(*true_pose));
     if (odometry) {
       if (odometry_flows) count(odometry_.write(*odometry));  // else a stalled state estimator
-      ++odometry_k;
       if (faults_ && odometry_flows) {
         recent_odometry_.push_back(*odometry);
         if (recent_odometry_.size() > static_cast<std::size_t>(faults_->burst)) recent_odometry_.pop_front();

@@ -4,34 +4,27 @@
 // odometry rate) and `health` (every second). The simulated camera sits at the body origin facing
 // forward, so its detections are in the body frame: the perception adapter's identity camera pose.
 //
+// What it publishes is sim::SimulatedRobot's (ilm/sim/simulated_robot.hpp), which
+// ilm-make-sample-log writes offline: the same settings and seed give the same samples in both.
 // Time: simulation time 0 is the wall-clock time of run(); every sample is stamped with
-// start + t. Ticks follow a steady-clock schedule computed from their index (t_k = k / rate, in
-// whole nanoseconds), so the rates hold without drift, and a late tick is caught up, never
-// skipped: what is published depends on the settings and the seed only, not on the timing.
+// start + t. Ticks follow the robot's schedule on the steady clock (t_k = k / rate, in whole
+// nanoseconds), so the rates hold without drift, and a late tick is caught up, never skipped:
+// what is published depends on the settings and the seed only, not on the timing.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
-#include <random>
 #include <string>
 
 #include "ilm/config/sim_config.hpp"
 #include "ilm/core/field_map.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/shutdown.hpp"
-#include "ilm/sim/camera.hpp"
-#include "ilm/sim/odometry.hpp"
-#include "ilm/sim/trajectory.hpp"
+#include "ilm/sim/simulated_robot.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
-
-/// The sim:: models of a validated SimConfig.
-sim::TrajectoryConfig trajectory_config_of(const SimConfig& config);
-sim::CameraModel camera_of(const SimConfig& config);
-sim::DetectionNoise detection_noise_of(const SimConfig& config);
-sim::OdometryNoise odometry_noise_of(const SimConfig& config);
 
 /// Faults on request, for tools/fault_matrix.sh (docs/robustness.md); off unless --fault-signals
 /// installs the handlers (main.cpp), which only raise these flags. The run loop takes each one at
@@ -56,8 +49,8 @@ class SimApp {
   void run(dds::ShutdownSignal& shutdown);
 
   /// [s] simulation time at which run() stops by itself; infinity when it runs until a signal.
-  double stop_time() const { return stop_time_; }
-  const sim::Trajectory& trajectory() const { return trajectory_; }
+  double stop_time() const { return robot_.stop_time(); }
+  const sim::Trajectory& trajectory() const { return robot_.trajectory(); }
 
   unsigned long long frames_published() const { return frames_; }
   unsigned long long samples_published() const { return published_; }
@@ -65,24 +58,18 @@ class SimApp {
  private:
   using Clock = std::chrono::steady_clock;
 
-  msg::Odometry make_odometry(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  msg::Odometry make_odometry(std::int64_t t_ns, const Odometry& noisy) const;
   msg::GroundTruth make_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) const;
-  msg::Detections make_frame(std::int64_t t_ns, const sim::TrajectorySample& truth);
+  msg::Detections make_frame(std::int64_t t_ns, const std::vector<sim::SimDetection>& frame) const;
   void publish_health(msg::HealthState state, const std::string& detail);
   msg::TimeStamp stamp_of(std::int64_t t_ns) const;
   void count(bool written);
   /// Takes the fault requests raised since the last tick; false while odometry is to be withheld.
   bool take_faults(std::int64_t t_ns);
 
-  FieldMap map_;
   SimConfig config_;
   std::string process_name_;
-  sim::Trajectory trajectory_;
-  sim::CameraModel camera_;
-  sim::DetectionNoise detection_noise_;
-  sim::OdometryNoise odometry_noise_;
-  std::mt19937 detection_rng_, odometry_rng_;
-  double stop_time_;
+  sim::SimulatedRobot robot_;
   std::int64_t start_ns_ = 0;  // [ns since the epoch] simulation time 0
   // Faults (SimFaults): the stamps' offset, the end of an odometry gap [ns simulation time], and
   // the last samples written, for a burst of late duplicates.

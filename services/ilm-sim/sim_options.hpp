@@ -4,21 +4,17 @@
 // command line overrides the --config file's.
 
 #include <CLI/CLI.hpp>
-#include <functional>
 #include <string>
-#include <vector>
 
-#include "ilm/config/sim_config.hpp"
+#include "ilm/config/sim_command_line.hpp"
 
 namespace ilm {
 
 struct SimOptions {
   int domain = 0;
-  std::string profiles;     ///< Fast DDS XML profiles
-  std::string config_path;  ///< empty: built-in defaults
+  std::string profiles;  ///< Fast DDS XML profiles
   std::string process_name = "ilm-sim";
-  SimConfig given;  ///< the values of the SimConfig options (meaningful where given)
-  std::vector<std::function<void(SimConfig&)>> overrides;  ///< copy what was given into a config
+  SimCommandLine settings;  ///< --config and the SimConfig options, as ilm-make-sample-log's
 };
 
 /// Adds every option to `cli`, bound to `options` (which must outlive the parse).

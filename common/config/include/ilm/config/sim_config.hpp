@@ -1,8 +1,8 @@
 #pragma once
 // The field simulator's settings (config/services/sim.yaml, read by ilm-sim --config): trajectory,
-// camera, detection and odometry noise, rates, seed. Plain fields only: ilm_config does not link
-// ilm_sim, so the service converts these to sim::TrajectoryConfig, sim::CameraModel,
-// sim::DetectionNoise and sim::OdometryNoise itself.
+// camera, detection and odometry noise, rates, seed. ilm-sim and ilm-make-sample-log both take it
+// (with the same options, sim_command_line.hpp), and both draw from the robot sim::SimulatedRobot
+// makes of it (ilm/sim/simulated_robot.hpp). Plain fields only: ilm_config does not link ilm_sim.
 //
 // Keys (all optional, absent = the default below; the YAML key is the member name):
 //   robot_id, field, shape, speed, turn_rate, standing_time, start_x_fraction, laps, duration, frame_rate,
