@@ -32,16 +32,10 @@ using test::ChildProcess;
 /// include the simulator's own stalls (one of 117 ms, its odometry writes as late as its state).
 constexpr double kMaxFusionDelay = 0.1;  // [s]
 
-std::vector<std::string> solver_command(const std::string& name, int domain, int strength) {
-  return {test::service_binary(name),
-          "--config",
-          test::source_path("config/localizer/ilm.yaml"),
-          "--field",
-          test::source_path("config/field/adult_size.yaml"),
-          "--domain",
-          std::to_string(domain),
-          "--strength",
-          std::to_string(strength)};
+/// A solver of config/deploy/sim_failover.yaml: ilm-solver the primary (strength 20), ilm-amcl the
+/// backup (strength 10).
+std::vector<std::string> solver_command(const std::string& name, int domain) {
+  return test::deployment_command("sim_failover", name, domain);
 }
 
 /// ilm-fusion with its checkpoint in `dir`: a restarted fusion must read the file the killed one left.
@@ -222,8 +216,8 @@ class SwapObserver {
 struct FailoverPipeline {
   FailoverPipeline(int domain, const TempDir& dir) {
     fusion = std::make_unique<ChildProcess>(fusion_command(domain, dir));
-    ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain, 20));
-    amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain, 10));
+    ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain));
+    amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain));
     perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
     std::this_thread::sleep_for(1s);
     sim = std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", domain));
@@ -249,7 +243,7 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
   std::this_thread::sleep_for(3s);
   const double restart_time = dds::now_seconds();
-  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
+  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain));
   std::this_thread::sleep_for(5s);
 
   const std::optional<double> to_amcl = observer.first_from("amcl", kill_time);
@@ -367,7 +361,7 @@ TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {
   ASSERT_TRUE(pipeline.ilm->wait_for_exit(2s));
   std::this_thread::sleep_for(1s);
   const double restart_time = dds::now_seconds();
-  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
+  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain));
   std::this_thread::sleep_for(4s);
   // The restarted solver learns the kept command a moment after its writer exists (discovery,
   // then the durable sample): its first estimates may still go out at full strength, and then it
@@ -408,7 +402,7 @@ TEST(Failover, ASwapOutlivesARestartOfFusionAndTheDemotedSolverTogether) {
   std::this_thread::sleep_for(1s);
   const double restart_time = dds::now_seconds();
   pipeline.fusion = std::make_unique<ChildProcess>(fusion_command(kDomain, dir));
-  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain, 20));
+  pipeline.ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", kDomain));
   std::this_thread::sleep_for(4s);
   // As in the test above: the restarted solver's first estimates may win until the kept command
   // reaches it; from 1 s after the restart aMCL must be primary for good, and fusion follows it.
