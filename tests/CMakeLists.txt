@@ -19,6 +19,10 @@ endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
 endif()
+# test_sim_offline_live runs ilm-make-sample-log and compares its log with the simulated robot.
+target_link_libraries(test_sim_offline_live PRIVATE ilm_log)
+target_compile_definitions(test_sim_offline_live PRIVATE ILM_MAKE_SAMPLE_LOG="$<TARGET_FILE:ilm-make-sample-log>")
+add_dependencies(test_sim_offline_live ilm-make-sample-log)
 
 add_subdirectory(tools)
 
@@ -84,8 +88,8 @@ if(ILM_BUILD_SERVICES)
     add_executable(${test_name} ${test_source})
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_log ilm_dds GTest::gtest_main GTest::gmock
-                                               ilm_warnings)
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_log ilm_dds GTest::gtest_main
+                                               GTest::gmock ilm_warnings)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,21 +1,17 @@
 #pragma once
-// ilm-sim's command line: one option per SimConfig key (frame_rate -> --frame-rate) and --config,
-// beside the shared --domain, --dds-profiles and --process-name (ilm/dds/service.hpp). A value
-// given on the command line overrides the --config file's.
+// ilm-sim's own command line: --config and one option per SimConfig key (frame_rate ->
+// --frame-rate; ilm/config/sim_command_line.hpp, which ilm-make-sample-log takes too), beside the
+// shared --domain, --dds-profiles and --process-name (ilm/dds/service.hpp). A value given on the
+// command line overrides the --config file's.
 
 #include <CLI/CLI.hpp>
-#include <functional>
-#include <string>
-#include <vector>
 
-#include "ilm/config/sim_config.hpp"
+#include "ilm/config/sim_command_line.hpp"
 
 namespace ilm {
 
 struct SimOptions {
-  std::string config_path;  ///< empty: built-in defaults
-  SimConfig given;          ///< the values of the SimConfig options (meaningful where given)
-  std::vector<std::function<void(SimConfig&)>> overrides;  ///< copy what was given into a config
+  SimCommandLine settings;  ///< --config and the SimConfig options, as ilm-make-sample-log's
 };
 
 /// Adds every option to `cli`, bound to `options` (which must outlive the parse).

@@ -51,3 +51,11 @@ ilm_add_pytests(test_ilm_localize.py ilm_localize 120 --localize $<TARGET_FILE:i
                 --generate $<TARGET_FILE:ilm-make-sample-log> --source ${PROJECT_SOURCE_DIR})
 # ilm-experiments --quick: files, results.json shapes, the paper's qualitative claims, REPORT.md.
 ilm_add_pytests(test_ilm_experiments.py ilm_experiments 300 --experiments $<TARGET_FILE:ilm-experiments>)
+
+# The checked-in systemd units (deploy/systemd/) are what ilm-launch --emit-systemd makes of
+# config/deploy/robot.yaml and laptop.yaml: a deployment changed without its units fails here.
+if(ILM_BUILD_SERVICES)
+  add_test(NAME tools.ilm_launch.systemd_units_match_deployments
+           COMMAND ${PROJECT_SOURCE_DIR}/deploy/systemd/generate.sh --check --launch $<TARGET_FILE:ilm-launch>)
+  set_tests_properties(tools.ilm_launch.systemd_units_match_deployments PROPERTIES LABELS tools TIMEOUT 60)
+endif()
