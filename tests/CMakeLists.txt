@@ -19,6 +19,9 @@ endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
 endif()
+# These two test ilm_core's internals (the association step and its grid): its private headers.
+target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
+target_include_directories(test_nearest_grid PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
 # test_sim_offline_live runs ilm-make-sample-log and compares its log with the simulated robot.
 target_link_libraries(test_sim_offline_live PRIVATE ilm_log)
 target_compile_definitions(test_sim_offline_live PRIVATE ILM_MAKE_SAMPLE_LOG="$<TARGET_FILE:ilm-make-sample-log>")

@@ -1,4 +1,4 @@
-# Iterative Landmark Matching solver settings (ilm::IlmConfig, common/core/include/ilm/core/ilm_config.hpp).
+# Iterative Landmark Matching solver settings (ilm::IlmConfig, common/core/include/ilm/core/estimation/ilm_config.hpp).
 #
 # Read by ilm::load_solver_config (common/config/src/solver_config.cpp). Every key is optional and
 # defaults to the value shown here, which is the paper's choice; unknown keys, values of the wrong
@@ -186,7 +186,7 @@ tracker:
   confident_max_mean_error: 0.35
   # With a fused prior, a frame of exactly one landmark gives a position fix: the prior's heading
   # turns the landmark's body-frame position into the robot's position (ILM needs two landmarks).
-  # Only while tracking. common/core/include/ilm/core/single_landmark_fix.hpp. Measured on the 30
+  # Only while tracking. common/core/include/ilm/core/tracking/single_landmark_fix.hpp. Measured on the 30
   # logs above (ilm-localize, ILM + EKF): better in 20 (zigzag, hard, seed 3: 0.143 -> 0.121 m),
   # within 0.001 m in 10.
   single_landmark:
@@ -217,7 +217,7 @@ ekf:
 # Which filter fuses odometry with the solvers' pose estimates ("Filtering": EKF or particle
 # filter; the paper's team used a particle filter at RoboCup 2024). Both place an estimate that
 # arrives late at its frame's stamp and replay the later odometry (ilm::PoseFusion,
-# common/core/include/ilm/core/pose_fusion_factory.hpp).
+# common/core/include/ilm/core/fusion/pose_fusion_factory.hpp).
 fusion:
   # ekf:      EkfFusion, the EKF of the ekf: section above
   # particle: ParticleFusion, the particle filter of particle: below
@@ -234,7 +234,7 @@ fusion:
   odometry_timeout: 0.25
   max_speed: 2.0
   max_turn_rate: 6.0
-  # The particle filter (ilm::ParticleFusionConfig, common/core/include/ilm/core/particle_fusion.hpp).
+  # The particle filter (ilm::ParticleFusionConfig, common/core/include/ilm/core/fusion/particle_fusion.hpp).
   # Not used with filter: ekf. Its history keeps the particle set after every event of the late-
   # estimate window: (window events + 1) * particles * 32 bytes, about 3.3 MB for 2 s and 200.
   particle:
@@ -263,7 +263,7 @@ fusion:
 
 # Augmented Monte Carlo localization, the paper's baseline ("Field Test": aMCL with 200 particles),
 # as Probabilistic Robotics (Thrun, Burgard, Fox) Table 8.3 has it; used by `ilm-localize --solver
-# amcl` (ilm::AmclConfig, common/core/include/ilm/core/amcl.hpp). Not used by the ILM solver.
+# amcl` (ilm::AmclConfig, common/core/include/ilm/core/amcl/amcl.hpp). Not used by the ILM solver.
 amcl:
   # Number of particles M; the paper's aMCL used 200. Integer in [1, 100000].
   particles: 200

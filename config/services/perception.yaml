@@ -1,7 +1,7 @@
 # ilm-perception: the perception adapter (services/ilm-perception), detections -> landmarks.
 #
 # Read by ilm::load_perception_config (common/config/src/perception_config.cpp) into
-# ilm::DetectionFilterConfig (common/core/include/ilm/core/detection_filter.hpp). Every key is
+# ilm::DetectionFilterConfig (common/core/include/ilm/core/tracking/detection_filter.hpp). Every key is
 # optional and defaults to the value shown here; unknown keys, values of the wrong type and values
 # out of range are errors naming the file and the key. The command line options --min-confidence,
 # --min-range, --max-range and --max-age override the file. Lengths in metres, angles in radians,

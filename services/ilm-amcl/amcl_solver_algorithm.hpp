@@ -16,7 +16,7 @@
 #include <string>
 #include <utility>
 
-#include "ilm/core/amcl.hpp"
+#include "ilm/core/amcl/amcl.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "solver_algorithm.hpp"

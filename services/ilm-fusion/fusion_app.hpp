@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ilm/config/localizer_config.hpp"
-#include "ilm/core/pose_fusion.hpp"
+#include "ilm/core/fusion/pose_fusion.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"

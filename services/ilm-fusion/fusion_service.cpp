@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "ilm/core/teammate_table.hpp"
+#include "ilm/core/team/teammate_table.hpp"
 #include "ilm/dds/convert.hpp"
 
 namespace ilm {

@@ -12,7 +12,7 @@
 
 #include "fusion_service.hpp"
 #include "ilm/config/localizer_config.hpp"
-#include "ilm/core/teammate_table.hpp"
+#include "ilm/core/team/teammate_table.hpp"
 
 int main(int argc, char** argv) {
   using namespace ilm;

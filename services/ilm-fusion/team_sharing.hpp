@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/model/pose2.hpp"
 #include "ilm/dds/team.hpp"
 
 namespace ilm {

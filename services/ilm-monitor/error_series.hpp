@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/model/pose2.hpp"
 
 namespace ilm {
 

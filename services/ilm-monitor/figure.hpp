@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "monitor_app.hpp"
 
 namespace ilm {

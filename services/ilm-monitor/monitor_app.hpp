@@ -22,8 +22,8 @@
 
 #include "error_series.hpp"
 #include "frame_gaps.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"

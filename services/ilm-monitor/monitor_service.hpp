@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "ilm/dds/service.hpp"
 #include "live_view.hpp"
 #include "monitor_app.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 
 namespace ilm {
 namespace {

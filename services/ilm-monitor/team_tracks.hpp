@@ -19,9 +19,9 @@
 #include <utility>
 #include <vector>
 
-#include "ilm/core/accuracy.hpp"
-#include "ilm/core/pose2.hpp"
-#include "ilm/core/teammate_table.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
+#include "ilm/core/model/pose2.hpp"
+#include "ilm/core/team/teammate_table.hpp"
 
 namespace ilm {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/detection_filter.hpp"
-#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/tracking/detection_filter.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"

@@ -18,7 +18,7 @@
 #include <string>
 
 #include "ilm/config/sim_config.hpp"
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/shutdown.hpp"

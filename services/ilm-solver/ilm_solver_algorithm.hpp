@@ -6,7 +6,7 @@
 
 #include <optional>
 
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 #include "solver_algorithm.hpp"
 
 namespace ilm {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/landmark.hpp"
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/model/landmark.hpp"
+#include "ilm/core/model/pose2.hpp"
 #include "ilm/dds/fused_prior.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "ilm/core/ilm_config.hpp"
+#include "ilm/core/estimation/ilm_config.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/frame_timeline.hpp"
+#include "ilm/core/tracking/frame_timeline.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/fused_prior.hpp"
 #include "ilm/dds/health_reporter.hpp"

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "ilm/config/localizer_config.hpp"
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "ilm/dds/participant.hpp"
 #include "solver_algorithm.hpp"
 #include "solver_node.hpp"

@@ -18,7 +18,7 @@
 
 #include "child_process.hpp"
 #include "ilm/config/deploy_config.hpp"
-#include "ilm/core/accuracy.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"

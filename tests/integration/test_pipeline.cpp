@@ -8,7 +8,7 @@
 #include <mutex>
 
 #include "child_process.hpp"
-#include "ilm/core/accuracy.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"

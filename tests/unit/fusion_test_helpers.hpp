@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/pose_fusion.hpp"
+#include "ilm/core/fusion/pose_fusion.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

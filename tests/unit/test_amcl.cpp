@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "allocation_counter.hpp"
-#include "ilm/core/amcl.hpp"
+#include "ilm/core/amcl/amcl.hpp"
 #include "ilm/sim/camera.hpp"
 #include "test_helpers.hpp"
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <string>
 
-#include "ilm/core/accuracy.hpp"
-#include "ilm/core/amcl.hpp"
+#include "ilm/core/amcl/amcl.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

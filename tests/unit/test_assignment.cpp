@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "ilm/core/assignment.hpp"
+#include "ilm/core/assignment/assignment.hpp"
 
 namespace ilm {
 namespace {

@@ -1,5 +1,5 @@
-// The association step's shortcuts (common/core/src/association.hpp, internal to ilm_core), checked
-// against the association they stand in for on random frames: observations scattered around map
+// The association step's shortcuts (common/core/src/assignment/association.hpp, internal to ilm_core),
+// checked against the association they stand in for on random frames: observations scattered around map
 // landmarks, several per type, so that the typed assignment often has to give an observation
 // another than its nearest landmark of its type.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "../../common/core/src/association.hpp"
-#include "ilm/core/assignment.hpp"
+#include "assignment/association.hpp"  // internal to ilm_core (common/core/src)
+#include "ilm/core/assignment/assignment.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <set>
 
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

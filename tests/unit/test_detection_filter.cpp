@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "ilm/core/detection_filter.hpp"
+#include "ilm/core/tracking/detection_filter.hpp"
 
 namespace ilm {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fusion_test_helpers.hpp"
-#include "ilm/core/ekf_fusion.hpp"
+#include "ilm/core/fusion/ekf_fusion.hpp"
 
 namespace ilm {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

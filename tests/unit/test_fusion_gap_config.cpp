@@ -7,7 +7,7 @@
 #include <string>
 
 #include "ilm/config/localizer_config.hpp"
-#include "ilm/core/pose_fusion_factory.hpp"
+#include "ilm/core/fusion/pose_fusion_factory.hpp"
 #include "temp_dir.hpp"
 #include "test_helpers.hpp"
 

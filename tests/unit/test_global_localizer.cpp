@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "ilm/core/global_localizer.hpp"
+#include "ilm/core/tracking/global_localizer.hpp"
 #include "ilm/sim/camera.hpp"
 #include "test_helpers.hpp"
 

@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
-#include "ilm/core/pose2.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/pose_estimation.hpp"
+#include "ilm/core/estimation/pose_estimation.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/model/field_map.hpp"
+#include "ilm/core/model/pose2.hpp"
 
 namespace ilm {
 

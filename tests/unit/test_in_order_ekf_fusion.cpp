@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "fusion_test_helpers.hpp"
-#include "ilm/core/in_order_ekf_fusion.hpp"
+#include "ilm/core/fusion/in_order_ekf_fusion.hpp"
 
 namespace ilm {
 namespace {

@@ -5,7 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 #include "ilm/sim/camera.hpp"
 #include "test_helpers.hpp"
 

@@ -1,4 +1,4 @@
-// NearestGrid (common/core/src/nearest_grid.hpp, internal to ilm_core): a cell's candidates must
+// NearestGrid (common/core/src/assignment/nearest_grid.hpp, internal to ilm_core): a cell's candidates must
 // hold every landmark a full scan could find nearest, ties included, on the maps the product ships
 // and on random ones, and a query it cannot answer must say "scan".
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "../../common/core/src/nearest_grid.hpp"
-#include "ilm/core/field_map.hpp"
+#include "assignment/nearest_grid.hpp"  // internal to ilm_core (common/core/src)
+#include "ilm/core/model/field_map.hpp"
 
 namespace ilm {
 namespace {

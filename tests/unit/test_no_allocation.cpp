@@ -10,8 +10,8 @@
 #include <random>
 
 #include "allocation_counter.hpp"
-#include "ilm/core/iterative_solver.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 #include "ilm/sim/camera.hpp"
 
 namespace ilm {

@@ -12,9 +12,9 @@
 #include <stdexcept>
 
 #include "fusion_test_helpers.hpp"
-#include "ilm/core/ekf_fusion.hpp"
-#include "ilm/core/particle_fusion.hpp"
-#include "ilm/core/pose_fusion_factory.hpp"
+#include "ilm/core/fusion/ekf_fusion.hpp"
+#include "ilm/core/fusion/particle_fusion.hpp"
+#include "ilm/core/fusion/pose_fusion_factory.hpp"
 
 namespace ilm {
 namespace {

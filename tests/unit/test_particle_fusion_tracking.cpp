@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "fusion_test_helpers.hpp"
-#include "ilm/core/accuracy.hpp"
-#include "ilm/core/ekf_fusion.hpp"
-#include "ilm/core/iterative_solver.hpp"
-#include "ilm/core/particle_fusion.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
+#include "ilm/core/fusion/ekf_fusion.hpp"
+#include "ilm/core/fusion/particle_fusion.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/pose_estimation.hpp"
+#include "ilm/core/estimation/pose_estimation.hpp"
 #include "test_helpers.hpp"
 
 namespace ilm {

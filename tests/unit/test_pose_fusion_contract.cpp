@@ -19,8 +19,8 @@
 
 #include "allocation_counter.hpp"
 #include "fusion_test_helpers.hpp"
-#include "ilm/core/ekf_fusion.hpp"
-#include "ilm/core/particle_fusion.hpp"
+#include "ilm/core/fusion/ekf_fusion.hpp"
+#include "ilm/core/fusion/particle_fusion.hpp"
 
 namespace ilm {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <limits>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 
 namespace ilm {
 namespace {

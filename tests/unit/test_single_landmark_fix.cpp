@@ -6,8 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "ilm/core/single_landmark_fix.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/tracking/single_landmark_fix.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 #include "ilm/sim/camera.hpp"
 #include "test_helpers.hpp"
 

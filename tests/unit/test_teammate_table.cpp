@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "ilm/core/teammate_table.hpp"
+#include "ilm/core/team/teammate_table.hpp"
 
 namespace ilm {
 namespace {

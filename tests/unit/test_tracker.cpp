@@ -5,10 +5,10 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "ilm/core/accuracy.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
-#include "ilm/core/iterative_solver.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

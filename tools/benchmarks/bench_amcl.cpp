@@ -10,8 +10,8 @@
 #include <random>
 
 #include "bench_frames.hpp"
-#include "ilm/core/amcl.hpp"
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/amcl/amcl.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 
 namespace ilm {
 namespace {

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/assignment.hpp"
+#include "ilm/core/assignment/assignment.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
-#include "ilm/core/landmark.hpp"
+#include "ilm/core/model/field_map.hpp"
+#include "ilm/core/model/landmark.hpp"
 #include "ilm/sim/camera.hpp"
 
 namespace ilm::bench {

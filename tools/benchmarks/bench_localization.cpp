@@ -6,8 +6,8 @@
 #include <random>
 
 #include "bench_frames.hpp"
-#include "ilm/core/iterative_solver.hpp"
-#include "ilm/core/pose_estimation.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
+#include "ilm/core/estimation/pose_estimation.hpp"
 
 namespace ilm {
 namespace {

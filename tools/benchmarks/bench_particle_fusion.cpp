@@ -11,7 +11,7 @@
 #include <cmath>
 #include <memory>
 
-#include "ilm/core/pose_fusion_factory.hpp"
+#include "ilm/core/fusion/pose_fusion_factory.hpp"
 
 namespace ilm {
 namespace {

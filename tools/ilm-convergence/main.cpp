@@ -9,7 +9,7 @@
 #include <iostream>
 #include <random>
 
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 #include "ilm/sim/camera.hpp"
 
 int main(int argc, char** argv) {

@@ -15,7 +15,7 @@
 #include <map>
 
 #include "experiment.hpp"
-#include "ilm/core/assignment.hpp"
+#include "ilm/core/assignment/assignment.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"

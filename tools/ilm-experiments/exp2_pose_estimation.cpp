@@ -4,7 +4,7 @@
 // expected shape is errors growing with the noise, Kabsch (the exact rigid least-squares fit) no
 // worse than DLT (a similarity fit whose scale is thrown away).
 #include "experiment.hpp"
-#include "ilm/core/pose_estimation.hpp"
+#include "ilm/core/estimation/pose_estimation.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"

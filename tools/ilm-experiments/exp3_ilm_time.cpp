@@ -4,8 +4,8 @@
 // the guess 0.5 m off the truth in a random direction (a tracking frame), the product's solver
 // configuration otherwise (separate and identical matching, outlier dropping on).
 #include "experiment.hpp"
-#include "ilm/core/iterative_solver.hpp"
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"

@@ -12,7 +12,7 @@
 // the grid of initial positions with a random heading each (the heat maps' setting), or the true
 // position with a random heading. Both are measured; the second on a 1 degree grid of headings.
 #include "experiment.hpp"
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"

@@ -5,7 +5,7 @@
 // ILM blue above ICP red everywhere; we draw them as lines, one per maximum iteration count.
 // Correct matching and solver settings as in experiment 4 (exp4_heat_maps.cpp).
 #include "experiment.hpp"
-#include "ilm/core/iterative_solver.hpp"
+#include "ilm/core/estimation/iterative_solver.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"

@@ -6,7 +6,7 @@
 // The paper shows the figures without numbers; its field test reports 0.185-0.214 m and
 // 3.19-4.09 deg RMSE for ILM, the nearest figures to compare with.
 #include "experiment.hpp"
-#include "ilm/core/accuracy.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

@@ -15,7 +15,7 @@
 #include <random>
 
 #include "field_test.hpp"
-#include "ilm/core/amcl.hpp"
+#include "ilm/core/amcl/amcl.hpp"
 #include "ilm/core/fused_localizer.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 
 namespace ilm::experiments {
 

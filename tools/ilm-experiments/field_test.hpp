@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "experiment.hpp"
-#include "ilm/core/accuracy.hpp"
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
+#include "ilm/core/model/pose2.hpp"
 
 namespace ilm::experiments::field_test {
 

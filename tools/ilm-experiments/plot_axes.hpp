@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "plot.hpp"
 
 namespace ilm::experiments::detail {

@@ -2,7 +2,7 @@
 
 #include <numeric>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 
 namespace ilm::experiments {
 

@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
-#include "ilm/core/pose2.hpp"
-#include "ilm/core/solve_result.hpp"
+#include "ilm/core/estimation/solve_result.hpp"
+#include "ilm/core/model/field_map.hpp"
+#include "ilm/core/model/pose2.hpp"
 #include "ilm/sim/camera.hpp"
 
 namespace ilm::experiments {

@@ -10,10 +10,10 @@
 #include <optional>
 #include <string>
 
-#include "ilm/core/accuracy.hpp"
-#include "ilm/core/amcl.hpp"
+#include "ilm/core/amcl/amcl.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
-#include "ilm/core/pose_fusion_factory.hpp"
+#include "ilm/core/fusion/pose_fusion_factory.hpp"
 
 namespace ilm {
 

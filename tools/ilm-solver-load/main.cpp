@@ -15,7 +15,7 @@
 #include <random>
 #include <thread>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/participant.hpp"

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"Lateness of sleep_until on this machine; prints a JSON line."};

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "ilm/core/run_statistics.hpp"
+#include "ilm/core/evaluation/run_statistics.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // Private to ilm_config: the solver's top-level keys, shared by load_solver_config and
 // load_localizer_config (which reads the same file plus its global/tracker/ekf sections).
 
-#include "ilm/core/ilm_config.hpp"
+#include "ilm/core/estimation/ilm_config.hpp"
 #include "yaml_reader.hpp"
 
 namespace ilm::config_detail {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "ilm/config/config_error.hpp"
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 
 namespace ilm {
 

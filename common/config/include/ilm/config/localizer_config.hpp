@@ -10,11 +10,11 @@
 #include <string>
 
 #include "ilm/config/config_error.hpp"
-#include "ilm/core/amcl.hpp"
-#include "ilm/core/ilm_config.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/pose_fusion_factory.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/amcl/amcl.hpp"
+#include "ilm/core/estimation/ilm_config.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/fusion/pose_fusion_factory.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 
 namespace ilm {
 

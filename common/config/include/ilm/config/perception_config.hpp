@@ -10,7 +10,7 @@
 #include <string>
 
 #include "ilm/config/config_error.hpp"
-#include "ilm/core/detection_filter.hpp"
+#include "ilm/core/tracking/detection_filter.hpp"
 
 namespace ilm {
 

@@ -15,7 +15,7 @@
 #include <string_view>
 
 #include "ilm/config/config_error.hpp"
-#include "ilm/core/ilm_config.hpp"
+#include "ilm/core/estimation/ilm_config.hpp"
 
 namespace ilm {
 

@@ -11,9 +11,9 @@
 #include <optional>
 #include <vector>
 
-#include "ilm/core/in_order_ekf_fusion.hpp"
-#include "ilm/core/pose_fusion.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/fusion/in_order_ekf_fusion.hpp"
+#include "ilm/core/fusion/pose_fusion.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 
 namespace ilm {
 

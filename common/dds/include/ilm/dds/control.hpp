@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/model/pose2.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/amcl.hpp"
-#include "ilm/core/landmark.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/solve_result.hpp"
+#include "ilm/core/amcl/amcl.hpp"
+#include "ilm/core/estimation/solve_result.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/model/landmark.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "ilm/core/pose2.hpp"
-#include "ilm/core/tracker.hpp"
+#include "ilm/core/model/pose2.hpp"
+#include "ilm/core/tracking/tracker.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/teammate_table.hpp"
+#include "ilm/core/team/teammate_table.hpp"
 #include "ilm/dds/participant.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 

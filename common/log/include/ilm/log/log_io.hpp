@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/landmark.hpp"
-#include "ilm/core/pose_ekf.hpp"
-#include "ilm/core/solve_result.hpp"
+#include "ilm/core/estimation/solve_result.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/model/landmark.hpp"
 
 namespace ilm::log {
 

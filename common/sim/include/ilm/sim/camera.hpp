@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
-#include "ilm/core/pose2.hpp"
+#include "ilm/core/model/field_map.hpp"
+#include "ilm/core/model/pose2.hpp"
 
 namespace ilm::sim {
 

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
 
 namespace ilm::sim {
 

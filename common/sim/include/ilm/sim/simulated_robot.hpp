@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "ilm/config/sim_config.hpp"
-#include "ilm/core/field_map.hpp"
+#include "ilm/core/model/field_map.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"

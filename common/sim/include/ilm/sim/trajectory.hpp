@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "ilm/core/field_map.hpp"
-#include "ilm/core/pose_ekf.hpp"
+#include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/model/field_map.hpp"
 
 namespace ilm::sim {
 
