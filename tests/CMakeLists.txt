@@ -23,7 +23,7 @@ endif()
 target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
 target_include_directories(test_nearest_grid PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
 # test_sim_offline_live runs ilm-make-sample-log and compares its log with the simulated robot.
-target_link_libraries(test_sim_offline_live PRIVATE ilm_log)
+target_link_libraries(test_sim_offline_live PRIVATE ilm_recording)
 target_compile_definitions(test_sim_offline_live PRIVATE ILM_MAKE_SAMPLE_LOG="$<TARGET_FILE:ilm-make-sample-log>")
 add_dependencies(test_sim_offline_live ilm-make-sample-log)
 
@@ -91,7 +91,7 @@ if(ILM_BUILD_SERVICES)
     add_executable(${test_name} ${test_source})
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_log ilm_dds GTest::gtest_main
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_recording ilm_dds GTest::gtest_main
                                                GTest::gmock ilm_warnings)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"

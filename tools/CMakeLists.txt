@@ -1,9 +1,9 @@
 # Offline programs. They link the core plus the config layer and the CLI/JSON/logging libraries.
 add_executable(ilm-localize ilm-localize/main.cpp ilm-localize/localize_session.cpp)
-target_link_libraries(ilm-localize PRIVATE ilm_core ilm_config ilm_log CLI11::CLI11 spdlog::spdlog ilm_warnings)
+target_link_libraries(ilm-localize PRIVATE ilm_core ilm_config ilm_recording CLI11::CLI11 spdlog::spdlog ilm_warnings)
 
 add_executable(ilm-make-sample-log ilm-make-sample-log/main.cpp)
-target_link_libraries(ilm-make-sample-log PRIVATE ilm_core ilm_sim ilm_config ilm_log CLI11::CLI11 ilm_warnings)
+target_link_libraries(ilm-make-sample-log PRIVATE ilm_core ilm_sim ilm_config ilm_recording CLI11::CLI11 ilm_warnings)
 
 if(ILM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "ilm/dds/convert.hpp"
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 
 namespace ilm {
 namespace {
@@ -113,7 +113,7 @@ void MonitorApp::on_detections(const msg::Detections& s) {
 
 void MonitorApp::on_landmarks(const msg::Landmarks& s) {
   const double arrival = dds::now_seconds(), t = dds::to_seconds(s.stamp());
-  log::FrameRecord frame;
+  recording::FrameRecord frame;
   frame.t = t;
   bool ok = dds::from_msg(s, frame.landmarks);
   for (const auto& o : frame.landmarks)
@@ -129,13 +129,13 @@ void MonitorApp::on_landmarks(const msg::Landmarks& s) {
   }
   frame.ground_truth = state_.stats.truth_at_or_before(t);
   if (log_.is_open()) {
-    log_ << log::to_json(frame).dump() << '\n';
+    log_ << recording::to_json(frame).dump() << '\n';
     ++state_.recorded_frames;
   }
 }
 
 void MonitorApp::on_odometry(const msg::Odometry& s) {
-  log::OdometryRecord record{dds::to_seconds(s.stamp()), dds::from_msg(s)};
+  recording::OdometryRecord record{dds::to_seconds(s.stamp()), dds::from_msg(s)};
   std::lock_guard<std::mutex> lock(mutex_);
   count("odometry");
   if (!std::isfinite(record.t) || !record.odometry.is_finite()) {
@@ -144,7 +144,7 @@ void MonitorApp::on_odometry(const msg::Odometry& s) {
   }
   state_.odometry.emplace_back(record.t, record.odometry);
   if (log_.is_open()) {
-    log_ << log::to_json(record).dump() << '\n';
+    log_ << recording::to_json(record).dump() << '\n';
     ++state_.recorded_odometry;
   }
 }

@@ -10,11 +10,11 @@ Replay::Replay(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open the replay log");
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
-    log::Record record;
-    if (const auto error = log::parse_line(line, record))
+    recording::Record record;
+    if (const auto error = recording::parse_line(line, record))
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " + *error);
-    if (record.kind == log::Record::Kind::Ignored) continue;
-    if (record.kind == log::Record::Kind::Frame) ++frames_;
+    if (record.kind == recording::Record::Kind::Ignored) continue;
+    if (record.kind == recording::Record::Kind::Frame) ++frames_;
     records_.push_back(std::move(record));
   }
 }
@@ -44,13 +44,13 @@ void Replay::run(PerceptionApp& app, bool as_fast_as_possible,
                  std::chrono::milliseconds wait_for_subscriber) {
   app.wait_for_subscriber(wait_for_subscriber, stop_);  // plays on without one after the timeout
   const auto start = std::chrono::steady_clock::now();
-  const double t0 = records_.empty()                                    ? 0.0
-                    : records_.front().kind == log::Record::Kind::Frame ? records_.front().frame.t
-                                                                        : records_.front().odometry.t;
+  const double t0 = records_.empty()                                          ? 0.0
+                    : records_.front().kind == recording::Record::Kind::Frame ? records_.front().frame.t
+                                                                              : records_.front().odometry.t;
   unsigned long long frame_id = 0;
-  for (const log::Record& r : records_) {
+  for (const recording::Record& r : records_) {
     if (stop_) return;
-    const bool is_frame = r.kind == log::Record::Kind::Frame;
+    const bool is_frame = r.kind == recording::Record::Kind::Frame;
     const double t = is_frame ? r.frame.t : r.odometry.t;
     // Original timing: each record at its offset from the first one. A log whose time steps back
     // plays that record at once (and the filter drops a frame that went backwards).

@@ -1,5 +1,5 @@
 #pragma once
-// --replay FILE: feeds a recorded JSON-lines log (README, ilm-localize; ilm/log/log_io.hpp) through
+// --replay FILE: feeds a recorded JSON-lines log (docs/tools.md; ilm/recording/jsonl_log.hpp) through
 // the app on its own thread: frames (body frame, so no camera transform) through the filter to
 // `landmarks`, odometry lines to `odometry`, either at the log's own pace or as fast as possible.
 
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "perception_app.hpp"
 
 namespace ilm {
@@ -39,7 +39,7 @@ class Replay {
   /// Sleeps until `until`; false when stop() was called.
   bool sleep_until(std::chrono::steady_clock::time_point until);
 
-  std::vector<log::Record> records_;  // frames and odometry only, in file order
+  std::vector<recording::Record> records_;  // frames and odometry only, in file order
   std::size_t frames_ = 0;
   std::thread thread_;
   std::mutex mutex_;

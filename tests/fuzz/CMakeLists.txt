@@ -3,7 +3,7 @@
 
 # The readers of files: the JSON-lines log and every YAML loader.
 add_executable(test_fuzz_log test_fuzz_log.cpp)
-target_link_libraries(test_fuzz_log PRIVATE ilm_log GTest::gtest_main ilm_warnings)
+target_link_libraries(test_fuzz_log PRIVATE ilm_recording GTest::gtest_main ilm_warnings)
 target_compile_definitions(test_fuzz_log PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  ILM_LOCALIZE_BINARY="$<TARGET_FILE:ilm-localize>")
 add_dependencies(test_fuzz_log ilm-localize)

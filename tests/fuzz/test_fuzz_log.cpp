@@ -1,4 +1,4 @@
-// The JSON-lines reader (ilm::log::parse_line, what ilm-localize, the replay and the monitor's
+// The JSON-lines reader (ilm::recording::parse_line, what ilm-localize, the replay and the monitor's
 // recordings go through) on mutated lines of tests/data/sample_log.jsonl: truncated and
 // byte-damaged lines, numbers at double's edges and past them, values of the wrong type, unknown
 // and missing keys, deep nesting, very long lines. A line either parses to a record whose numbers
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "fuzz_budget.hpp"
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "mutate.hpp"
 
 namespace ilm {
@@ -128,10 +128,10 @@ struct Tally {
 
 /// parse_line on one line, with what a reader may rely on checked. False on a broken promise.
 bool check_line(const std::string& line, Tally& tally, std::string& why) {
-  log::Record record;
+  recording::Record record;
   std::optional<std::string> error;
   try {
-    error = log::parse_line(line, record);
+    error = recording::parse_line(line, record);
   } catch (const std::exception& e) {
     why = std::string("parse_line threw: ") + e.what();
     return false;
@@ -142,7 +142,7 @@ bool check_line(const std::string& line, Tally& tally, std::string& why) {
     return !error->empty();
   }
   switch (record.kind) {
-    case log::Record::Kind::Frame:
+    case recording::Record::Kind::Frame:
       ++tally.frames;
       if (!std::isfinite(record.frame.t)) why = "a frame with a non-finite t";
       for (const Observation& o : record.frame.landmarks)
@@ -151,12 +151,12 @@ bool check_line(const std::string& line, Tally& tally, std::string& why) {
       if (record.frame.ground_truth && !record.frame.ground_truth->is_finite())
         why = "non-finite ground truth";
       break;
-    case log::Record::Kind::Odometry:
+    case recording::Record::Kind::Odometry:
       ++tally.odometry;
       if (!std::isfinite(record.odometry.t) || !record.odometry.odometry.is_finite())
         why = "odometry with a non-finite number";
       break;
-    case log::Record::Kind::Ignored:
+    case recording::Record::Kind::Ignored:
       ++tally.ignored;
   }
   return why.empty();
@@ -184,9 +184,10 @@ TEST(FuzzLog, MutatedLinesParseOrAreRejectedWithAReason) {
 
 /// The time of `line` when it is a frame or an odometry sample, else nullopt.
 std::optional<double> record_time(const std::string& line) {
-  log::Record record;
-  if (log::parse_line(line, record) || record.kind == log::Record::Kind::Ignored) return std::nullopt;
-  return record.kind == log::Record::Kind::Frame ? record.frame.t : record.odometry.t;
+  recording::Record record;
+  if (recording::parse_line(line, record) || record.kind == recording::Record::Kind::Ignored)
+    return std::nullopt;
+  return record.kind == recording::Record::Kind::Frame ? record.frame.t : record.odometry.t;
 }
 
 /// Runs ilm-localize on `log` under a time limit; its exit status (124: the limit) and standard error.

@@ -18,7 +18,7 @@
 #include "child_process.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "test_domains.hpp"
 
@@ -250,11 +250,11 @@ std::string make_log(int frames, double rate, double t0) {
   std::ostringstream out;
   for (int k = 0; k < frames; ++k) {
     const double t = t0 + k / rate;
-    log::FrameRecord f;
+    recording::FrameRecord f;
     f.t = t;
     f.landmarks = {{LandmarkType::X, {1.0 + 0.01 * k, -0.5}, 0.9}};
-    out << log::to_json(f).dump() << "\n";
-    out << log::to_json(log::OdometryRecord{t + 0.5 / rate, {0.3, 0.0, 0.1}}).dump() << "\n";
+    out << recording::to_json(f).dump() << "\n";
+    out << recording::to_json(recording::OdometryRecord{t + 0.5 / rate, {0.3, 0.0, 0.1}}).dump() << "\n";
   }
   return out.str();
 }
@@ -287,8 +287,8 @@ TEST(PerceptionService, ReplaysTheSampleLogAsFastAsPossible) {
   std::ifstream in(path);
   unsigned long long log_frames = 0;
   for (std::string line; std::getline(in, line);) {
-    log::Record r;
-    if (!log::parse_line(line, r) && r.kind == log::Record::Kind::Frame) ++log_frames;
+    recording::Record r;
+    if (!recording::parse_line(line, r) && r.kind == recording::Record::Kind::Frame) ++log_frames;
   }
   ASSERT_GT(log_frames, 100u);
   PerceptionHarness h(test::domain(3), {"--replay", path, "--as-fast-as-possible"});

@@ -12,7 +12,7 @@
 
 #include "ilm/config/field_config.hpp"
 #include "ilm/config/sim_command_line.hpp"
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "ilm/sim/simulated_robot.hpp"
 #include "temp_dir.hpp"
 
@@ -29,25 +29,25 @@ SimConfig live_settings(const std::vector<std::string>& args) {
   return settings.resolve();
 }
 
-std::vector<log::Record> offline_log(const TempDir& dir, const std::vector<std::string>& args) {
+std::vector<recording::Record> offline_log(const TempDir& dir, const std::vector<std::string>& args) {
   const std::string path = dir.path("log.jsonl");
   std::string command = std::string(ILM_MAKE_SAMPLE_LOG) + " --out " + path;
   for (const std::string& a : args) command += " " + a;
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream in(path);
-  std::vector<log::Record> records;
+  std::vector<recording::Record> records;
   for (std::string line; std::getline(in, line);) {
-    log::Record r;
+    recording::Record r;
     EXPECT_FALSE(parse_line(line, r).has_value()) << line;
     records.push_back(r);
   }
   return records;
 }
 
-std::vector<log::FrameRecord> frames_of(const std::vector<log::Record>& records) {
-  std::vector<log::FrameRecord> frames;
-  for (const log::Record& r : records)
-    if (r.kind == log::Record::Kind::Frame) frames.push_back(r.frame);
+std::vector<recording::FrameRecord> frames_of(const std::vector<recording::Record>& records) {
+  std::vector<recording::FrameRecord> frames;
+  for (const recording::Record& r : records)
+    if (r.kind == recording::Record::Kind::Frame) frames.push_back(r.frame);
   return frames;
 }
 
@@ -55,7 +55,7 @@ std::vector<log::FrameRecord> frames_of(const std::vector<log::Record>& records)
 void expect_log_is_the_live_robot(const std::vector<std::string>& args) {
   SCOPED_TRACE(::testing::PrintToString(args));
   const TempDir dir;
-  const std::vector<log::Record> log = offline_log(dir, args);
+  const std::vector<recording::Record> log = offline_log(dir, args);
   const SimConfig config = live_settings(args);
   ASSERT_TRUE(config.laps > 0.0 || config.duration > 0.0) << "give the test's runs an end";
   const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
@@ -67,7 +67,7 @@ void expect_log_is_the_live_robot(const std::vector<std::string>& args) {
     const double t = static_cast<double>(due.t_ns) * 1e-9;
     if (due.odometry) {
       ASSERT_LT(k, log.size());
-      ASSERT_EQ(log[k].kind, log::Record::Kind::Odometry) << "record " << k;
+      ASSERT_EQ(log[k].kind, recording::Record::Kind::Odometry) << "record " << k;
       EXPECT_EQ(log[k].odometry.t, t);
       EXPECT_EQ(log[k].odometry.odometry.v_forward, due.odometry->v_forward);
       EXPECT_EQ(log[k].odometry.odometry.v_side, due.odometry->v_side);
@@ -76,8 +76,8 @@ void expect_log_is_the_live_robot(const std::vector<std::string>& args) {
     }
     if (due.frame) {
       ASSERT_LT(k, log.size());
-      ASSERT_EQ(log[k].kind, log::Record::Kind::Frame) << "record " << k;
-      const log::FrameRecord& f = log[k].frame;
+      ASSERT_EQ(log[k].kind, recording::Record::Kind::Frame) << "record " << k;
+      const recording::FrameRecord& f = log[k].frame;
       EXPECT_EQ(f.t, t);
       ASSERT_EQ(f.landmarks.size(), due.frame->size()) << "frame at t=" << t;
       for (std::size_t i = 0; i < f.landmarks.size(); ++i) {

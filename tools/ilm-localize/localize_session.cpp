@@ -6,7 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 
 namespace ilm {
 namespace {
@@ -33,7 +33,7 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
   }
   if (u.candidates.size() > 1) {
     nlohmann::json candidates = nlohmann::json::array();
-    for (const Candidate& c : u.candidates) candidates.push_back(log::to_json(c.pose));
+    for (const Candidate& c : u.candidates) candidates.push_back(recording::to_json(c.pose));
     j["candidates"] = std::move(candidates);  // mirrored poses the frame cannot tell apart
   }
   return j;
@@ -44,20 +44,20 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
 template <typename OnOdometry, typename OnFrame>
 void read_log(std::istream& in, const std::string& source, SessionSummary& summary, OnOdometry on_odometry,
               OnFrame on_frame) {
-  log::Record record;
+  recording::Record record;
   std::string line;
   long line_number = 0;
   while (std::getline(in, line)) {
     ++line_number;
-    if (const auto error = log::parse_line(line, record)) {
+    if (const auto error = recording::parse_line(line, record)) {
       ++summary.malformed_lines;
       spdlog::warn("{}:{}: skipped malformed line: {}", source, line_number, *error);
       continue;
     }
-    if (record.kind == log::Record::Kind::Odometry) {
+    if (record.kind == recording::Record::Kind::Odometry) {
       ++summary.odometry_samples;
       on_odometry(record.odometry);
-    } else if (record.kind == log::Record::Kind::Frame) {
+    } else if (record.kind == recording::Record::Kind::Frame) {
       ++summary.frames;
       on_frame(record.frame);
     }
@@ -112,15 +112,17 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
   SessionSummary summary;
   summary.fusion_filter = filter_name_;
   double solve_seconds = 0.0;
-  const auto on_odometry = [&](const log::OdometryRecord& r) { localizer_.add_odometry(r.t, r.odometry); };
-  const auto on_frame = [&](const log::FrameRecord& frame) {
+  const auto on_odometry = [&](const recording::OdometryRecord& r) {
+    localizer_.add_odometry(r.t, r.odometry);
+  };
+  const auto on_frame = [&](const recording::FrameRecord& frame) {
     const auto start = std::chrono::steady_clock::now();
     const TrackUpdate& u = localizer_.add_frame(frame.t, frame.landmarks);
     solve_seconds += seconds_since(start);
 
     const std::optional<Pose2> fused = localizer_.fused_pose();
     nlohmann::json j = frame_output(frame.t, u, localizer_.tracker().pose());
-    if (fused) j["fused"] = log::to_json(*fused);
+    if (fused) j["fused"] = recording::to_json(*fused);
     out << j.dump() << '\n';
 
     ++summary.statuses[std::string(to_string(u.result.status))];
@@ -145,12 +147,12 @@ SessionSummary AmclSession::run(std::istream& in, std::ostream& out, const std::
   summary.amcl = true;
   double frame_seconds = 0.0, motion_seconds = 0.0;
   bool converged = false;
-  const auto on_odometry = [&](const log::OdometryRecord& r) {
+  const auto on_odometry = [&](const recording::OdometryRecord& r) {
     const auto start = std::chrono::steady_clock::now();
     amcl_.add_odometry(r.t, r.odometry);
     motion_seconds += seconds_since(start);
   };
-  const auto on_frame = [&](const log::FrameRecord& frame) {
+  const auto on_frame = [&](const recording::FrameRecord& frame) {
     // Time of the frame: the motion update up to its stamp, the measurement update, resampling and
     // the cluster estimate.
     const auto start = std::chrono::steady_clock::now();

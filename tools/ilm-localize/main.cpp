@@ -1,6 +1,6 @@
 // ilm-localize: localizes a recorded log of landmark detections offline.
 //
-//   ilm-localize [LOG] [options]      LOG: JSON lines (see log_io.hpp); standard input when omitted
+//   ilm-localize [LOG] [options]      LOG: JSON lines (see jsonl_log.hpp); standard input when omitted
 //
 // Writes one JSON line per frame to standard output and an accuracy summary to standard error
 // (accuracy only where the log carries ground truth). When the log carries odometry, the frames are

@@ -1,4 +1,4 @@
-// ilm-make-sample-log: writes a simulated JSON-lines log (the format of common/log/log_io.hpp) of
+// ilm-make-sample-log: writes a simulated JSON-lines log (the format of common/recording/jsonl_log.hpp) of
 // the robot ilm-sim simulates, offline and as fast as it can: the same settings (--config
 // config/services/sim.yaml and the same options as ilm-sim) and the same seed give the same
 // detections and odometry as ilm-sim publishes live (sim::SimulatedRobot). The paper's noise
@@ -18,7 +18,7 @@
 
 #include "ilm/config/field_config.hpp"
 #include "ilm/config/sim_command_line.hpp"
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "ilm/sim/simulated_robot.hpp"
 
 int main(int argc, char** argv) {
@@ -46,13 +46,13 @@ int main(int argc, char** argv) {
       const double t = static_cast<double>(due.t_ns) * 1e-9;
       // At a shared instant the odometry first: a reader integrates up to the frame's time.
       if (due.odometry && !no_odometry)
-        out << log::to_json(log::OdometryRecord{t, *due.odometry}).dump() << '\n';
+        out << recording::to_json(recording::OdometryRecord{t, *due.odometry}).dump() << '\n';
       if (due.frame) {
-        log::FrameRecord frame;
+        recording::FrameRecord frame;
         frame.t = t;
         frame.landmarks = sim::observations_of(*due.frame);
         frame.ground_truth = due.truth.pose;
-        out << log::to_json(frame).dump() << '\n';
+        out << recording::to_json(frame).dump() << '\n';
       }
     }
     if (!out) throw std::runtime_error("cannot write " + (out_path.empty() ? "standard output" : out_path));

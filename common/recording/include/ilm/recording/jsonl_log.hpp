@@ -16,7 +16,7 @@
 #include "ilm/core/fusion/pose_ekf.hpp"
 #include "ilm/core/model/landmark.hpp"
 
-namespace ilm::log {
+namespace ilm::recording {
 
 struct FrameRecord {
   double t = 0.0;  ///< [s] observation time
@@ -43,4 +43,4 @@ nlohmann::json to_json(const FrameRecord& frame);
 nlohmann::json to_json(const OdometryRecord& odometry);
 nlohmann::json to_json(const Pose2& pose);
 
-}  // namespace ilm::log
+}  // namespace ilm::recording

@@ -1,9 +1,9 @@
-#include "ilm/log/log_io.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 
 #include <cmath>
 #include <tuple>
 
-namespace ilm::log {
+namespace ilm::recording {
 namespace {
 
 using nlohmann::json;
@@ -110,4 +110,4 @@ nlohmann::json to_json(const OdometryRecord& r) {
             {"yaw_rate", r.odometry.yaw_rate}}}};
 }
 
-}  // namespace ilm::log
+}  // namespace ilm::recording

@@ -1,5 +1,0 @@
-# ilm_log: the JSON-lines log format shared by ilm-localize, the sample-log generator, the
-# perception adapter's replay and the monitor's recordings. Core + nlohmann-json.
-add_library(ilm_log STATIC src/log_io.cpp)
-target_include_directories(ilm_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ilm_log PUBLIC ilm_core nlohmann_json::nlohmann_json PRIVATE ilm_warnings)
