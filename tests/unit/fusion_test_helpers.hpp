@@ -1,10 +1,13 @@
 #pragma once
-// Shared by the fusion filters' tests: readable outcome names and an event stream of a curving walk.
+// Shared by the fusion filters' tests: readable outcome names, an event stream of a curving walk,
+// and the oracle a filter is held against (a plain PoseEkf fed the events in stamp order).
 
+#include <algorithm>
 #include <ostream>
 #include <random>
 #include <vector>
 
+#include "ilm/core/fusion/pose_ekf.hpp"
 #include "ilm/core/fusion/pose_fusion.hpp"
 #include "test_helpers.hpp"
 
@@ -89,6 +92,28 @@ template <typename Fusion>
 int deliver_late(Fusion& fusion, const std::vector<WalkEvent>& events, double delay,
                  const Eigen::Matrix3d& r) {
   return deliver_late(fusion, events, delay, r, [](const WalkEvent&) {});
+}
+
+/// The oracle: a plain PoseEkf fed `events` in stamp order (zero-order hold odometry: a sample's
+/// velocity until the next event; an estimate after odometry of the same stamp), corrected with `r`.
+inline PoseEkf stamp_order_ekf(std::vector<WalkEvent> events, const Eigen::Matrix3d& r) {
+  std::stable_sort(events.begin(), events.end(),
+                   [](const WalkEvent& a, const WalkEvent& b) { return a.t < b.t; });
+  PoseEkf ekf;
+  Odometry u;
+  bool have_u = false;
+  double t_prev = 0.0;
+  for (const WalkEvent& e : events) {
+    if (have_u) ekf.predict(u, e.t - t_prev);
+    t_prev = e.t;
+    if (e.is_estimate) {
+      ekf.correct(e.z, r);
+    } else {
+      u = e.u;
+      have_u = true;
+    }
+  }
+  return ekf;
 }
 
 }  // namespace ilm::test

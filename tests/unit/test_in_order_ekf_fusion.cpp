@@ -20,23 +20,15 @@ const Eigen::Matrix3d kR = Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal();
 TEST(InOrderEkfFusion, InStampOrderItIsAPlainEkfPredictedToEveryEvent) {
   const auto events = test::curving_walk(3.0, 0.05, 0.1);
   InOrderEkfFusion fusion;
-  PoseEkf ekf;
-  Odometry u;
-  bool have_u = false;
-  double t_prev = 0.0;
   for (const WalkEvent& e : events) {
-    if (have_u) ekf.predict(u, e.t - t_prev);
-    t_prev = e.t;
     if (e.is_estimate) {
-      ekf.correct(e.z, kR);
       const FusionOutcome o = fusion.add_estimate(e.t, e.z, kR);
       EXPECT_TRUE(o == FusionOutcome::Applied || o == FusionOutcome::Reset) << "t = " << e.t;
     } else {
-      u = e.u;
-      have_u = true;
       EXPECT_EQ(fusion.add_odometry(e.t, e.u), FusionOutcome::Predicted);
     }
   }
+  const PoseEkf ekf = test::stamp_order_ekf(events, kR);
   ASSERT_TRUE(fusion.initialized());
   EXPECT_POSE_NEAR(fusion.pose(), ekf.pose(), 0.0, 0.0);
   EXPECT_EQ(fusion.covariance(), ekf.covariance());
