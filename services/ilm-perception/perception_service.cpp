@@ -9,14 +9,13 @@ PerceptionService::PerceptionService(dds::Participant& participant, const Detect
                                      const ReplayOptions& options)
     : app_(participant, filter, config), replay_(std::move(replay)) {
   if (!replay_) {
-    spdlog::info("filtering detections of '{}' on domain {}", config.robot_id,
-                 participant.get()->get_domain_id());
+    spdlog::info("filtering detections of '{}' on domain {}", config.robot_id, participant.domain_id());
     return;
   }
   spdlog::info("replaying {} ({} frames, {} odometry samples{}) as '{}' on domain {}", options.path,
                replay_->frames(), replay_->odometry_samples(),
                options.as_fast_as_possible ? ", as fast as possible" : "", config.robot_id,
-               participant.get()->get_domain_id());
+               participant.domain_id());
   replay_->start(app_, options.as_fast_as_possible,
                  std::chrono::milliseconds(static_cast<long long>(options.wait_for_subscriber * 1000.0)));
 }

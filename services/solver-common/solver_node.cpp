@@ -20,7 +20,7 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
       health_(participant, identity.process_name, identity.robot_id),
       estimates_(participant, "pose_estimate",
                  [this](dds::fdds::DataWriterQos& qos) { ownership_.configure(qos); }),
-      switcher_(ownership_, estimates_.get()),
+      switcher_(ownership_, estimates_.entity()),
       fused_(
           participant, "fused_state",
           [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); },

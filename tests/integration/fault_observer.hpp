@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ilm/dds/convert.hpp"
@@ -42,8 +43,9 @@ class FaultObserver {
                }),
         fused_(participant, "fused_state",
                [this](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
-                 if (!f.localized()) return;
                  std::lock_guard<std::mutex> lock(mutex_);
+                 fused_arrivals_.push_back({dds::now_seconds(), f.localized()});
+                 if (!f.localized()) return;
                  const auto it = truth_by_ms_.find(ms(f.stamp()));
                  if (it == truth_by_ms_.end()) return;
                  const Pose2 p = dds::from_msg(f.pose());
@@ -59,6 +61,20 @@ class FaultObserver {
     std::lock_guard<std::mutex> lock(mutex_);
     return errors_;
   }
+  /// Fused states that arrived in [from, to), localized or not, and how many of them were
+  /// localized: tells "fusion published nothing to us" from "fusion lost its fix" on a failure.
+  std::pair<std::size_t, std::size_t> fused_between(double from, double to) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::pair<std::size_t, std::size_t> counts{0, 0};
+    for (const FusedArrival& f : fused_arrivals_)
+      if (f.arrival >= from && f.arrival < to) {
+        ++counts.first;
+        if (f.localized) ++counts.second;
+      }
+    return counts;
+  }
+  /// fused_state writers matched now (discovery: 0 when fusion's writer was lost and not found again).
+  int fused_writers_matched() const { return fused_.matched(); }
   std::vector<HealthSeen> health() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return health_seen_;
@@ -93,7 +109,12 @@ class FaultObserver {
 
   mutable std::mutex mutex_;
   std::map<std::int64_t, Pose2> truth_by_ms_;
+  struct FusedArrival {
+    double arrival;  ///< [s] system clock
+    bool localized;
+  };
   std::vector<Error> errors_;
+  std::vector<FusedArrival> fused_arrivals_;
   std::vector<HealthSeen> health_seen_;
   // Readers last: destroyed first, so no callback runs into destroyed members.
   dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;

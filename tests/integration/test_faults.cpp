@@ -4,13 +4,16 @@
 // pose must be back within 0.3 m of the truth within 2 s of the fault's end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "fault_observer.hpp"
 #include "ilm/dds/shm_segments.hpp"
@@ -58,7 +61,11 @@ struct Pipeline {
     std::cout << fault << ": largest error " << during << " m; back within " << kBound << " m for good "
               << back << " s after the fault's end; max " << FaultObserver::max_error(after)
               << " m from 2 s after it (" << after.size() << " states)\n";
-    EXPECT_GT(after.size(), 100u) << "fusion publishes too little after the fault";
+    const auto [received, localized] = observer.fused_between(end + kRecovery, end + kRecovery + 2.0);
+    EXPECT_GT(after.size(), 100u) << "fusion publishes too little after the fault: " << received
+                                  << " fused states received from 2 s after it, " << localized
+                                  << " localized; fused_state writers matched now: "
+                                  << observer.fused_writers_matched() << "; " << last_health("ilm-fusion");
     EXPECT_LT(FaultObserver::max_error(after), kBound) << fault << ": not back within 0.3 m within 2 s";
   }
   /// SIGSTOP `process` for `duration`, then SIGCONT; the fault's start and end [s, system clock].
@@ -71,6 +78,13 @@ struct Pipeline {
   }
   void expect_all_running() const {
     for (const auto& [name, process] : processes) EXPECT_TRUE(process->running()) << name << " died";
+  }
+  /// The last health sample of `process` seen, for a failure message.
+  std::string last_health(const std::string& process) const {
+    std::string last = "no health of " + process;
+    for (const auto& h : observer.health())
+      if (h.process == process) last = process + "'s last health: " + h.detail;
+    return last;
   }
   /// True when a health sample of `process` in [from, to) said `state`; its detail in `detail`.
   bool health_said(const std::string& process, msg::HealthState state, double from, double to,
@@ -180,6 +194,75 @@ TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysD
       << "fusion's health did not say degraded while no odometry came";
   std::cout << "fusion's health during the gap: " << detail << "\n";
   pipeline.expect_all_running();
+}
+
+// A process stopped for longer than its peers' lease of it (config/dds/loopback.xml) is dropped
+// by them; it rejoins the domain as a new participant (ilm/dds/participant.hpp) so that they take
+// its samples again, on every topic, with its own state going on. A stop shorter than the lease
+// changes nothing. (Without the rejoin Fast DDS 2.9 left a peer unmatched for good after such a
+// stop about one time in ten: see docs/robustness.md.)
+TEST(Faults, AProcessStoppedLongerThanTheLeaseRejoinsTheDomainAndAShortStopDoesNot) {
+  constexpr int kDomain = test::domain(4);
+  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_faults");
+  struct Seen {
+    double arrival;  ///< [s] system clock
+    double stamp;    ///< [s] the sample's
+    eprosima::fastrtps::rtps::GuidPrefix_t writer;
+  };
+  std::mutex mutex;
+  std::vector<Seen> truth, health;
+  const auto recorder = [&](std::vector<Seen>& into) {
+    return [&](double stamp, const dds::fdds::SampleInfo& info) {
+      std::lock_guard<std::mutex> lock(mutex);
+      into.push_back({dds::now_seconds(), stamp, info.sample_identity.writer_guid().guidPrefix});
+    };
+  };
+  const auto record_truth = recorder(truth);
+  const auto record_health = recorder(health);
+  dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_reader(
+      participant, "sim/ground_truth", [&](const msg::GroundTruth& g, const dds::fdds::SampleInfo& info) {
+        record_truth(dds::to_seconds(g.stamp()), info);
+      });
+  dds::Reader<msg::Health, msg::HealthPubSubType> health_reader(
+      participant, "health", [&](const msg::Health& h, const dds::fdds::SampleInfo& info) {
+        if (h.process() == "ilm-sim") record_health(dds::to_seconds(h.stamp()), info);
+      });
+  ChildProcess sim(test::pipeline_command("ilm-sim", kDomain));
+  const auto last = [&](const std::vector<Seen>& seen) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return seen.empty() ? Seen{0.0, 0.0, {}} : seen.back();
+  };
+  const auto arrived_after = [&](const std::vector<Seen>& seen, double t) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return std::any_of(seen.begin(), seen.end(), [&](const Seen& s) { return s.arrival > t; });
+  };
+  ASSERT_TRUE(test::wait_until([&] { return arrived_after(truth, 0.0) && arrived_after(health, 0.0); }, 15s))
+      << "no ground truth or health from ilm-sim";
+  const Seen first = last(truth);
+
+  // Shorter than the lease: the same participant goes on.
+  sim.signal(SIGSTOP);
+  std::this_thread::sleep_for(500ms);  // the subject: a stop well inside the lease
+  sim.signal(SIGCONT);
+  const double short_end = dds::now_seconds();
+  ASSERT_TRUE(test::wait_until([&] { return arrived_after(truth, short_end + 0.5); }, 2s));
+  EXPECT_EQ(last(truth).writer, first.writer) << "a 0.5 s stop made the process rejoin";
+
+  // Longer than the lease: its peers dropped it; it rejoins, and every topic comes back.
+  const Seen before = last(truth);
+  sim.signal(SIGSTOP);
+  std::this_thread::sleep_for(3s);  // the subject: a stop past the lease
+  sim.signal(SIGCONT);
+  const double end = dds::now_seconds();
+  EXPECT_TRUE(test::wait_until([&] { return arrived_after(truth, end + 0.2); }, 2s))
+      << "no ground truth within 2 s of the end of a 3 s stop";
+  EXPECT_TRUE(test::wait_until([&] { return arrived_after(health, end + 0.2); }, 3s))
+      << "no health within 3 s of the end of a 3 s stop";
+  const Seen after = last(truth);
+  EXPECT_NE(after.writer, before.writer) << "the process did not rejoin as a new participant";
+  EXPECT_NE(last(health).writer, before.writer);
+  EXPECT_GT(after.stamp, before.stamp) << "the simulator's trajectory started again";
+  EXPECT_TRUE(sim.running());
 }
 
 }  // namespace

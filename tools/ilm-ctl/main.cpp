@@ -68,8 +68,8 @@ int main(int argc, char** argv) {
     }
     command.stamp(ilm::dds::to_stamp(ilm::dds::now_seconds()));  // when it is sent, not when the tool started
     if (!writer.write(command)) throw std::runtime_error("cannot write the control sample");
-    const eprosima::fastrtps::Duration_t wait(static_cast<int32_t>(timeout), 0);
-    if (writer.get()->wait_for_acknowledgments(wait) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!writer.entity().wait_for_acknowledgments(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(timeout)))) {
       spdlog::error("the command was not acknowledged by every control reader within {} s", timeout);
       return 1;
     }

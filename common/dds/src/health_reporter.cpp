@@ -14,9 +14,7 @@ void HealthReporter::publish(msg::HealthState state, const std::string& detail,
 }
 
 void HealthReporter::flush(std::chrono::milliseconds timeout) {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-  writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-      static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)));
+  writer_.entity().wait_for_acknowledgments(timeout);
 }
 
 }  // namespace ilm::dds

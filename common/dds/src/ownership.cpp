@@ -32,7 +32,7 @@ void SolverOwnership::configure(eprosima::fastdds::dds::DataWriterQos& qos) cons
   qos.ownership_strength().value = static_cast<uint32_t>(strength());
 }
 
-OwnershipSwitcher::OwnershipSwitcher(SolverOwnership& ownership, eprosima::fastdds::dds::DataWriter* writer)
+OwnershipSwitcher::OwnershipSwitcher(SolverOwnership& ownership, WriterEntity& writer)
     : ownership_(ownership), writer_(writer), thread_([this] { run(); }) {}
 
 OwnershipSwitcher::~OwnershipSwitcher() {
@@ -61,10 +61,10 @@ void OwnershipSwitcher::run() {
     pending_.reset();
     lock.unlock();
     const int strength = ownership_.strength_for(primary);
-    eprosima::fastdds::dds::DataWriterQos qos = writer_->get_qos();
+    eprosima::fastdds::dds::DataWriterQos qos = writer_.qos();
     if (qos.ownership_strength().value != static_cast<uint32_t>(strength)) {
       qos.ownership_strength().value = static_cast<uint32_t>(strength);
-      if (writer_->set_qos(qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (writer_.set_qos(qos)) {
         ownership_.set_demoted(primary != ownership_.name());
         spdlog::info("'{}' is primary: pose_estimate ownership strength {}", primary, strength);
       } else {

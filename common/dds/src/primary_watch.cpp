@@ -5,28 +5,35 @@
 #include <stdexcept>
 #include <utility>
 
+#include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm::dds {
 
 PrimaryWatch::PrimaryWatch(Participant& participant, std::string robot_id, std::string self,
                            std::function<void()> on_lost)
-    : subscriber_(participant.subscriber()),
-      robot_id_(std::move(robot_id)),
+    : robot_id_(std::move(robot_id)),
       self_(std::move(self)),
       on_lost_(std::move(on_lost)),
       thread_([this] { run(); }) {
-  reader_ = subscriber_->create_datareader_with_profile(
-      participant.topic<msg::PoseEstimatePubSubType>("pose_estimate"), "pose_estimate", this);
-  if (!reader_) {
+  try {
+    reader_.emplace(
+        participant, "'pose_estimate' (the primary's watch)",
+        [this, &participant,
+         qos = reader_qos_from_profile(participant, "pose_estimate")]() -> fdds::DataReader* {
+          if (!participant.subscriber()) return nullptr;
+          return participant.subscriber()->create_datareader(
+              participant.topic<msg::PoseEstimatePubSubType>("pose_estimate"), qos, this);
+        },
+        [&participant](fdds::DataReader* r) { participant.subscriber()->delete_datareader(r); });
+  } catch (...) {
     stop();
-    throw std::runtime_error("cannot create a DataReader for 'pose_estimate' (profile missing?)");
+    throw;
   }
 }
 
 PrimaryWatch::~PrimaryWatch() {
-  reader_->set_listener(nullptr);
-  subscriber_->delete_datareader(reader_);
+  reader_.reset();
   stop();
 }
 

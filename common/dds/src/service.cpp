@@ -3,6 +3,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <exception>
 
 namespace ilm::dds {
@@ -35,9 +36,11 @@ void ServiceApplication::run(ShutdownSignal& shutdown, double duration) {
   auto next_health = begin + std::chrono::seconds(1);
   while (!shutdown.wait_for(tick_period())) {
     if (!tick()) return;
-    if (Clock::now() >= next_health) {
+    if (const auto now = Clock::now(); now >= next_health) {
       publish_health();
-      next_health += std::chrono::seconds(1);
+      // Once a second from the last one when the process was stalled, not a burst of the missed
+      // ones: the writer keeps one sample per process, so a burst loses samples at the readers.
+      next_health = std::max(next_health + std::chrono::seconds(1), now + std::chrono::milliseconds(500));
     }
     if (duration > 0.0 && Clock::now() - begin >= std::chrono::duration<double>(duration)) return;
   }

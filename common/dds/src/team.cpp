@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm::dds {
@@ -64,25 +65,31 @@ TeammateSample from_msg(const msg::TeamPose& s) {
 
 TeamPosePublisher::TeamPosePublisher(Participant& participant, const std::string& team,
                                      const std::string& robot_id)
-    : team_(team), robot_id_(robot_id), participant_(participant.get()) {
+    : team_(team), robot_id_(robot_id) {
   check_names(team, robot_id, true);
-  fdds::Topic* topic = participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic);
-  fdds::PublisherQos qos = participant_->get_default_publisher_qos();
-  qos.partition().push_back(team_partition(team).c_str());
-  publisher_ = participant_->create_publisher(qos);
-  if (!publisher_)
-    throw std::runtime_error("cannot create the DDS publisher of partition " + team_partition(team));
-  writer_ = publisher_->create_datawriter_with_profile(topic, kTeamPoseTopic);
-  if (!writer_) {
-    participant_->delete_publisher(publisher_);
-    throw std::runtime_error("cannot create a DataWriter for 'team/pose' (profile missing?)");
-  }
+  writer_.emplace(
+      participant, "'team/pose' in partition " + team_partition(team),
+      writer_qos_from_profile(participant, kTeamPoseTopic),
+      [&participant, partition = team_partition(team)](const fdds::DataWriterQos& qos) -> fdds::DataWriter* {
+        fdds::DomainParticipant* domain = participant.get();
+        if (!domain) return nullptr;
+        fdds::PublisherQos publisher_qos = domain->get_default_publisher_qos();
+        publisher_qos.partition().push_back(partition.c_str());
+        fdds::Publisher* publisher = domain->create_publisher(publisher_qos);
+        if (!publisher) return nullptr;
+        fdds::DataWriter* writer =
+            publisher->create_datawriter(participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic), qos);
+        if (!writer) domain->delete_publisher(publisher);
+        return writer;
+      },
+      [&participant](fdds::DataWriter* writer) {
+        auto* publisher = const_cast<fdds::Publisher*>(writer->get_publisher());
+        publisher->delete_datawriter(writer);
+        participant.get()->delete_publisher(publisher);
+      });
 }
 
-TeamPosePublisher::~TeamPosePublisher() {
-  publisher_->delete_datawriter(writer_);
-  participant_->delete_publisher(publisher_);
-}
+TeamPosePublisher::~TeamPosePublisher() = default;
 
 bool TeamPosePublisher::publish(double stamp, const Pose2& pose, const Eigen::Matrix3d& covariance,
                                 bool localized, const std::string& active_solver, const TeamView& view) {
@@ -105,32 +112,37 @@ bool TeamPosePublisher::write(const msg::TeamPose& sample) {
 }
 
 int TeamPosePublisher::matched() const {
-  fdds::PublicationMatchedStatus status;
-  writer_->get_publication_matched_status(status);
-  return status.current_count;
+  return writer_->matched();
 }
 
 TeammatePoses::TeammatePoses(Participant& participant, const std::string& team,
                              const std::string& own_robot_id, TeammateTableConfig config)
-    : team_(team), table_(team, own_robot_id, config), participant_(participant.get()) {
+    : team_(team), table_(team, own_robot_id, config) {
   check_names(team, own_robot_id, false);
-  fdds::Topic* topic = participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic);
-  fdds::SubscriberQos qos = participant_->get_default_subscriber_qos();
-  qos.partition().push_back(team_partition(team).c_str());
-  subscriber_ = participant_->create_subscriber(qos);
-  if (!subscriber_)
-    throw std::runtime_error("cannot create the DDS subscriber of partition " + team_partition(team));
-  reader_ = subscriber_->create_datareader_with_profile(topic, kTeamPoseTopic, &listener_);
-  if (!reader_) {
-    participant_->delete_subscriber(subscriber_);
-    throw std::runtime_error("cannot create a DataReader for 'team/pose' (profile missing?)");
-  }
+  reader_.emplace(
+      participant, "'team/pose' in partition " + team_partition(team),
+      [this, &participant, partition = team_partition(team),
+       qos = reader_qos_from_profile(participant, kTeamPoseTopic)]() -> fdds::DataReader* {
+        fdds::DomainParticipant* domain = participant.get();
+        if (!domain) return nullptr;
+        fdds::SubscriberQos subscriber_qos = domain->get_default_subscriber_qos();
+        subscriber_qos.partition().push_back(partition.c_str());
+        fdds::Subscriber* subscriber = domain->create_subscriber(subscriber_qos);
+        if (!subscriber) return nullptr;
+        fdds::DataReader* reader = subscriber->create_datareader(
+            participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic), qos, &listener_);
+        if (!reader) domain->delete_subscriber(subscriber);
+        return reader;
+      },
+      [&participant](fdds::DataReader* reader) {
+        auto* subscriber = const_cast<fdds::Subscriber*>(reader->get_subscriber());
+        subscriber->delete_datareader(reader);
+        participant.get()->delete_subscriber(subscriber);
+      });
 }
 
 TeammatePoses::~TeammatePoses() {
-  reader_->set_listener(nullptr);
-  subscriber_->delete_datareader(reader_);
-  participant_->delete_subscriber(subscriber_);
+  reader_.reset();
 }
 
 void TeammatePoses::Listener::on_data_available(fdds::DataReader* reader) {
@@ -169,9 +181,7 @@ TeammatePoses::Counts TeammatePoses::counts() const {
 }
 
 int TeammatePoses::matched() const {
-  fdds::SubscriptionMatchedStatus status;
-  reader_->get_subscription_matched_status(status);
-  return status.current_count;
+  return reader_->matched();
 }
 
 }  // namespace ilm::dds

@@ -1,7 +1,9 @@
 #pragma once
 // Typed DataWriter / DataReader wrappers with QoS from the XML profile of the same name as the
-// topic (config/dds/). Each deletes its own entity first, so a listener never outlives its reader.
+// topic (config/dds/). Each deletes its own entity first, so a listener never outlives its reader,
+// and holds it through participant_entity.hpp, so a rejoin of the participant makes it again.
 
+#include <algorithm>
 #include <atomic>
 #include <fastdds/dds/core/status/BaseStatus.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
@@ -16,47 +18,51 @@
 #include <string>
 
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/participant_entity.hpp"
 
 namespace ilm::dds {
+
+/// The QoS of the DataWriter profile `profile` (config/dds/topics.xml); throws std::runtime_error
+/// when there is none.
+fdds::DataWriterQos writer_qos_from_profile(Participant& participant, const std::string& profile);
+/// The same for a DataReader profile.
+fdds::DataReaderQos reader_qos_from_profile(Participant& participant, const std::string& profile);
 
 template <class T, class PubSubType>
 class Writer {
  public:
+  /// With the QoS of the profile `profile` (empty: the one named like the topic).
   Writer(Participant& participant, const std::string& topic, const std::string& profile = "")
-      : publisher_(participant.publisher()) {
-    writer_ = publisher_->create_datawriter_with_profile(participant.topic<PubSubType>(topic),
-                                                         profile.empty() ? topic : profile);
-    if (!writer_)
-      throw std::runtime_error("cannot create a DataWriter for '" + topic + "' (profile missing?)");
-  }
+      : Writer(participant, topic, writer_qos_from_profile(participant, profile.empty() ? topic : profile)) {}
   /// With the profile's QoS changed by `adjust` before the writer exists, so that readers discover
   /// it with its final QoS (a solver's ownership strength: see ownership.hpp).
   Writer(Participant& participant, const std::string& topic,
          const std::function<void(fdds::DataWriterQos&)>& adjust)
-      : publisher_(participant.publisher()) {
-    fdds::DataWriterQos qos;
-    if (publisher_->get_datawriter_qos_from_profile(topic, qos) !=
-        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("no DataWriter profile '" + topic + "'");
-    adjust(qos);
-    writer_ = publisher_->create_datawriter(participant.topic<PubSubType>(topic), qos);
-    if (!writer_) throw std::runtime_error("cannot create a DataWriter for '" + topic + "'");
-  }
-  ~Writer() { publisher_->delete_datawriter(writer_); }
+      : Writer(participant, topic, adjusted(writer_qos_from_profile(participant, topic), adjust)) {}
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
-  int matched() const {
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    return status.current_count;
-  }
-  fdds::DataWriter* get() const { return writer_; }
+  bool write(const T& sample) { return entity_.write(const_cast<T*>(&sample)); }
+  int matched() const { return entity_.matched(); }
+  /// The DataWriter behind it, for its QoS and acknowledgments (it is replaced by a rejoin).
+  WriterEntity& entity() { return entity_; }
 
  private:
-  fdds::Publisher* publisher_;
-  fdds::DataWriter* writer_ = nullptr;
+  Writer(Participant& participant, const std::string& topic, const fdds::DataWriterQos& qos)
+      : entity_(
+            participant, "'" + topic + "'", qos,
+            [&participant, topic](const fdds::DataWriterQos& q) -> fdds::DataWriter* {
+              if (!participant.publisher()) return nullptr;
+              return participant.publisher()->create_datawriter(participant.topic<PubSubType>(topic), q);
+            },
+            [&participant](fdds::DataWriter* w) { participant.publisher()->delete_datawriter(w); }) {}
+  static fdds::DataWriterQos adjusted(fdds::DataWriterQos qos,
+                                      const std::function<void(fdds::DataWriterQos&)>& adjust) {
+    adjust(qos);
+    return qos;
+  }
+
+  WriterEntity entity_;
 };
 
 /// How a Reader takes its samples beyond the topic's QoS.
@@ -84,27 +90,25 @@ class Reader : public fdds::DataReaderListener {
   using Callback = std::function<void(const T&, const fdds::SampleInfo&)>;
 
   Reader(Participant& participant, const std::string& topic, Callback on_sample, ReaderOptions options)
-      : subscriber_(participant.subscriber()), on_sample_(std::move(on_sample)), robot_id_(options.robot_id) {
-    reader_ = subscriber_->create_datareader_with_profile(
-        participant.topic<PubSubType>(topic), options.profile.empty() ? topic : options.profile, this);
-    if (!reader_)
-      throw std::runtime_error("cannot create a DataReader for '" + topic + "' (profile missing?)");
-  }
+      : on_sample_(std::move(on_sample)),
+        robot_id_(options.robot_id),
+        entity_(
+            participant, "'" + topic + "'",
+            [this, &participant, topic,
+             qos = reader_qos_from_profile(
+                 participant, options.profile.empty() ? topic : options.profile)]() -> fdds::DataReader* {
+              if (!participant.subscriber()) return nullptr;
+              return participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), qos,
+                                                                 this);
+            },
+            [&participant](fdds::DataReader* r) { participant.subscriber()->delete_datareader(r); }) {}
   Reader(Participant& participant, const std::string& topic, Callback on_sample,
          const std::string& profile = "")
       : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string()}) {}
-  ~Reader() override {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
-  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  int matched() const {
-    fdds::SubscriptionMatchedStatus status;
-    reader_->get_subscription_matched_status(status);
-    return status.current_count;
-  }
+  int matched() const { return entity_.matched(); }
   /// Samples DDS reported lost since the reader exists (SampleLostStatus: a reliable writer's
   /// history overran, or a best-effort sample never arrived in order).
   unsigned long long lost() const { return lost_; }
@@ -119,15 +123,15 @@ class Reader : public fdds::DataReaderListener {
     }
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
-    lost_ = static_cast<unsigned long long>(status.total_count);
+    // The change, not the total: a rejoin makes a new DataReader, whose total starts again.
+    lost_ += static_cast<unsigned long long>(std::max(status.total_count_change, 0));
   }
 
  private:
-  fdds::Subscriber* subscriber_;
   Callback on_sample_;
   std::string robot_id_;
-  fdds::DataReader* reader_ = nullptr;
   std::atomic<unsigned long long> lost_{0};
+  ReaderEntity entity_;  // last: deleted first, so no callback runs into the members above
 };
 
 }  // namespace ilm::dds

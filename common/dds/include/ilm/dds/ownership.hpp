@@ -23,6 +23,8 @@
 #include <string>
 #include <thread>
 
+#include "ilm/dds/participant_entity.hpp"
+
 namespace ilm::dds {
 
 /// A solver's strength: its rank and whether a command demoted it. Thread-safe.
@@ -55,7 +57,7 @@ class SolverOwnership {
 /// writing, it deadlocked ilm-amcl here. Construct it after the writer, so it stops first.
 class OwnershipSwitcher {
  public:
-  OwnershipSwitcher(SolverOwnership& ownership, eprosima::fastdds::dds::DataWriter* writer);
+  OwnershipSwitcher(SolverOwnership& ownership, WriterEntity& writer);
   ~OwnershipSwitcher();
   OwnershipSwitcher(const OwnershipSwitcher&) = delete;
   OwnershipSwitcher& operator=(const OwnershipSwitcher&) = delete;
@@ -67,7 +69,7 @@ class OwnershipSwitcher {
   void run();
 
   SolverOwnership& ownership_;
-  eprosima::fastdds::dds::DataWriter* writer_;
+  WriterEntity& writer_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<std::string> pending_;  ///< the primary of the newest unapplied command

@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/participant_entity.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
@@ -75,7 +76,6 @@ class PrimaryWatch : public fdds::DataReaderListener {
   void run();
   void stop();
 
-  fdds::Subscriber* subscriber_;
   std::string robot_id_, self_;
   std::function<void()> on_lost_;
   mutable std::mutex mutex_;
@@ -84,7 +84,7 @@ class PrimaryWatch : public fdds::DataReaderListener {
   fdds::InstanceHandle_t own_instance_;  ///< this robot's pose_estimate instance, once seen
   bool lost_ = false, stop_ = false;
   std::thread thread_;
-  fdds::DataReader* reader_ = nullptr;
+  std::optional<ReaderEntity> reader_;  // made once the thread runs, deleted before it stops
 };
 
 }  // namespace ilm::dds

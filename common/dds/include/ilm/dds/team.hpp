@@ -18,11 +18,13 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ilm/core/team/teammate_table.hpp"
 #include "ilm/dds/participant.hpp"
+#include "ilm/dds/participant_entity.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
@@ -63,9 +65,7 @@ class TeamPosePublisher {
 
  private:
   std::string team_, robot_id_;
-  fdds::DomainParticipant* participant_;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::DataWriter* writer_ = nullptr;
+  std::optional<WriterEntity> writer_;  ///< on a publisher of the team's partition
 };
 
 /// Reads `team/pose` of one team: the newest pose of every teammate (the own robot excluded), at
@@ -112,10 +112,8 @@ class TeammatePoses {
   mutable std::mutex mutex_;  // guards table_ and counts_
   TeammateTable table_;
   std::size_t received_ = 0;
-  fdds::DomainParticipant* participant_;
-  fdds::Subscriber* subscriber_ = nullptr;
   Listener listener_{*this};
-  fdds::DataReader* reader_ = nullptr;
+  std::optional<ReaderEntity> reader_;  ///< on a subscriber of the team's partition; deleted first
 };
 
 }  // namespace ilm::dds
