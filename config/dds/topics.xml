@@ -74,10 +74,13 @@
     <!-- fused_state: reliable, keep last 1, transient local (a late joiner gets the last state) -->
     <data_writer profile_name="fused_state">
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
-      <!-- The writer keeps the last 10 (0.1 s at 100 Hz) so that a sample not yet acknowledged can
-           be repaired after the next one is written; with depth 1 a busy machine's reader could
-           count one lost. Readers keep only the newest. -->
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <!-- The writer keeps the last 100 (1 s at 100 Hz) so that a sample not yet acknowledged can
+           be repaired after the next ones are written: with depth 1 a busy machine's reader could
+           count one lost, and with depth 10 a fusion that comes back from a stall (it works off
+           seconds of queued odometry in a burst) overwrote samples its readers had not yet
+           acknowledged (docs/robustness.md). Readers keep only the newest; a late joiner gets up
+           to 1 s of states, oldest first. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
       <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
            default 3 s heartbeat -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
