@@ -9,7 +9,8 @@
 
 # Pose of the camera in the body frame: a detection p_camera becomes
 # p_body = R(yaw) p_camera + (x, y). Identity when the vision already reports body-frame points.
-# Not applied to frames replayed from a log (--replay), which are recorded in the body frame.
+# A log is recorded in the body frame and ilm-log-player plays it as a camera at the body origin
+# (as ilm-sim's): with the identity pose here its landmarks come out as they were recorded.
 camera:
   x: 0.0    # [m] forward offset of the camera, in [-max_abs_coordinate, max_abs_coordinate]
   y: 0.0    # [m] leftward offset of the camera, same bounds

@@ -1,6 +1,6 @@
 // ilm-monitor: watches one robot's topics and every process's health (README, "DDS services"),
 // records landmarks frames and odometry as log.jsonl (readable by ilm-localize and
-// `ilm-perception --replay`), and at exit writes report.json and trajectory.png into --out. With
+// ilm-log-player), and at exit writes report.json and trajectory.png into --out. With
 // --team it also watches every robot of that team on team/pose: their accuracy against ground
 // truth and the age of their newest pose, in the view, the report and the figure.
 //

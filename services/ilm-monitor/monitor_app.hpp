@@ -1,7 +1,7 @@
 #pragma once
 // ilm-monitor's DDS side: reads every topic of one robot (and every process's health), keeps the
 // run's statistics and records landmarks frames and odometry as a JSON-lines log that
-// ilm-localize and `ilm-perception --replay` read back. Callbacks run on Fast DDS threads; one
+// ilm-localize and ilm-log-player read back. Callbacks run on Fast DDS threads; one
 // mutex guards the state, and snapshot() copies it out for the report, the figure and the view.
 //
 // With a team (MonitorConfig::team, `--team`), it also holds an ilm::dds::TeammatePoses reader of

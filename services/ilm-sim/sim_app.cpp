@@ -16,8 +16,6 @@ namespace {
 constexpr std::int64_t kNsPerSecond = 1000000000;
 /// A tick later than this behind its schedule makes `health` report HEALTH_DEGRADED.
 constexpr std::int64_t kLagWarningNs = 100000000;
-/// The IDL's bound on a Detections sequence.
-constexpr std::size_t kMaxDetections = 256;
 
 double seconds_of(std::int64_t ns) {
   return static_cast<double>(ns) * 1e-9;
@@ -88,13 +86,7 @@ void SimApp::count(bool written) {
 }
 
 msg::Odometry SimApp::make_odometry(std::int64_t t_ns, const Odometry& u) const {
-  msg::Odometry o;
-  o.robot_id(config_.robot_id);
-  o.stamp(stamp_of(t_ns));
-  o.v_forward(u.v_forward);
-  o.v_side(u.v_side);
-  o.yaw_rate(u.yaw_rate);
-  return o;
+  return dds::to_msg(u, config_.robot_id, stamp_of(t_ns));
 }
 
 msg::GroundTruth SimApp::make_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) const {
@@ -110,15 +102,10 @@ msg::Detections SimApp::make_frame(std::int64_t t_ns, const std::vector<sim::Sim
   d.robot_id(config_.robot_id);
   d.stamp(stamp_of(t_ns));  // the exposure time
   d.frame_id(frames_ + 1);  // counted when written
-  d.items().reserve(std::min(frame.size(), kMaxDetections));
+  d.items().reserve(std::min(frame.size(), dds::kMaxLandmarkItems));
   for (const sim::SimDetection& s : frame) {
-    if (d.items().size() == kMaxDetections) break;
-    msg::LandmarkDetection m;
-    m.type(dds::to_msg(s.observation.type));
-    m.x(s.observation.p_body.x());
-    m.y(s.observation.p_body.y());
-    m.confidence(s.observation.confidence);
-    d.items().push_back(m);
+    if (d.items().size() == dds::kMaxLandmarkItems) break;
+    d.items().push_back(dds::to_msg(s.observation));
   }
   return d;
 }

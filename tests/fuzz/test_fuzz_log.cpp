@@ -1,4 +1,4 @@
-// The JSON-lines reader (ilm::recording::parse_line, what ilm-localize, the replay and the monitor's
+// The JSON-lines reader (ilm::recording::parse_line, what ilm-localize, ilm-log-player and the monitor's
 // recordings go through) on mutated lines of tests/data/sample_log.jsonl: truncated and
 // byte-damaged lines, numbers at double's edges and past them, values of the wrong type, unknown
 // and missing keys, deep nesting, very long lines. A line either parses to a record whose numbers

@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wait_until.hpp"
@@ -27,6 +29,17 @@ inline std::string service_binary(const std::string& name) {
 /// Path of a tool of this build: tools/<name>.
 inline std::string tool_binary(const std::string& name) {
   return std::string(ILM_SERVICES_BUILD_DIR) + "/../tools/" + name;
+}
+
+/// Runs `binary` with `args` (one shell word list) to its end: its exit code (-1: it did not exit)
+/// and what it wrote to standard error and output.
+inline std::pair<int, std::string> run_capture(const std::string& binary, const std::string& args) {
+  FILE* pipe = popen((binary + " " + args + " 2>&1").c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
 class ChildProcess {

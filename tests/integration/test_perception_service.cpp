@@ -1,16 +1,12 @@
 // ilm-perception as a real process over loopback DDS: detections in the camera frame come out as
 // body-frame landmarks with the configured camera pose applied, malformed and filtered detections
 // are removed and counted per reason in `health`, out-of-order frames and other robots' frames never
-// come out, a replayed log plays to its end and exits 0, SIGTERM stops it within 2 s, and a bad
-// config file exits non-zero naming the file and the key. Each test runs on its own DDS domain.
+// come out, SIGTERM stops it within 2 s, and a bad config file exits non-zero naming the file and
+// the key. Each test runs on its own DDS domain. (A recorded log through ilm-log-player and
+// ilm-perception: test_log_player_service.cpp.)
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -18,28 +14,14 @@
 #include "child_process.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
-#include "ilm/recording/jsonl_log.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "temp_dir.hpp"
 #include "test_domains.hpp"
 
 namespace ilm {
 namespace {
 
 using namespace std::chrono_literals;
-
-/// A scratch directory, removed with its files when the test ends.
-struct ScratchDir {
-  std::filesystem::path dir;
-  ScratchDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "ilm_perception_XXXXXX").string();
-    dir = mkdtemp(pattern.data());
-  }
-  ~ScratchDir() { std::filesystem::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
-};
 
 /// "a=1 b=2" after the "; " of a health detail -> {a: 1, b: 2}.
 std::map<std::string, unsigned long long> parse_detail(const std::string& detail) {
@@ -63,13 +45,10 @@ class PerceptionHarness {
                      std::lock_guard<std::mutex> lock(mutex_);
                      landmarks_received_.push_back(l);
                    }),
-        odometry_(participant_, "odometry",
-                  [this](const msg::Odometry&, const dds::fdds::SampleInfo&) { ++odometry_received_; }),
         health_(participant_, "health", [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (h.process() == "ilm-perception") last_health_ = h;
         }) {
-    // Readers exist before the process starts, so a replay finds them at once.
     std::vector<std::string> argv = {test::service_binary("ilm-perception"), "--domain",
                                      std::to_string(domain)};
     argv.insert(argv.end(), extra_args.begin(), extra_args.end());
@@ -99,7 +78,6 @@ class PerceptionHarness {
     std::lock_guard<std::mutex> lock(mutex_);
     return last_health_;
   }
-  int odometry_received() const { return odometry_received_; }
   test::ChildProcess& process() { return *process_; }
 
  private:
@@ -107,10 +85,8 @@ class PerceptionHarness {
   dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
   std::mutex mutex_;
   std::vector<msg::Landmarks> landmarks_received_;
-  std::atomic<int> odometry_received_{0};
   std::optional<msg::Health> last_health_;
   dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
-  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::Health, msg::HealthPubSubType> health_;
   std::optional<test::ChildProcess> process_;  // last: stopped before the readers go
 };
@@ -158,7 +134,7 @@ void expect_clean_exit(test::ChildProcess& p, std::chrono::milliseconds within) 
 }
 
 TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
-  const ScratchDir dir;
+  const TempDir dir;
   PerceptionHarness h(test::domain(0), {"--config", dir.write("camera.yaml", kCameraConfig)});
   ASSERT_TRUE(h.connected()) << "no DDS match with ilm-perception within 10 s";
   ASSERT_TRUE(test::wait_until(
@@ -245,92 +221,19 @@ TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
   EXPECT_TRUE(h.process().running()) << "ilm-perception died";
 }
 
-/// Frames and odometry in the log format, as a recorder writes them.
-std::string make_log(int frames, double rate, double t0) {
-  std::ostringstream out;
-  for (int k = 0; k < frames; ++k) {
-    const double t = t0 + k / rate;
-    recording::FrameRecord f;
-    f.t = t;
-    f.landmarks = {{LandmarkType::X, {1.0 + 0.01 * k, -0.5}, 0.9}};
-    out << recording::to_json(f).dump() << "\n";
-    out << recording::to_json(recording::OdometryRecord{t + 0.5 / rate, {0.3, 0.0, 0.1}}).dump() << "\n";
-  }
-  return out.str();
-}
-
-TEST(PerceptionService, ReplaysALogAtItsOwnPaceAndExits) {
-  const ScratchDir dir;
-  // A camera pose in the config must not move replayed (already body-frame) landmarks.
-  PerceptionHarness h(test::domain(2), {"--replay", dir.write("short.jsonl", make_log(40, 20.0, 50.0)),
-                                        "--config", dir.write("camera.yaml", kCameraConfig)});
-  const auto start = std::chrono::steady_clock::now();
-  expect_clean_exit(h.process(), 15s);
-  EXPECT_GE(std::chrono::steady_clock::now() - start, 1900ms) << "40 frames at 20 Hz played faster than 2 s";
-  const auto frames = h.landmarks();
-  EXPECT_GE(frames.size(), 36u) << "fewer than 90 % of the log's frames arrived";
-  for (const auto& f : frames) {
-    ASSERT_GE(f.frame_id(), 1u);
-    ASSERT_LE(f.frame_id(), 40u);
-    const int k = static_cast<int>(f.frame_id()) - 1;
-    EXPECT_NEAR(dds::to_seconds(f.stamp()), 50.0 + k / 20.0, 1e-6);
-    ASSERT_EQ(f.items().size(), 1u);
-    EXPECT_EQ(f.items()[0].type(), msg::LANDMARK_X);
-    EXPECT_NEAR(f.items()[0].x(), 1.0 + 0.01 * k, 1e-9) << "the camera transform was applied";
-    EXPECT_NEAR(f.items()[0].y(), -0.5, 1e-9);
-  }
-  EXPECT_GE(h.odometry_received(), 36) << "the log's odometry was not republished";
-}
-
-TEST(PerceptionService, ReplaysTheSampleLogAsFastAsPossible) {
-  const std::string path = std::string(ILM_SOURCE_DIR) + "/tests/data/sample_log.jsonl";
-  std::ifstream in(path);
-  unsigned long long log_frames = 0;
-  for (std::string line; std::getline(in, line);) {
-    recording::Record r;
-    if (!recording::parse_line(line, r) && r.kind == recording::Record::Kind::Frame) ++log_frames;
-  }
-  ASSERT_GT(log_frames, 100u);
-  PerceptionHarness h(test::domain(3), {"--replay", path, "--as-fast-as-possible"});
-  expect_clean_exit(h.process(), 20s);
-  // `landmarks` is best effort, so the count comes from the reliable final health sample.
-  ASSERT_TRUE(
-      test::wait_until([&] { return h.health() && h.health()->state() == msg::HEALTH_STOPPING; }, 2s));
-  EXPECT_EQ(h.health()->published(), log_frames);
-  EXPECT_EQ(h.health()->dropped(), 0u) << h.health()->detail().c_str();
-  EXPECT_FALSE(h.landmarks().empty());
-}
-
-TEST(PerceptionService, SigtermInterruptsAReplayWithinTwoSeconds) {
-  const ScratchDir dir;
-  std::string log = make_log(2, 20.0, 0.0) + make_log(2, 20.0, 600.0);  // a 10-minute pause
-  PerceptionHarness h(test::domain(4), {"--replay", dir.write("gap.jsonl", log)});
-  ASSERT_TRUE(test::wait_until([&] { return h.landmarks().size() >= 1; }, 10s));
-  // Into the 10-minute pause: its start is not visible here (keep-last-1 may drop the second
-  // frame), so 0.2 s past the first, which is 0.05 s before it.
-  std::this_thread::sleep_for(200ms);
-  h.process().signal(SIGTERM);
-  expect_clean_exit(h.process(), 2s);
-}
-
-/// Runs the binary with `args`, returns (exit code, stderr + stdout).
+/// Runs ilm-perception with `args`, returns (exit code, stderr + stdout).
 std::pair<int, std::string> run_capture(const std::string& args) {
-  FILE* pipe = popen((test::service_binary("ilm-perception") + " " + args + " 2>&1").c_str(), "r");
-  std::string output;
-  char buffer[512];
-  while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return test::run_capture(test::service_binary("ilm-perception"), args);
 }
 
 TEST(PerceptionService, BadConfigExitsNonZeroNamingFileAndKey) {
-  const ScratchDir dir;
+  const TempDir dir;
   const std::string bad = dir.write("bad.yaml", "camera:\n  yaw: 9.0\n");
-  const auto [code, output] = run_capture("--domain " + std::to_string(test::domain(5)) + " --config " + bad);
+  const auto [code, output] = run_capture("--domain " + std::to_string(test::domain(2)) + " --config " + bad);
   EXPECT_NE(code, 0);
   EXPECT_NE(output.find(bad), std::string::npos) << output;
   EXPECT_NE(output.find("camera.yaw"), std::string::npos) << output;
-  const auto [code2, output2] = run_capture("--domain " + std::to_string(test::domain(5)) + " --config " +
+  const auto [code2, output2] = run_capture("--domain " + std::to_string(test::domain(2)) + " --config " +
                                             dir.write("u.yaml", "max_rnage: 3\n"));
   EXPECT_NE(code2, 0);
   EXPECT_NE(output2.find("max_rnage"), std::string::npos) << output2;

@@ -47,14 +47,8 @@ std::vector<msg::Landmarks> make_frames(double rate, double duration, const std:
     msg::Landmarks& f = frames[k];
     f.robot_id(robot_id);
     f.frame_id(k + 1);
-    for (const sim::SimDetection& d : sim::observe(map, trajectory.at(t).pose, camera, noise, rng)) {
-      msg::LandmarkDetection m;
-      m.type(dds::to_msg(d.observation.type));
-      m.x(d.observation.p_body.x());
-      m.y(d.observation.p_body.y());
-      m.confidence(d.observation.confidence);
-      f.items().push_back(m);
-    }
+    for (const sim::SimDetection& d : sim::observe(map, trajectory.at(t).pose, camera, noise, rng))
+      f.items().push_back(dds::to_msg(d.observation));
   }
   return frames;
 }

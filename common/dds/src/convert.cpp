@@ -122,6 +122,15 @@ bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out) 
   return true;
 }
 
+msg::LandmarkDetection to_msg(const ilm::Observation& observation) {
+  msg::LandmarkDetection d;
+  d.type(to_msg(observation.type));
+  d.x(observation.p_body.x());
+  d.y(observation.p_body.y());
+  d.confidence(observation.confidence);
+  return d;
+}
+
 msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robot_id,
                               const msg::TimeStamp& stamp, unsigned long long frame_id,
                               const std::string& solver, double solve_time_us) {
@@ -180,6 +189,16 @@ msg::PoseEstimate to_estimate(const AmclEstimate& estimate, int observations, co
 
 Odometry from_msg(const msg::Odometry& sample) {
   return {sample.v_forward(), sample.v_side(), sample.yaw_rate()};
+}
+
+msg::Odometry to_msg(const Odometry& odometry, const std::string& robot_id, const msg::TimeStamp& stamp) {
+  msg::Odometry out;
+  out.robot_id(robot_id);
+  out.stamp(stamp);
+  out.v_forward(odometry.v_forward);
+  out.v_side(odometry.v_side);
+  out.yaw_rate(odometry.yaw_rate);
+  return out;
 }
 
 }  // namespace ilm::dds

@@ -16,6 +16,9 @@
 
 namespace ilm::dds {
 
+/// The IDL's bound on the items of a `detections` or `landmarks` sample.
+inline constexpr std::size_t kMaxLandmarkItems = 256;
+
 double to_seconds(const msg::TimeStamp& stamp);
 /// Seconds to a stamp; a negative or non-finite time gives zero.
 msg::TimeStamp to_stamp(double seconds);
@@ -42,6 +45,8 @@ msg::PoseStatus to_msg(SolveStatus status);
 
 /// The body-frame observations of a `landmarks` sample; false when a detection has an unknown type.
 bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out);
+/// One item of a `detections` or `landmarks` sample (the frame is the topic's).
+msg::LandmarkDetection to_msg(const ilm::Observation& observation);
 
 /// A `pose_estimate` sample for a solve of the frame `frame_id` observed at `stamp`.
 msg::PoseEstimate to_estimate(const SolveResult& result, const std::string& robot_id,
@@ -60,5 +65,7 @@ msg::PoseEstimate to_estimate(const AmclEstimate& estimate, int observations, co
                               double min_heading_sigma);
 
 Odometry from_msg(const msg::Odometry& sample);
+/// An `odometry` sample of `robot_id` measured at `stamp`.
+msg::Odometry to_msg(const Odometry& odometry, const std::string& robot_id, const msg::TimeStamp& stamp);
 
 }  // namespace ilm::dds

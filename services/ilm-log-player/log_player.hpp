@@ -1,7 +1,7 @@
 #pragma once
-// --replay FILE: feeds a recorded JSON-lines log (docs/tools.md; ilm/recording/jsonl_log.hpp) through
-// the app on its own thread: frames (body frame, so no camera transform) through the filter to
-// `landmarks`, odometry lines to `odometry`, either at the log's own pace or as fast as possible.
+// A recorded JSON-lines log (docs/tools.md; ilm/recording/jsonl_log.hpp) played through the app on
+// its own thread: frames to `detections`, numbered from 1 in file order, odometry lines to
+// `odometry`, each at the log's own pace or as fast as possible.
 
 #include <atomic>
 #include <chrono>
@@ -12,21 +12,21 @@
 #include <vector>
 
 #include "ilm/recording/jsonl_log.hpp"
-#include "perception_app.hpp"
+#include "log_player_app.hpp"
 
 namespace ilm {
 
-class Replay {
+class LogPlayer {
  public:
   /// Reads the whole log; throws std::runtime_error naming the file and line of a malformed record.
-  explicit Replay(const std::string& path);
-  ~Replay() { stop(); }
-  Replay(const Replay&) = delete;
-  Replay& operator=(const Replay&) = delete;
+  explicit LogPlayer(const std::string& path);
+  ~LogPlayer() { stop(); }
+  LogPlayer(const LogPlayer&) = delete;
+  LogPlayer& operator=(const LogPlayer&) = delete;
 
-  /// Starts the thread. It first waits up to `wait_for_subscriber` for a `landmarks` reader (frames
+  /// Starts the thread. It first waits up to `wait_for_subscriber` for a `detections` reader (frames
   /// published before discovery would be lost), then plays every record.
-  void start(PerceptionApp& app, bool as_fast_as_possible, std::chrono::milliseconds wait_for_subscriber);
+  void start(LogPlayerApp& app, bool as_fast_as_possible, std::chrono::milliseconds wait_for_subscriber);
   /// Interrupts a sleep between records and joins the thread.
   void stop();
   bool finished() const { return finished_; }
@@ -35,7 +35,7 @@ class Replay {
   std::size_t odometry_samples() const { return records_.size() - frames_; }
 
  private:
-  void run(PerceptionApp& app, bool as_fast_as_possible, std::chrono::milliseconds wait_for_subscriber);
+  void run(LogPlayerApp& app, bool as_fast_as_possible, std::chrono::milliseconds wait_for_subscriber);
   /// Sleeps until `until`; false when stop() was called.
   bool sleep_until(std::chrono::steady_clock::time_point until);
 

@@ -1,13 +1,13 @@
-#include "replay.hpp"
+#include "log_player.hpp"
 
 #include <fstream>
 #include <stdexcept>
 
 namespace ilm {
 
-Replay::Replay(const std::string& path) {
+LogPlayer::LogPlayer(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the replay log");
+  if (!in) throw std::runtime_error(path + ": cannot open the log");
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     recording::Record record;
@@ -19,14 +19,14 @@ Replay::Replay(const std::string& path) {
   }
 }
 
-void Replay::start(PerceptionApp& app, bool as_fast_as_possible,
-                   std::chrono::milliseconds wait_for_subscriber) {
+void LogPlayer::start(LogPlayerApp& app, bool as_fast_as_possible,
+                      std::chrono::milliseconds wait_for_subscriber) {
   thread_ = std::thread([this, &app, as_fast_as_possible, wait_for_subscriber] {
     run(app, as_fast_as_possible, wait_for_subscriber);
   });
 }
 
-void Replay::stop() {
+void LogPlayer::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -35,13 +35,13 @@ void Replay::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-bool Replay::sleep_until(std::chrono::steady_clock::time_point until) {
+bool LogPlayer::sleep_until(std::chrono::steady_clock::time_point until) {
   std::unique_lock<std::mutex> lock(mutex_);
   return !wake_.wait_until(lock, until, [this] { return stop_.load(); });
 }
 
-void Replay::run(PerceptionApp& app, bool as_fast_as_possible,
-                 std::chrono::milliseconds wait_for_subscriber) {
+void LogPlayer::run(LogPlayerApp& app, bool as_fast_as_possible,
+                    std::chrono::milliseconds wait_for_subscriber) {
   app.wait_for_subscriber(wait_for_subscriber, stop_);  // plays on without one after the timeout
   const auto start = std::chrono::steady_clock::now();
   const double t0 = records_.empty()                                          ? 0.0
@@ -53,13 +53,13 @@ void Replay::run(PerceptionApp& app, bool as_fast_as_possible,
     const bool is_frame = r.kind == recording::Record::Kind::Frame;
     const double t = is_frame ? r.frame.t : r.odometry.t;
     // Original timing: each record at its offset from the first one. A log whose time steps back
-    // plays that record at once (and the filter drops a frame that went backwards).
+    // plays that record at once (and ilm-perception drops a frame that went backwards).
     if (!as_fast_as_possible && t > t0 &&
         !sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(t - t0))))
       return;
     if (is_frame)
-      app.process_frame(t, ++frame_id, r.frame.landmarks, DetectionFrame::Body);
+      app.publish_frame(t, ++frame_id, r.frame.landmarks);
     else
       app.publish_odometry(t, r.odometry.odometry);
   }
