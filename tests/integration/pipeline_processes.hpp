@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -38,10 +39,13 @@ inline const DeployConfig& deployment(const std::string& name) {
   return it->second;
 }
 
-/// The processes of a deployment that ilm-launch starts, by name, in its start order.
-inline std::vector<std::string> deployment_processes(const std::string& name) {
+/// The processes of a deployment that ilm-launch starts, by name, in its start order, but those
+/// named in `except` (a test that starts its own monitor, or its producer after the consumers).
+inline std::vector<std::string> deployment_processes(const std::string& name,
+                                                     const std::set<std::string>& except = {}) {
   std::vector<std::string> names;
-  for (const ProcessSpec& p : launched_processes(deployment(name))) names.push_back(p.name);
+  for (const ProcessSpec& p : launched_processes(deployment(name)))
+    if (!except.count(p.name)) names.push_back(p.name);
   return names;
 }
 

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -85,10 +86,11 @@ TEST(Control, SetPoseMovesTheFusedStateAndRelocalizeMakesItVagueUntilLocalizedAg
   TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_control");
   ControlObserver observer(participant);
-  ChildProcess fusion(test::pipeline_command("ilm-fusion", kDomain, dir.path("fusion_state.json")));
-  ChildProcess solver(test::pipeline_command("ilm-solver", kDomain));
-  ChildProcess perception(test::pipeline_command("ilm-perception", kDomain));
-  ChildProcess sim(test::pipeline_command("ilm-sim", kDomain));
+  // config/deploy/sim.yaml's processes in its order, but the monitor (the test observes).
+  std::vector<std::unique_ptr<ChildProcess>> processes;
+  for (const std::string& name : test::deployment_processes("sim", {"ilm-monitor"}))
+    processes.push_back(
+        std::make_unique<ChildProcess>(test::pipeline_command(name, kDomain, dir.path("fusion_state.json"))));
   ASSERT_TRUE(test::wait_until([&] { return observer.localized_and_sharp(); }, 15000ms)) << "never localized";
   // A duration of the scenario: the operator's command comes in the middle of 2 s of tracking,
   // not at the first sharp fix.

@@ -137,12 +137,14 @@ TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) 
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_interop_cyclone");
   FastDdsSide fast_dds(participant);
   const test::HealthWatch health(participant);
-  ChildProcess fusion(test::pipeline_command("ilm-fusion", kDomain));
-  ChildProcess solver(test::pipeline_command("ilm-solver", kDomain));
-  ChildProcess perception(test::pipeline_command("ilm-perception", kDomain));
-  ASSERT_TRUE(health.wait_for({"ilm-fusion", "ilm-solver", "ilm-perception"}, 10s))
-      << "the consumers did not start";
-  ChildProcess sim(test::pipeline_command("ilm-sim", kDomain));
+  // config/deploy/sim.yaml's consumers in its order (the monitor aside: the test reads every topic),
+  // running before the simulator starts.
+  const std::vector<std::string> consumers = test::deployment_processes("sim", {"ilm-monitor", "ilm-sim"});
+  std::vector<std::unique_ptr<ChildProcess>> processes;
+  for (const std::string& name : consumers)
+    processes.push_back(std::make_unique<ChildProcess>(test::pipeline_command(name, kDomain)));
+  ASSERT_TRUE(health.wait_for(consumers, 10s)) << "the consumers did not start";
+  processes.push_back(std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", kDomain)));
   ASSERT_TRUE(test::wait_until([&] { return fast_dds.localized(); }, 10s)) << "the pipeline never localized";
 
   // Expected in kEchoSeconds, less the echo's start and discovery (about 0.5 s here).

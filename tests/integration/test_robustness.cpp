@@ -33,8 +33,7 @@ TEST(Robustness, ProducersFirstStillLocalizesAndALateJoinerGetsTheLastStateAndEv
   test::PipelineObserver observer(participant);
   // The reverse of the deployment's order (config/deploy/sim.yaml, without the monitor): each
   // consumer joins after its producer is running.
-  std::vector<std::string> names = test::deployment_processes("sim");
-  names.erase(std::remove(names.begin(), names.end(), "ilm-monitor"), names.end());
+  std::vector<std::string> names = test::deployment_processes("sim", {"ilm-monitor"});
   std::reverse(names.begin(), names.end());
   std::vector<std::unique_ptr<ChildProcess>> processes;
   for (const std::string& name : names) {
@@ -95,7 +94,7 @@ TEST(Robustness, FusionKilledMidRunResumesFromItsCheckpointWhileTheSolverKeepsRu
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_robustness");
   test::PipelineObserver observer(participant);
   std::map<std::string, std::unique_ptr<ChildProcess>> processes;
-  for (const char* name : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
+  for (const std::string& name : test::deployment_processes("sim", {"ilm-monitor"}))
     processes[name] = start(name, kDomain, state_file);
   ASSERT_TRUE(test::wait_until([&] { return observer.localized(); }, 10s)) << "never localized";
   std::this_thread::sleep_for(5s);  // the scenario: the robot walks 5 s before fusion is killed
