@@ -119,6 +119,35 @@ void send(W& writer, const T& sample, bool own, bool invalid, Sent& sent) {
   pace();
 }
 
+/// The first burst of each test: `count` samples of its robot, each of which the service must drop,
+/// written by `send_one(k, sent)` for k = 1..count at 100 Hz (each one taken before the next).
+/// Expects `dropped` to grow by exactly what `received` did; returns the health after the burst
+/// (nullopt, a failure, when none came). `what` names the samples and the service in messages.
+template <class SendOne>
+std::optional<Counters> invalid_burst(const ServiceUnderFuzz& s, int count, const std::string& what,
+                                      SendOne send_one) {
+  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
+  if (!c0) {
+    ADD_FAILURE() << "no health before the burst of " << what;
+    return std::nullopt;
+  }
+  Sent all_invalid;
+  for (int k = 1; k <= count; ++k) {
+    send_one(k, all_invalid);
+    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
+  }
+  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  if (!c1) {
+    ADD_FAILURE() << "no health after the burst of " << what;
+    return std::nullopt;
+  }
+  EXPECT_GT(c1->received, c0->received) << "none of the " << what << " arrived";
+  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
+      << "every one of the " << what << " counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; "
+      << c1->detail;
+  return c1;
+}
+
 // ---- ilm-solver and ilm-amcl: landmarks, fused_state, control (and odometry for aMCL) ----------
 
 void fuzz_solver(const std::string& service, int domain) {
@@ -142,20 +171,15 @@ void fuzz_solver(const std::string& service, int domain) {
       << service << " did not match within 15 s";
 
   // Every frame carries an enumerator no IDL defines: each one received is dropped.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
-  for (unsigned long long k = 1; k <= 30; ++k) {
-    auto items = plain_frame();
-    items[k % 3].type(static_cast<msg::LandmarkType>(77));
-    send(frames, landmarks(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
-  ASSERT_TRUE(c1) << service << " sent no health after the malformed frames";
-  EXPECT_GT(c1->received, c0->received) << "no frame reached " << service;
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every malformed frame counted: " << fuzz::describe(all_invalid, *c0, *c1);
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 30, "malformed frames to " + service, [&](int k, Sent& all_invalid) {
+        auto items = plain_frame();
+        items[static_cast<std::size_t>(k % 3)].type(static_cast<msg::LandmarkType>(77));
+        send(frames,
+             landmarks(kRobot, static_cast<unsigned long long>(k), dds::to_stamp(dds::now_seconds()), items),
+             true, true, all_invalid);
+      });
+  ASSERT_TRUE(c1);
 
   fuzz::Budget budget("handlers." + service, 800, 4.0);
   std::mt19937& rng = budget.rng();
@@ -232,20 +256,15 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
   };
 
   // One NaN detection per frame: each frame received drops exactly one detection.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
-  for (unsigned long long k = 1; k <= 30; ++k) {
-    auto items = plain_frame();
-    items[k % 3].x(std::nan(""));
-    send(detections, frame(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 30, "frames with a NaN detection to ilm-perception", [&](int k, Sent& all_invalid) {
+        auto items = plain_frame();
+        items[static_cast<std::size_t>(k % 3)].x(std::nan(""));
+        send(detections,
+             frame(kRobot, static_cast<unsigned long long>(k), dds::to_stamp(dds::now_seconds()), items),
+             true, true, all_invalid);
+      });
   ASSERT_TRUE(c1);
-  EXPECT_GT(c1->received, c0->received);
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every NaN detection counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
 
   fuzz::Budget budget("handlers.ilm-perception", 800, 4.0);
   std::mt19937& rng = budget.rng();
@@ -297,30 +316,23 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
       15s));
 
   // NaN velocities and POSE_OK estimates with a NaN pose: each one received is dropped.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
   std::mt19937 plain_rng(1);
-  for (int k = 0; k < 20; ++k) {
-    msg::Odometry o = fuzz::extreme_odometry(plain_rng, kRobot, dds::now_seconds());
-    o.stamp(dds::to_stamp(dds::now_seconds()));
-    o.v_forward(std::nan(""));
-    send(odometry, o, true, true, all_invalid);
-    msg::PoseEstimate e;
-    e.robot_id(kRobot);
-    e.stamp(dds::to_stamp(dds::now_seconds()));
-    e.status(msg::POSE_OK);
-    e.pose(fuzz::extreme_pose(plain_rng));
-    e.pose().theta(std::nan(""));
-    e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
-    send(estimates, e, true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 20, "NaN odometry and estimates to ilm-fusion", [&](int, Sent& all_invalid) {
+        msg::Odometry o = fuzz::extreme_odometry(plain_rng, kRobot, dds::now_seconds());
+        o.stamp(dds::to_stamp(dds::now_seconds()));
+        o.v_forward(std::nan(""));
+        send(odometry, o, true, true, all_invalid);
+        msg::PoseEstimate e;
+        e.robot_id(kRobot);
+        e.stamp(dds::to_stamp(dds::now_seconds()));
+        e.status(msg::POSE_OK);
+        e.pose(fuzz::extreme_pose(plain_rng));
+        e.pose().theta(std::nan(""));
+        e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
+        send(estimates, e, true, true, all_invalid);
+      });
   ASSERT_TRUE(c1);
-  EXPECT_GT(c1->received, c0->received);
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every NaN sample counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
 
   fuzz::Budget budget("handlers.ilm-fusion", 800, 4.0);
   std::mt19937& rng = budget.rng();
