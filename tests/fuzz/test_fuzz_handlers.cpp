@@ -62,9 +62,11 @@ std::vector<msg::LandmarkDetection> plain_frame() {
   return items;
 }
 
-msg::Landmarks landmarks(const std::string& robot, unsigned long long frame, const msg::TimeStamp& stamp,
-                         const std::vector<msg::LandmarkDetection>& items) {
-  msg::Landmarks s;
+/// A `landmarks` or `detections` sample: the two types have the same fields.
+template <class Frame>
+Frame frame_sample(const std::string& robot, unsigned long long frame, const msg::TimeStamp& stamp,
+                   const std::vector<msg::LandmarkDetection>& items) {
+  Frame s;
   s.robot_id(robot);
   s.frame_id(frame);
   s.stamp(stamp);
@@ -176,7 +178,8 @@ void fuzz_solver(const std::string& service, int domain) {
         auto items = plain_frame();
         items[static_cast<std::size_t>(k % 3)].type(static_cast<msg::LandmarkType>(77));
         send(frames,
-             landmarks(kRobot, static_cast<unsigned long long>(k), dds::to_stamp(dds::now_seconds()), items),
+             frame_sample<msg::Landmarks>(kRobot, static_cast<unsigned long long>(k),
+                                          dds::to_stamp(dds::now_seconds()), items),
              true, true, all_invalid);
       });
   ASSERT_TRUE(c1);
@@ -193,7 +196,8 @@ void fuzz_solver(const std::string& service, int domain) {
     const std::size_t topic = fuzz::pick(rng, 20);
     if (topic < 13) {
       fuzz::DetectionItems items = fuzz::extreme_items(rng);
-      send(frames, landmarks(robot, ++frame_id, fuzz::extreme_stamp(rng, now), items.items), own,
+      send(frames,
+           frame_sample<msg::Landmarks>(robot, ++frame_id, fuzz::extreme_stamp(rng, now), items.items), own,
            items.unknown_type, sent);
     } else if (topic < 16) {
       send(fused, extreme_fused(rng, robot, now), own, false, side);
@@ -215,7 +219,8 @@ void fuzz_solver(const std::string& service, int domain) {
   const unsigned long long first = frame_id + 1;
   ASSERT_TRUE(test::wait_until(
       [&] {
-        frames.write(landmarks(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        frames.write(frame_sample<msg::Landmarks>(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()),
+                                                  plain_frame()));
         std::lock_guard<std::mutex> lock(mutex);
         return last_answered >= first;
       },
@@ -233,35 +238,37 @@ TEST(FuzzHandlers, AmclCountsRejectsAndKeepsSolving) {
 
 // ---- ilm-perception: detections ----------------------------------------------------------------
 
-TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
-  constexpr int kDomain = test::domain(1);
-  ServiceUnderFuzz s(
-      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
-      kDomain, "ilm-perception");
-  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
+/// ilm-perception as a process, the test's `detections` writer, and the newest frame_id the
+/// process published on `landmarks`.
+struct PerceptionUnderFuzz {
+  explicit PerceptionUnderFuzz(int domain)
+      : s({test::service_binary("ilm-perception"), "--domain", std::to_string(domain), "--robot-id", kRobot},
+          domain, "ilm-perception"),
+        detections(s.participant(), "detections"),
+        out(s.participant(), "landmarks", [this](const msg::Landmarks& l, const dds::fdds::SampleInfo&) {
+          last_published = l.frame_id();
+        }) {}
+  bool matched() const { return detections.matched() > 0 && out.matched() > 0; }
+
+  ServiceUnderFuzz s;
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections;
   std::atomic<unsigned long long> last_published{0};
-  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
-      s.participant(), "landmarks",
-      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
-  ASSERT_TRUE(
-      test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
-  const auto frame = [](const std::string& robot, unsigned long long id, const msg::TimeStamp& stamp,
-                        const std::vector<msg::LandmarkDetection>& items) {
-    msg::Detections d;
-    d.robot_id(robot);
-    d.frame_id(id);
-    d.stamp(stamp);
-    d.items(items);
-    return d;
-  };
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out;  // last: destroyed first
+};
+
+TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
+  PerceptionUnderFuzz p(test::domain(1));
+  ServiceUnderFuzz& s = p.s;
+  ASSERT_TRUE(test::wait_until([&] { return p.matched() && s.latest(); }, 15s));
 
   // One NaN detection per frame: each frame received drops exactly one detection.
   const std::optional<Counters> c1 =
       invalid_burst(s, 30, "frames with a NaN detection to ilm-perception", [&](int k, Sent& all_invalid) {
         auto items = plain_frame();
         items[static_cast<std::size_t>(k % 3)].x(std::nan(""));
-        send(detections,
-             frame(kRobot, static_cast<unsigned long long>(k), dds::to_stamp(dds::now_seconds()), items),
+        send(p.detections,
+             frame_sample<msg::Detections>(kRobot, static_cast<unsigned long long>(k),
+                                           dds::to_stamp(dds::now_seconds()), items),
              true, true, all_invalid);
       });
   ASSERT_TRUE(c1);
@@ -276,7 +283,9 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
     fuzz::DetectionItems items = fuzz::extreme_items(rng);
     // A malformed detection is dropped from an accepted frame, and a frame out of order whole:
     // either way at least one drop is counted.
-    send(detections, frame(robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), false), items.items),
+    send(p.detections,
+         frame_sample<msg::Detections>(robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), false),
+                                       items.items),
          own, items.malformed, sent);
   }
   const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
@@ -290,8 +299,9 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
   const unsigned long long first = id + 1;
   EXPECT_TRUE(test::wait_until(
       [&] {
-        detections.write(frame(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
-        return last_published >= first;
+        p.detections.write(
+            frame_sample<msg::Detections>(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        return p.last_published >= first;
       },
       5s))
       << "ilm-perception publishes no current frame after the fuzz: " << s.latest()->detail;
@@ -423,8 +433,8 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
         fuzz::DetectionItems items = fuzz::extreme_items(rng);
         if (items.items.empty()) items.items = plain_frame();
         if (!items.unknown_type) items.items[0].y(nan);
-        send(frames, landmarks(robot, ++id, fuzz::extreme_stamp(rng, now), items.items), own, true,
-             malformed);
+        send(frames, frame_sample<msg::Landmarks>(robot, ++id, fuzz::extreme_stamp(rng, now), items.items),
+             own, true, malformed);
         break;
       }
       case 1: {
@@ -505,29 +515,16 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
 /// current frame was stale, and perception published nothing more until restarted. Now it follows
 /// the current frames again once they span more than the filter's max_age (1 s).
 TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
-  constexpr int kDomain = test::domain(0);
-  ServiceUnderFuzz s(
-      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
-      kDomain, "ilm-perception");
-  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
-  std::atomic<unsigned long long> last_published{0};
-  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
-      s.participant(), "landmarks",
-      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
-  ASSERT_TRUE(test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0; }, 15s));
+  PerceptionUnderFuzz p(test::domain(0));
+  ASSERT_TRUE(test::wait_until([&] { return p.matched(); }, 15s));
   unsigned long long id = 0;
   const auto send_frame = [&](const msg::TimeStamp& stamp) {
-    msg::Detections d;
-    d.robot_id(kRobot);
-    d.frame_id(++id);
-    d.stamp(stamp);
-    d.items(plain_frame());
-    detections.write(d);
+    p.detections.write(frame_sample<msg::Detections>(kRobot, ++id, stamp, plain_frame()));
   };
   ASSERT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
-        return last_published > 0;
+        return p.last_published > 0;
       },
       5s));
   msg::TimeStamp far_ahead;
@@ -540,7 +537,7 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
   EXPECT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
-        return last_published >= first;
+        return p.last_published >= first;
       },
       5s))
       << "no current frame published after one stamped " << far_ahead.sec() << " s";

@@ -42,6 +42,14 @@ inline std::pair<int, std::string> run_capture(const std::string& binary, const 
   return {status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
+/// What is wrong with a status of ChildProcess::wait_for_exit for a process that should have ended
+/// by itself with 0: "" when nothing is, else what happened (for a test's message).
+inline std::string exit_problem(const std::optional<int>& status) {
+  if (!status) return "did not stop in time";
+  if (!WIFEXITED(*status)) return "ended by signal " + std::to_string(WTERMSIG(*status));
+  return WEXITSTATUS(*status) == 0 ? "" : "exited with " + std::to_string(WEXITSTATUS(*status));
+}
+
 class ChildProcess {
  public:
   explicit ChildProcess(const std::vector<std::string>& argv) {

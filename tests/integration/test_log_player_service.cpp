@@ -105,18 +105,13 @@ std::string make_log(int frames, double rate, double t0) {
   return out.str();
 }
 
-void expect_clean_exit(test::ChildProcess& p, std::chrono::milliseconds within) {
-  const auto status = p.wait_for_exit(within);
-  ASSERT_TRUE(status.has_value()) << "ilm-log-player did not stop in time";
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "status " << *status;
-}
-
 TEST(LogPlayerService, PlaysALogAtItsOwnPaceThroughPerceptionAndExits) {
   const TempDir dir;
   PlayerHarness h(test::domain(0));
   ASSERT_TRUE(h.perception_ready()) << "ilm-perception did not come up within 10 s";
   const auto start = std::chrono::steady_clock::now();
-  expect_clean_exit(h.play(dir.write("short.jsonl", make_log(40, 20.0, 50.0))), 15s);
+  test::ChildProcess& player = h.play(dir.write("short.jsonl", make_log(40, 20.0, 50.0)));
+  ASSERT_EQ(test::exit_problem(player.wait_for_exit(15s)), "") << "ilm-log-player";
   EXPECT_GE(std::chrono::steady_clock::now() - start, 1900ms) << "40 frames at 20 Hz played faster than 2 s";
   const auto frames = h.landmarks();
   EXPECT_GE(frames.size(), 36u) << "fewer than 90 % of the log's frames arrived";
@@ -153,7 +148,8 @@ TEST(LogPlayerService, PlaysTheSampleLogAsFastAsPossible) {
   ASSERT_GT(log_frames, 100u);
   PlayerHarness h(test::domain(1));
   ASSERT_TRUE(h.perception_ready());
-  expect_clean_exit(h.play(path, {"--as-fast-as-possible"}), 20s);
+  test::ChildProcess& player = h.play(path, {"--as-fast-as-possible"});
+  ASSERT_EQ(test::exit_problem(player.wait_for_exit(20s)), "") << "ilm-log-player";
   // The player's counts come from its reliable final health sample: every record written.
   const auto health = h.player_final_health();
   ASSERT_TRUE(health && health->state() == msg::HEALTH_STOPPING) << "no final health of the player";
@@ -186,7 +182,7 @@ TEST(LogPlayerService, SigtermInterruptsPlayingWithinTwoSeconds) {
   // frame), so 0.2 s past the first, which is 0.05 s before it.
   std::this_thread::sleep_for(200ms);
   player.signal(SIGTERM);
-  expect_clean_exit(player, 2s);
+  ASSERT_EQ(test::exit_problem(player.wait_for_exit(2s)), "") << "ilm-log-player";
 }
 
 TEST(LogPlayerService, MalformedLogExitsNonZeroNamingFileAndLine) {

@@ -127,12 +127,6 @@ void expect_transformed(const msg::LandmarkDetection& out, double x_cam, double 
   EXPECT_NEAR(out.y(), s * x_cam + c * y_cam, 1e-9);
 }
 
-void expect_clean_exit(test::ChildProcess& p, std::chrono::milliseconds within) {
-  const auto status = p.wait_for_exit(within);
-  ASSERT_TRUE(status.has_value()) << "ilm-perception did not stop in time";
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "status " << *status;
-}
-
 TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
   const TempDir dir;
   PerceptionHarness h(test::domain(0), {"--config", dir.write("camera.yaml", kCameraConfig)});
@@ -178,7 +172,7 @@ TEST(PerceptionService, TransformsAndFiltersDetectionsAndStopsCleanly) {
   EXPECT_EQ(health.received(), health.published());
 
   h.process().signal(SIGTERM);
-  expect_clean_exit(h.process(), 2s);
+  ASSERT_EQ(test::exit_problem(h.process().wait_for_exit(2s)), "") << "ilm-perception";
 }
 
 TEST(PerceptionService, DropsOutOfOrderFramesAndIgnoresOtherRobots) {
