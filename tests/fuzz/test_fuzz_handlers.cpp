@@ -62,9 +62,11 @@ std::vector<msg::LandmarkDetection> plain_frame() {
   return items;
 }
 
-msg::Landmarks landmarks(const std::string& robot, unsigned long long frame, const msg::TimeStamp& stamp,
-                         const std::vector<msg::LandmarkDetection>& items) {
-  msg::Landmarks s;
+/// A `landmarks` or `detections` sample: the two types have the same fields.
+template <class Frame>
+Frame frame_sample(const std::string& robot, unsigned long long frame, const msg::TimeStamp& stamp,
+                   const std::vector<msg::LandmarkDetection>& items) {
+  Frame s;
   s.robot_id(robot);
   s.frame_id(frame);
   s.stamp(stamp);
@@ -119,6 +121,35 @@ void send(W& writer, const T& sample, bool own, bool invalid, Sent& sent) {
   pace();
 }
 
+/// The first burst of each test: `count` samples of its robot, each of which the service must drop,
+/// written by `send_one(k, sent)` for k = 1..count at 100 Hz (each one taken before the next).
+/// Expects `dropped` to grow by exactly what `received` did; returns the health after the burst
+/// (nullopt, a failure, when none came). `what` names the samples and the service in messages.
+template <class SendOne>
+std::optional<Counters> invalid_burst(const ServiceUnderFuzz& s, int count, const std::string& what,
+                                      SendOne send_one) {
+  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
+  if (!c0) {
+    ADD_FAILURE() << "no health before the burst of " << what;
+    return std::nullopt;
+  }
+  Sent all_invalid;
+  for (int k = 1; k <= count; ++k) {
+    send_one(k, all_invalid);
+    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
+  }
+  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  if (!c1) {
+    ADD_FAILURE() << "no health after the burst of " << what;
+    return std::nullopt;
+  }
+  EXPECT_GT(c1->received, c0->received) << "none of the " << what << " arrived";
+  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
+      << "every one of the " << what << " counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; "
+      << c1->detail;
+  return c1;
+}
+
 // ---- ilm-solver and ilm-amcl: landmarks, fused_state, control (and odometry for aMCL) ----------
 
 void fuzz_solver(const std::string& service, int domain) {
@@ -142,20 +173,16 @@ void fuzz_solver(const std::string& service, int domain) {
       << service << " did not match within 15 s";
 
   // Every frame carries an enumerator no IDL defines: each one received is dropped.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
-  for (unsigned long long k = 1; k <= 30; ++k) {
-    auto items = plain_frame();
-    items[k % 3].type(static_cast<msg::LandmarkType>(77));
-    send(frames, landmarks(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
-  ASSERT_TRUE(c1) << service << " sent no health after the malformed frames";
-  EXPECT_GT(c1->received, c0->received) << "no frame reached " << service;
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every malformed frame counted: " << fuzz::describe(all_invalid, *c0, *c1);
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 30, "malformed frames to " + service, [&](int k, Sent& all_invalid) {
+        auto items = plain_frame();
+        items[static_cast<std::size_t>(k % 3)].type(static_cast<msg::LandmarkType>(77));
+        send(frames,
+             frame_sample<msg::Landmarks>(kRobot, static_cast<unsigned long long>(k),
+                                          dds::to_stamp(dds::now_seconds()), items),
+             true, true, all_invalid);
+      });
+  ASSERT_TRUE(c1);
 
   fuzz::Budget budget("handlers." + service, 800, 4.0);
   std::mt19937& rng = budget.rng();
@@ -169,7 +196,8 @@ void fuzz_solver(const std::string& service, int domain) {
     const std::size_t topic = fuzz::pick(rng, 20);
     if (topic < 13) {
       fuzz::DetectionItems items = fuzz::extreme_items(rng);
-      send(frames, landmarks(robot, ++frame_id, fuzz::extreme_stamp(rng, now), items.items), own,
+      send(frames,
+           frame_sample<msg::Landmarks>(robot, ++frame_id, fuzz::extreme_stamp(rng, now), items.items), own,
            items.unknown_type, sent);
     } else if (topic < 16) {
       send(fused, extreme_fused(rng, robot, now), own, false, side);
@@ -191,7 +219,8 @@ void fuzz_solver(const std::string& service, int domain) {
   const unsigned long long first = frame_id + 1;
   ASSERT_TRUE(test::wait_until(
       [&] {
-        frames.write(landmarks(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        frames.write(frame_sample<msg::Landmarks>(kRobot, ++frame_id, dds::to_stamp(dds::now_seconds()),
+                                                  plain_frame()));
         std::lock_guard<std::mutex> lock(mutex);
         return last_answered >= first;
       },
@@ -209,43 +238,40 @@ TEST(FuzzHandlers, AmclCountsRejectsAndKeepsSolving) {
 
 // ---- ilm-perception: detections ----------------------------------------------------------------
 
-TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
-  constexpr int kDomain = test::domain(1);
-  ServiceUnderFuzz s(
-      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
-      kDomain, "ilm-perception");
-  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
+/// ilm-perception as a process, the test's `detections` writer, and the newest frame_id the
+/// process published on `landmarks`.
+struct PerceptionUnderFuzz {
+  explicit PerceptionUnderFuzz(int domain)
+      : s({test::service_binary("ilm-perception"), "--domain", std::to_string(domain), "--robot-id", kRobot},
+          domain, "ilm-perception"),
+        detections(s.participant(), "detections"),
+        out(s.participant(), "landmarks", [this](const msg::Landmarks& l, const dds::fdds::SampleInfo&) {
+          last_published = l.frame_id();
+        }) {}
+  bool matched() const { return detections.matched() > 0 && out.matched() > 0; }
+
+  ServiceUnderFuzz s;
+  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections;
   std::atomic<unsigned long long> last_published{0};
-  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
-      s.participant(), "landmarks",
-      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
-  ASSERT_TRUE(
-      test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
-  const auto frame = [](const std::string& robot, unsigned long long id, const msg::TimeStamp& stamp,
-                        const std::vector<msg::LandmarkDetection>& items) {
-    msg::Detections d;
-    d.robot_id(robot);
-    d.frame_id(id);
-    d.stamp(stamp);
-    d.items(items);
-    return d;
-  };
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out;  // last: destroyed first
+};
+
+TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
+  PerceptionUnderFuzz p(test::domain(1));
+  ServiceUnderFuzz& s = p.s;
+  ASSERT_TRUE(test::wait_until([&] { return p.matched() && s.latest(); }, 15s));
 
   // One NaN detection per frame: each frame received drops exactly one detection.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
-  for (unsigned long long k = 1; k <= 30; ++k) {
-    auto items = plain_frame();
-    items[k % 3].x(std::nan(""));
-    send(detections, frame(kRobot, k, dds::to_stamp(dds::now_seconds()), items), true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 30, "frames with a NaN detection to ilm-perception", [&](int k, Sent& all_invalid) {
+        auto items = plain_frame();
+        items[static_cast<std::size_t>(k % 3)].x(std::nan(""));
+        send(p.detections,
+             frame_sample<msg::Detections>(kRobot, static_cast<unsigned long long>(k),
+                                           dds::to_stamp(dds::now_seconds()), items),
+             true, true, all_invalid);
+      });
   ASSERT_TRUE(c1);
-  EXPECT_GT(c1->received, c0->received);
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every NaN detection counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
 
   fuzz::Budget budget("handlers.ilm-perception", 800, 4.0);
   std::mt19937& rng = budget.rng();
@@ -257,7 +283,9 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
     fuzz::DetectionItems items = fuzz::extreme_items(rng);
     // A malformed detection is dropped from an accepted frame, and a frame out of order whole:
     // either way at least one drop is counted.
-    send(detections, frame(robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), false), items.items),
+    send(p.detections,
+         frame_sample<msg::Detections>(robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), false),
+                                       items.items),
          own, items.malformed, sent);
   }
   const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
@@ -271,8 +299,9 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
   const unsigned long long first = id + 1;
   EXPECT_TRUE(test::wait_until(
       [&] {
-        detections.write(frame(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
-        return last_published >= first;
+        p.detections.write(
+            frame_sample<msg::Detections>(kRobot, ++id, dds::to_stamp(dds::now_seconds()), plain_frame()));
+        return p.last_published >= first;
       },
       5s))
       << "ilm-perception publishes no current frame after the fuzz: " << s.latest()->detail;
@@ -297,30 +326,23 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
       15s));
 
   // NaN velocities and POSE_OK estimates with a NaN pose: each one received is dropped.
-  const std::optional<Counters> c0 = s.health_after(dds::now_seconds() - 0.3);
-  ASSERT_TRUE(c0);
-  Sent all_invalid;
   std::mt19937 plain_rng(1);
-  for (int k = 0; k < 20; ++k) {
-    msg::Odometry o = fuzz::extreme_odometry(plain_rng, kRobot, dds::now_seconds());
-    o.stamp(dds::to_stamp(dds::now_seconds()));
-    o.v_forward(std::nan(""));
-    send(odometry, o, true, true, all_invalid);
-    msg::PoseEstimate e;
-    e.robot_id(kRobot);
-    e.stamp(dds::to_stamp(dds::now_seconds()));
-    e.status(msg::POSE_OK);
-    e.pose(fuzz::extreme_pose(plain_rng));
-    e.pose().theta(std::nan(""));
-    e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
-    send(estimates, e, true, true, all_invalid);
-    std::this_thread::sleep_for(10ms);  // the rate: 100 Hz, each one taken before the next
-  }
-  const std::optional<Counters> c1 = s.health_after(dds::now_seconds());
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 20, "NaN odometry and estimates to ilm-fusion", [&](int, Sent& all_invalid) {
+        msg::Odometry o = fuzz::extreme_odometry(plain_rng, kRobot, dds::now_seconds());
+        o.stamp(dds::to_stamp(dds::now_seconds()));
+        o.v_forward(std::nan(""));
+        send(odometry, o, true, true, all_invalid);
+        msg::PoseEstimate e;
+        e.robot_id(kRobot);
+        e.stamp(dds::to_stamp(dds::now_seconds()));
+        e.status(msg::POSE_OK);
+        e.pose(fuzz::extreme_pose(plain_rng));
+        e.pose().theta(std::nan(""));
+        e.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01});
+        send(estimates, e, true, true, all_invalid);
+      });
   ASSERT_TRUE(c1);
-  EXPECT_GT(c1->received, c0->received);
-  EXPECT_EQ(c1->dropped - c0->dropped, c1->received - c0->received)
-      << "every NaN sample counted: " << fuzz::describe(all_invalid, *c0, *c1) << "; " << c1->detail;
 
   fuzz::Budget budget("handlers.ilm-fusion", 800, 4.0);
   std::mt19937& rng = budget.rng();
@@ -411,8 +433,8 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
         fuzz::DetectionItems items = fuzz::extreme_items(rng);
         if (items.items.empty()) items.items = plain_frame();
         if (!items.unknown_type) items.items[0].y(nan);
-        send(frames, landmarks(robot, ++id, fuzz::extreme_stamp(rng, now), items.items), own, true,
-             malformed);
+        send(frames, frame_sample<msg::Landmarks>(robot, ++id, fuzz::extreme_stamp(rng, now), items.items),
+             own, true, malformed);
         break;
       }
       case 1: {
@@ -493,29 +515,16 @@ TEST(FuzzHandlers, MonitorCountsMalformedSamplesAndWritesItsReport) {
 /// current frame was stale, and perception published nothing more until restarted. Now it follows
 /// the current frames again once they span more than the filter's max_age (1 s).
 TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
-  constexpr int kDomain = test::domain(0);
-  ServiceUnderFuzz s(
-      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
-      kDomain, "ilm-perception");
-  dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections(s.participant(), "detections");
-  std::atomic<unsigned long long> last_published{0};
-  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
-      s.participant(), "landmarks",
-      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
-  ASSERT_TRUE(test::wait_until([&] { return detections.matched() > 0 && out.matched() > 0; }, 15s));
+  PerceptionUnderFuzz p(test::domain(0));
+  ASSERT_TRUE(test::wait_until([&] { return p.matched(); }, 15s));
   unsigned long long id = 0;
   const auto send_frame = [&](const msg::TimeStamp& stamp) {
-    msg::Detections d;
-    d.robot_id(kRobot);
-    d.frame_id(++id);
-    d.stamp(stamp);
-    d.items(plain_frame());
-    detections.write(d);
+    p.detections.write(frame_sample<msg::Detections>(kRobot, ++id, stamp, plain_frame()));
   };
   ASSERT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
-        return last_published > 0;
+        return p.last_published > 0;
       },
       5s));
   msg::TimeStamp far_ahead;
@@ -528,7 +537,7 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
   EXPECT_TRUE(test::wait_until(
       [&] {
         send_frame(dds::to_stamp(dds::now_seconds()));
-        return last_published >= first;
+        return p.last_published >= first;
       },
       5s))
       << "no current frame published after one stamped " << far_ahead.sec() << " s";
