@@ -5,7 +5,8 @@
 // and odometry that the tracker's settings were not tuned on, runs both modes on the same frames and
 // compares how many frames each localizes correctly and the position RMSE over its localized frames.
 //
-// ILM_SWEEP_SEEDS=N runs every scenario with N seeds (default 1) for a longer sweep.
+// ILM_SWEEP_SEEDS=N runs every scenario with N seeds (default 1) for a longer sweep;
+// ILM_SWEEP_SEED_OFFSET=K starts at seed K + 1 (a check on seeds nothing was tuned on).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -168,7 +169,8 @@ Score localize(const Recording& rec, const Scenario& s, bool tracker_on, bool tr
                 << " " << to_string(u.result.status) << " in " << u.result.inliers << " err "
                 << u.result.mean_error << " " << to_string(u.state) << (u.accepted ? " accepted" : "")
                 << " fix e " << position_distance(u.result.pose, frame.truth) << " out e "
-                << (output ? position_distance(*output, frame.truth) : -1.0) << "\n";
+                << (output ? position_distance(*output, frame.truth) : -1.0) << " h "
+                << (output ? heading_distance(*output, frame.truth) : -1.0) << "\n";
     if (!output) continue;
     ++score.localized;
     score.correct += is_correct(*output, frame.truth) ? 1 : 0;
@@ -180,8 +182,9 @@ Score localize(const Recording& rec, const Scenario& s, bool tracker_on, bool tr
 }
 
 std::vector<Scenario> sweep() {
-  int seeds = 1;
+  int seeds = 1, first_seed = 1;
   if (const char* env = std::getenv("ILM_SWEEP_SEEDS")) seeds = std::max(1, std::atoi(env));
+  if (const char* env = std::getenv("ILM_SWEEP_SEED_OFFSET")) first_seed += std::max(0, std::atoi(env));
   std::vector<Scenario> scenarios;
   for (const double fov : {50.0, 80.0, 110.0})
     for (const double range : {4.0, 8.0})
@@ -189,7 +192,7 @@ std::vector<Scenario> sweep() {
         for (const Noise noise : {Noise::None, Noise::Paper, Noise::PaperWithOutliers})
           for (const Path path : {Path::CentreSpot, Path::TouchLines, Path::GoalAreas, Path::RandomWalk})
             for (const bool odometry : {false, true})
-              for (int seed = 1; seed <= seeds; ++seed)
+              for (int seed = first_seed; seed < first_seed + seeds; ++seed)
                 scenarios.push_back(
                     {{fov, range, panning}, noise, path, odometry, static_cast<unsigned>(seed)});
   return scenarios;
@@ -289,6 +292,31 @@ TEST(TrackerDefects, NarrowPanningCameraNoiseless) {
     EXPECT_LT(c.tracked.worst_error, 1e-6);
     EXPECT_GE(c.tracked.correct, c.plain.correct);
   }
+}
+
+// The paper's noise, an 80 degree camera seeing 8 m, no odometry, along the touch lines and across
+// the goal areas: the tracker had 1-4 correct frames fewer than plain ILM in most runs. A fix of
+// two or three far landmarks lands 1-1.5 m off now and then; taken as the reference, it made the
+// motion tests reject the next, correct fix, which plain ILM takes.
+TEST(TrackerDefects, NoisyReferenceRejectsTheNextCorrectFix) {
+  for (const Path path : {Path::TouchLines, Path::GoalAreas})
+    for (const unsigned seed : {1u, 2u, 3u}) {
+      const Comparison c = compare({{80.0, 8.0, false}, Noise::Paper, path, false, seed});
+      SCOPED_TRACE(c.text);
+      EXPECT_GE(c.tracked.correct, c.plain.correct);
+      EXPECT_LE(c.tracked.rmse(), c.plain.rmse() + 1e-3);
+    }
+}
+
+// The same camera on a panning head, a random walk: after 1.5 s without a fix the tracker searched
+// the headings and took a fix facing backwards (three landmarks, 0.16 m mean error, the right
+// heading's 0.28 m), then rejected every correct fix as a jump from it: 224 frames correct where
+// plain ILM had 701.
+TEST(TrackerDefects, TurnedHeadingAfterABlindStretch) {
+  const Comparison c = compare({{80.0, 8.0, true}, Noise::Paper, Path::RandomWalk, false, 2});
+  SCOPED_TRACE(c.text);
+  EXPECT_GE(c.tracked.correct, c.plain.correct);
+  EXPECT_LE(c.tracked.rmse(), c.plain.rmse() + 1e-3);
 }
 
 }  // namespace

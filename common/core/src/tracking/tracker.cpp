@@ -31,6 +31,7 @@ void Tracker::set_pose(const Pose2& pose, double t) {
   pose_ = pose;
   pose_time_ = t;
   has_pose_ = true;
+  has_previous_pose_ = false;
   rejections_ = 0;
   state_ = TrackState::Tracking;
 }
@@ -126,6 +127,9 @@ bool Tracker::plausible_motion(const Pose2& pose, const Pose2& reference, double
 }
 
 void Tracker::accept(double t, bool clears_rejections) {
+  previous_pose_ = pose_;
+  previous_pose_time_ = pose_time_;
+  has_previous_pose_ = has_pose_;
   pose_ = update_.result.pose;
   pose_time_ = t;
   has_pose_ = true;
@@ -168,7 +172,8 @@ void Tracker::track(double t, const std::vector<Observation>& observations, cons
     return;
   }
   if (acceptable(update_.result, guess, dt, has_prior) ||
-      (has_prior && consistent_with_prior(update_.result, *prior, prior_covariance))) {
+      (has_prior && consistent_with_prior(update_.result, *prior, prior_covariance)) ||
+      (!has_prior && plausible_after_outlier(update_.result, t))) {
     accept(t);
     return;
   }
@@ -222,17 +227,49 @@ bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior,
   return std::isfinite(d_sq) && d_sq >= 0.0 && d_sq <= config_.prior_gate;
 }
 
+// The reference of the motion tests is one noisy fix. With the paper's noise a fix of two or three
+// far landmarks lands 1-1.5 m off now and then; the next correct fix is then beyond the margins
+// from it (or its heading beyond heading_margin) and was rejected, where plain ILM takes it: in the
+// sweep (docs/tracker-sweep.md) this was most of the scenarios with the paper's noise in which the
+// tracker had fewer correct frames. Two of the last three fixes agreeing outvote the odd one: a
+// fix the last accepted pose rejects is taken when the accepted pose before it explains it, under
+// three conditions that keep a wrong track from walking away through the wider allowance: that
+// pose is recent enough for its heading to tell a fix from its mirror (held_heading_is_valid), the
+// fix's mean residual is within the RMS of the detection noise (a typical fix, not merely one the
+// noise can explain), and the fix is within kOutlierAllowance times the motion allowance of the
+// last pose.
+bool Tracker::plausible_after_outlier(const SolveResult& r, double t) const {
+  constexpr double kOutlierAllowance = 1.5;
+  if (!has_previous_pose_ || state_ != TrackState::Tracking || !r.ok()) return false;
+  const double previous_dt = std::max(0.0, t - previous_pose_time_);
+  const double dt = std::max(0.0, t - pose_time_);
+  const double rms_noise = config_.detection_noise * std::sqrt(2.0 / 3.0);
+  const double jump_allowance = config_.max_speed * dt + config_.jump_margin + 2.0 * config_.detection_noise;
+  const double turn_allowance = config_.max_turn_rate * dt + config_.heading_margin;
+  return held_heading_is_valid(previous_dt) && r.mean_error <= rms_noise + config_.residual_floor &&
+         position_distance(r.pose, pose_) <= kOutlierAllowance * jump_allowance &&
+         heading_distance(r.pose, pose_) <= kOutlierAllowance * turn_allowance &&
+         acceptable(r, previous_pose_, previous_dt, false);
+}
+
 // Of the fix from the held heading and those from the other heading_hypotheses, the one with the
 // lowest mean error that passes the tests of a first fix (three matches at least: two fit any
-// heading).
+// heading). A lower error alone does not overrule an acceptable fix from the held heading: with the
+// paper's noise three landmarks often fit a turned heading a little better by chance (an 80 degree
+// camera on a panning head, 1.5 s without a fix: a fix facing backwards with a 0.16 m mean error
+// against the right one's 0.28 m, after which every correct fix was rejected for seconds). A turned
+// heading wins then only with more matches or a confident fix.
 void Tracker::best_of_headings(const std::vector<Observation>& observations, const Pose2& guess, double dt) {
   const int n = config_.heading_hypotheses;
   const double first_error =
       update_.result.ok() ? update_.result.mean_error : std::numeric_limits<double>::infinity();
+  const bool held_is_acceptable = acceptable(update_.result, guess, dt, false);
+  const int held_inliers = update_.result.inliers;
   keep_best_fix(
       observations, n - 1, [&](int i) { return other_heading(guess, i + 1, n); }, first_error,
       [&](const SolveResult& r) {
-        return r.inliers >= 3 && explained_by_noise(r) && acceptable(r, guess, dt, false);
+        return r.inliers >= 3 && explained_by_noise(r) && acceptable(r, guess, dt, false) &&
+               (!held_is_acceptable || r.inliers > held_inliers || confident(r));
       });
 }
 

@@ -66,7 +66,8 @@ struct TrackerConfig {
   /// [s] without a fused prior, after this long without a fix the robot may face anywhere: the fix
   /// from the held heading competes with those from the other heading_hypotheses, the lowest error
   /// wins (after ilm-sim stopped 3 s, a robot that had turned at a corner got a fix 2.8 m off from
-  /// its held heading, consistent frame after frame, and was never back). 0 = never.
+  /// its held heading, consistent frame after frame, and was never back); over an acceptable fix
+  /// from the held heading only with more matches or a confident fix. 0 = never.
   double search_headings_after_gap = 1.5;
   /// A "confident" fix, required for a retried heading and for a local fix while lost (when the
   /// motion limit is off): at least this many matches ...
@@ -123,6 +124,9 @@ class Tracker {
   bool plausible_motion(const Pose2& pose, const Pose2& reference, double dt, bool reference_is_prior) const;
   bool consistent_with_prior(const SolveResult& result, const Pose2& prior,
                              const Eigen::Matrix3d* prior_covariance) const;
+  /// Without a prior: a fix the last accepted pose rejects that the one before it explains
+  /// (the last one was the noisy outlier; tracker.cpp).
+  bool plausible_after_outlier(const SolveResult& result, double t) const;
   /// A two-match fix of two landmarks of one type: true when the reference rules out matching them
   /// the other way round (that pose would not be acceptable()).
   bool pair_order_is_decided(const std::vector<Observation>& observations, const SolveResult& result,
@@ -146,6 +150,10 @@ class Tracker {
   bool has_pose_ = false;
   Pose2 pose_;
   double pose_time_ = 0.0;
+  // The accepted pose before pose_ (see plausible_after_outlier()).
+  bool has_previous_pose_ = false;
+  Pose2 previous_pose_;
+  double previous_pose_time_ = 0.0;
   int rejections_ = 0;
   // A relocalization waiting for confirmation (TrackerConfig::relocalization_confirmations).
   bool pending_ = false;
