@@ -3,6 +3,7 @@ project(ilm_localization VERSION 0.1.0 LANGUAGES CXX)
 
 # Layered targets (docs/architecture.md):
 #   ilm_core    common/core    the algorithms; links Eigen only
+#   ilm_camera  common/camera  the camera model: pixel -> ground point with covariance; OpenCV + Eigen
 #   ilm_sim     common/sim     camera and noise model for generators and tests; links ilm_core
 #   ilm_config  common/config  YAML -> typed config structs with validation; links yaml-cpp
 #   ilm_recording  common/recording  the JSON-lines recording format (logs); links nlohmann-json
@@ -48,6 +49,7 @@ if(ILM_SANITIZE)
 endif()
 
 add_subdirectory(common/core)
+add_subdirectory(common/camera)
 add_subdirectory(common/sim)
 add_subdirectory(common/config)
 add_subdirectory(common/recording)

@@ -26,6 +26,10 @@ target_include_directories(test_nearest_grid PRIVATE ${PROJECT_SOURCE_DIR}/commo
 target_link_libraries(test_sim_offline_live PRIVATE ilm_recording)
 target_compile_definitions(test_sim_offline_live PRIVATE ILM_MAKE_SAMPLE_LOG="$<TARGET_FILE:ilm-make-sample-log>")
 add_dependencies(test_sim_offline_live ilm-make-sample-log)
+# test_camera_model holds the camera model to OpenCV's own forward model (cv::projectPoints).
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+target_include_directories(test_camera_model SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(test_camera_model PRIVATE ilm_camera opencv_core opencv_calib3d)
 
 add_subdirectory(tools)
 

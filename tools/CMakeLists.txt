@@ -9,7 +9,7 @@ if(ILM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB ILM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)
   add_executable(ilm-benchmarks ${ILM_BENCHMARK_SOURCES})
-  target_link_libraries(ilm-benchmarks PRIVATE ilm_core ilm_sim benchmark::benchmark_main ilm_warnings)
+  target_link_libraries(ilm-benchmarks PRIVATE ilm_core ilm_sim ilm_camera benchmark::benchmark_main ilm_warnings)
 endif()
 
 add_executable(ilm-convergence ilm-convergence/main.cpp)
