@@ -32,6 +32,10 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 }  // namespace
 
+AngularSigmas camera_orientation_sigmas(const SensorErrors& e) {
+  return {e.imu_tilt_sigma, std::hypot(e.imu_tilt_sigma, e.head_pitch_sigma), e.head_yaw_sigma};
+}
+
 const char* to_string(Refusal refusal) {
   switch (refusal) {
     case Refusal::OutsideImage:

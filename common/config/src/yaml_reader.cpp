@@ -171,6 +171,22 @@ YamlMap YamlMap::map(const std::string& key) const {
   return YamlMap(value(key), file_, key_path(key));
 }
 
+std::vector<double> YamlMap::numbers(const std::string& key, std::size_t size) const {
+  const YAML::Node node = value(key);
+  if (!node.IsSequence()) fail(key, "expected a list of numbers, got " + describe(node));
+  if (size > 0 && node.size() != size)
+    fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(node.size()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node item = node[i];
+    double x = 0.0;
+    if (!item.IsScalar() || is_quoted(item) || !YAML::convert<double>::decode(item, x) || !std::isfinite(x))
+      fail(key, "item " + std::to_string(i) + ": expected a finite number, got " + describe(item));
+    out.push_back(x);
+  }
+  return out;
+}
+
 void read_number(const YamlMap& map, const std::string& key, double min, Bound bound, double& out) {
   if (!map.has(key)) return;
   const double value = map.number(key);

@@ -45,6 +45,8 @@ class YamlMap {
   bool boolean(const std::string& key) const;       ///< true/false (also yes/no, on/off)
   std::string text(const std::string& key) const;   ///< a non-empty scalar
   YamlMap map(const std::string& key) const;        ///< a nested map (or null)
+  /// A list of finite, unquoted numbers; `size` > 0 requires exactly that many.
+  std::vector<double> numbers(const std::string& key, std::size_t size = 0) const;
 
  private:
   YAML::Node node_;

@@ -25,6 +25,21 @@ struct AngularSigmas {
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
 };
 
+/// A robot's sensor errors (standard deviations), as its robot file gives them.
+struct SensorErrors {
+  double pixel_sigma = 1.5;                      ///< [px] the detector's error on u and on v
+  double imu_tilt_sigma = 0.5 * M_PI / 180.0;    ///< [rad] IMU roll and pitch of the torso
+  double head_yaw_sigma = 0.3 * M_PI / 180.0;    ///< [rad] head yaw encoder
+  double head_pitch_sigma = 0.3 * M_PI / 180.0;  ///< [rad] head pitch encoder
+};
+
+/// The camera orientation's sigmas the sensor errors give, to first order: the torso's tilt
+/// error is a rotation about a horizontal axis, which the camera sees as roll and pitch of that
+/// sigma whatever the head's yaw (when the IMU's roll and pitch errors are alike); the head
+/// pitch encoder adds to the pitch, the yaw encoder is the yaw. The small shift of the camera a
+/// tilt about the hips causes (about 0.6 m x the tilt) is left out.
+AngularSigmas camera_orientation_sigmas(const SensorErrors& errors);
+
 struct ProjectionConfig {
   double max_range = 10.0;  ///< [m] ground points farther from the body origin are refused
   /// [rad] a ray must point at least this far below the horizon: near it, the range explodes.
