@@ -86,3 +86,28 @@ range: 7.0
 min_range: 0.3
 # Horizontal field of view [deg] (the paper's ZED 2i: 110). In (0, 360].
 fov: 110
+
+# --- Camera mode (docs/camera.md) -------------------------------------------------------------
+# false: the paper's body-frame detections (noise, min_range, fov above). true: a camera on a
+# scanning head on a swaying torso renders the visible landmarks into pixels through the robot
+# file's camera model (its image bounds and distortion decide what is seen, `range` still limits
+# the detector), with the robot file's pixel noise, IMU tilt error and head encoder errors, plus the
+# misclassification, false positives and misses above. Frames then carry pixels, the intrinsics and
+# the measured head and torso angles. ilm-make-sample-log --camera writes them to a log.
+camera_mode: false
+# Robot file (config/robot/*.yaml), relative to this file's directory unless absolute. Required
+# in camera mode.
+# robot: ../robot/adultsize.yaml
+# The head sweeps its yaw in +-head_yaw_amplitude [deg] (in [0, 120]) at head_scan_frequency [Hz]
+# (in [0, 5]), its pitch following the distance of interest: 5 m ahead at the sweep's centre, 1.5 m
+# at its ends.
+head_yaw_amplitude: 60
+head_scan_frequency: 0.25
+# While walking, the torso sways: roll +-sway_roll [deg] once per two steps, pitch +-sway_pitch
+# [deg] once per step, at gait_frequency steps per second [Hz] (in [0, 10]). Amplitudes in [0, 20].
+gait_frequency: 1.8
+sway_roll: 2.0
+sway_pitch: 1.0
+# Correlation time [s] of the IMU's tilt error (a Gauss-Markov process with the robot file's
+# imu_tilt_sigma_deg): a state estimator's tilt drifts slowly rather than jumping frame by frame. > 0.
+tilt_error_time: 2.0

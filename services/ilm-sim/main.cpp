@@ -9,6 +9,8 @@
 //           [--range M] [--fov DEG] [--dds-profiles FILE] ...   (--help lists them all)
 //
 // Settings come from --config (config/services/sim.yaml), overridden by the command line.
+#include <stdexcept>
+
 #include "ilm/config/field_config.hpp"
 #include "sim_options.hpp"
 #include "sim_service.hpp"
@@ -28,6 +30,11 @@ int main(int argc, char** argv) {
   add_fault_options(service.cli(), faults, fault_signals);
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const SimConfig config = resolve_sim_config(options);
+    // The live camera topic (camera_detections) is not there yet: say so rather than publish
+    // nothing. Offline, ilm-make-sample-log --camera writes the same frames (docs/camera.md).
+    if (config.camera_mode)
+      throw std::runtime_error(
+          "camera_mode: ilm-sim does not publish camera frames yet; use ilm-make-sample-log --camera");
     const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                               : load_field_map(config.field);
     const ilm::dds::ServiceOptions& shared = context.options();

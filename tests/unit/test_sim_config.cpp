@@ -42,6 +42,14 @@ void expect_same(const SimConfig& a, const SimConfig& b) {
   EXPECT_DOUBLE_EQ(a.range, b.range);
   EXPECT_DOUBLE_EQ(a.min_range, b.min_range);
   EXPECT_DOUBLE_EQ(a.fov, b.fov);
+  EXPECT_EQ(a.camera_mode, b.camera_mode);
+  EXPECT_EQ(a.robot, b.robot);
+  EXPECT_DOUBLE_EQ(a.head_yaw_amplitude, b.head_yaw_amplitude);
+  EXPECT_DOUBLE_EQ(a.head_scan_frequency, b.head_scan_frequency);
+  EXPECT_DOUBLE_EQ(a.gait_frequency, b.gait_frequency);
+  EXPECT_DOUBLE_EQ(a.sway_roll, b.sway_roll);
+  EXPECT_DOUBLE_EQ(a.sway_pitch, b.sway_pitch);
+  EXPECT_DOUBLE_EQ(a.tilt_error_time, b.tilt_error_time);
 }
 
 TEST(SimConfig, ShippedFileStatesTheDefaults) {
@@ -71,7 +79,15 @@ TEST(SimConfig, ShippedFileDocumentsEveryKey) {
                           "miss_rate",
                           "range",
                           "min_range",
-                          "fov"}) {
+                          "fov",
+                          "camera_mode",
+                          "robot",
+                          "head_yaw_amplitude",
+                          "head_scan_frequency",
+                          "gait_frequency",
+                          "sway_roll",
+                          "sway_pitch",
+                          "tilt_error_time"}) {
     // Set, or shown commented out, at the start of a line.
     EXPECT_TRUE(std::regex_search(text.str(), std::regex(std::string("(^|\n)(# )?") + key + ":")))
         << key << " is not in " << kShipped;
@@ -145,6 +161,22 @@ TEST(SimConfig, EveryKeyIsApplied) {
   EXPECT_DOUBLE_EQ(c.fov, 90.0);
 }
 
+TEST(SimConfig, CameraKeysAreApplied) {
+  const TempDir dir;
+  const SimConfig c = load_sim_config(dir.write(
+      "s.yaml",
+      "camera_mode: true\nrobot: robots/kid.yaml\nhead_yaw_amplitude: 45\nhead_scan_frequency: 0.5\n"
+      "gait_frequency: 2\nsway_roll: 3\nsway_pitch: 2\ntilt_error_time: 1\n"));
+  EXPECT_TRUE(c.camera_mode);
+  EXPECT_EQ(c.robot, dir.path("robots/kid.yaml"));  // relative to the sim file
+  EXPECT_DOUBLE_EQ(c.head_yaw_amplitude, 45.0);
+  EXPECT_DOUBLE_EQ(c.head_scan_frequency, 0.5);
+  EXPECT_DOUBLE_EQ(c.gait_frequency, 2.0);
+  EXPECT_DOUBLE_EQ(c.sway_roll, 3.0);
+  EXPECT_DOUBLE_EQ(c.sway_pitch, 2.0);
+  EXPECT_DOUBLE_EQ(c.tilt_error_time, 1.0);
+}
+
 TEST(SimConfig, AbsoluteFieldPathIsKept) {
   const TempDir dir;
   EXPECT_EQ(load_sim_config(dir.write("s.yaml", "field: /opt/fields/a.yaml\n")).field, "/opt/fields/a.yaml");
@@ -211,7 +243,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadSim{"LongRobotId", "robot_id: a_robot_id_that_is_longer_than_32_chars\n", "robot_id", "1 to 32"},
         BadSim{"NegativeDuration", "duration: -1\n", "duration", ">= 0"},
         BadSim{"ListForANumber", "laps: [1, 2]\n", "laps", "got a list"},
-        BadSim{"DuplicateKey", "seed: 1\nseed: 2\n", "seed", "duplicate key"}),
+        BadSim{"DuplicateKey", "seed: 1\nseed: 2\n", "seed", "duplicate key"},
+        BadSim{"CameraModeWithoutRobot", "camera_mode: true\n", "camera_mode", "needs a robot file"},
+        BadSim{"CameraModeNotABoolean", "camera_mode: maybe\n", "camera_mode", "expected true or false"},
+        BadSim{"WideHeadSweep", "head_yaw_amplitude: 150\n", "head_yaw_amplitude", "in [0, 120]"},
+        BadSim{"ZeroTiltErrorTime", "tilt_error_time: 0\n", "tilt_error_time", "> 0"}),
     [](const auto& test_info) { return std::string(test_info.param.name); });
 
 TEST(SimConfigErrors, MissingAndMalformedFilesNameTheFile) {

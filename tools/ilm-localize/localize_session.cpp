@@ -39,14 +39,20 @@ nlohmann::json frame_output(double t, const TrackUpdate& u, const std::optional<
   return j;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 /// Reads the log line by line: malformed lines are reported and counted, odometry and frames go to
-/// the callbacks, other records are skipped.
+/// the callbacks (a camera frame once projected into landmarks), other records are skipped.
 template <typename OnOdometry, typename OnFrame>
-void read_log(std::istream& in, const std::string& source, SessionSummary& summary, OnOdometry on_odometry,
-              OnFrame on_frame) {
+void read_log(std::istream& in, const std::string& source, SessionSummary& summary,
+              camera::FrameProjector& projector, OnOdometry on_odometry, OnFrame on_frame) {
   recording::Record record;
+  recording::FrameRecord projected;
   std::string line;
   long line_number = 0;
+  double projection_seconds = 0.0;
   while (std::getline(in, line)) {
     ++line_number;
     if (const auto error = recording::parse_line(line, record)) {
@@ -60,8 +66,25 @@ void read_log(std::istream& in, const std::string& source, SessionSummary& summa
     } else if (record.kind == recording::Record::Kind::Frame) {
       ++summary.frames;
       on_frame(record.frame);
+    } else if (record.kind == recording::Record::Kind::CameraFrame) {
+      const auto start = std::chrono::steady_clock::now();
+      const auto error = projector.project(record.camera_frame.frame, projected.landmarks);
+      projection_seconds += seconds_since(start);
+      if (error) {
+        ++summary.malformed_lines;
+        spdlog::warn("{}:{}: skipped camera frame: {}", source, line_number, *error);
+        continue;
+      }
+      projected.t = record.camera_frame.t;
+      projected.ground_truth = record.camera_frame.ground_truth;
+      ++summary.frames;
+      ++summary.camera_frames;
+      on_frame(projected);
     }
   }
+  summary.projection = projector.counts();
+  summary.mean_projection_us =
+      summary.camera_frames ? 1e6 * projection_seconds / static_cast<double>(summary.camera_frames) : 0.0;
 }
 
 nlohmann::json amcl_output(const AmclEstimate& e) {
@@ -80,10 +103,6 @@ nlohmann::json amcl_output(const AmclEstimate& e) {
           {"injected", e.injected}};
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 namespace {
@@ -99,8 +118,9 @@ std::unique_ptr<PoseFusion> make_fusion(const EkfConfig& ekf_config,
 LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
                                  const TrackerConfig& tracker_config, const EkfConfig& ekf_config,
                                  std::optional<Pose2> initial, FusionMode fusion,
-                                 const std::optional<PoseFusionConfig>& filter)
-    : localizer_(map, config, tracker_config, fusion, make_fusion(ekf_config, filter)) {
+                                 const std::optional<PoseFusionConfig>& filter, const CameraInput& camera)
+    : localizer_(map, config, tracker_config, fusion, make_fusion(ekf_config, filter)),
+      projector_(camera.projection, camera.robot) {
   if (filter)
     filter_name_ = filter->filter == FusionFilter::Particle ? "particle filter" : "EKF (delayed fusion)";
   // A user-given start is trusted to about half a metre and 0.3 rad.
@@ -131,14 +151,15 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
       if (fused) summary.fused.add(*fused, *frame.ground_truth);
     }
   };
-  read_log(in, source, summary, on_odometry, on_frame);
+  read_log(in, source, summary, projector_, on_odometry, on_frame);
   summary.fusion = localizer_.fusing();
   summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
   return summary;
 }
 
-AmclSession::AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial)
-    : amcl_(map, config) {
+AmclSession::AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial,
+                         const CameraInput& camera)
+    : amcl_(map, config), projector_(camera.projection, camera.robot) {
   if (initial) amcl_.initialize_around(*initial);  // otherwise the rules' start on the own touch lines
 }
 
@@ -164,7 +185,7 @@ SessionSummary AmclSession::run(std::istream& in, std::ostream& out, const std::
     converged = converged || e.status == AmclStatus::Ok;
     if (frame.ground_truth && converged) summary.amcl_pose.add(e.pose, *frame.ground_truth);
   };
-  read_log(in, source, summary, on_odometry, on_frame);
+  read_log(in, source, summary, projector_, on_odometry, on_frame);
   summary.mean_solve_us = summary.frames ? 1e6 * frame_seconds / static_cast<double>(summary.frames) : 0.0;
   summary.mean_motion_us =
       summary.odometry_samples ? 1e6 * motion_seconds / static_cast<double>(summary.odometry_samples) : 0.0;
@@ -182,6 +203,14 @@ void print_summary(const SessionSummary& s, std::ostream& out) {
   for (const auto& [status, n] : s.statuses) out << ' ' << status << '=' << n;
   out << "\n  mean time per frame: " << s.mean_solve_us << " us\n";
   if (s.amcl) out << "  mean time per odometry sample (aMCL motion update): " << s.mean_motion_us << " us\n";
+  if (s.camera_frames > 0) {
+    const camera::ProjectionCounts& p = s.projection;
+    out << "  camera frames: " << s.camera_frames << ", " << p.projected + p.refused_total() << " pixels, "
+        << p.projected << " projected; refused:";
+    for (int r = 0; r < camera::kRefusalCount; ++r)
+      out << ' ' << camera::to_string(static_cast<camera::Refusal>(r)) << '=' << p.refused[r];
+    out << "; mean projection time per camera frame: " << s.mean_projection_us << " us\n";
+  }
   const auto print_accuracy = [&](const char* name, const AccuracyStats& a) {
     if (a.count() == 0) return;
     out << "  " << name << " vs ground truth over " << a.count() << " frames: position RMSE "

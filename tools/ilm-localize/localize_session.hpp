@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "ilm/camera/camera_frame.hpp"
 #include "ilm/core/amcl/amcl.hpp"
 #include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
@@ -25,11 +26,20 @@ struct SessionSummary {
   AccuracyStats ilm;                     ///< accepted ILM poses against ground truth
   AccuracyStats fused;                   ///< fused poses against ground truth (fusion on)
   bool fusion = false;
-  std::string fusion_filter = "EKF";  ///< the filter's name in the summary
-  double mean_solve_us = 0.0;         ///< mean time per frame in the tracker [us]
-  bool amcl = false;                  ///< the aMCL baseline ran instead of ILM
-  AccuracyStats amcl_pose;            ///< aMCL estimates against ground truth, from its first ok frame on
-  double mean_motion_us = 0.0;        ///< aMCL: mean time per odometry sample (motion update) [us]
+  std::string fusion_filter = "EKF";    ///< the filter's name in the summary
+  double mean_solve_us = 0.0;           ///< mean time per frame in the tracker [us]
+  bool amcl = false;                    ///< the aMCL baseline ran instead of ILM
+  AccuracyStats amcl_pose;              ///< aMCL estimates against ground truth, from its first ok frame on
+  double mean_motion_us = 0.0;          ///< aMCL: mean time per odometry sample (motion update) [us]
+  long camera_frames = 0;               ///< frames given as pixels, projected with the camera model
+  camera::ProjectionCounts projection;  ///< their pixels: projected, refused by reason
+  double mean_projection_us = 0.0;      ///< mean time to project a camera frame [us]
+};
+
+/// How camera frames (pixels) of a log are projected: the robot file's settings, or the defaults.
+struct CameraInput {
+  camera::ProjectionConfig projection;
+  std::optional<camera::RobotDescription> robot;  ///< for head + torso angles, intrinsics left out
 };
 
 class LocalizeSession {
@@ -38,14 +48,17 @@ class LocalizeSession {
   /// by InOrderEkfFusion with `ekf_config`.
   LocalizeSession(const FieldMap& map, const IlmConfig& config, const TrackerConfig& tracker_config,
                   const EkfConfig& ekf_config, std::optional<Pose2> initial, FusionMode fusion,
-                  const std::optional<PoseFusionConfig>& filter = std::nullopt);
+                  const std::optional<PoseFusionConfig>& filter = std::nullopt,
+                  const CameraInput& camera = {});
 
   /// Reads the whole log; writes one JSON line per frame to `out`; reports malformed lines on the
-  /// log with their line number.
+  /// log with their line number. Camera frames are projected into landmarks first; one that
+  /// cannot be (no pose, bad intrinsics) is malformed too.
   SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
 
  private:
   FusedLocalizer localizer_;
+  camera::FrameProjector projector_;
   std::string filter_name_ = "EKF";
 };
 
@@ -53,11 +66,13 @@ class LocalizeSession {
 /// update, every frame the measurement update; the estimate is the heaviest cluster's mean.
 class AmclSession {
  public:
-  AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial);
+  AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial,
+              const CameraInput& camera = {});
   SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
 
  private:
   Amcl amcl_;
+  camera::FrameProjector projector_;
 };
 
 void print_summary(const SessionSummary& summary, std::ostream& out);

@@ -11,6 +11,10 @@
 // (InOrderEkfFusion): EkfFusion or ParticleFusion (the config file's fusion: section).
 // `--tracker off` is plain mode: the paper's framework without the tracker's rules (every ILM fix
 // taken, the last fix the next guess; tracker.enabled in the config file), to compare the two.
+// Camera frames (pixels, docs/camera.md) are projected into landmarks with the camera model first:
+// `--robot FILE` (config/robot/) gives the chain for head + torso angles, the intrinsics a frame
+// leaves out, the sensor errors the points' covariances come from and the projection's limits.
+// `--point-weights unit` fits with the confidences alone, ignoring those covariances.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -22,6 +26,7 @@
 
 #include "ilm/config/field_config.hpp"
 #include "ilm/config/localizer_config.hpp"
+#include "ilm/config/robot_config.hpp"
 #include "localize_session.hpp"
 
 namespace {
@@ -55,7 +60,8 @@ void print_map(const FieldMap& map) {
 int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
   std::string log_path, field_path, config_path, initial_text,
-      method = "ilm", matching, estimator, fuse = "auto", solver = "ilm", fusion_filter, tracker;
+      method = "ilm", matching, estimator, fuse = "auto", solver = "ilm", fusion_filter, tracker, robot_path,
+      point_weights = "covariance";
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -90,6 +96,13 @@ int main(int argc, char** argv) {
          "taken and the next guess (the paper's framework alone); default: the config file's "
          "tracker.enabled (on)")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--robot", robot_path,
+                 "robot file (config/robot/) for camera frames: the head-torso chain, intrinsics, sensor "
+                 "errors; default: no chain, the built-in errors");
+  app.add_option(
+         "--point-weights", point_weights,
+         "covariance: weight each projected point by its propagated covariance; unit: confidence only")
+      ->check(CLI::IsMember({"covariance", "unit"}));
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
   CLI11_PARSE(app, argc, argv);
@@ -116,6 +129,15 @@ int main(int argc, char** argv) {
     if (!estimator.empty())
       config.estimator = estimator == "dlt" ? PoseEstimator::Dlt : PoseEstimator::Kabsch;
     if (max_match_distance >= 0.0) config.max_match_distance = max_match_distance;
+    config.covariance_weighting = point_weights == "covariance";
+    CameraInput camera_input;
+    if (robot_path.empty()) {
+      camera_input.projection = RobotConfig{}.projection();
+    } else {
+      const RobotConfig robot = load_robot_config(robot_path);
+      camera_input.projection = robot.projection();
+      camera_input.robot = camera::RobotDescription{robot.kinematics, robot.camera};
+    }
 
     std::optional<Pose2> initial;
     if (!initial_text.empty() && !(initial = parse_pose_argument(initial_text))) {
@@ -137,7 +159,7 @@ int main(int argc, char** argv) {
                                               : FusionMode::Auto;
     SessionSummary summary;
     if (solver == "amcl") {
-      AmclSession session(map, loaded.amcl, initial);
+      AmclSession session(map, loaded.amcl, initial, camera_input);
       summary = session.run(in, std::cout, source);
     } else {
       // The built-in EKF unless --fusion (or the config file's fusion.filter: particle) asks for a
@@ -147,7 +169,7 @@ int main(int argc, char** argv) {
         filter = pose_fusion_config(loaded);
         if (!fusion_filter.empty()) filter->filter = *fusion_filter_from_string(fusion_filter);
       }
-      LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion, filter);
+      LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion, filter, camera_input);
       summary = session.run(in, std::cout, source);
     }
     if (!quiet) print_summary(summary, std::cerr);

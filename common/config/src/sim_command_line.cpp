@@ -68,6 +68,26 @@ void SimCommandLine::add_to(CLI::App& cli) {
   add_setting(cli, "--min-range", &SimConfig::min_range, "nearest detected landmark [m]")
       ->check(CLI::NonNegativeNumber);
   add_setting(cli, "--fov", &SimConfig::fov, "camera field of view [deg]")->check(CLI::Range(1e-3, 360.0));
+  // Camera mode (docs/camera.md).
+  CLI::Option* camera = cli.add_flag("--camera,--camera-mode", given_.camera_mode,
+                                     "camera mode: pixels through the robot file's camera model");
+  overrides_.push_back([camera](SimConfig& config) {
+    if (camera->count() > 0) config.camera_mode = true;
+  });
+  add_setting(cli, "--robot", &SimConfig::robot, "robot file for camera mode (config/robot/*.yaml)");
+  add_setting(cli, "--head-yaw-amplitude", &SimConfig::head_yaw_amplitude, "head yaw sweep +- [deg]")
+      ->check(CLI::Range(0.0, 120.0));
+  add_setting(cli, "--head-scan-frequency", &SimConfig::head_scan_frequency, "head sweeps per second [Hz]")
+      ->check(CLI::Range(0.0, 5.0));
+  add_setting(cli, "--gait-frequency", &SimConfig::gait_frequency, "steps per second while walking [Hz]")
+      ->check(CLI::Range(0.0, 10.0));
+  add_setting(cli, "--sway-roll", &SimConfig::sway_roll, "torso roll amplitude while walking [deg]")
+      ->check(CLI::Range(0.0, 20.0));
+  add_setting(cli, "--sway-pitch", &SimConfig::sway_pitch, "torso pitch amplitude while walking [deg]")
+      ->check(CLI::Range(0.0, 20.0));
+  add_setting(cli, "--tilt-error-time", &SimConfig::tilt_error_time,
+              "correlation time of the IMU tilt error [s]")
+      ->check(CLI::PositiveNumber);
 }
 
 SimConfig SimCommandLine::resolve() const {

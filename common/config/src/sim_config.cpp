@@ -38,7 +38,15 @@ const std::vector<std::string> kKeys = {"robot_id",
                                         "miss_rate",
                                         "range",
                                         "min_range",
-                                        "fov"};
+                                        "fov",
+                                        "camera_mode",
+                                        "robot",
+                                        "head_yaw_amplitude",
+                                        "head_scan_frequency",
+                                        "gait_frequency",
+                                        "sway_roll",
+                                        "sway_pitch",
+                                        "tilt_error_time"};
 
 std::string number_text(double value) {
   std::ostringstream out;
@@ -94,6 +102,17 @@ void validate_sim_config(const SimConfig& c, const std::string& origin) {
   require(c.min_range >= 0.0, origin, "min_range", ">= 0", c.min_range);
   require(c.range > c.min_range, origin, "range", "> min_range (" + number_text(c.min_range) + ")", c.range);
   require(c.fov > 0.0 && c.fov <= 360.0, origin, "fov", "in (0, 360]", c.fov);
+  if (c.camera_mode && c.robot.empty())
+    throw ConfigError(origin, "robot", "camera_mode needs a robot file (config/robot/*.yaml)");
+  require(c.head_yaw_amplitude >= 0.0 && c.head_yaw_amplitude <= 120.0, origin, "head_yaw_amplitude",
+          "in [0, 120]", c.head_yaw_amplitude);
+  require(c.head_scan_frequency >= 0.0 && c.head_scan_frequency <= 5.0, origin, "head_scan_frequency",
+          "in [0, 5]", c.head_scan_frequency);
+  require(c.gait_frequency >= 0.0 && c.gait_frequency <= 10.0, origin, "gait_frequency", "in [0, 10]",
+          c.gait_frequency);
+  require(c.sway_roll >= 0.0 && c.sway_roll <= 20.0, origin, "sway_roll", "in [0, 20]", c.sway_roll);
+  require(c.sway_pitch >= 0.0 && c.sway_pitch <= 20.0, origin, "sway_pitch", "in [0, 20]", c.sway_pitch);
+  require(c.tilt_error_time > 0.0, origin, "tilt_error_time", "> 0", c.tilt_error_time);
 }
 
 SimConfig load_sim_config(const std::string& path) {
@@ -101,12 +120,23 @@ SimConfig load_sim_config(const std::string& path) {
   map.reject_unknown_keys(kKeys);
   SimConfig c;
   if (map.has("robot_id")) c.robot_id = map.text("robot_id");
-  if (map.has("field")) {
+  // A relative path is relative to the sim file's directory.
+  const auto path_key = [&](const std::string& key, std::string& out) {
+    if (!map.has(key)) return;
     namespace fs = std::filesystem;
-    const fs::path field = map.text("field");
-    c.field = field.is_absolute() ? field.string()
-                                  : (fs::path(path).parent_path() / field).lexically_normal().string();
-  }
+    const fs::path value = map.text(key);
+    out = value.is_absolute() ? value.string()
+                              : (fs::path(path).parent_path() / value).lexically_normal().string();
+  };
+  path_key("field", c.field);
+  path_key("robot", c.robot);
+  if (map.has("camera_mode")) c.camera_mode = map.boolean("camera_mode");
+  read_double(map, "head_yaw_amplitude", c.head_yaw_amplitude);
+  read_double(map, "head_scan_frequency", c.head_scan_frequency);
+  read_double(map, "gait_frequency", c.gait_frequency);
+  read_double(map, "sway_roll", c.sway_roll);
+  read_double(map, "sway_pitch", c.sway_pitch);
+  read_double(map, "tilt_error_time", c.tilt_error_time);
   if (map.has("shape")) c.shape = map.text("shape");
   read_double(map, "speed", c.speed);
   read_double(map, "turn_rate", c.turn_rate);
@@ -130,6 +160,7 @@ SimConfig load_sim_config(const std::string& path) {
   } catch (const ConfigError& e) {
     // Blame the key where the file sets it, with its line and column.
     if (map.has(e.key())) map.fail(e.key(), e.reason());
+    if (e.key() == "robot" && map.has("camera_mode")) map.fail("camera_mode", e.reason());
     // range > min_range failing on the default range: name the key the file does set.
     if (e.key() == "range" && map.has("min_range"))
       map.fail("min_range",

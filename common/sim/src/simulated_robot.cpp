@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ilm/config/robot_config.hpp"
+
 namespace ilm::sim {
 namespace {
 
@@ -51,6 +53,22 @@ OdometryNoise odometry_noise_of(const SimConfig& config) {
   return out;
 }
 
+CameraViewConfig camera_view_of(const SimConfig& config) {
+  const RobotConfig robot = load_robot_config(config.robot);
+  CameraViewConfig out;
+  out.kinematics = robot.kinematics;
+  out.intrinsics = robot.camera;
+  out.errors = robot.errors;
+  out.head.yaw_amplitude = config.head_yaw_amplitude * M_PI / 180.0;
+  out.head.frequency = config.head_scan_frequency;
+  out.sway.roll_amplitude = config.sway_roll * M_PI / 180.0;
+  out.sway.pitch_amplitude = config.sway_pitch * M_PI / 180.0;
+  out.sway.gait_frequency = config.gait_frequency;
+  out.tilt_error_time = config.tilt_error_time;
+  out.max_range = config.range;
+  return out;
+}
+
 std::int64_t tick_ns(std::int64_t k, double rate_hz) {
   return std::llround(static_cast<double>(k) * 1e9 / rate_hz);
 }
@@ -67,6 +85,7 @@ SimulatedRobot::SimulatedRobot(const FieldMap& map, const SimConfig& config)
       stop_ns_(std::numeric_limits<std::int64_t>::max()) {
   std::seed_seq odometry_seed{config.seed, 0x0d0u};
   odometry_rng_.seed(odometry_seed);
+  if (config.camera_mode) camera_view_.emplace(camera_view_of(config), config.seed);
   if (config.duration > 0.0) stop_time_ = config.duration;
   if (config.laps > 0.0)
     stop_time_ =
@@ -83,7 +102,14 @@ SimulatedInstant SimulatedRobot::next() {
   out.t_ns = next_ns();
   out.truth = trajectory_.at(static_cast<double>(out.t_ns) * 1e-9);
   if (tick_ns(frame_k_, config_.frame_rate) == out.t_ns) {
-    out.frame = observe(map_, out.truth.pose, camera_, detection_noise_, detection_rng_);
+    if (camera_view_) {
+      const Odometry& v = out.truth.velocity;
+      const bool walking = v.v_forward != 0.0 || v.v_side != 0.0 || v.yaw_rate != 0.0;
+      out.camera_frame = camera_view_->observe(map_, out.truth.pose, static_cast<double>(out.t_ns) * 1e-9,
+                                               walking, detection_noise_, detection_rng_);
+    } else {
+      out.frame = observe(map_, out.truth.pose, camera_, detection_noise_, detection_rng_);
+    }
     ++frame_k_;
   }
   if (tick_ns(odometry_k_, config_.odometry_rate) == out.t_ns) {

@@ -68,6 +68,7 @@ struct IterativeSolver::Impl {
   void associate_placed(MatchingMode mode, double gate);
   void associate(const Pose2& pose, MatchingMode mode, double gate);
   int gather_pairs(const int* matched);
+  double point_weight(const Observation& o) const;
   PoseFit estimate(int pairs);
   double score(const Pose2& pose, const int* matched);
   bool has_residuals_for(const Pose2& pose, const int* matched) const;
@@ -141,7 +142,8 @@ SolveStatus IterativeSolver::Impl::prepare_frame(const Observation* observations
     const unsigned bad =
         static_cast<unsigned>(!is_valid(o.type)) | static_cast<unsigned>(!o.p_body.allFinite()) |
         static_cast<unsigned>(!std::isfinite(o.confidence)) | static_cast<unsigned>(o.confidence < 0.0) |
-        static_cast<unsigned>(o.p_body.squaredNorm() > max_distance_sq);
+        static_cast<unsigned>(o.p_body.squaredNorm() > max_distance_sq) |
+        static_cast<unsigned>(!o.covariance.allFinite());
     if (bad) return SolveStatus::InvalidInput;
   }
   // A detector may report one landmark twice (no NMS, or two cameras): fold same-type detections
@@ -200,6 +202,16 @@ void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, doub
   associate_placed(mode, gate);
 }
 
+// An observation's weight in the fit: its confidence, divided by its variance relative to
+// min_sigma^2 when it carries a covariance (the weighted least squares of the pose estimate with
+// weights 1 / sigma_i^2; isotropic, from the mean of the two variances).
+double IterativeSolver::Impl::point_weight(const Observation& o) const {
+  if (!config.covariance_weighting || !o.has_covariance()) return o.confidence;
+  const double floor = config.min_point_sigma * config.min_point_sigma;
+  const double reference = std::max(config.min_sigma * config.min_sigma, floor);
+  return o.confidence * reference / std::max(0.5 * o.covariance.trace(), floor);
+}
+
 int IterativeSolver::Impl::gather_pairs(const int* matched) {
   int n = 0;
   const auto& landmarks = map.landmarks();
@@ -207,7 +219,7 @@ int IterativeSolver::Impl::gather_pairs(const int* matched) {
     if (matched[i] < 0) continue;
     pair_body[n] = frame[i].p_body;
     pair_world[n] = landmarks[matched[i]].p_world;
-    pair_weight[n] = frame[i].confidence;
+    pair_weight[n] = point_weight(frame[i]);
     pair_observation[n] = i;
     ++n;
   }

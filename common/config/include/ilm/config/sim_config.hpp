@@ -7,7 +7,8 @@
 // Keys (all optional, absent = the default below; the YAML key is the member name):
 //   robot_id, field, shape, speed, turn_rate, standing_time, start_x_fraction, laps, duration, frame_rate,
 //   odometry_rate, odometry_noise, seed, noise, misclassification, false_positives, miss_rate,
-//   range, min_range, fov
+//   range, min_range, fov, camera_mode, robot, head_yaw_amplitude, head_scan_frequency,
+//   gait_frequency, sway_roll, sway_pitch, tilt_error_time
 // An unknown key, a value of the wrong type or out of range throws ilm::ConfigError naming the
 // file, the key and the reason.
 
@@ -54,6 +55,22 @@ struct SimConfig {
   double range = 7.0;      ///< [m] farther landmarks are not seen, > min_range
   double min_range = 0.3;  ///< [m] closer ones are below the image, >= 0
   double fov = 110.0;      ///< [deg] horizontal field of view, in (0, 360]
+
+  // Camera mode (docs/camera.md): frames of pixels from a camera on a scanning head on a swaying
+  // torso, through the robot file's camera model, instead of the paper's body-frame noise (noise,
+  // min_range and fov are then unused: the image and its distortion decide what is seen).
+  bool camera_mode = false;
+  /// Robot file (config/robot/*.yaml), relative to the sim file's directory unless absolute;
+  /// required in camera mode.
+  std::string robot;
+  double head_yaw_amplitude = 60.0;   ///< [deg] the head sweeps yaw in +-this, in [0, 120]
+  double head_scan_frequency = 0.25;  ///< [Hz] sweeps per second, in [0, 5]
+  double gait_frequency = 1.8;        ///< [Hz] steps per second while walking, in [0, 10]
+  double sway_roll = 2.0;  ///< [deg] torso roll amplitude while walking (one cycle per two steps), in [0, 20]
+  double sway_pitch = 1.0;  ///< [deg] torso pitch amplitude while walking (one cycle per step), in [0, 20]
+  /// [s] correlation time of the IMU's tilt error (a Gauss-Markov process of the robot file's
+  /// sigma), > 0.
+  double tilt_error_time = 2.0;
 };
 
 /// The trajectory names `shape` accepts: rectangle, c, x, zigzag, random_walk.

@@ -9,7 +9,9 @@
 // the index, so it never drifts); a frame and an odometry sample due at the same instant come
 // together. Randomness: the detections draw from mt19937(seed), the odometry from its own
 // generator seeded with (seed, 0x0d0), so the odometry noise does not depend on how many
-// detections were drawn, and the other way round.
+// detections were drawn, and the other way round. In camera mode (SimConfig::camera_mode) the
+// frames are pixels of a CameraView (camera_view.hpp), whose sensor errors draw from a third
+// generator seeded with (seed, 0xca3).
 
 #include <cstdint>
 #include <optional>
@@ -19,6 +21,7 @@
 #include "ilm/config/sim_config.hpp"
 #include "ilm/core/model/field_map.hpp"
 #include "ilm/sim/camera.hpp"
+#include "ilm/sim/camera_view.hpp"
 #include "ilm/sim/odometry.hpp"
 #include "ilm/sim/trajectory.hpp"
 
@@ -29,6 +32,9 @@ TrajectoryConfig trajectory_config_of(const SimConfig& config);
 CameraModel camera_of(const SimConfig& config);
 DetectionNoise detection_noise_of(const SimConfig& config);
 OdometryNoise odometry_noise_of(const SimConfig& config);
+/// The camera mode's view of a SimConfig with camera_mode (reads its robot file; throws
+/// ConfigError for a bad one).
+CameraViewConfig camera_view_of(const SimConfig& config);
 
 /// [ns] time of tick `k` of a stream at `rate_hz`.
 std::int64_t tick_ns(std::int64_t k, double rate_hz);
@@ -37,7 +43,8 @@ std::int64_t tick_ns(std::int64_t k, double rate_hz);
 struct SimulatedInstant {
   std::int64_t t_ns = 0;                           ///< [ns] simulation time
   TrajectorySample truth;                          ///< the true pose and velocity at t
-  std::optional<std::vector<SimDetection>> frame;  ///< a camera frame, when one is due
+  std::optional<std::vector<SimDetection>> frame;  ///< a frame of body-frame detections, when one is due
+  std::optional<CameraSimFrame> camera_frame;      ///< camera mode: a frame of pixels instead
   std::optional<Odometry> odometry;                ///< an odometry (and ground-truth) sample, when due
 };
 
@@ -68,6 +75,7 @@ class SimulatedRobot {
   CameraModel camera_;
   DetectionNoise detection_noise_;
   OdometryNoise odometry_noise_;
+  std::optional<CameraView> camera_view_;  ///< camera mode only
   std::mt19937 detection_rng_, odometry_rng_;
   double stop_time_;
   std::int64_t stop_ns_;

@@ -58,6 +58,12 @@ struct IlmConfig {
   /// [m] floor of the residual sigma used for the covariance: the detector's per-coordinate noise
   /// (the paper's uniform +-0.5 m has sigma 0.29 m)
   double min_sigma = 0.3;
+  /// Observations that carry a covariance (camera projections) are weighted in the pose fit by
+  /// confidence x min_sigma^2 / (their mean variance), so a far point, uncertain in range, counts
+  /// less than a near one; observations without one keep their confidence as the weight.
+  bool covariance_weighting = true;
+  /// [m] floor of an observation's sigma in that weight: no single point may dominate the fit.
+  double min_point_sigma = 0.03;
   OutlierConfig outliers;
 };
 

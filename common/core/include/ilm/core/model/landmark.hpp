@@ -34,6 +34,11 @@ struct Observation {
   LandmarkType type = LandmarkType::L;
   Eigen::Vector2d p_body = Eigen::Vector2d::Zero();  ///< [m]
   double confidence = 1.0;  ///< detector score in (0, 1]; used as the pose-estimation weight
+  /// [m^2] covariance of p_body when the detector knows it (a camera projection propagates its
+  /// pixel and pose errors, docs/camera.md); all zero = not given, the paper's equal weights.
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+
+  bool has_covariance() const { return !covariance.isZero(0.0); }
 };
 
 }  // namespace ilm
