@@ -14,6 +14,11 @@ Replay::Replay(const std::string& path) {
     if (const auto error = recording::parse_line(line, record))
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " + *error);
     if (record.kind == recording::Record::Kind::Ignored) continue;
+    // Pixels need the camera model, which the live adapter does not apply yet (docs/camera.md).
+    if (record.kind == recording::Record::Kind::CameraFrame)
+      throw std::runtime_error(
+          path + ":" + std::to_string(number) +
+          ": a camera frame (pixels): not replayed yet; ilm-localize --robot FILE reads it");
     if (record.kind == recording::Record::Kind::Frame) ++frames_;
     records_.push_back(std::move(record));
   }

@@ -156,6 +156,12 @@ bool check_line(const std::string& line, Tally& tally, std::string& why) {
       if (!std::isfinite(record.odometry.t) || !record.odometry.odometry.is_finite())
         why = "odometry with a non-finite number";
       break;
+    case recording::Record::Kind::CameraFrame:  // a mutation that made a camera frame of a line
+      ++tally.frames;
+      if (!std::isfinite(record.camera_frame.t)) why = "a camera frame with a non-finite t";
+      for (const camera::PixelDetection& d : record.camera_frame.frame.pixels)
+        if (!d.pixel.allFinite() || !std::isfinite(d.confidence)) why = "a pixel with a non-finite number";
+      break;
     case recording::Record::Kind::Ignored:
       ++tally.ignored;
   }
@@ -187,6 +193,7 @@ std::optional<double> record_time(const std::string& line) {
   recording::Record record;
   if (recording::parse_line(line, record) || record.kind == recording::Record::Kind::Ignored)
     return std::nullopt;
+  if (record.kind == recording::Record::Kind::CameraFrame) return record.camera_frame.t;
   return record.kind == recording::Record::Kind::Frame ? record.frame.t : record.odometry.t;
 }
 

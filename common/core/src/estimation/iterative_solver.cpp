@@ -206,10 +206,12 @@ void IterativeSolver::Impl::associate(const Pose2& pose, MatchingMode mode, doub
 // min_sigma^2 when it carries a covariance (the weighted least squares of the pose estimate with
 // weights 1 / sigma_i^2; isotropic, from the mean of the two variances).
 double IterativeSolver::Impl::point_weight(const Observation& o) const {
-  if (!config.covariance_weighting || !o.has_covariance()) return o.confidence;
-  const double floor = config.min_point_sigma * config.min_point_sigma;
+  const double variance = 0.5 * o.covariance.trace();
+  // No covariance (or one without variance, which no projection gives): the paper's weight.
+  if (!config.covariance_weighting || !(variance > 0.0)) return o.confidence;
+  const double floor = std::max(config.min_point_sigma * config.min_point_sigma, 1e-12);
   const double reference = std::max(config.min_sigma * config.min_sigma, floor);
-  return o.confidence * reference / std::max(0.5 * o.covariance.trace(), floor);
+  return o.confidence * reference / std::max(variance, floor);
 }
 
 int IterativeSolver::Impl::gather_pairs(const int* matched) {
