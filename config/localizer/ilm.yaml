@@ -77,6 +77,15 @@ max_mean_error: 0.6
 # (which let a few-landmark fit claim too much) in 19 of the 20 logs above (one +0.006 m). > 0.
 min_sigma: 0.3
 
+# Observations that carry a covariance (a camera projection's points, docs/camera.md) are weighted
+# in the pose fit by confidence x min_sigma^2 / (their mean variance), so a far point, uncertain in
+# range, counts less than a near one (tools/compare_point_weights.sh: 0.153 m fused against 0.248 m
+# with unit weights over 30 camera logs). Observations without one keep their confidence as the
+# weight. true or false.
+covariance_weighting: true
+# Floor [m] of an observation's sigma in that weight, so that no single point dominates. > 0.
+min_point_sigma: 0.03
+
 # Outlier dropping ("Outlier Dropping"): when the mean matching error exceeds mean_error_threshold
 # (or one match's residual exceeds max_residual) and more than min_landmarks_exclusive landmarks are
 # matched, RANSAC over 3-pair subsets finds the inliers and the pose is re-estimated from them.

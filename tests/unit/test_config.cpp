@@ -294,6 +294,8 @@ void expect_equal(const IlmConfig& actual, const IlmConfig& expected) {
   EXPECT_DOUBLE_EQ(actual.max_observation_distance, expected.max_observation_distance);
   EXPECT_DOUBLE_EQ(actual.max_mean_error, expected.max_mean_error);
   EXPECT_DOUBLE_EQ(actual.min_sigma, expected.min_sigma);
+  EXPECT_EQ(actual.covariance_weighting, expected.covariance_weighting);
+  EXPECT_DOUBLE_EQ(actual.min_point_sigma, expected.min_point_sigma);
   EXPECT_EQ(actual.outliers.enabled, expected.outliers.enabled);
   EXPECT_DOUBLE_EQ(actual.outliers.mean_error_threshold, expected.outliers.mean_error_threshold);
   EXPECT_DOUBLE_EQ(actual.outliers.max_residual, expected.outliers.max_residual);
@@ -321,7 +323,8 @@ TEST(SolverConfig, EveryKeyIsApplied) {
                 "max_match_distance: 1.5\nunmatched_cost: 2\nmin_landmarks: 3\n"
                 "max_observations: 128\nduplicate_radius: 0.1\nmax_observation_distance: 30\n"
                 "max_mean_error: 0.8\n"
-                "min_sigma: 0.02\noutliers:\n  enabled: false\n"
+                "min_sigma: 0.02\ncovariance_weighting: false\nmin_point_sigma: 0.05\n"
+                "outliers:\n  enabled: false\n"
                 "  mean_error_threshold: 0.4\n  max_residual: 1.2\n  min_landmarks_exclusive: 6\n"
                 "  inlier_threshold: 0.3\n  ransac_iterations: 100\n  seed: 4294967295\n");
   IlmConfig expected;
@@ -339,6 +342,8 @@ TEST(SolverConfig, EveryKeyIsApplied) {
   expected.max_observation_distance = 30.0;
   expected.max_mean_error = 0.8;
   expected.min_sigma = 0.02;
+  expected.covariance_weighting = false;
+  expected.min_point_sigma = 0.05;
   expected.outliers = {false, 0.4, 1.2, 6, 0.3, 100, 4294967295u};
   expect_equal(load_solver_config(path), expected);
   EXPECT_EQ(to_yaml(expected.association), "nearest_neighbour");

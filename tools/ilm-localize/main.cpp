@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Localizes a JSON-lines log of landmark detections with Iterative Landmark Matching."};
   std::string log_path, field_path, config_path, initial_text,
       method = "ilm", matching, estimator, fuse = "auto", solver = "ilm", fusion_filter, tracker, robot_path,
-      point_weights = "covariance";
+      point_weights;
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
                  "errors; default: no chain, the built-in errors");
   app.add_option(
          "--point-weights", point_weights,
-         "covariance: weight each projected point by its propagated covariance; unit: confidence only")
+         "covariance: weight each projected point by its propagated covariance; unit: confidence only; "
+         "default: the config file's covariance_weighting (true)")
       ->check(CLI::IsMember({"covariance", "unit"}));
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
     if (!estimator.empty())
       config.estimator = estimator == "dlt" ? PoseEstimator::Dlt : PoseEstimator::Kabsch;
     if (max_match_distance >= 0.0) config.max_match_distance = max_match_distance;
-    config.covariance_weighting = point_weights == "covariance";
+    if (!point_weights.empty()) config.covariance_weighting = point_weights == "covariance";
     CameraInput camera_input;
     if (robot_path.empty()) {
       camera_input.projection = RobotConfig{}.projection();

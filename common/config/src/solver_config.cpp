@@ -60,6 +60,8 @@ const std::vector<std::string> kTopKeys = {"association",
                                            "max_observation_distance",
                                            "max_mean_error",
                                            "min_sigma",
+                                           "covariance_weighting",
+                                           "min_point_sigma",
                                            "outliers",
                                            "global",
                                            "tracker",
@@ -126,6 +128,8 @@ void read_solver_keys(const YamlMap& map, IlmConfig& out) {
   read_number(map, "max_observation_distance", 0.0, Bound::Above, out.max_observation_distance);
   read_number(map, "max_mean_error", 0.0, Bound::Above, out.max_mean_error);
   read_number(map, "min_sigma", 0.0, Bound::Above, out.min_sigma);
+  if (map.has("covariance_weighting")) out.covariance_weighting = map.boolean("covariance_weighting");
+  read_number(map, "min_point_sigma", 0.0, Bound::Above, out.min_point_sigma);
   if (map.has("outliers")) read_outliers(map.map("outliers"), out.outliers);
 }
 

@@ -6,6 +6,7 @@
 //   assignment:  jv | hungarian                   estimator: kabsch | dlt
 //   max_iterations, convergence_epsilon, max_match_distance, unmatched_cost, min_landmarks,
 //   max_observations, duplicate_radius, max_observation_distance, max_mean_error, min_sigma,
+//   covariance_weighting, min_point_sigma,
 //   outliers: {enabled, mean_error_threshold, min_landmarks_exclusive, inlier_threshold,
 //              ransac_iterations, seed}
 // An unknown key, a value of the wrong type, an out-of-range value or an unknown enum spelling
