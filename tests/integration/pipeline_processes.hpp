@@ -110,6 +110,10 @@ inline std::vector<std::string> team_robot_command(const std::string& service, c
                   /*fusion_state_file=*/"");
 }
 
+/// fused_state samples a test's reader keeps, so that it takes every state of a burst (a fusion
+/// delayed by a loaded machine publishes several at once; the profile's reader keeps the newest).
+inline constexpr int kEveryFusedState = 100;
+
 inline std::int64_t stamp_ms(const msg::TimeStamp& stamp) {
   return std::llround(dds::to_seconds(stamp) * 1000.0);
 }
@@ -135,12 +139,14 @@ class PipelineObserver {
                  std::lock_guard<std::mutex> lock(mutex_);
                  truth_by_ms_[stamp_ms(g.stamp())] = dds::from_msg(g.pose());
                }),
-        fused_(participant, "fused_state",
-               [this](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
-                 std::lock_guard<std::mutex> lock(mutex_);
-                 fused_states_.push_back(
-                     {stamp_ms(f.stamp()), dds::from_msg(f.pose()), f.localized(), dds::now_seconds()});
-               }),
+        fused_(
+            participant, "fused_state",
+            [this](const msg::FusedState& f, const dds::fdds::SampleInfo&) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              fused_states_.push_back(
+                  {stamp_ms(f.stamp()), dds::from_msg(f.pose()), f.localized(), dds::now_seconds()});
+            },
+            dds::keeping(kEveryFusedState)),
         estimates_(participant, "pose_estimate",
                    [this](const msg::PoseEstimate&, const dds::fdds::SampleInfo&) {
                      std::lock_guard<std::mutex> lock(mutex_);

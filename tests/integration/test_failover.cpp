@@ -76,7 +76,8 @@ class SwapObserver {
               std::lock_guard<std::mutex> lock(mutex_);
               fused_states_.push_back({arrival, written, test::stamp_ms(f.stamp()), dds::from_msg(f.pose()),
                                        f.localized(), f.last_solver().to_string()});
-            }),
+            },
+            dds::keeping(test::kEveryFusedState)),
         odometry_(participant, "odometry",
                   [this](const msg::Odometry& o, const dds::fdds::SampleInfo& info) {
                     const double arrival = dds::now_seconds();

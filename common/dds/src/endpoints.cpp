@@ -20,4 +20,14 @@ fdds::DataReaderQos reader_qos_from_profile(Participant& participant, const std:
   return qos;
 }
 
+fdds::DataReaderQos with_depth(fdds::DataReaderQos qos, int depth) {
+  if (depth > 0) {
+    qos.history().depth = depth;
+    if (qos.resource_limits().max_samples_per_instance > 0 &&
+        qos.resource_limits().max_samples_per_instance < depth)
+      qos.resource_limits().max_samples_per_instance = depth;
+  }
+  return qos;
+}
+
 }  // namespace ilm::dds

@@ -22,6 +22,9 @@
 
 namespace ilm::dds {
 
+/// `qos` keeping `depth` samples per instance when depth > 0, else as it is.
+fdds::DataReaderQos with_depth(fdds::DataReaderQos qos, int depth);
+
 /// The QoS of the DataWriter profile `profile` (config/dds/topics.xml); throws std::runtime_error
 /// when there is none.
 fdds::DataWriterQos writer_qos_from_profile(Participant& participant, const std::string& profile);
@@ -73,7 +76,18 @@ struct ReaderOptions {
   /// reader's side, not by a ContentFilteredTopic: a writer of another vendor (Cyclone DDS) need
   /// not evaluate Fast DDS's filters, and every reader of a process sees the same samples.
   std::string robot_id;
+  /// > 0: keep this many samples per instance instead of the profile's (a reader keeping one
+  /// takes only the newest of a burst that arrives before its callback runs; a recorder or a test
+  /// that counts every sample keeps more).
+  int depth = 0;
 };
+
+/// The options of a reader that keeps `depth` samples per instance, with the topic's own profile.
+inline ReaderOptions keeping(int depth) {
+  ReaderOptions options;
+  options.depth = depth;
+  return options;
+}
 
 /// The options of a reader of `robot_id`'s samples only, with the topic's own profile.
 inline ReaderOptions for_robot(const std::string& robot_id) {
@@ -95,8 +109,9 @@ class Reader : public fdds::DataReaderListener {
         entity_(
             participant, "'" + topic + "'",
             [this, &participant, topic,
-             qos = reader_qos_from_profile(
-                 participant, options.profile.empty() ? topic : options.profile)]() -> fdds::DataReader* {
+             qos = with_depth(
+                 reader_qos_from_profile(participant, options.profile.empty() ? topic : options.profile),
+                 options.depth)]() -> fdds::DataReader* {
               if (!participant.subscriber()) return nullptr;
               return participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), qos,
                                                                  this);
@@ -104,7 +119,7 @@ class Reader : public fdds::DataReaderListener {
             [&participant](fdds::DataReader* r) { participant.subscriber()->delete_datareader(r); }) {}
   Reader(Participant& participant, const std::string& topic, Callback on_sample,
          const std::string& profile = "")
-      : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string()}) {}
+      : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string(), 0}) {}
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
