@@ -18,22 +18,30 @@ std::optional<std::string> number_at(const json& object, const char* key, double
   return std::nullopt;
 }
 
-std::optional<std::string> parse_landmark(const json& item, std::size_t index, Observation& out) {
-  const std::string where = "landmarks[" + std::to_string(index) + "]: ";
+/// `list`[index] of a record: {"type", `x_key`, `y_key`, "confidence" (optional, 1)}, a
+/// landmark's body-frame point or a camera frame's pixel.
+std::optional<std::string> parse_typed_item(const json& item, const char* list, std::size_t index,
+                                            const char* x_key, const char* y_key, LandmarkType& type,
+                                            double& x, double& y, double& confidence) {
+  const std::string where = std::string(list) + "[" + std::to_string(index) + "]: ";
   if (!item.is_object()) return where + "not an object";
   const auto type_it = item.find("type");
   if (type_it == item.end() || !type_it->is_string()) return where + "missing or non-string \"type\"";
-  const auto type = landmark_type_from_string(type_it->get<std::string>());
-  if (!type)
+  const auto parsed = landmark_type_from_string(type_it->get<std::string>());
+  if (!parsed)
     return where + "unknown type \"" + type_it->get<std::string>() + "\" (expected L, T, X or goalpost)";
-  out.type = *type;
-  out.confidence = 1.0;
-  for (const auto& [key, target, required] :
-       {std::tuple<const char*, double*, bool>{"x", &out.p_body.x(), true},
-        {"y", &out.p_body.y(), true},
-        {"confidence", &out.confidence, false}})
+  type = *parsed;
+  confidence = 1.0;
+  for (const auto& [key, target, required] : {std::tuple<const char*, double*, bool>{x_key, &x, true},
+                                              {y_key, &y, true},
+                                              {"confidence", &confidence, false}})
     if (auto error = number_at(item, key, *target, required)) return where + *error;
   return std::nullopt;
+}
+
+std::optional<std::string> parse_landmark(const json& item, std::size_t index, Observation& out) {
+  return parse_typed_item(item, "landmarks", index, "x", "y", out.type, out.p_body.x(), out.p_body.y(),
+                          out.confidence);
 }
 
 std::optional<std::string> parse_pose(const json& item, const char* name, Pose2& out) {
@@ -93,21 +101,8 @@ std::optional<std::string> parse_intrinsics(const json& c, camera::Intrinsics& o
 }
 
 std::optional<std::string> parse_pixel(const json& item, std::size_t index, camera::PixelDetection& out) {
-  const std::string where = "pixels[" + std::to_string(index) + "]: ";
-  if (!item.is_object()) return where + "not an object";
-  const auto type_it = item.find("type");
-  if (type_it == item.end() || !type_it->is_string()) return where + "missing or non-string \"type\"";
-  const auto type = landmark_type_from_string(type_it->get<std::string>());
-  if (!type)
-    return where + "unknown type \"" + type_it->get<std::string>() + "\" (expected L, T, X or goalpost)";
-  out.type = *type;
-  out.confidence = 1.0;
-  for (const auto& [key, target, required] :
-       {std::tuple<const char*, double*, bool>{"u", &out.pixel.x(), true},
-        {"v", &out.pixel.y(), true},
-        {"confidence", &out.confidence, false}})
-    if (auto error = number_at(item, key, *target, required)) return where + *error;
-  return std::nullopt;
+  return parse_typed_item(item, "pixels", index, "u", "v", out.type, out.pixel.x(), out.pixel.y(),
+                          out.confidence);
 }
 
 std::optional<std::string> parse_camera_frame(const json& j, double t, CameraFrameRecord& out) {
