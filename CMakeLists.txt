@@ -50,6 +50,7 @@ endif()
 
 add_subdirectory(common/core)
 add_subdirectory(common/camera)
+add_subdirectory(common/gamecontroller)
 add_subdirectory(common/sim)
 add_subdirectory(common/config)
 add_subdirectory(common/recording)
