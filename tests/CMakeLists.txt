@@ -76,8 +76,10 @@ set(ILM_INTEGRATION_LOCKS_test_team_sharing shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_failover shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_faults shm_segments cpu_timing)
 set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
+# test_sim_service too: its simulators beside a pipeline test starved it (Failover's swap test then
+# counted odometry samples fusion never got, twice in three full runs).
 foreach(test_name test_security test_control test_interop_cyclone test_monitor_service test_pipeline
-                  test_team_monitor)
+                  test_team_monitor test_sim_service)
   set(ILM_INTEGRATION_LOCKS_${test_name} cpu_timing)
 endforeach()
 
