@@ -18,7 +18,9 @@ void LogPlayerService::stop() {
   const bool played = player_->finished();
   player_->stop();
   app_.publish_health(msg::HEALTH_STOPPING, played ? "log played to its end" : "stopping");
-  app_.flush_health(std::chrono::milliseconds(500));  // the final counters reach the monitor
+  // The final counters reach the monitor, also after a run shorter than discovery takes; without
+  // any health reader the exit waits this long.
+  app_.flush_health(std::chrono::milliseconds(1500));
   spdlog::info("stopping after {} frames and {} odometry samples", app_.frames_published(),
                app_.odometry_published());
 }

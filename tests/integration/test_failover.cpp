@@ -165,21 +165,34 @@ class SwapObserver {
     double max_delay = 0.0;
     int samples = 0;
     int missing = 0;
+    std::string
+        missing_runs;  ///< "stamp_ms+count" for each stretch of missing samples, for the failure message
   };
   FusionDelay fusion_delay(double t0, double t1) const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::map<std::int64_t, double> first_state_at;  // stamp -> arrival of its first fused_state
     for (const Fused& f : fused_states_) first_state_at.emplace(f.stamp_ms, f.arrival);
     FusionDelay out;
+    std::int64_t run_start = -1;
+    int run_length = 0;
+    const auto end_run = [&] {
+      if (run_length > 0)
+        out.missing_runs += " " + std::to_string(run_start) + "+" + std::to_string(run_length);
+      run_length = 0;
+    };
     for (const Odometry& o : odometry_samples_) {
       if (o.arrival < t0 || o.arrival > t1) continue;
       ++out.samples;
       const auto it = first_state_at.find(o.stamp_ms);
-      if (it == first_state_at.end())
+      if (it == first_state_at.end()) {
         ++out.missing;
-      else
+        if (run_length++ == 0) run_start = o.stamp_ms;
+      } else {
+        end_run();
         out.max_delay = std::max(out.max_delay, it->second - o.arrival);
+      }
     }
+    end_run();
     return out;
   }
   /// Localized fused states arriving after `t` against the ground truth at the same stamp.
@@ -280,7 +293,8 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   EXPECT_LT(*to_ilm - restart_time, 1.0);
   EXPECT_TRUE(observer.only_from("ilm", *to_ilm + 0.5)) << "ILM did not stay primary after it came back";
   EXPECT_GT(delay.samples, 800);  // 9 s at 100 Hz
-  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for";
+  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for (stamp ms+count):"
+                              << delay.missing_runs;
   EXPECT_LT(delay.max_delay, kMaxFusionDelay);
   EXPECT_GT(accuracy.count(), 1000u);
   EXPECT_LT(accuracy.position_rmse(), 0.25);
@@ -353,7 +367,8 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   EXPECT_TRUE(observer.only_from("ilm", to_ilm_acked + 0.3)) << "ILM did not stay primary";
   EXPECT_TRUE(pipeline.fusion->running()) << "fusion stopped";
   EXPECT_GT(delay.samples, 700);  // 8 s at 100 Hz
-  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for";
+  EXPECT_EQ(delay.missing, 0) << "odometry samples fusion never published a state for (stamp ms+count):"
+                              << delay.missing_runs;
   EXPECT_LT(delay.max_delay, kMaxFusionDelay);
   EXPECT_LT(observer.accuracy(run_start).position_rmse(), 0.25);
 }

@@ -1,5 +1,7 @@
 #include "ilm/dds/health_reporter.hpp"
 
+#include <algorithm>
+#include <thread>
 #include <utility>
 
 namespace ilm::dds {
@@ -14,7 +16,14 @@ void HealthReporter::publish(msg::HealthState state, const std::string& detail,
 }
 
 void HealthReporter::flush(std::chrono::milliseconds timeout) {
-  writer_.entity().wait_for_acknowledgments(timeout);
+  // A process that ends soon after it started (a short log played as fast as possible: 0.15 s)
+  // may not have matched the monitor's reader yet, and waiting for the acknowledgments of no
+  // reader returns at once: the last sample would die with the process. So first a reader.
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (writer_.matched() == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a poll: matching has no event here
+  writer_.entity().wait_for_acknowledgments(std::max(
+      std::chrono::nanoseconds(0), std::chrono::nanoseconds(deadline - std::chrono::steady_clock::now())));
 }
 
 }  // namespace ilm::dds

@@ -30,8 +30,8 @@ class HealthReporter {
   /// Publishes `health` with these counters, adding `more_dropped` (drops another part of the
   /// process counts itself, as a filter's totals) to the dropped ones.
   void publish(msg::HealthState state, const std::string& detail, unsigned long long more_dropped = 0);
-  /// Waits up to `timeout` until every matched health reader has the last sample, so that it
-  /// survives the process's exit.
+  /// Waits up to `timeout` until a health reader is matched and every matched one has the last
+  /// sample, so that it survives the process's exit.
   void flush(std::chrono::milliseconds timeout);
 
  private:
