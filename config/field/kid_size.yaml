@@ -54,3 +54,14 @@ penalty_area_width: 5.0
 #   extra_landmarks:
 #     - {name: marker_pole_left, type: goalpost, x: 0.0, y: 4.0}
 extra_landmarks: []
+
+# Where the rules put a robot, in the team's frame (+x toward the goal it attacks, own half x < 0):
+# the hypotheses of global localization when the GameController says where the robot is
+# (ilm/core/game/game_placements.hpp). Optional; every key defaults from the dimensions above:
+#   reentry_x: [x, ...]   [m] points on both own touch lines where a penalized robot is put back,
+#                         facing into the field (default: the line through the own penalty mark)
+#   shootout_striker:     {x, y, theta} (default: 1 m behind the ball on the attacked penalty mark)
+#   shootout_goalkeeper:  {x, y, theta} (default: the middle of the own goal line, facing +x)
+# Example:
+#   placements:
+#     reentry_x: [-4.9, -2.0]

@@ -402,3 +402,44 @@ TEST(SolverConfigErrors, MissingAndMalformedFiles) {
 
 }  // namespace
 }  // namespace ilm
+
+namespace ilm {
+namespace {
+
+TEST(FieldPlacements, DefaultsFromTheDimensionsWhenTheFileHasNone) {
+  const FieldConfig config = load_field_config(kFieldDir + "adult_size.yaml");
+  ASSERT_EQ(config.placements.reentry_x.size(), 1u);
+  EXPECT_DOUBLE_EQ(config.placements.reentry_x[0], -(7.0 - 2.1));  // the own penalty mark's line
+  EXPECT_DOUBLE_EQ(config.placements.shootout_goalkeeper.x, -7.0);
+  EXPECT_DOUBLE_EQ(config.placements.shootout_striker.x, 7.0 - 2.1 - 1.0);
+}
+
+TEST(FieldPlacements, AVenueSetsReentryPointsAndShootoutPoses) {
+  const TempDir dir;
+  dir.write("base.yaml", "name: base\n" + kAdultDimensions);
+  const std::string venue = dir.write("venue.yaml",
+                                      "base: base.yaml\n"
+                                      "placements:\n"
+                                      "  reentry_x: [-4.9, -2.0]\n"
+                                      "  shootout_striker: {x: 3.5, y: 0.2, theta: 0.1}\n");
+  const FieldConfig config = load_field_config(venue);
+  EXPECT_EQ(config.placements.reentry_x, (std::vector<double>{-4.9, -2.0}));
+  EXPECT_DOUBLE_EQ(config.placements.shootout_striker.y, 0.2);
+  EXPECT_DOUBLE_EQ(config.placements.shootout_goalkeeper.x, -7.0);  // not set: the default
+}
+
+TEST(FieldPlacementsErrors, AReentryPointOutsideTheOwnHalfNamesTheKey) {
+  const TempDir dir;
+  const std::string path =
+      dir.write("bad.yaml", kAdultDimensions + "placements:\n  reentry_x: [-4.9, 1.0]\n");
+  expect_message(field_error(path), path, "placements.reentry_x", "not in the own half");
+}
+
+TEST(FieldPlacementsErrors, AnUnknownPlacementKeyIsRefused) {
+  const TempDir dir;
+  const std::string path = dir.write("bad.yaml", kAdultDimensions + "placements:\n  reentry: [-4.9]\n");
+  expect_message(field_error(path), path, "placements.reentry", "unknown key");
+}
+
+}  // namespace
+}  // namespace ilm

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -38,6 +39,7 @@ const std::vector<std::string>& file_keys() {
     std::vector<std::string> out = {"base", "name"};
     for (const DimensionKey& key : kDimensionKeys) out.emplace_back(key.name);
     out.emplace_back("extra_landmarks");
+    out.emplace_back("placements");
     return out;
   }();
   return keys;
@@ -159,6 +161,31 @@ std::vector<NamedLandmark> read_extra_landmarks(const YamlMap& root) {
   return out;
 }
 
+Pose2 read_pose(const YamlMap& placements, const std::string& key) {
+  const YamlMap pose = placements.map(key);
+  pose.reject_unknown_keys({"x", "y", "theta"});
+  return {pose.number("x"), pose.number("y"), pose.number("theta")};
+}
+
+/// The optional `placements` section: each key it sets replaces the default derived from the
+/// dimensions (default_placements), so it is read after the dimensions are merged.
+GamePlacements read_placements(const YamlMap& placements, const FieldDimensions& dims) {
+  placements.reject_unknown_keys({"reentry_x", "shootout_striker", "shootout_goalkeeper"});
+  GamePlacements out = default_placements(dims);
+  if (placements.has("reentry_x")) {
+    out.reentry_x = placements.numbers("reentry_x");
+    if (out.reentry_x.empty()) placements.fail("reentry_x", "expected at least one x");
+    for (const double x : out.reentry_x)
+      if (x > 0.0 || x < -dims.field_length / 2.0)
+        placements.fail("reentry_x", "x = " + std::to_string(x) + " is not in the own half [" +
+                                         std::to_string(-dims.field_length / 2.0) + ", 0]");
+  }
+  if (placements.has("shootout_striker")) out.shootout_striker = read_pose(placements, "shootout_striker");
+  if (placements.has("shootout_goalkeeper"))
+    out.shootout_goalkeeper = read_pose(placements, "shootout_goalkeeper");
+  return out;
+}
+
 /// Turns validate()'s findings into one ConfigError: the first names the key, the rest follow.
 void check_dimensions(const std::string& file, const Merged& merged) {
   const std::vector<DimensionError> errors = validate(merged.config.dimensions);
@@ -184,13 +211,17 @@ void check_dimensions(const std::string& file, const Merged& merged) {
 FieldConfig load_field_config(const std::string& path) {
   const std::vector<Layer> chain = load_chain(path);
   Merged merged;
+  std::optional<YamlMap> placements;  // the nearest file's section: it replaces the bases'
   for (auto layer = chain.rbegin(); layer != chain.rend(); ++layer) {
     apply_dimensions(*layer, layer == chain.rbegin(), merged);
     if (layer->root.has("extra_landmarks")) merged.config.extra_landmarks = read_extra_landmarks(layer->root);
+    if (layer->root.has("placements")) placements = layer->root.map("placements");
   }
   const YamlMap& top = chain.front().root;
   merged.config.name = top.has("name") ? top.text("name") : fs::path(path).stem().string();
   check_dimensions(path, merged);
+  merged.config.placements = placements ? read_placements(*placements, merged.config.dimensions)
+                                        : default_placements(merged.config.dimensions);
   return merged.config;
 }
 

@@ -36,11 +36,31 @@ void Tracker::set_pose(const Pose2& pose, double t) {
   state_ = TrackState::Tracking;
 }
 
+void Tracker::place(std::vector<Pose2> hypotheses, bool own_half_only) {
+  placement_ = std::move(hypotheses);
+  placement_own_half_ = own_half_only;
+  held_ = false;
+  has_pose_ = has_previous_pose_ = false;  // the last pose says nothing of where it was put
+  pending_ = false;
+  rejections_ = 0;
+  state_ = TrackState::Initializing;
+}
+
+void Tracker::hold() {
+  held_ = true;
+  pending_ = false;
+}
+
 const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations, const Pose2* prior,
                                    const Eigen::Matrix3d* prior_covariance) {
   if (prior_covariance && !prior_covariance->allFinite()) prior_covariance = nullptr;
   update_.accepted = update_.relocalized = update_.implausible_jump = false;
   update_.candidates.clear();
+  if (held_) {
+    update_.result.status = SolveStatus::NotLocalized;
+    update_.state = state_;
+    return update_;
+  }
   if (!config_.enabled && state_ != TrackState::Initializing) {
     track_plain(observations, prior, t);
     update_.state = state_;
@@ -332,8 +352,10 @@ Pose2 Tracker::other_heading(const Pose2& guess, int h, int n) {
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
-  GlobalLocalizerResult g =
-      anywhere ? global_.localize_anywhere(observations) : global_.localize_at_start(observations);
+  GlobalLocalizerResult g = anywhere ? global_.localize_anywhere(observations)
+                            : placement_.empty()
+                                ? global_.localize_at_start(observations)
+                                : global_.localize(observations, placement_, placement_own_half_);
   update_.candidates = g.candidates;
   update_.result = std::move(g.best);
   if (g.status != SolveStatus::Ok && g.status != SolveStatus::Ambiguous) {
@@ -365,6 +387,7 @@ void Tracker::relocalize(double t, const std::vector<Observation>& observations,
   }
   update_.result.status = SolveStatus::Ok;
   update_.relocalized = true;
+  placement_.clear();  // placed and found: from now on the frames' own evidence
   accept(t);
 }
 

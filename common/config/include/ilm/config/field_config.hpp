@@ -3,7 +3,8 @@
 //
 // A base file sets every FieldDimensions key (field_length, field_width, goal_width,
 // goal_area_length, goal_area_width, penalty_mark_distance, centre_circle_diameter,
-// penalty_area_length, penalty_area_width) in metres, plus optional `name` and `extra_landmarks`.
+// penalty_area_length, penalty_area_width) in metres, plus optional `name`, `extra_landmarks` and
+// `placements` (reentry_x, shootout_striker, shootout_goalkeeper: ilm/core/game/game_placements.hpp).
 // A venue file says `base: <file>` (relative to the venue file's directory) and sets only the keys
 // it changes; bases may chain (cycles are errors). `extra_landmarks` replaces the base's list when
 // given. `name` is not inherited: it defaults to the loaded file's stem.
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "ilm/config/config_error.hpp"
+#include "ilm/core/game/game_placements.hpp"
 #include "ilm/core/model/field_map.hpp"
 
 namespace ilm {
@@ -24,6 +26,9 @@ struct FieldConfig {
   FieldDimensions dimensions;
   /// Venue-specific landmarks, appended to the derived ones (ids follow them, in file order).
   std::vector<NamedLandmark> extra_landmarks;
+  /// Where the rules put a robot (re-entry after a penalty, the shoot-out): the optional
+  /// `placements` section, each key defaulting to default_placements(dimensions).
+  GamePlacements placements;
   std::string name;
 };
 

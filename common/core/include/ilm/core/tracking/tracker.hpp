@@ -96,6 +96,16 @@ class Tracker {
 
   /// Skips global localization: the robot is known to be at `pose`.
   void set_pose(const Pose2& pose, double t);
+  /// The game put the robot at one of `hypotheses` (ilm/core/game/game_reactions.hpp: the start of
+  /// a half, back from a penalty, a shoot-out shot): the tracker forgets its pose and localizes the
+  /// next frames by global localization from these alone, and with `own_half_only` takes no
+  /// solution beyond the own half (the mirror of a re-entry pose lies in the opponent's half, so
+  /// the search cannot take it). Ends a hold().
+  void place(std::vector<Pose2> hypotheses, bool own_half_only);
+  /// Penalized and carried off the field: frames are not used (they show the touch line from the
+  /// referee's hands) until the next place().
+  void hold();
+  bool held() const { return held_; }
   /// Localizes the frame observed at time t [s]. The guess is the last accepted pose, or `prior`
   /// when given (a fused state that already includes the motion since then, paper "Filtering"),
   /// with its covariance when known: a fix is then judged against both uncertainties, as the
@@ -160,6 +170,10 @@ class Tracker {
   Pose2 pending_pose_;
   double pending_time_ = 0.0;
   int pending_count_ = 0;
+  // Where the game put the robot (place()): the hypotheses of the next global localization.
+  std::vector<Pose2> placement_;
+  bool placement_own_half_ = false;
+  bool held_ = false;
   TrackUpdate update_;
   SolveResult retry_scratch_;
 };
