@@ -15,6 +15,11 @@ set -euo pipefail
 #                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
 #   tests     -> clang-format and git (the format test checks every file git lists)
 #   tests     -> pytest and Pillow (the tools tests, tests/tools/: pytest runs them, Pillow reads the figures)
+#   mcap      -> zlib (the MCAP format's CRC-32)
+#   tests     -> Node.js and npm, then the npm packages of tools/mcap-check (package-lock.json): the MCAP
+#                project's own reader, @mcap/core, checks our MCAP files. npm only when its command is
+#                missing (NodeSource's nodejs, found on some machines, brings its own and conflicts with
+#                Debian's npm package).
 # Checked by .ci/run after the build: deploy/check-setup-packages lists every package the build found
 # that this list does not install (a machine used before may hold packages a fresh Debian 12 lacks).
 PACKAGES=(
@@ -35,7 +40,10 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   clang-format git
   python3-pytest python3-pil
+  zlib1g-dev
+  nodejs
 )
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
@@ -44,8 +52,19 @@ for pkg in "${PACKAGES[@]}"; do
   fi
 done
 
+# The npm packages the tests run (tools/mcap-check/package-lock.json), once Node.js is there.
+install_npm_packages() {
+  local dir
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
+  if [ ! -d "$dir/node_modules/@mcap/core" ]; then
+    echo "setup: npm ci in $dir"
+    npm ci --prefix "$dir" --no-audit --no-fund
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
+  install_npm_packages
   exit 0
 fi
 
@@ -61,4 +80,5 @@ if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
   $SUDO apt-get update
   $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+install_npm_packages
 echo "setup: done"

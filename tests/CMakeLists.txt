@@ -30,6 +30,8 @@ add_dependencies(test_sim_offline_live ilm-make-sample-log)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 target_include_directories(test_camera_model SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(test_camera_model PRIVATE ilm_camera opencv_core opencv_calib3d)
+# test_mcap_writer reads its files back with @mcap/core under Node.js (tools/mcap-check/check_mcap.mjs).
+target_link_libraries(test_mcap_writer PRIVATE ilm_mcap nlohmann_json::nlohmann_json)
 # test_gamecontroller_packets builds the GameController's datagrams byte by byte from its layout.
 target_link_libraries(test_gamecontroller_packets PRIVATE ilm_gamecontroller)
 
