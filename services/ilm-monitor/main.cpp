@@ -1,11 +1,12 @@
 // ilm-monitor: watches one robot's topics and every process's health (README, "DDS services"),
 // records landmarks frames and odometry as log.jsonl (readable by ilm-localize and
-// ilm-log-player), and at exit writes report.json and trajectory.png into --out. With
+// ilm-log-player) and every topic as MCAP (run.mcap: Foxglove opens it), and at exit writes
+// report.json and trajectory.png into --out. With
 // --team it also watches every robot of that team on team/pose: their accuracy against ground
 // truth and the age of their newest pose, in the view, the report and the figure.
 //
 //   ilm-monitor [--domain N] [--robot-id ID] [--team NAME] [--out DIR] [--field FILE]
-//               [--dds-profiles FILE] [--duration S] [--no-live]
+//               [--dds-profiles FILE] [--duration S] [--no-live] [--mcap FILE | --no-mcap]
 #include "ilm/config/field_config.hpp"
 #include "monitor_service.hpp"
 
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   cli.add_option("--out", o.out_dir, "run folder for report.json, log.jsonl, trajectory.png");
   cli.add_option("--field", o.field_path, "field YAML for the figure; default RoboCup AdultSize");
   cli.add_flag("--no-live", o.no_live, "print no periodic status");
+  cli.add_option("--mcap", o.mcap_path, "MCAP file of every topic (default: run.mcap in --out)");
+  cli.add_flag("--no-mcap", o.no_mcap, "record no MCAP file");
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const ilm::dds::ServiceOptions& shared = context.options();
     const FieldDimensions field =

@@ -39,6 +39,12 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
   log_path_ = config_.log_path;
   figure_path_ = (fs::path(options.out_dir) / "trajectory.png").string();
   spdlog::info("monitoring '{}' on domain {}, recording to {}", robot_id, domain, log_path_);
+  if (!options.no_mcap) {
+    const std::string mcap =
+        options.mcap_path.empty() ? (fs::path(options.out_dir) / "run.mcap").string() : options.mcap_path;
+    recorder_ = std::make_unique<dds::McapRecorder>(participant, mcap);
+    spdlog::info("recording every topic to {}", mcap);
+  }
   if (!config_.team.empty())
     spdlog::info("watching team '{}' on team/pose ({})", config_.team, dds::team_partition(config_.team));
 }
@@ -73,6 +79,14 @@ void MonitorService::stop() {
       std::printf("  team %s/%s: %lld team/pose vs ground truth, position RMSE %.3f m, latest age %.3f s\n",
                   config_.team.c_str(), robot.c_str(), static_cast<long long>(r["matched_poses"].get<long>()),
                   figure3(r["position_rmse_m"]), figure3(r["latest_age_s"]));
+  if (recorder_) {
+    try {
+      recorder_->close();
+      std::printf("  mcap %s (%llu messages)\n", recorder_->path().c_str(), recorder_->recorded());
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+    }
+  }
   std::fflush(stdout);
 }
 

@@ -3,9 +3,11 @@
 // the run folder, the live view once a second, and at the stop the report, the figure and the
 // summary lines on stdout. The monitor publishes no health of its own: it is the one reading it.
 
+#include <memory>
 #include <string>
 
 #include "ilm/core/model/field_map.hpp"
+#include "ilm/dds/mcap_recorder.hpp"
 #include "ilm/dds/service.hpp"
 #include "live_view.hpp"
 #include "monitor_app.hpp"
@@ -18,6 +20,8 @@ struct MonitorOptions {
   std::string field_path;     ///< field YAML for the figure; empty: RoboCup AdultSize
   std::string team;           ///< team whose robots to watch on team/pose; empty: none
   bool no_live = false;       ///< no periodic status
+  std::string mcap_path;      ///< every topic recorded here; empty: <out_dir>/run.mcap
+  bool no_mcap = false;       ///< record no MCAP file
 };
 
 class MonitorService : public dds::ServiceApplication {
@@ -38,6 +42,7 @@ class MonitorService : public dds::ServiceApplication {
   MonitorConfig config_;
   LiveView view_;
   MonitorApp app_;
+  std::unique_ptr<dds::McapRecorder> recorder_;  // every topic as on the wire (ilm/dds/mcap_recorder.hpp)
 };
 
 }  // namespace ilm

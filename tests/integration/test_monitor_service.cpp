@@ -1,14 +1,20 @@
 // ilm-monitor in the simulated pipeline: ilm-launch runs the processes of config/deploy/sim.yaml
 // plus the monitor (from a deployment written here, with absolute config paths), and the run
-// folder must hold a complete report.json, a log.jsonl that ilm-localize reads back and a PNG.
+// folder must hold a complete report.json, a log.jsonl that ilm-localize reads back, a PNG, and a
+// run.mcap of every topic that the MCAP project's and Foxglove's own readers open and decode.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "child_process.hpp"
+#include "ilm/core/evaluation/accuracy.hpp"
 #include "temp_dir.hpp"
 #include "test_domains.hpp"
 
@@ -32,6 +38,11 @@ std::string deployment(const std::string& source) {
          "  - command: ilm-monitor\n    pass_out_dir: true\n    args: [--no-live]\n"
          "  - command: ilm-sim\n    args: [--config, " +
          c + "services/sim.yaml]\n    start_delay: 1.0\n";
+}
+
+/// A decoded TimeStamp {sec, nanosec} in whole milliseconds.
+long long stamp_ms(const nlohmann::json& stamp) {
+  return stamp["sec"].get<long long>() * 1000 + std::llround(stamp["nanosec"].get<double>() / 1e6);
 }
 
 TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
@@ -81,6 +92,63 @@ TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
   char magic[8] = {};
   png.read(magic, sizeof magic);
   EXPECT_EQ(std::string(magic, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+
+  // run.mcap: every topic, opened by the MCAP project's reader with every CRC checked, and every
+  // message decoded by Foxglove's IDL parser and CDR reader from the schema stored in the file
+  // (tools/mcap-check/check_mcap.mjs). The values are the run's: the fused poses against the
+  // ground truth of the same recording give the report's accuracy.
+  const std::string mcap = run + "/run.mcap";
+  ASSERT_TRUE(std::filesystem::exists(mcap)) << "no run.mcap in " << run;
+  const std::string decoded_path = dir.path("decoded.json");
+  const std::string check = "node " + std::string(ILM_SOURCE_DIR) + "/tools/mcap-check/check_mcap.mjs " +
+                            mcap + " --decode > " + decoded_path + " 2>&1";
+  const int check_status = std::system(check.c_str());
+  std::ifstream decoded_file(decoded_path);
+  const std::string decoded_text((std::istreambuf_iterator<char>(decoded_file)),
+                                 std::istreambuf_iterator<char>());
+  ASSERT_EQ(check_status, 0) << check << ": " << decoded_text.substr(0, 2000);
+  const nlohmann::json seen = nlohmann::json::parse(decoded_text);
+  std::set<std::string> topics;
+  for (const nlohmann::json& c : seen["indexed"]["channels"]) {
+    topics.insert(c["topic"].get<std::string>());
+    EXPECT_EQ(c["schemaEncoding"], "omgidl") << c.dump();
+  }
+  for (const char* topic : {"detections", "landmarks", "odometry", "pose_estimate", "fused_state",
+                            "sim/ground_truth", "health", "control"})
+    EXPECT_TRUE(topics.count(topic)) << "no channel " << topic << " in run.mcap";
+  std::map<std::string, long> counts;
+  std::map<long long, Pose2> truth;  // by stamp in ms, as the monitor matches them
+  std::set<std::string> processes;
+  for (const nlohmann::json& m : seen["indexed"]["decoded"]) {
+    const std::string topic = m["topic"];
+    const nlohmann::json& v = m["value"];
+    ++counts[topic];
+    const auto stamp = [&] { return stamp_ms(v["stamp"]); };
+    const auto pose = [&] { return Pose2{v["pose"]["x"], v["pose"]["y"], v["pose"]["theta"]}; };
+    if (topic == "sim/ground_truth") truth[stamp()] = pose();
+    if (topic == "health") processes.insert(v["process"].get<std::string>());
+  }
+  AccuracyStats accuracy;
+  for (const nlohmann::json& m : seen["indexed"]["decoded"]) {
+    if (m["topic"] != "fused_state" || !m["value"]["localized"].get<bool>()) continue;
+    const nlohmann::json& v = m["value"];
+    const auto it = truth.find(stamp_ms(v["stamp"]));
+    if (it != truth.end())
+      accuracy.add(Pose2{v["pose"]["x"], v["pose"]["y"], v["pose"]["theta"]}, it->second);
+  }
+  std::printf(
+      "run.mcap: %zu messages decoded; fused_state %ld (report %ld), odometry %ld, health %ld; fused vs "
+      "ground truth in the file: position RMSE %.3f m over %ld states\n",
+      seen["indexed"]["decoded"].size(), counts["fused_state"], report["counts"].value("fused_state", 0L),
+      counts["odometry"], counts["health"], accuracy.position_rmse(), accuracy.count());
+  // The recorder's reliable fused_state reader got what the monitor's own did, give or take the
+  // samples between the two readers' starts and ends.
+  EXPECT_NEAR(static_cast<double>(counts["fused_state"]), report["counts"].value("fused_state", 0.0),
+              0.05 * report["counts"].value("fused_state", 0.0));
+  EXPECT_GT(accuracy.count(), 500);
+  EXPECT_LT(accuracy.position_rmse(), 0.25);
+  for (const char* process : {"ilm-fusion", "ilm-solver", "ilm-perception", "ilm-sim"})
+    EXPECT_TRUE(processes.count(process)) << "no health of " << process << " in run.mcap";
 }
 
 }  // namespace

@@ -3,11 +3,17 @@
 // data section, summary) and through the summary's indexes (schemas, channels, statistics, chunk
 // indexes, message indexes). It prints one JSON object: what each way saw, so the test compares
 // it with what it wrote. Exit 1 with the reader's error on a malformed file.
-//   node check_mcap.mjs FILE.mcap
+// With --decode, every message of an "omgidl" channel is also decoded by Foxglove's own IDL
+// parser and CDR reader (@foxglove/omgidl-parser, @foxglove/omgidl-serialization) from the schema
+// text stored in the file, and printed as "decoded": [{topic, value}] (64-bit integers as strings).
+//   node check_mcap.mjs FILE.mcap [--decode]
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
 import { open, readFile } from "node:fs/promises";
 
 const path = process.argv[2];
+const decode = process.argv.includes("--decode");
 const hex = (bytes) => Buffer.from(bytes).toString("hex");
 
 async function streamed() {
@@ -41,12 +47,24 @@ async function indexed() {
       id: c.id, topic: c.topic, messageEncoding: c.messageEncoding, metadata: Object.fromEntries(c.metadata),
       schema: reader.schemasById.get(c.schemaId)?.name, schemaEncoding: reader.schemasById.get(c.schemaId)?.encoding,
     }));
-    const messages = [];
-    for await (const m of reader.readMessages({ validateCrcs: true }))
+    const messages = [], decoded = [];
+    const decoders = new Map();  // channel id -> MessageReader, from the schema text in the file
+    for (const c of reader.channelsById.values()) {
+      const schema = reader.schemasById.get(c.schemaId);
+      if (decode && schema?.encoding === "omgidl" && c.messageEncoding === "cdr")
+        decoders.set(c.id, new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data))));
+    }
+    for await (const m of reader.readMessages({ validateCrcs: true })) {
+      if (decode) {
+        const decoder = decoders.get(m.channelId);
+        if (decoder) decoded.push({ topic: reader.channelsById.get(m.channelId).topic, value: decoder.readMessage(m.data) });
+        continue;  // the decoded values stand for the bytes
+      }
       messages.push({ channel: m.channelId, sequence: m.sequence, logTime: m.logTime.toString(), data: hex(m.data) });
+    }
     const s = reader.statistics;
     return {
-      header: reader.header, channels, messages, chunks: reader.chunkIndexes.length,
+      header: reader.header, channels, messages, decoded, chunks: reader.chunkIndexes.length,
       statistics: s && { messageCount: s.messageCount.toString(), chunkCount: s.chunkCount,
                          channelCount: s.channelCount, schemaCount: s.schemaCount,
                          messageStartTime: s.messageStartTime.toString(), messageEndTime: s.messageEndTime.toString() },
@@ -57,7 +75,9 @@ async function indexed() {
 }
 
 try {
-  console.log(JSON.stringify({ stream: await streamed(), indexed: await indexed() }));
+  const result = { stream: await streamed(), indexed: await indexed() };
+  if (decode) result.stream.messages = [];  // the decoded values are what the caller wants
+  console.log(JSON.stringify(result, (_, v) => (typeof v === "bigint" ? v.toString() : v)));
 } catch (error) {
   console.error(`${path}: ${error.message}`);
   process.exit(1);

@@ -1,0 +1,49 @@
+#pragma once
+// Records every topic of the service set (docs/topics-and-qos.md) into an MCAP file as it is on
+// the wire: each sample's CDR bytes with the encapsulation header (channel message encoding "cdr")
+// under an "omgidl" schema that is the whole of idl/ilm_msgs.idl, named by the type's full IDL name
+// (ilm::msg::FusedState), which is what Foxglove and @foxglove/omgidl-serialization decode with.
+// Log time: when the sample arrived here; publish time: the writer's source timestamp.
+//
+// The readers use each topic's own reader profile (config/dds/topics.xml), so the recording holds
+// what a subscriber of the system gets: pose_estimate's EXCLUSIVE ownership gives the primary
+// solver's estimates only; best-effort topics can miss samples under load, as any reader does.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ilm/dds/participant.hpp"
+#include "ilm/mcap/mcap_writer.hpp"
+
+namespace ilm::dds {
+
+class McapRecorder {
+ public:
+  /// Starts recording into `path` (created or truncated); throws std::runtime_error naming it.
+  McapRecorder(Participant& participant, const std::string& path);
+  ~McapRecorder();
+  McapRecorder(const McapRecorder&) = delete;
+  McapRecorder& operator=(const McapRecorder&) = delete;
+
+  /// Stops the readers and writes the file's summary. Throws std::runtime_error when the file
+  /// could not be written whole. A second call does nothing.
+  void close();
+  unsigned long long recorded() const { return recorded_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  template <class T, class PubSubType>
+  void record(Participant& participant, const std::string& topic, const std::string& type_name);
+
+  std::string path_;
+  std::mutex mutex_;  // the writer: samples arrive on each reader's own Fast DDS thread
+  mcap::Writer writer_;
+  bool closed_ = false;
+  std::atomic<unsigned long long> recorded_{0};
+  std::vector<std::shared_ptr<void>> readers_;  // last: deleted first, so no callback outlives the writer
+};
+
+}  // namespace ilm::dds

@@ -1,0 +1,79 @@
+#include "ilm/dds/mcap_recorder.hpp"
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <map>
+
+#include "ilm/dds/endpoints.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "ilm_msgs/ilm_msgs_idl.hpp"
+
+namespace ilm::dds {
+namespace {
+
+std::uint64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+  const std::int64_t ns = t.to_ns();
+  return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
+}
+
+std::uint64_t now_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
+}  // namespace
+
+McapRecorder::McapRecorder(Participant& participant, const std::string& path) : path_(path), writer_(path) {
+  record<msg::Detections, msg::DetectionsPubSubType>(participant, "detections", "ilm::msg::Detections");
+  record<msg::Landmarks, msg::LandmarksPubSubType>(participant, "landmarks", "ilm::msg::Landmarks");
+  record<msg::Odometry, msg::OdometryPubSubType>(participant, "odometry", "ilm::msg::Odometry");
+  record<msg::PoseEstimate, msg::PoseEstimatePubSubType>(participant, "pose_estimate",
+                                                         "ilm::msg::PoseEstimate");
+  record<msg::FusedState, msg::FusedStatePubSubType>(participant, "fused_state", "ilm::msg::FusedState");
+  record<msg::GroundTruth, msg::GroundTruthPubSubType>(participant, "sim/ground_truth",
+                                                       "ilm::msg::GroundTruth");
+  record<msg::Health, msg::HealthPubSubType>(participant, "health", "ilm::msg::Health");
+  record<msg::Control, msg::ControlPubSubType>(participant, "control", "ilm::msg::Control");
+}
+
+McapRecorder::~McapRecorder() {
+  try {
+    close();
+  } catch (...) {  // a destructor cannot report: close() does
+  }
+}
+
+template <class T, class PubSubType>
+void McapRecorder::record(Participant& participant, const std::string& topic, const std::string& type_name) {
+  std::uint16_t channel = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint16_t schema = writer_.add_schema(type_name, "omgidl", msg::kIlmMsgsIdl);
+    channel = writer_.add_channel(schema, topic, "cdr", {{"dds_topic", topic}});
+  }
+  auto sequence = std::make_shared<std::uint32_t>(0);
+  readers_.push_back(std::make_shared<Reader<T, PubSubType>>(
+      participant, topic, [this, channel, sequence](const T& sample, const fdds::SampleInfo& info) {
+        PubSubType type;
+        T copy = sample;  // serialize() takes a non-const pointer
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
+        if (!type.serialize(&copy, &payload)) return;
+        const std::uint64_t received = now_ns();
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (closed_) return;
+        writer_.write(channel, ++*sequence, received, to_ns(info.source_timestamp), payload.data,
+                      payload.length);
+        ++recorded_;
+      }));
+}
+
+void McapRecorder::close() {
+  readers_.clear();  // no callback after this
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (closed_) return;
+  closed_ = true;
+  writer_.close();
+}
+
+}  // namespace ilm::dds
