@@ -138,6 +138,28 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
 
+    <!-- game_state (ilm-gamecontroller): reliable, transient local, keep last 1 per robot (keyed).
+         Written on every change of the game and once a second; a late joiner (fusion restarted,
+         ilm-ctl status) gets the last state at once. 64 instances on the reader: one domain holds
+         a whole team, and Fast DDS's default of 10 would silently leave out the eleventh robot. -->
+    <data_writer profile_name="game_state">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- A late joiner or a restarted reader gets the last sample within 100 ms, not at Fast DDS's
+           default 3 s heartbeat -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="game_state">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples><max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
     <!-- team/pose (team sharing, docs/team-and-security.md): each robot's fusion publishes its
          pose for its teammates and the bench at 10 Hz, in the DDS partition "team_<team>" (set on
          the Publisher and Subscriber in code: common/dds/include/ilm/dds/team.hpp), so two teams on
