@@ -3,9 +3,10 @@ include(GoogleTest)
 
 # Every tests/unit/test_<name>.cpp is its own executable, registered with ctest per test case.
 file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
-# test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL): services only.
+# test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL), and
+# test_gamecontroller_app the logic of a service's folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_security_files\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|gamecontroller_app)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -32,6 +33,10 @@ target_include_directories(test_camera_model SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 target_link_libraries(test_camera_model PRIVATE ilm_camera opencv_core opencv_calib3d)
 # test_gamecontroller_packets builds the GameController's datagrams byte by byte from its layout.
 target_link_libraries(test_gamecontroller_packets PRIVATE ilm_gamecontroller)
+if(ILM_BUILD_SERVICES)
+  # ilm-gamecontroller's logic without DDS (services/ilm-gamecontroller/gamecontroller_app).
+  target_link_libraries(test_gamecontroller_app PRIVATE ilm_gamecontroller_app)
+endif()
 
 add_subdirectory(tools)
 
@@ -113,6 +118,8 @@ if(ILM_BUILD_SERVICES)
       ilm_resource_locks(${test_name} ${ILM_INTEGRATION_LOCKS_${test_name}})
     endif()
   endforeach()
+  # test_gamecontroller_service plays the GameController: it builds its packets.
+  target_link_libraries(test_gamecontroller_service PRIVATE ilm_gamecontroller)
 endif()
 
 # Fuzz tests: seeded, bounded runs of the file readers, the services' sample handlers and their

@@ -53,6 +53,9 @@ processes:
     description: perception adapter (detections -> landmarks), on the robot
     args: [--config, config/services/perception.yaml]
     restart: on-failure
+  # The GameController bridge is optional and runs from its own file beside this one:
+  # config/deploy/robot_gamecontroller.yaml (team and player number, and on a field
+  # --listen-address 0.0.0.0 for the GameController's broadcasts to port 3838).
   # No unit: on a real robot the vision and the walking engine publish detections and odometry.
   - command: ilm-sim
     args: [--config, config/services/sim.yaml]

@@ -24,7 +24,8 @@ double wrap_angle(double a) {
 
 std::string GameControllerAppConfig::validate() const {
   if (team_number < 1 || team_number > 254)
-    return "team_number " + std::to_string(team_number) + ": expected 1..254 (the GameController's team number)";
+    return "team_number " + std::to_string(team_number) +
+           ": expected 1..254 (the GameController's team number)";
   if (player_number < 1 || player_number > gc::kMaxPlayers)
     return "player_number " + std::to_string(player_number) + ": expected 1..20";
   if (!(silence_timeout > 0.0) || !std::isfinite(silence_timeout))
@@ -126,7 +127,8 @@ bool GameControllerApp::tick(double now) {
 }
 
 bool GameControllerApp::on_fused_pose(double x, double y, double theta) {
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || std::hypot(x, y) > kMaxFieldDistance) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) ||
+      std::hypot(x, y) > kMaxFieldDistance) {
     ++counters_.fused_dropped;
     return false;
   }
@@ -173,7 +175,8 @@ std::string GameControllerApp::health_detail(double now) const {
 }
 
 std::string GameControllerApp::liveness(double now) const {
-  if (!view_.heard) return "no GameController packet for team " + std::to_string(config_.team_number) + " yet";
+  if (!view_.heard)
+    return "no GameController packet for team " + std::to_string(config_.team_number) + " yet";
   char text[96];
   if (view_.alive)
     std::snprintf(text, sizeof text, "GameController alive (%s)", gc::to_string(view_.state));

@@ -15,8 +15,8 @@
 namespace ilm {
 
 struct GameControllerAppConfig {
-  int team_number = 0;    ///< 1..255: the team whose entry is this robot's
-  int player_number = 0;  ///< 1..20: index + 1 into the team's players[]
+  int team_number = 0;           ///< 1..255: the team whose entry is this robot's
+  int player_number = 0;         ///< 1..20: index + 1 into the team's players[]
   double silence_timeout = 2.0;  ///< [s] without a packet for our team: the GameController is silent
   double publish_period = 1.0;   ///< [s] game_state is published again at least this often
   double return_period = 1.0;    ///< [s] between two return packets
@@ -29,8 +29,8 @@ struct GameControllerAppConfig {
 
 /// What `game_state` says: the last packet taken for this robot's team and its entry in it.
 struct GameView {
-  bool heard = false;  ///< a packet for our team has been taken
-  bool alive = false;  ///< the last one within the silence timeout
+  bool heard = false;        ///< a packet for our team has been taken
+  bool alive = false;        ///< the last one within the silence timeout
   double received_at = 0.0;  ///< [s] steady clock, of the last packet taken
   std::uint8_t version = 0;
   std::uint8_t packet_number = 0;
@@ -62,9 +62,9 @@ bool game_changed(const GameView& before, const GameView& after);
 
 /// Datagrams by what became of them, and the return packets (ilm-gamecontroller's health).
 struct GameControllerCounters {
-  unsigned long long datagrams = 0;   ///< every datagram read from the socket
-  unsigned long long taken = 0;       ///< whole, valid and for our team
-  unsigned long long other_team = 0;  ///< valid but for two other teams: counted, not an error
+  unsigned long long datagrams = 0;             ///< every datagram read from the socket
+  unsigned long long taken = 0;                 ///< whole, valid and for our team
+  unsigned long long other_team = 0;            ///< valid but for two other teams: counted, not an error
   std::array<unsigned long long, 4> dropped{};  ///< refused, by gamecontroller::DropReason
   unsigned long long fused_taken = 0, fused_dropped = 0;  ///< fused poses (non-finite, off any field)
   unsigned long long returns_sent = 0, returns_failed = 0;

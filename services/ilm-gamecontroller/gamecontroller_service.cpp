@@ -75,11 +75,12 @@ GameControllerService::GameControllerService(dds::Participant& participant, cons
             app_.on_fused_pose(s.pose().x(), s.pose().y(), s.pose().theta());
           },
           dds::for_robot(shared.robot_id)) {
-  spdlog::info("listening for the GameController on {}:{} as team {} player {} ('{}' on domain {}); return "
-               "packets to {}:{} every {} s",
-               options.listen_address, socket_->port(), config.team_number, config.player_number, robot_id_,
-               shared.domain, options.return_address.empty() ? "the GameController" : options.return_address,
-               options.return_port, config.return_period);
+  spdlog::info(
+      "listening for the GameController on {}:{} as team {} player {} ('{}' on domain {}); return "
+      "packets to {}:{} every {} s",
+      options.listen_address, socket_->port(), config.team_number, config.player_number, robot_id_,
+      shared.domain, options.return_address.empty() ? "the GameController" : options.return_address,
+      options.return_port, config.return_period);
   std::lock_guard<std::mutex> lock(mutex_);
   publish_state_locked(steady_seconds());  // a late joiner learns at once that nothing is heard yet
 }
@@ -93,8 +94,8 @@ bool GameControllerService::tick() {
     if (!datagram) break;
     health_.count_received();
     const double now = steady_seconds();
-    const DatagramResult r = app_.on_datagram(buffer.data(), std::min(datagram->size, buffer.size()),
-                                              datagram->sender, now);
+    const DatagramResult r =
+        app_.on_datagram(buffer.data(), std::min(datagram->size, buffer.size()), datagram->sender, now);
     if (r.outcome == DatagramOutcome::kDropped)
       spdlog::debug("dropped a datagram from {}:{}: {} ({})", ipv4_to_string(datagram->sender),
                     datagram->sender_port, gamecontroller::to_string(r.reason), r.detail);
@@ -115,7 +116,8 @@ bool GameControllerService::tick() {
 }
 
 void GameControllerService::publish_state_locked(double now) {
-  health_.count_write(game_state_.write(to_game_state(app_.view(), app_.config(), robot_id_, now, dds::now_seconds())));
+  health_.count_write(
+      game_state_.write(to_game_state(app_.view(), app_.config(), robot_id_, now, dds::now_seconds())));
   app_.published(now);
 }
 
@@ -123,24 +125,28 @@ void GameControllerService::send_return_locked(double now) {
   const auto data = app_.return_due(now);
   if (!data) return;
   const auto bytes = gamecontroller::encode_return(*data);
-  app_.return_sent(socket_->send_to(*app_.return_address(), options_.return_port, bytes.data(), bytes.size()));
+  app_.return_sent(
+      socket_->send_to(*app_.return_address(), options_.return_port, bytes.data(), bytes.size()));
 }
 
 void GameControllerService::publish_health() {
   const double now = steady_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   const msg::HealthState state = app_.view().alive ? msg::HEALTH_OK : msg::HEALTH_DEGRADED;
-  health_.publish(state, app_.liveness(now) + "; " + app_.health_detail(now), app_.counters().dropped_total());
+  health_.publish(state, app_.liveness(now) + "; " + app_.health_detail(now),
+                  app_.counters().dropped_total());
 }
 
 void GameControllerService::stop() {
   const double now = steady_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
-  health_.publish(msg::HEALTH_STOPPING, "stopping; " + app_.health_detail(now), app_.counters().dropped_total());
+  health_.publish(msg::HEALTH_STOPPING, "stopping; " + app_.health_detail(now),
+                  app_.counters().dropped_total());
   health_.flush(std::chrono::milliseconds(500));  // the final counters reach the monitor
   const GameControllerCounters& c = app_.counters();
-  spdlog::info("stopping after {} datagrams: {} taken, {} for other teams, {} dropped; {} return packets sent",
-               c.datagrams, c.taken, c.other_team, c.dropped_total() - c.fused_dropped, c.returns_sent);
+  spdlog::info(
+      "stopping after {} datagrams: {} taken, {} for other teams, {} dropped; {} return packets sent",
+      c.datagrams, c.taken, c.other_team, c.dropped_total() - c.fused_dropped, c.returns_sent);
 }
 
 }  // namespace ilm

@@ -4,7 +4,8 @@
 //
 //   ilm-gamecontroller --team N --player N [--listen-address A] [--port P] [--return-address A]
 //                      [--return-port P] [--silence-timeout S] [--return-period S]
-//                      [--domain N] [--robot-id ID] [--dds-profiles FILE] [--duration S] [--process-name NAME]
+//                      [--domain N] [--robot-id ID] [--dds-profiles FILE] [--duration S] [--process-name
+//                      NAME]
 //
 // The default listen address is 127.0.0.1, like every other socket of the project; on a field the
 // GameController broadcasts, so a robot there binds 0.0.0.0 (README, "A real GameController").
@@ -17,10 +18,11 @@ int main(int argc, char** argv) {
   using namespace ilm;
   ilm::dds::ServiceOptions defaults;
   defaults.process_name = "ilm-gamecontroller";
-  ilm::dds::Service service({"ILM GameController bridge: GameController packets -> game_state, fused_state -> "
-                             "return packets.",
-                             "robot whose game state to publish and whose fused pose to return"},
-                            defaults);
+  ilm::dds::Service service(
+      {"ILM GameController bridge: GameController packets -> game_state, fused_state -> "
+       "return packets.",
+       "robot whose game state to publish and whose fused pose to return"},
+      defaults);
   CLI::App& cli = service.cli();
   GameControllerAppConfig config;
   GameControllerOptions options;
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
   cli.add_option("--silence-timeout", config.silence_timeout,
                  "[s] without a packet for our team: the GameController is reported silent")
       ->capture_default_str();
-  cli.add_option("--return-period", config.return_period, "[s] between two return packets")->capture_default_str();
+  cli.add_option("--return-period", config.return_period, "[s] between two return packets")
+      ->capture_default_str();
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     // Every setting checked, and the socket bound, before any DDS traffic (a port in use fails here).
     if (!return_address.empty()) {

@@ -30,7 +30,8 @@ UdpSocket::UdpSocket(const std::string& address, int port) {
   const auto where = [&] { return address + ":" + std::to_string(port); };
   const std::optional<std::uint32_t> ip = parse_ipv4(address);
   if (!ip) throw std::runtime_error("listen address '" + address + "': not an IPv4 address");
-  if (port < 0 || port > 65535) throw std::runtime_error("listen port " + std::to_string(port) + ": not 0..65535");
+  if (port < 0 || port > 65535)
+    throw std::runtime_error("listen port " + std::to_string(port) + ": not 0..65535");
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error(std::string("cannot make a UDP socket: ") + std::strerror(errno));
   const int on = 1;
@@ -58,8 +59,7 @@ std::optional<UdpSocket::Datagram> UdpSocket::receive(std::uint8_t* buffer, std:
   socklen_t length = sizeof from;
   // MSG_TRUNC: the datagram's real length, so that an oversized one is refused as too long rather
   // than read as a packet cut to the buffer.
-  const ssize_t n =
-      ::recvfrom(fd_, buffer, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &length);
+  const ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &length);
   if (n < 0) return std::nullopt;  // EAGAIN: none waits (or an error the next call sees again)
   Datagram d;
   d.size = static_cast<std::size_t>(n);

@@ -25,7 +25,7 @@ class UdpSocket {
   UdpSocket& operator=(const UdpSocket&) = delete;
 
   struct Datagram {
-    std::size_t size = 0;  ///< its real size, also when larger than the buffer (only that much is read)
+    std::size_t size = 0;      ///< its real size, also when larger than the buffer (only that much is read)
     std::uint32_t sender = 0;  ///< IPv4, host order
     int sender_port = 0;
   };

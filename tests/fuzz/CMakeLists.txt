@@ -21,8 +21,9 @@ if(ILM_BUILD_SERVICES)
   foreach(test_name test_fuzz_handlers test_fuzz_udp)
     add_executable(${test_name} ${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_dds nlohmann_json::nlohmann_json GTest::gtest_main
-                                               ilm_warnings)
+    # ilm_gamecontroller: the GameController's packets, to ilm-gamecontroller's game port.
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_dds ilm_gamecontroller nlohmann_json::nlohmann_json
+                                               GTest::gtest_main ilm_warnings)
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     ilm_test_domains(${test_name})

@@ -7,6 +7,7 @@
 // Each test on its own domain (test::domain, tests/domains.txt).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -15,8 +16,10 @@
 
 #include "extreme_samples.hpp"
 #include "fuzz_budget.hpp"
+#include "ilm/gamecontroller/packets.hpp"
 #include "service_under_fuzz.hpp"
 #include "test_domains.hpp"
+#include "test_udp_socket.hpp"
 
 // Fast DDS 2.9.1 (Debian's build) deletes its statistics readers through the base class with a
 // sized delete, which AddressSanitizer reports as new-delete-type-mismatch when a DataReader is
@@ -388,6 +391,70 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
       },
       5s))
       << "ilm-fusion publishes no fused state for current odometry after the fuzz: " << s.latest()->detail;
+}
+
+// ---- ilm-gamecontroller: fused_state ---------------------------------------------------------
+
+TEST(FuzzHandlers, GameControllerCountsBadPosesAndKeepsReturningTheGoodOne) {
+  constexpr int kDomain = test::domain(6);
+  test::LoopbackUdp controller;  // plays the GameController; return packets come back to it
+  ServiceUnderFuzz s(
+      {test::service_binary("ilm-gamecontroller"), "--domain", std::to_string(kDomain), "--robot-id", kRobot,
+       "--team", "7", "--player", "3", "--listen-address", "127.0.0.1", "--port",
+       std::to_string(test::game_port(kDomain)), "--return-port", std::to_string(controller.port())},
+      kDomain, "ilm-gamecontroller");
+  dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(s.participant(), "fused_state");
+  ASSERT_TRUE(test::wait_until([&] { return fused.matched() > 0 && s.latest(); }, 15s));
+
+  // Poses that are no pose (NaN, or 1000 km off the field): each one received is dropped.
+  std::mt19937 plain_rng(2);
+  const std::optional<Counters> c1 =
+      invalid_burst(s, 30, "non-finite fused poses to ilm-gamecontroller", [&](int k, Sent& all_invalid) {
+        msg::FusedState f = extreme_fused(plain_rng, kRobot, dds::now_seconds());
+        if (k % 2 == 0)
+          f.pose().y(std::nan(""));
+        else
+          f.pose().x(1e6);
+        send(fused, f, true, true, all_invalid);
+      });
+  ASSERT_TRUE(c1);
+
+  fuzz::Budget budget("handlers.ilm-gamecontroller", 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;
+  while (budget.next()) {
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    const msg::FusedState f = extreme_fused(rng, robot, dds::now_seconds());
+    const bool usable = fuzz::is_finite(f.pose()) && std::hypot(f.pose().x(), f.pose().y()) <= 100.0;
+    send(fused, f, own, !usable, sent);
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << "ilm-gamecontroller stopped reporting health";
+  ASSERT_TRUE(s.child().running()) << "ilm-gamecontroller died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + c2->detail);
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent), "");
+
+  // Still doing its job: once the GameController is heard, the return packets carry a current pose.
+  gamecontroller::GameControlData game;
+  game.teams[0].team_number = 7;
+  game.teams[1].team_number = 12;
+  const std::vector<std::uint8_t> packet = gamecontroller::encode(game);
+  msg::FusedState good;
+  good.robot_id(kRobot);
+  good.pose().x(2.5);
+  good.pose().y(-1.0);
+  EXPECT_TRUE(test::wait_until(
+      [&] {
+        controller.send(test::game_port(kDomain), packet);
+        good.stamp(dds::to_stamp(dds::now_seconds()));
+        fused.write(good);
+        const auto bytes = controller.receive(200ms);
+        const auto r = bytes ? gamecontroller::decode_return(bytes->data(), bytes->size()) : std::nullopt;
+        return r && r->pose[0] == 2500.0f && r->pose[1] == -1000.0f;
+      },
+      6s))
+      << "no return packet with the current pose after the fuzz: " << s.latest()->detail;
 }
 
 // ---- ilm-monitor: every topic ---------------------------------------------------------------

@@ -1,0 +1,25 @@
+#pragma once
+// The `game_state` sample (ilm-gamecontroller) in words: its enumerators' names and one line an
+// operator reads (ilm-ctl status).
+
+#include <string>
+
+#include "ilm_msgs/ilm_msgs.h"
+
+namespace ilm::dds {
+
+/// "initial", "ready", "set", "playing", "finished" ("?" for a value the IDL does not define).
+const char* to_string(msg::GamePlayState state);
+/// "normal", "penalty shoot-out", "extra time", "timeout".
+const char* to_string(msg::GamePhase phase);
+/// "none", "direct free kick", ..., "corner kick".
+const char* to_string(msg::GameSetPlay set_play);
+/// "none", "illegal positioning", "motion in set", ..., "substitute".
+const char* to_string(msg::GamePenalty penalty);
+
+/// One line, for example "team 7 player 3: playing (normal, second half), corner kick, kicking
+/// team ours, 300 s left, score 2:1 against team 12; penalized: pushing, 25 s left; GameController
+/// alive, packet 42 (v19) 0.3 s ago".
+std::string describe(const msg::GameState& state);
+
+}  // namespace ilm::dds
