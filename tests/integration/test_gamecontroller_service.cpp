@@ -288,7 +288,7 @@ TEST(GameControllerService, PacketsOfBothVersionsAndSidesBecomeGameStateAndSilen
 
   // ilm-ctl status, a late joiner, shows the game it last saw.
   const auto [code, output] = test::run_capture(
-      test::tool_binary("ilm-ctl"), "status --domain " + std::to_string(h.domain_) + " --timeout 3");
+      test::tool_binary("ilm-ctl"), "--domain " + std::to_string(h.domain_) + " --timeout 3 status");
   EXPECT_EQ(code, 0) << output;
   EXPECT_NE(output.find("team 7 player 3: playing"), std::string::npos) << output;
   EXPECT_NE(output.find("not penalized"), std::string::npos) << output;
@@ -328,17 +328,16 @@ TEST(GameControllerService, MalformedDatagramsAreCountedByReasonAndOtherTeamsApa
   test::LoopbackUdp sender;
   const int port = h.controller_.port();
   std::vector<std::uint8_t> good = gc::encode(game(19, 0, gc::GameState::kSet));
-  std::vector<std::uint8_t> header = good, version = good, longer = good, range = good;
+  std::vector<std::uint8_t> header = good, version = good, longer = good, range = good, other_game, empty;
   header[1] = 'X';
   version[4] = 17;
   longer.push_back(0);
   range[10] = 7;  // state
   gc::GameControlData others = game(18, 0, gc::GameState::kPlaying);
   others.teams[0].team_number = 3;  // teams 3 and 12: another game's packet
-  const std::vector<std::uint8_t> other_game = gc::encode(others);
-  const std::vector<std::uint8_t> empty;
+  other_game = gc::encode(others);
   for (int k = 0; k < 3; ++k) {
-    for (const auto* bytes : {&header, &version, &longer, &range, &other_game, &empty}) {
+    for (const std::vector<std::uint8_t>* bytes : {&header, &version, &longer, &range, &other_game, &empty}) {
       ASSERT_TRUE(sender.send(port, *bytes));
       std::this_thread::sleep_for(5ms);  // a spacing, so the socket's buffer never overflows
     }

@@ -36,25 +36,24 @@ namespace {
 
 /// `ilm-ctl status`: the last game_state and fused_state of `robot_id`, on standard output.
 int show_status(int domain, const std::string& profiles, const std::string& robot_id, double timeout) {
-  using namespace ilm;
   std::mutex mutex;
-  std::optional<msg::GameState> game;
-  std::optional<msg::FusedState> fused;
-  dds::Participant participant(domain, profiles, "ilm-ctl");
-  dds::Reader<msg::GameState, msg::GameStatePubSubType> game_reader(
+  std::optional<ilm::msg::GameState> game;
+  std::optional<ilm::msg::FusedState> fused;
+  ilm::dds::Participant participant(domain, profiles, "ilm-ctl");
+  ilm::dds::Reader<ilm::msg::GameState, ilm::msg::GameStatePubSubType> game_reader(
       participant, "game_state",
-      [&](const msg::GameState& s, const dds::fdds::SampleInfo&) {
+      [&](const ilm::msg::GameState& s, const ilm::dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         game = s;
       },
-      dds::for_robot(robot_id));
-  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_reader(
+      ilm::dds::for_robot(robot_id));
+  ilm::dds::Reader<ilm::msg::FusedState, ilm::msg::FusedStatePubSubType> fused_reader(
       participant, "fused_state",
-      [&](const msg::FusedState& s, const dds::fdds::SampleInfo&) {
+      [&](const ilm::msg::FusedState& s, const ilm::dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         fused = s;
       },
-      dds::for_robot(robot_id));
+      ilm::dds::for_robot(robot_id));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   const auto have_both = [&] {
     std::lock_guard<std::mutex> lock(mutex);
@@ -65,11 +64,11 @@ int show_status(int domain, const std::string& profiles, const std::string& robo
   std::lock_guard<std::mutex> lock(mutex);
   std::printf("%s on domain %d\n", robot_id.c_str(), domain);
   if (game)
-    std::printf("  game: %s\n", dds::describe(*game).c_str());
+    std::printf("  game: %s\n", ilm::dds::describe(*game).c_str());
   else
     std::printf("  game: no game_state within %.1f s (no ilm-gamecontroller for this robot)\n", timeout);
   if (fused) {
-    const double age = dds::now_seconds() - dds::to_seconds(fused->stamp());
+    const double age = ilm::dds::now_seconds() - ilm::dds::to_seconds(fused->stamp());
     std::printf("  pose: x %.3f m, y %.3f m, theta %.3f rad, %s, solver '%s', %.1f s ago\n",
                 fused->pose().x(), fused->pose().y(), fused->pose().theta(),
                 fused->localized() ? "localized" : "not localized", fused->last_solver().c_str(), age);
