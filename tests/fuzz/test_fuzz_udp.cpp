@@ -191,7 +191,9 @@ TEST(FuzzUdpGamePort, GameControllerCountsEveryDatagramAndKeepsTakingGoodOnes) {
       }
     }
     if (sender.send(port, datagram.data(), datagram.size())) ++sent;
-    if (budget.done() % 32 == 0) std::this_thread::sleep_for(1ms);  // a rate, not a wait
+    // A rate, not a wait: at most about 4000 a second (the service reads 256 per 20 ms tick), so the
+    // datagrams test its decoding rather than the kernel's socket buffer.
+    if (budget.done() % 4 == 0) std::this_thread::sleep_for(1ms);
   }
   budget.report(std::to_string(sent) + " datagrams to the game port " + std::to_string(port) + ", " +
                 std::to_string(valid) + " of them valid");
