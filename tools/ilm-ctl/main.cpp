@@ -64,7 +64,7 @@ int show_status(int domain, const std::string& profiles, const std::string& robo
   std::lock_guard<std::mutex> lock(mutex);
   std::printf("%s on domain %d\n", robot_id.c_str(), domain);
   if (game)
-    std::printf("  game: %s\n", ilm::dds::describe(*game).c_str());
+    std::printf("  game: %s\n", ilm::dds::describe(*game, ilm::dds::now_seconds()).c_str());
   else
     std::printf("  game: no game_state within %.1f s (no ilm-gamecontroller for this robot)\n", timeout);
   if (fused) {

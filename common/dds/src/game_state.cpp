@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ilm/dds/convert.hpp"
+
 namespace ilm::dds {
 
 const char* to_string(msg::GamePlayState state) {
@@ -85,7 +87,7 @@ const char* to_string(msg::GamePenalty penalty) {
   return "?";
 }
 
-std::string describe(const msg::GameState& s) {
+std::string describe(const msg::GameState& s, double now) {
   std::ostringstream out;
   out << "team " << int(s.team_number()) << " player " << int(s.player_number()) << ": ";
   if (!s.heard()) {
@@ -103,7 +105,7 @@ std::string describe(const msg::GameState& s) {
   else
     out << "not penalized";
   char age[64];
-  std::snprintf(age, sizeof age, " %.1f s ago", s.packet_age());
+  std::snprintf(age, sizeof age, " %.1f s ago", now - to_seconds(s.stamp()));
   out << "; GameController " << (s.gamecontroller_alive() ? "alive" : "SILENT") << ", packet "
       << int(s.packet_number()) << " (v" << int(s.version()) << ")" << age;
   return out.str();

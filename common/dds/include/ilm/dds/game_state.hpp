@@ -19,7 +19,8 @@ const char* to_string(msg::GamePenalty penalty);
 
 /// One line, for example "team 7 player 3: playing (normal, second half), corner kick, kicking
 /// team ours, 300 s left, score 2:1 against team 12; penalized: pushing, 25 s left; GameController
-/// alive, packet 42 (v19) 0.3 s ago".
-std::string describe(const msg::GameState& state);
+/// alive, packet 42 (v19) 0.3 s ago". The age is `now` [s since the epoch] minus the sample's
+/// stamp (the packet's reception), so a sample read a while after its publication says its true age.
+std::string describe(const msg::GameState& state, double now);
 
 }  // namespace ilm::dds
