@@ -35,6 +35,7 @@ McapRecorder::McapRecorder(Participant& participant, const std::string& path) : 
                                                        "ilm::msg::GroundTruth");
   record<msg::Health, msg::HealthPubSubType>(participant, "health", "ilm::msg::Health");
   record<msg::Control, msg::ControlPubSubType>(participant, "control", "ilm::msg::Control");
+  record<msg::GameState, msg::GameStatePubSubType>(participant, "game_state", "ilm::msg::GameState");
 }
 
 McapRecorder::~McapRecorder() {
