@@ -26,8 +26,9 @@
 #   laptop, team variant: subscribe team/pose only: a bench laptop watches the team but is not a
 #           player, so it must never inject a teammate pose.
 #   robot,  all variant:  additionally publish + subscribe detections, landmarks, odometry,
-#           pose_estimate, fused_state, health, sim/ground_truth (every process of the pipeline runs
-#           on the robot, ilm-monitor included, and ilm-sim stands in for vision and odometry), and
+#           pose_estimate, fused_state, health, sim/ground_truth, game_state (every process of the
+#           pipeline runs on the robot, ilm-monitor and ilm-gamecontroller included, and ilm-sim
+#           stands in for vision and odometry), and
 #           subscribe control. Robots do not publish control: only operator tools (ilm-ctl) set
 #           poses or swap solvers, and those run on a laptop; a robot with a stolen key then cannot
 #           relocalize its teammates.
@@ -319,7 +320,7 @@ $(topic_rule '*' false false)" >"$OUT_DIR/governance_team.xml"
 governance ENCRYPT "$(topic_rule '*' true true)" >"$OUT_DIR/governance_all.xml"
 
 # --- permissions -----------------------------------------------------------------------------------
-LOCAL_TOPICS=(detections landmarks odometry pose_estimate fused_state health sim/ground_truth)
+LOCAL_TOPICS=(detections landmarks odometry pose_estimate fused_state health sim/ground_truth game_state)
 
 criteria() { # <publish|subscribe> <topics...>: nothing when there are no topics
   local what="$1"

@@ -1,6 +1,7 @@
 #include "ilm/dds/mcap_recorder.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <spdlog/spdlog.h>
 
 #include <map>
 
@@ -25,6 +26,8 @@ std::uint64_t now_ns() {
 }  // namespace
 
 McapRecorder::McapRecorder(Participant& participant, const std::string& path) : path_(path), writer_(path) {
+  // A topic this participant may not read (DDS-Security permissions that do not grant it) is left
+  // out with a warning: the recording holds the rest.
   record<msg::Detections, msg::DetectionsPubSubType>(participant, "detections", "ilm::msg::Detections");
   record<msg::Landmarks, msg::LandmarksPubSubType>(participant, "landmarks", "ilm::msg::Landmarks");
   record<msg::Odometry, msg::OdometryPubSubType>(participant, "odometry", "ilm::msg::Odometry");
@@ -54,19 +57,23 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
     channel = writer_.add_channel(schema, topic, "cdr", {{"dds_topic", topic}});
   }
   auto sequence = std::make_shared<std::uint32_t>(0);
-  readers_.push_back(std::make_shared<Reader<T, PubSubType>>(
-      participant, topic, [this, channel, sequence](const T& sample, const fdds::SampleInfo& info) {
-        PubSubType type;
-        T copy = sample;  // serialize() takes a non-const pointer
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-        if (!type.serialize(&copy, &payload)) return;
-        const std::uint64_t received = now_ns();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (closed_) return;
-        writer_.write(channel, ++*sequence, received, to_ns(info.source_timestamp), payload.data,
-                      payload.length);
-        ++recorded_;
-      }));
+  try {
+    readers_.push_back(std::make_shared<Reader<T, PubSubType>>(
+        participant, topic, [this, channel, sequence](const T& sample, const fdds::SampleInfo& info) {
+          PubSubType type;
+          T copy = sample;  // serialize() takes a non-const pointer
+          eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
+          if (!type.serialize(&copy, &payload)) return;
+          const std::uint64_t received = now_ns();
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (closed_) return;
+          writer_.write(channel, ++*sequence, received, to_ns(info.source_timestamp), payload.data,
+                        payload.length);
+          ++recorded_;
+        }));
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: not recording '{}': {}", path_, topic, e.what());
+  }
 }
 
 void McapRecorder::close() {
