@@ -1,5 +1,7 @@
 #include "fusion_app.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,6 +9,7 @@
 
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/game_state.hpp"
 
 namespace ilm {
 namespace {
@@ -51,6 +54,10 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       control_(
           participant, "control",
           [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); },
+          dds::for_robot(config.robot_id)),
+      game_state_(
+          participant, "game_state",
+          [this](const msg::GameState& s, const dds::fdds::SampleInfo&) { on_game_state(s); },
           dds::for_robot(config.robot_id)) {
   // First the checkpoint, so that it heads the history: the odometry that arrives from now on is
   // predicted from it (resume_from says why it is placed now, not at its stamp).
@@ -74,6 +81,29 @@ FusionApp::FusionApp(dds::Participant& participant, const LocalizerConfig& local
       participant, "fused_state",
       [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_previous(s); },
       dds::for_robot(config_.robot_id));
+}
+
+bool FusionApp::penalized() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return penalized_;
+}
+
+void FusionApp::on_game_state(const msg::GameState& sample) {
+  const std::optional<GameView> view = dds::game_view_from_msg(sample);
+  if (!view) return;  // nothing heard, a silent GameController, or an enumerator out of range
+  std::lock_guard<std::mutex> lock(mutex_);
+  const GameReaction reaction = game_reactions_.update(*view);
+  if (reaction == GameReaction::None) return;
+  spdlog::info("game: {}", to_string(reaction));
+  if (reaction == GameReaction::Hold) {
+    penalized_ = true;
+    return;
+  }
+  penalized_ = false;
+  if (!fusion_->initialized() || !std::isfinite(fusion_->time())) return;  // nothing to forget yet
+  const Pose2 pose = fusion_->pose();  // a copy: reset() replaces the state it refers to
+  fusion_->reset(pose, pose_covariance(kRelocalizeSigma, M_PI), fusion_->time());
+  last_solver_ = "game";
 }
 
 void FusionApp::on_control(const msg::Control& sample) {
@@ -251,7 +281,7 @@ void FusionApp::on_odometry(const msg::Odometry& sample) {
 
 void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
   health_.count_received();
-  if (sample.status() != msg::POSE_OK) {  // the solver could not localize this frame
+  if (sample.status() != msg::POSE_OK || penalized()) {  // not localized, or carried off the field
     ++ignored_;
     return;
   }
@@ -319,6 +349,7 @@ void FusionApp::publish_health(msg::HealthState state, const std::string& detail
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (resumed_) resumed = ", resumed from " + resumed_from_;
+    if (penalized_) resumed += ", penalized: holding the pose";
     solver = ", solver " + (last_solver_.empty() ? std::string("none") : last_solver_) + " (" +
              std::to_string(solver_changes_) + " changes)";
   }

@@ -13,6 +13,7 @@
 
 #include "ilm/config/localizer_config.hpp"
 #include "ilm/core/fusion/pose_fusion.hpp"
+#include "ilm/core/game/game_reactions.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -74,6 +75,12 @@ class FusionApp {
   /// fused state would undo them: a set pose far from it would be gated out as implausible, and a
   /// relocalizing solver would take the old, sharp fused state as its guess again.
   void on_control(const msg::Control& sample);
+  /// The GameController (ilm-gamecontroller, ilm/core/game): penalized and carried, fusion holds
+  /// the pose, takes no estimate and says `penalized` in health; when the game puts the robot back
+  /// (re-entry, a half's start, a shoot-out) it forgets the pose as on CONTROL_RELOCALIZE, so the
+  /// solver's first fix from the rules' poses is taken, not gated out as a jump.
+  void on_game_state(const msg::GameState& sample);
+  bool penalized() const;
   /// Writes a new swap command again as this process's own, durable sample (swap_keeper_).
   void keep_swap(const msg::Control& sample);
   /// Fuses one estimate and counts its outcome; true when the state changed. With mutex_ held.
@@ -96,6 +103,8 @@ class FusionApp {
   bool resumed_ = false;
   std::string resumed_from_;  ///< where the resumed state came from, for health
   bool odometry_seen_ = false;
+  GameReactions game_reactions_;
+  bool penalized_ = false;  ///< held by the game (on_game_state)
   // The odometry timeout (health): the last odometry fused [s, steady clock], whether a gap
   // longer than the timeout began and no estimate was fused since odometry came back, its length.
   double odometry_timeout_;
@@ -117,6 +126,7 @@ class FusionApp {
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
   std::optional<dds::Reader<msg::FusedState, msg::FusedStatePubSubType>> previous_;
   dds::Reader<msg::Control, msg::ControlPubSubType> control_;
+  dds::Reader<msg::GameState, msg::GameStatePubSubType> game_state_;
 };
 
 }  // namespace ilm

@@ -2,7 +2,9 @@
 // ilm-solver's algorithm behind the shared solver node (solver-common/solver_node.hpp, which owns
 // the topics): ILM through the core's Tracker, with the latest usable `fused_state` as the guess
 // (global localization when there is none or the robot is lost, outlier dropping). On `control`:
-// CONTROL_SET_POSE puts the tracker at the pose, CONTROL_RELOCALIZE starts it afresh.
+// CONTROL_SET_POSE puts the tracker at the pose, CONTROL_RELOCALIZE starts it afresh. On
+// `game_state` (solver_node.hpp): a carried, penalized robot holds; placed by the game (a half's
+// start, back from a penalty, a shoot-out) it localizes from the rules' poses only.
 
 #include <optional>
 
@@ -20,6 +22,10 @@ class IlmSolverAlgorithm final : public SolverAlgorithm {
   SolverAnswer solve(const SolverFrame& frame, const dds::FusedPrior* prior) override;
   void set_pose(const Pose2& T_world_body, double last_frame_stamp) override;
   void relocalize() override;
+  void hold() override { tracker_->hold(); }
+  void place(const std::vector<Pose2>& hypotheses, bool own_half_only) override {
+    tracker_->place(hypotheses, own_half_only);
+  }
   /// Yes: the tracker would otherwise take the pose the operator corrected as its guess.
   bool forgets_prior_on_command() const override { return true; }
 

@@ -54,6 +54,12 @@ class SolverAlgorithm {
   virtual void set_pose(const Pose2& T_world_body, double last_frame_stamp) = 0;
   /// CONTROL_RELOCALIZE: the robot may be anywhere; localize globally again.
   virtual void relocalize() = 0;
+  /// The GameController says the robot is penalized and carried (ilm/core/game): use no frame
+  /// until the next place(). An algorithm without a notion of it ignores it.
+  virtual void hold() {}
+  /// The game put the robot at one of `hypotheses` (empty: the rules' start poses), in the own half
+  /// when `own_half_only`. An algorithm that cannot start from hypotheses localizes globally.
+  virtual void place(const std::vector<Pose2>& /*hypotheses*/, bool /*own_half_only*/) { relocalize(); }
   /// Whether a pose command also forgets the fused state received before it. Both algorithms
   /// ignore the fused state for a while after a command (it still holds the pose the operator
   /// overrode); ILM also drops it, aMCL keeps it (the node hands it on only while it is current).

@@ -8,13 +8,16 @@
 #include "ilm/core/estimation/ilm_config.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/game_state.hpp"
 
 namespace ilm {
 
 SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm,
-                       const SolverIdentity& identity, const TrackerConfig& prior_limits)
+                       const SolverIdentity& identity, const TrackerConfig& prior_limits,
+                       const SolverGameSetup& game)
     : identity_(identity),
       prior_limits_(prior_limits),
+      game_(game),
       algorithm_(algorithm),
       ownership_(identity.solver_name, identity.strength),
       health_(participant, identity.process_name, identity.robot_id),
@@ -32,6 +35,10 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
       control_(
           participant, "control",
           [this](const msg::Control& s, const dds::fdds::SampleInfo&) { on_control(s); },
+          dds::for_robot(identity.robot_id)),
+      game_state_(
+          participant, "game_state",
+          [this](const msg::GameState& s, const dds::fdds::SampleInfo&) { on_game_state(s); },
           dds::for_robot(identity.robot_id)),
       watch_(participant, identity.robot_id, identity.solver_name, [this] { on_primary_lost(); }) {
   // As many as a frame may hold by default: a usual frame allocates nothing.
@@ -95,6 +102,24 @@ void SolverNode::on_control(const msg::Control& sample) {
       return;  // not a command of this IDL's version
   }
   // The fused state still holds the pose the operator corrected: not a guess for a while.
+  if (algorithm_.forgets_prior_on_command()) prior_.reset();
+  ignore_prior_until_ = last_frame_stamp_ + kIgnorePriorAfterCommand;
+}
+
+void SolverNode::on_game_state(const msg::GameState& sample) {
+  const std::optional<GameView> view = dds::game_view_from_msg(sample);
+  if (!view) return;  // nothing heard yet, a silent GameController, or an enumerator out of range
+  std::lock_guard<std::mutex> lock(mutex_);
+  const GameReaction reaction = reactions_.update(*view);
+  const std::optional<Placement> placement = placement_for(reaction, game_.dimensions, game_.placements);
+  if (!placement) return;
+  spdlog::info("game: {}", to_string(reaction));
+  if (placement->hold) {
+    algorithm_.hold();
+    return;
+  }
+  algorithm_.place(placement->hypotheses, placement->own_half_only);
+  // As after a pose command: the fused state still holds where the robot was before.
   if (algorithm_.forgets_prior_on_command()) prior_.reset();
   ignore_prior_until_ = last_frame_stamp_ + kIgnorePriorAfterCommand;
 }

@@ -5,13 +5,18 @@
 // (solver_algorithm.hpp); the latest usable `fused_state` as the algorithm's guess; `pose_estimate`
 // out for every frame, at the ownership strength of its rank; `health` on request. On `control`:
 // CONTROL_SWAP_SOLVER sets its writer's ownership strength (dds/ownership.hpp), CONTROL_SET_POSE
-// and CONTROL_RELOCALIZE go to the algorithm.
+// and CONTROL_RELOCALIZE go to the algorithm. On `game_state` (ilm-gamecontroller): the core's game
+// reactions (ilm/core/game) hold the algorithm while its robot is penalized and carried, and place
+// it at the rules' poses when the game says where the robot stands. Without a GameController
+// nothing arrives there and nothing changes.
 
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "ilm/core/game/game_placements.hpp"
+#include "ilm/core/game/game_reactions.hpp"
 #include "ilm/core/tracking/frame_timeline.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/fused_prior.hpp"
@@ -31,12 +36,18 @@ struct SolverIdentity {
   int strength = 0;          ///< rank of its pose_estimate writer among the solvers (dds/ownership.hpp)
 };
 
+/// The field as the game's placements need it (the field file's dimensions and `placements`).
+struct SolverGameSetup {
+  FieldDimensions dimensions;
+  GamePlacements placements;
+};
+
 class SolverNode {
  public:
   /// `algorithm` must outlive the node: the node's readers call it until they are deleted.
   /// `prior_limits`: when a fused state is a guess (TrackerConfig::prior_max_age and the sigmas).
   SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm, const SolverIdentity& identity,
-             const TrackerConfig& prior_limits);
+             const TrackerConfig& prior_limits, const SolverGameSetup& game);
 
   /// Publishes this process's `health` sample (counters since start).
   void publish_health(msg::HealthState state, const std::string& detail);
@@ -49,6 +60,7 @@ class SolverNode {
   void on_landmarks(const msg::Landmarks& sample);
   void on_fused_state(const msg::FusedState& sample);
   void on_control(const msg::Control& sample);
+  void on_game_state(const msg::GameState& sample);
   /// The fused state if it is a guess for the frame stamped t [s] now, else nullptr. With mutex_ held.
   const dds::FusedPrior* usable_prior_at(double t) const;
   /// The primary missed its deadline: a backup publishes its newest estimate again (primary_watch.hpp).
@@ -62,6 +74,8 @@ class SolverNode {
 
   SolverIdentity identity_;
   TrackerConfig prior_limits_;
+  SolverGameSetup game_;
+  GameReactions reactions_;  // under mutex_
   SolverAlgorithm& algorithm_;
   mutable std::mutex mutex_;              // guards the algorithm and everything below up to the health
   std::optional<dds::FusedPrior> prior_;  ///< the latest usable fused state of this robot
@@ -78,6 +92,7 @@ class SolverNode {
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
   dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
   dds::Reader<msg::Control, msg::ControlPubSubType> control_;
+  dds::Reader<msg::GameState, msg::GameStatePubSubType> game_state_;
   dds::PrimaryWatch watch_;
 };
 

@@ -19,13 +19,13 @@ struct SolverOptions {
 /// process stops.
 class SolverService : public dds::ServiceApplication {
  public:
-  SolverService(const SolverProcess& process, FieldMap map, const LocalizerConfig& config,
-                dds::Participant& participant, const SolverIdentity& identity)
+  SolverService(const SolverProcess& process, FieldMap map, const GamePlacements& placements,
+                const LocalizerConfig& config, dds::Participant& participant, const SolverIdentity& identity)
       : map_(std::move(map)),
         config_(config),
         identity_(identity),
         algorithm_(process.make_algorithm(SolverSetup{participant, map_, config_, identity_})),
-        node_(participant, *algorithm_, identity_, config_.tracker) {}
+        node_(participant, *algorithm_, identity_, config_.tracker, {map_.dimensions(), placements}) {}
   int strength() const { return node_.strength(); }
   void stop() override {
     node_.publish_health(msg::HEALTH_STOPPING, "stopping");
@@ -61,10 +61,12 @@ int run_solver_process(int argc, char** argv, const SolverProcess& process) {
     const SolverIdentity identity{shared.robot_id, o.solver_name, shared.process_name, o.strength};
     FieldMap map = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                         : load_field_map(o.field_path);
+    const GamePlacements placements = o.field_path.empty() ? default_placements(map.dimensions())
+                                                           : load_field_config(o.field_path).placements;
     const LocalizerConfig config =
         o.config_path.empty() ? LocalizerConfig{} : load_localizer_config(o.config_path);
-    auto app =
-        std::make_unique<SolverService>(process, std::move(map), config, context.participant(), identity);
+    auto app = std::make_unique<SolverService>(process, std::move(map), placements, config,
+                                               context.participant(), identity);
     spdlog::info("{} landmarks of '{}' on domain {}, ownership strength {}", process.describe(config),
                  identity.robot_id, shared.domain, app->strength());
     return app;

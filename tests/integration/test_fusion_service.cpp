@@ -60,6 +60,7 @@ class FusionHarness {
       : participant_(domain, dds::default_profiles_path(), "test_fusion_service"),
         odometry_(participant_, "odometry"),
         estimates_(participant_, "pose_estimate"),
+        game_state_(participant_, "game_state"),
         fused_(participant_, "fused_state",
                [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) {
                  std::lock_guard<std::mutex> lock(mutex_);
@@ -136,6 +137,22 @@ class FusionHarness {
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
   }
+  bool game_connected() {
+    return test::wait_until([&] { return game_state_.matched() > 0; }, 10s);
+  }
+  /// What ilm-gamecontroller publishes for robot1 while playing, with this penalty.
+  void game(msg::GamePenalty penalty) {
+    msg::GameState g;
+    g.robot_id("robot1");
+    g.stamp(dds::to_stamp(dds::now_seconds()));
+    g.heard(true);
+    g.gamecontroller_alive(true);
+    g.state(msg::GAME_PLAYING);
+    g.first_half(true);
+    g.penalty(penalty);
+    g.penalized(penalty != msg::PENALTY_NONE);
+    game_state_.write(g);
+  }
   std::optional<msg::FusedState> latest() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (received_.empty()) return std::nullopt;
@@ -165,6 +182,7 @@ class FusionHarness {
   dds::Participant participant_;
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
+  dds::Writer<msg::GameState, msg::GameStatePubSubType> game_state_;
   std::mutex mutex_;
   std::vector<Received> received_;
   std::optional<msg::Health> health_sample_;
@@ -264,6 +282,40 @@ TEST(FusionService, GatesAnEstimateTenMetresOff) {
       [&] { return h.health() && h.health()->detail().to_string().find("gated 1") != std::string::npos; },
       3s))
       << "health does not report the gated estimate";
+}
+
+// The GameController's penalty (game_state): penalized and carried, fusion takes no estimate and
+// says so in health; put back, it takes the solver's first fix from the re-entry poses at once, 10 m
+// from where it was (the same fix before the penalty is gated out: GatesAnEstimateTenMetresOff).
+TEST(FusionService, HoldsWhilePenalizedAndTakesTheFixWhereTheRobotIsPutBack) {
+  test::ChildProcess fusion(fusion_command(test::domain(5)));
+  FusionHarness h(test::domain(5));
+  ASSERT_TRUE(h.connected() && h.game_connected());
+  h.start_walking();
+  ASSERT_TRUE(h.localize());
+  h.game(msg::PENALTY_NONE);
+  h.game(msg::PENALTY_PUSHING);
+  ASSERT_TRUE(test::wait_until(
+      [&] { return h.health() && h.health()->detail().to_string().find("penalized") != std::string::npos; },
+      3s))
+      << "health does not say penalized";
+  const double t_held = h.now() - 0.05;
+  h.send_estimate(t_held, truth(t_held), 0.0004, 50);
+  std::this_thread::sleep_for(300ms);  // the subject: no estimate taken while penalized
+  for (const auto& r : h.fused())
+    EXPECT_NE(r.state.last_frame_id(), 50u) << "an estimate taken while penalized";
+  h.game(msg::PENALTY_NONE);
+  std::this_thread::sleep_for(200ms);  // the unpenalize's way to fusion: no sample says it arrived
+  const double t = h.now() - 0.05;
+  const Pose2 put_back{truth(t).x + 10.0, truth(t).y, 0.0};
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        h.send_estimate(t, put_back, 0.0004, 99);
+        return test::wait_until([&] { return h.latest() && h.latest()->last_frame_id() == 99u; }, 200ms);
+      },
+      3s))
+      << "the fix where the robot was put back was not taken";
+  EXPECT_LT(position_distance(dds::from_msg(h.latest()->pose()), put_back), 0.5);
 }
 
 TEST(FusionService, DropsMalformedSamplesCountsThemAndKeepsFlowing) {

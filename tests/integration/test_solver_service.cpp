@@ -9,6 +9,7 @@
 #include <random>
 
 #include "child_process.hpp"
+#include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/sim/camera.hpp"
@@ -28,6 +29,8 @@ class SolverHarness {
             {test::service_binary("ilm-solver"), "--domain", std::to_string(domain), "--robot-id", "robot1"}),
         participant_(domain, dds::default_profiles_path(), "test_solver_service"),
         landmarks_(participant_, "landmarks"),
+        control_(participant_, "control"),
+        game_state_(participant_, "game_state"),
         estimates_(participant_, "pose_estimate",
                    [this](const msg::PoseEstimate& e, const dds::fdds::SampleInfo&) {
                      std::lock_guard<std::mutex> lock(mutex_);
@@ -40,6 +43,25 @@ class SolverHarness {
 
   bool connected() {
     return test::wait_until([&] { return landmarks_.matched() > 0 && estimates_.matched() > 0; }, 10s);
+  }
+  bool game_connected() {
+    return test::wait_until([&] { return control_.matched() > 0 && game_state_.matched() > 0; }, 10s);
+  }
+  void set_pose(const Pose2& pose) {
+    control_.write(dds::make_control("robot1", msg::CONTROL_SET_POSE, pose, ""));
+  }
+  /// What ilm-gamecontroller publishes for robot1 while its GameController is alive.
+  void game(msg::GamePlayState state, msg::GamePenalty penalty) {
+    msg::GameState g;
+    g.robot_id("robot1");
+    g.stamp(dds::to_stamp(dds::now_seconds()));
+    g.heard(true);
+    g.gamecontroller_alive(true);
+    g.state(state);
+    g.first_half(true);
+    g.penalty(penalty);
+    g.penalized(penalty != msg::PENALTY_NONE);
+    game_state_.write(g);
   }
   void send(const std::string& robot_id, unsigned long long frame_id, double t,
             const std::vector<msg::LandmarkDetection>& detections) {
@@ -64,6 +86,8 @@ class SolverHarness {
   test::ChildProcess solver_;
   dds::Participant participant_;
   dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
+  dds::Writer<msg::Control, msg::ControlPubSubType> control_;
+  dds::Writer<msg::GameState, msg::GameStatePubSubType> game_state_;
   std::mutex mutex_;
   std::vector<msg::PoseEstimate> received_;
   std::optional<msg::Health> last_health_;
@@ -120,6 +144,60 @@ TEST(SolverService, LocalizesFramesAndStopsCleanly) {
   const auto status = h.solver().wait_for_exit(2s);
   ASSERT_TRUE(status.has_value()) << "ilm-solver did not stop within 2 s of SIGTERM";
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0);
+}
+
+/// Sends `frame` as frames first_id.. at 20 Hz from `t0`; the estimates they got.
+std::vector<msg::PoseEstimate> play(SolverHarness& h, const std::vector<msg::LandmarkDetection>& frame,
+                                    unsigned long long first_id, int count, double t0) {
+  for (int k = 0; k < count; ++k) {
+    h.send("robot1", first_id + static_cast<unsigned long long>(k), t0 + 0.05 * k, frame);
+    std::this_thread::sleep_for(20ms);  // the frames' rate: into a keep-last-1 reader
+  }
+  test::wait_until(
+      [&] {
+        for (const auto& e : h.estimates())
+          if (e.frame_id() == first_id + static_cast<unsigned long long>(count) - 1) return true;
+        return false;
+      },
+      3s);
+  std::vector<msg::PoseEstimate> out;
+  for (const auto& e : h.estimates())
+    if (e.frame_id() >= first_id && e.frame_id() < first_id + static_cast<unsigned long long>(count))
+      out.push_back(e);
+  return out;
+}
+
+// The GameController drives the solver (game_state, as ilm-gamecontroller publishes it): a robot
+// last localized deep in the opponent's half is penalized, carried off and put back on its own
+// touch line. The field is point-symmetric: the frames there fit the true pose and its mirror, and
+// the mirror is nearer the last pose (an unaided tracker takes it: test_game_reactions). Held
+// while penalized, placed from the re-entry poses on unpenalize, the solver takes the own half.
+TEST(SolverService, PutBackAfterAPenaltyItTakesItsOwnHalfNotTheMirror) {
+  SolverHarness h(test::domain(2));
+  ASSERT_TRUE(h.connected() && h.game_connected()) << "no DDS match with ilm-solver within 10 s";
+  h.game(msg::GAME_PLAYING, msg::PENALTY_NONE);
+  const Pose2 truth{-4.6, -4.5, M_PI / 2.0 - 0.1};  // on the re-entry line, 0.3 m off its point
+  const Pose2 mirror{-truth.x, -truth.y, wrap_angle(truth.theta + M_PI)};
+  const auto frame = noiseless_frame(truth);
+  ASSERT_GT(frame.size(), 5u);
+  // Playing in the opponent's half, nearer the mirror than the truth.
+  h.set_pose({mirror.x - 1.0, mirror.y * 0.5, mirror.theta});
+  std::this_thread::sleep_for(300ms);  // the command's way to the solver: no sample says it arrived
+  h.game(msg::GAME_PLAYING, msg::PENALTY_PUSHING);
+  std::this_thread::sleep_for(300ms);
+  for (const auto& e : play(h, frame, 1, 10, 200.0))
+    EXPECT_NE(e.status(), msg::POSE_OK) << "frame " << e.frame_id() << " used while penalized";
+  h.game(msg::GAME_PLAYING, msg::PENALTY_NONE);
+  std::this_thread::sleep_for(300ms);
+  const auto after = play(h, frame, 11, 10, 201.0);
+  int ok = 0;
+  for (const auto& e : after) {
+    if (e.status() != msg::POSE_OK) continue;
+    ++ok;
+    EXPECT_NEAR(e.pose().x(), truth.x, 1e-6) << "frame " << e.frame_id();
+    EXPECT_NEAR(e.pose().y(), truth.y, 1e-6) << "frame " << e.frame_id();
+  }
+  EXPECT_GE(ok, 8) << "of " << after.size() << " estimates after the robot was put back";
 }
 
 TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {

@@ -111,4 +111,52 @@ std::string describe(const msg::GameState& s, double now) {
   return out.str();
 }
 
+std::optional<GameView> game_view_from_msg(const msg::GameState& s) {
+  if (!s.heard() || !s.gamecontroller_alive()) return std::nullopt;
+  GameView v;
+  switch (s.state()) {
+    case msg::GAME_INITIAL:
+      v.state = GameState::Initial;
+      break;
+    case msg::GAME_READY:
+      v.state = GameState::Ready;
+      break;
+    case msg::GAME_SET:
+      v.state = GameState::Set;
+      break;
+    case msg::GAME_PLAYING:
+      v.state = GameState::Playing;
+      break;
+    case msg::GAME_FINISHED:
+      v.state = GameState::Finished;
+      break;
+    default:
+      return std::nullopt;
+  }
+  switch (s.phase()) {
+    case msg::GAME_PHASE_NORMAL:
+      v.phase = GamePhase::Normal;
+      break;
+    case msg::GAME_PHASE_PENALTY_SHOOT:
+      v.phase = GamePhase::PenaltyShootout;
+      break;
+    case msg::GAME_PHASE_EXTRA_TIME:
+      v.phase = GamePhase::Overtime;
+      break;
+    case msg::GAME_PHASE_TIMEOUT:
+      v.phase = GamePhase::Timeout;
+      break;
+    default:
+      return std::nullopt;
+  }
+  if (static_cast<int>(s.penalty()) < static_cast<int>(msg::PENALTY_NONE) ||
+      static_cast<int>(s.penalty()) > static_cast<int>(msg::PENALTY_SUBSTITUTE))
+    return std::nullopt;
+  v.first_half = s.first_half();
+  v.penalized = s.penalty() != msg::PENALTY_NONE;
+  v.penalty_in_place = s.penalty() == msg::PENALTY_MOTION_IN_SET;
+  v.our_shot = s.our_kick_off();  // in the shoot-out the kicking team takes the shot
+  return v;
+}
+
 }  // namespace ilm::dds

@@ -36,4 +36,29 @@ std::vector<Pose2> hypotheses_around(const Pose2& pose, const PlacementSpread& s
   return poses;
 }
 
+std::optional<Placement> placement_for(GameReaction reaction, const FieldDimensions& dims,
+                                       const GamePlacements& placements) {
+  Placement p;
+  switch (reaction) {
+    case GameReaction::None:
+      return std::nullopt;
+    case GameReaction::Hold:
+      p.hold = true;
+      return p;
+    case GameReaction::StartPoses:
+      return p;  // the tracker's start hypotheses (GlobalLocalizerConfig), own half
+    case GameReaction::ReentryPoses:
+      p.hypotheses = reentry_hypotheses(dims, placements);
+      return p;
+    case GameReaction::ShootoutStriker:
+      p.hypotheses = hypotheses_around(placements.shootout_striker);
+      p.own_half_only = false;  // the striker stands in the opponent's half
+      return p;
+    case GameReaction::ShootoutKeeper:
+      p.hypotheses = hypotheses_around(placements.shootout_goalkeeper);
+      return p;
+  }
+  return std::nullopt;
+}
+
 }  // namespace ilm

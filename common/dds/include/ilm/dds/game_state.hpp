@@ -2,8 +2,10 @@
 // The `game_state` sample (ilm-gamecontroller) in words: its enumerators' names and one line an
 // operator reads (ilm-ctl status).
 
+#include <optional>
 #include <string>
 
+#include "ilm/core/game/game_reactions.hpp"
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
@@ -22,5 +24,10 @@ const char* to_string(msg::GamePenalty penalty);
 /// alive, packet 42 (v19) 0.3 s ago". The age is `now` [s since the epoch] minus the sample's
 /// stamp (the packet's reception), so a sample read a while after its publication says its true age.
 std::string describe(const msg::GameState& state, double now);
+
+/// The sample as the core's game reactions take it (ilm/core/game/game_reactions.hpp); nullopt
+/// while no packet was heard, while the GameController is silent (its last state is not news), and
+/// for an enumerator this IDL does not define (a malformed sample: the caller counts it).
+std::optional<GameView> game_view_from_msg(const msg::GameState& state);
 
 }  // namespace ilm::dds

@@ -5,8 +5,10 @@
 // point-symmetric, so a search over the whole field cannot tell a pose from its mirror; the game
 // can: a robot put back after a penalty is on its own half, facing into the field.
 
+#include <optional>
 #include <vector>
 
+#include "ilm/core/game/game_reactions.hpp"
 #include "ilm/core/model/field_map.hpp"
 #include "ilm/core/model/pose2.hpp"
 
@@ -40,5 +42,15 @@ std::vector<Pose2> reentry_hypotheses(const FieldDimensions& dims, const GamePla
 
 /// Hypotheses around one known pose (a shoot-out's): the pose and its heading spread.
 std::vector<Pose2> hypotheses_around(const Pose2& pose, const PlacementSpread& spread = {});
+
+/// What a game reaction asks of a localizer (Tracker::hold / Tracker::place).
+struct Placement {
+  bool hold = false;              ///< GameReaction::Hold: use no frame until the next placement
+  std::vector<Pose2> hypotheses;  ///< empty: the tracker's own start hypotheses (start of a half)
+  bool own_half_only = true;      ///< no solution beyond the own half (not for the striker)
+};
+/// The placement of `reaction` on this field; nullopt for GameReaction::None.
+std::optional<Placement> placement_for(GameReaction reaction, const FieldDimensions& dims,
+                                       const GamePlacements& placements);
 
 }  // namespace ilm

@@ -1,5 +1,5 @@
 #pragma once
-// What the game tells localization (issue 23), as a small state machine over what the
+// What the game tells localization, as a small state machine over what the
 // GameController says (RoboCupGameControlData: state, game phase, this robot's penalty). It knows
 // nothing of packets or DDS: a service turns its game_state samples into GameView and gives the
 // reaction to its tracker (the solver) or its filter (fusion).
