@@ -156,22 +156,34 @@ class SwapObserver {
     }
     return gap;
   }
-  /// What fusion made of each odometry sample that arrived here in [t0, t1]: fusion publishes a
-  /// fused_state at the sample's stamp for every one, so `missing` counts the samples without one
-  /// and `max_delay` [s] is the longest time from the sample's arrival here to that state's. Unlike
-  /// the arrival gaps this leaves out the simulator's own jitter (its writes are late now and then
-  /// on a loaded machine, with or without a swap).
+  /// What fusion made of each odometry sample that arrived here in [t0, t1]: fusion answers every
+  /// one with a fused_state, stamped with the sample's stamp, or with a later one when the sample
+  /// came after an estimate of a later frame (`overtaken`: a simulator that catches up after a
+  /// stall of its own writes a frame before the odometry it owes, and fusion publishes its newest
+  /// state). `missing` counts the samples no fused state at or after their stamp answered within
+  /// kMaxFusionDelay of their arrival here, and `max_delay` [s] is the longest time from a sample's
+  /// arrival here to its answer's. Unlike the arrival gaps this leaves out the simulator's own
+  /// jitter (its writes are late now and then on a loaded machine, with or without a swap).
   struct FusionDelay {
     double max_delay = 0.0;
     int samples = 0;
+    int overtaken = 0;
     int missing = 0;
-    std::string
-        missing_runs;  ///< "stamp_ms+count" for each stretch of missing samples, for the failure message
+    /// "stamp_ms+count" for each stretch of missing samples, for the failure message
+    std::string missing_runs;
   };
   FusionDelay fusion_delay(double t0, double t1) const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::map<std::int64_t, double> first_state_at;  // stamp -> arrival of its first fused_state
     for (const Fused& f : fused_states_) first_state_at.emplace(f.stamp_ms, f.arrival);
+    // The first fused state arriving at or after `arrival` with a stamp after `stamp_ms`: its arrival.
+    const auto later_answer = [&](double arrival, std::int64_t stamp_ms) -> std::optional<double> {
+      const auto from = std::lower_bound(fused_states_.begin(), fused_states_.end(), arrival,
+                                         [](const Fused& f, double t) { return f.arrival < t; });
+      for (auto it = from; it != fused_states_.end() && it->arrival <= arrival + kMaxFusionDelay; ++it)
+        if (it->stamp_ms > stamp_ms) return it->arrival;
+      return std::nullopt;
+    };
     FusionDelay out;
     std::int64_t run_start = -1;
     int run_length = 0;
@@ -183,13 +195,18 @@ class SwapObserver {
     for (const Odometry& o : odometry_samples_) {
       if (o.arrival < t0 || o.arrival > t1) continue;
       ++out.samples;
-      const auto it = first_state_at.find(o.stamp_ms);
-      if (it == first_state_at.end()) {
+      std::optional<double> answered;
+      if (const auto it = first_state_at.find(o.stamp_ms); it != first_state_at.end()) {
+        answered = it->second;
+      } else if ((answered = later_answer(o.arrival, o.stamp_ms))) {
+        ++out.overtaken;
+      }
+      if (!answered) {
         ++out.missing;
         if (run_length++ == 0) run_start = o.stamp_ms;
       } else {
         end_run();
-        out.max_delay = std::max(out.max_delay, it->second - o.arrival);
+        out.max_delay = std::max(out.max_delay, *answered - o.arrival);
       }
     }
     end_run();
@@ -281,11 +298,12 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   const AccuracyStats accuracy = observer.accuracy(run_start);
   std::printf(
       "failover: switch to amcl %.1f ms after SIGKILL, back to ilm %.1f ms after the restart; "
-      "fusion answered %d of %d odometry samples, within %.1f ms of each; longest fused_state gap "
+      "fusion answered %d of %d odometry samples (%d with a newer state), within %.1f ms of each; longest "
+      "fused_state gap "
       "%.1f ms (ending %.2f s after the kill; between fusion's writes %.1f ms, between the "
       "simulator's odometry writes %.1f ms), position RMSE %.3f m over %zu states\n",
       1e3 * (*to_amcl - kill_time), 1e3 * (*to_ilm - restart_time), delay.samples - delay.missing,
-      delay.samples, 1e3 * delay.max_delay, 1e3 * fused_gap, gap_end - kill_time,
+      delay.samples, delay.overtaken, 1e3 * delay.max_delay, 1e3 * fused_gap, gap_end - kill_time,
       1e3 * observer.max_fused_write_gap(kill_time - 1.0),
       1e3 * observer.max_odometry_write_gap(kill_time - 1.0), accuracy.position_rmse(), accuracy.count());
   EXPECT_LT(*to_amcl - kill_time, 0.25);
@@ -351,13 +369,15 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
   const SwapObserver::FusionDelay delay = observer.fusion_delay(run_start, dds::now_seconds() - 0.2);
   std::printf(
       "swap: ilm-ctl ran %.0f ms, amcl primary %.1f ms after the command arrived; ilm-ctl ran %.0f ms, "
-      "ilm primary %.1f ms after it; fusion answered %d of %d odometry samples, within %.1f ms of each; "
+      "ilm primary %.1f ms after it; fusion answered %d of %d odometry samples (%d with a newer state), "
+      "within "
+      "%.1f ms of each; "
       "longest fused_state gap %.1f ms (between fusion's writes %.1f ms, between the simulator's "
       "odometry writes %.1f ms)\n",
       1e3 * (to_amcl_acked - to_amcl_sent), 1e3 * (*amcl_from - seen[0]), 1e3 * (to_ilm_acked - to_ilm_sent),
-      1e3 * (*ilm_from - seen[1]), delay.samples - delay.missing, delay.samples, 1e3 * delay.max_delay,
-      1e3 * observer.max_fused_gap(run_start), 1e3 * observer.max_fused_write_gap(run_start),
-      1e3 * observer.max_odometry_write_gap(run_start));
+      1e3 * (*ilm_from - seen[1]), delay.samples - delay.missing, delay.samples, delay.overtaken,
+      1e3 * delay.max_delay, 1e3 * observer.max_fused_gap(run_start),
+      1e3 * observer.max_fused_write_gap(run_start), 1e3 * observer.max_odometry_write_gap(run_start));
   // The switch follows the command at once (the old primary lowers its strength: ownership.hpp):
   // within a frame or two, and for good.
   EXPECT_LT(*amcl_from - seen[0], 0.25);
