@@ -99,7 +99,7 @@ if(ILM_BUILD_SERVICES)
     add_executable(${test_name} ${test_source})
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_recording ilm_dds GTest::gtest_main
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_recording ilm_dds ilm_dds_camera GTest::gtest_main
                                                GTest::gmock ilm_warnings)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"

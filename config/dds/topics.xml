@@ -18,6 +18,17 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
     </data_reader>
 
+    <!-- camera_detections: best effort, keep last 5 (as detections: a camera frame of pixels,
+         replaced by the next within 50 ms) -->
+    <data_writer profile_name="camera_detections">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="camera_detections">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_reader>
+
     <!-- odometry: best effort, keep last 10 -->
     <data_writer profile_name="odometry">
       <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>

@@ -76,7 +76,7 @@ std::string FusionService::running_detail() {
   if (mates.empty()) detail += " none";
   for (const Teammate& mate : mates)
     detail += " " + mate.sample.robot_id + " " + std::to_string(static_cast<int>(mate.age * 1000.0)) + " ms";
-  constexpr std::size_t kMaxDetail = 250;  // health.detail is a string<256>
+  constexpr std::size_t kMaxDetail = 250;  // well within health.detail (a string<512>)
   if (detail.size() > kMaxDetail) detail = detail.substr(0, kMaxDetail - 3) + "...";
   return detail;
 }

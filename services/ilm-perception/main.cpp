@@ -1,14 +1,17 @@
-// ilm-perception: the perception adapter. Reads `detections` (camera frame) of one robot, filters
-// them (common/core detection_filter.hpp) and publishes `landmarks` (body frame) and `health`
-// (docs/services.md, "ilm-perception"). A recorded log reaches it through ilm-log-player.
+// ilm-perception: the perception adapter. Reads `detections` (metric points in the camera frame)
+// and `camera_detections` (pixels, the camera model and pose: projected onto the field with their
+// covariances, docs/camera.md) of one robot, filters them (common/core detection_filter.hpp) and
+// publishes `landmarks` (body frame) and `health` (docs/services.md, "ilm-perception"). A recorded
+// log reaches it through ilm-log-player.
 //
 //   ilm-perception [--domain N] [--robot-id ID] [--config FILE] [--dds-profiles FILE] [--duration S]
-//                  [--process-name NAME]
+//                  [--process-name NAME] [--robot FILE]
 //                  [--min-confidence C] [--min-range M] [--max-range M] [--max-age S]
 #include <optional>
 #include <stdexcept>
 
 #include "ilm/config/perception_config.hpp"
+#include "ilm/config/robot_config.hpp"
 #include "perception_service.hpp"
 
 int main(int argc, char** argv) {
@@ -16,13 +19,19 @@ int main(int argc, char** argv) {
   ilm::dds::ServiceOptions defaults;
   defaults.process_name = "ilm-perception";
   ilm::dds::Service service(
-      {"ILM perception adapter: detections -> landmarks over DDS.", "robot whose detections to filter"},
+      {"ILM perception adapter: detections and camera_detections -> landmarks over DDS.",
+       "robot whose detections to filter"},
       defaults);
   CLI::App& cli = service.cli();
-  std::string config_path;
+  std::string config_path, robot_path;
   std::optional<double> min_confidence, min_range, max_range, max_age;
   cli.add_option("--config", config_path,
                  "perception YAML (config/services/perception.yaml); default built-in");
+  cli.add_option("--robot", robot_path,
+                 "robot file (config/robot/) for camera_detections: the head-torso chain that frames giving "
+                 "head and torso angles need, and the sensor errors and projection limits; without it such "
+                 "frames are refused (counted as camera_no_robot) and frames with a whole camera pose use "
+                 "the AdultSize defaults");
   cli.add_option("--min-confidence", min_confidence, "overrides min_confidence of --config");
   cli.add_option("--min-range", min_range, "overrides min_range of --config [m]");
   cli.add_option("--max-range", max_range, "overrides max_range of --config [m]");
@@ -36,7 +45,14 @@ int main(int argc, char** argv) {
     if (max_age) filter.max_age = *max_age;
     if (const std::string error = filter.validate(); !error.empty())
       throw std::runtime_error("invalid configuration (after command-line overrides): " + error);
-    const PerceptionAppConfig config{context.options().robot_id, context.options().process_name};
+    PerceptionAppConfig config{context.options().robot_id, context.options().process_name, {}, {}};
+    if (robot_path.empty()) {
+      config.projection = RobotConfig{}.projection();
+    } else {
+      const RobotConfig robot = load_robot_config(robot_path);
+      config.projection = robot.projection();
+      config.robot = camera::RobotDescription{robot.kinematics, robot.camera};
+    }
     return std::make_unique<PerceptionService>(context.participant(), filter, config);
   });
 }

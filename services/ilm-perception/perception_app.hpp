@@ -1,14 +1,20 @@
 #pragma once
-// ilm-perception's DDS side: `detections` (camera frame) of one robot in, the core's DetectionFilter
-// (camera-to-body transform, sanity checks, confidence and range filters, frame order), `landmarks`
-// (body frame) out with the frame's stamp, frame_id and robot_id, `health` on request.
+// ilm-perception's DDS side. Two inputs of one robot: `detections` (metric points in the camera
+// frame, the core's DetectionFilter turns them into the body frame), and `camera_detections`
+// (pixels, the camera's model and pose; projected onto the field by ilm_camera's FrameProjector,
+// each point with its covariance, then through the same filter in the body frame). Out:
+// `landmarks` (body frame, with each point's covariance when known) with the frame's stamp,
+// frame_id and robot_id, and `health` on request.
 
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ilm/camera/camera_frame.hpp"
 #include "ilm/core/tracking/detection_filter.hpp"
+#include "ilm/dds/camera_convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -18,6 +24,18 @@ namespace ilm {
 struct PerceptionAppConfig {
   std::string robot_id = "robot1";
   std::string process_name = "ilm-perception";
+  /// The projection of camera frames: limits, pixel sigma, the camera orientation's sigmas.
+  camera::ProjectionConfig projection;
+  /// The robot file's chain and camera (--robot FILE): needed for frames that give head and torso
+  /// angles instead of T_body_camera; without it those frames are refused and counted.
+  std::optional<camera::RobotDescription> robot;
+};
+
+/// What became of the `camera_detections` frames, beside the projection's per-pixel counts.
+struct CameraFrameTotals {
+  unsigned long long frames = 0;  ///< received
+  std::array<unsigned long long, dds::kCameraSampleFaultCount> malformed{};
+  unsigned long long no_robot = 0;  ///< head and torso angles without --robot
 };
 
 class PerceptionApp {
@@ -34,18 +52,28 @@ class PerceptionApp {
 
  private:
   void on_detections(const msg::Detections& sample);
+  void on_camera_detections(const msg::CameraDetections& sample);
+  /// Filters the body- or camera-frame observations_ of a frame observed at `stamp` and publishes
+  /// the accepted frame. Under mutex_.
+  void filter_and_publish_locked(const msg::TimeStamp& stamp, unsigned long long frame_id,
+                                 DetectionFrame frame);
   void publish_frame(const msg::TimeStamp& stamp, unsigned long long frame_id,
                      const std::vector<Observation>& landmarks);
   std::string detail_locked() const;
+  unsigned long long camera_dropped_locked() const;
 
   PerceptionAppConfig config_;
-  std::mutex mutex_;  // guards the filter and the scratch buffer (the listener's and the main thread)
+  std::mutex mutex_;  // guards the filter, the projector and the scratch buffers (listeners, main thread)
   DetectionFilter filter_;
+  camera::FrameProjector projector_;
+  camera::CameraFrame camera_frame_;  // scratch
+  CameraFrameTotals camera_totals_;
   std::vector<Observation> observations_;
   dds::HealthReporter health_;  ///< received and published: frames
   dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
-  // Reader last: destroyed first, so no callback runs into a half-destroyed app.
+  // Readers last: destroyed first, so no callback runs into a half-destroyed app.
   dds::Reader<msg::Detections, msg::DetectionsPubSubType> detections_;
+  dds::Reader<msg::CameraDetections, msg::CameraDetectionsPubSubType> camera_detections_;
 };
 
 }  // namespace ilm

@@ -7,7 +7,10 @@ namespace ilm {
 PerceptionService::PerceptionService(dds::Participant& participant, const DetectionFilterConfig& filter,
                                      const PerceptionAppConfig& config)
     : app_(participant, filter, config) {
-  spdlog::info("filtering detections of '{}' on domain {}", config.robot_id, participant.domain_id());
+  spdlog::info("filtering detections and camera_detections of '{}' on domain {} ({})", config.robot_id,
+               participant.domain_id(),
+               config.robot ? "robot file given: head and torso angles accepted"
+                            : "no robot file: camera frames need a whole camera pose");
 }
 
 void PerceptionService::stop() {

@@ -1,7 +1,9 @@
 // ilm-sim: the field simulator that stands in for the robot. A robot walks a trajectory (entering
 // from its own touch line), its camera (110 degree field of view, range limit) sees the field's
 // landmarks with the paper's noise, its state estimator reports noisy odometry. Publishes
-// `detections`, `odometry`, `sim/ground_truth` and `health` (README, "Processes and topics").
+// `detections`, `odometry`, `sim/ground_truth` and `health` (README, "Processes and topics"). In
+// camera mode (camera_mode: true, config/deploy/sim_camera.yaml) it publishes `camera_detections`
+// (pixels of a camera on a scanning head, docs/camera.md) instead of `detections`.
 //
 //   ilm-sim [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--shape NAME] [--speed V]
 //           [--laps N | --duration S] [--frame-rate HZ] [--odometry-rate HZ] [--seed N]
@@ -28,17 +30,19 @@ int main(int argc, char** argv) {
   bool fault_signals = false;
   static SimFaults faults;  // the signal handler's: lives as long as the process
   add_fault_options(service.cli(), faults, fault_signals);
+  bool camera_pose_whole = false;
+  service.cli().add_flag(
+      "--camera-pose-whole", camera_pose_whole,
+      "camera mode: publish each frame's camera pose (T_body_camera, from the measured head "
+      "and torso angles) instead of the angles, for a perception without the robot file");
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const SimConfig config = resolve_sim_config(options);
-    // The live camera topic (camera_detections) is not there yet: say so rather than publish
-    // nothing. Offline, ilm-make-sample-log --camera writes the same frames (docs/camera.md).
-    if (config.camera_mode)
-      throw std::runtime_error(
-          "camera_mode: ilm-sim does not publish camera frames yet; use ilm-make-sample-log --camera");
+    if (camera_pose_whole && !config.camera_mode)
+      throw std::runtime_error("--camera-pose-whole needs camera_mode (--camera-mode or the config's key)");
     const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                               : load_field_map(config.field);
     const ilm::dds::ServiceOptions& shared = context.options();
     return std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
-                                        fault_signals ? &faults : nullptr, shared.domain);
+                                        fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
   });
 }

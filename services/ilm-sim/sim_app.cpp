@@ -8,6 +8,8 @@
 #include <optional>
 #include <thread>
 
+#include "ilm/config/robot_config.hpp"
+#include "ilm/dds/camera_convert.hpp"
 #include "ilm/dds/convert.hpp"
 
 namespace ilm {
@@ -50,11 +52,16 @@ bool wait_until(dds::ShutdownSignal& shutdown, std::chrono::steady_clock::time_p
 }  // namespace
 
 SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
-               std::string process_name)
+               std::string process_name, bool camera_pose_whole)
     : config_(config),
       process_name_(std::move(process_name)),
       robot_(map, config),
+      whole_pose_kinematics_(
+          config.camera_mode && camera_pose_whole
+              ? std::optional<camera::RobotKinematics>(load_robot_config(config.robot).kinematics)
+              : std::nullopt),
       detections_(participant, "detections"),
+      camera_detections_(participant, "camera_detections"),
       odometry_(participant, "odometry"),
       ground_truth_(participant, "sim/ground_truth"),
       health_(participant, process_name_, config.robot_id) {}
@@ -73,9 +80,10 @@ bool SimApp::take_faults(std::int64_t t_ns) {
   for (; faults_->burst_requests > 0; --faults_->burst_requests) {
     // Late and duplicated: the last samples once more, as a link that delivers twice would.
     for (const msg::Detections& d : recent_frames_) count(detections_.write(d));
+    for (const msg::CameraDetections& d : recent_camera_frames_) count(camera_detections_.write(d));
     for (const msg::Odometry& o : recent_odometry_) count(odometry_.write(o));
     spdlog::warn("fault: wrote the last {} odometry samples and {} frames again", recent_odometry_.size(),
-                 recent_frames_.size());
+                 recent_frames_.size() + recent_camera_frames_.size());
   }
   return t_ns >= odometry_gap_end_ns_;
 }
@@ -110,6 +118,14 @@ msg::Detections SimApp::make_frame(std::int64_t t_ns, const std::vector<sim::Sim
   return d;
 }
 
+msg::CameraDetections SimApp::make_camera_frame(std::int64_t t_ns, const sim::CameraSimFrame& frame) const {
+  camera::CameraFrame reported = frame.reported;
+  if (whole_pose_kinematics_)
+    reported.camera_pose = camera::camera_pose_of(*whole_pose_kinematics_, reported.head, reported.torso);
+  // Stamped with the exposure time; frame_id counted when written.
+  return dds::to_msg(reported, config_.robot_id, stamp_of(t_ns), frames_ + 1, "head");
+}
+
 void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
   health_.publish(state, detail);
 }
@@ -129,10 +145,12 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
     // (the random draws keep their order: the output depends on the seed only).
     std::optional<msg::GroundTruth> true_pose;
     std::optional<msg::Detections> frame;
+    std::optional<msg::CameraDetections> camera_frame;
     std::optional<msg::Odometry> odometry;
     if (robot_.next_ns() == t_ns) {
       const sim::SimulatedInstant due = robot_.next();
       if (due.frame) frame = make_frame(t_ns, *due.frame);
+      if (due.camera_frame) camera_frame = make_camera_frame(t_ns, *due.camera_frame);
       if (due.odometry) {
         true_pose = make_truth(t_ns, due.truth);
         odometry = make_odometry(t_ns, *due.odometry);
@@ -153,6 +171,15 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
       if (faults_) {
         recent_frames_.push_back(*frame);
         if (recent_frames_.size() > static_cast<std::size_t>(faults_->burst / 5)) recent_frames_.pop_front();
+      }
+    }
+    if (camera_frame) {
+      count(camera_detections_.write(*camera_frame));
+      ++frames_;
+      if (faults_) {
+        recent_camera_frames_.push_back(*camera_frame);
+        if (recent_camera_frames_.size() > static_cast<std::size_t>(faults_->burst / 5))
+          recent_camera_frames_.pop_front();
       }
     }
     if (true_pose) count(ground_truth_.write(*true_pose));

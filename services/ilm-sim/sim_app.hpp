@@ -3,6 +3,10 @@
 // estimator. Publishes `detections` (at the frame rate), `odometry` and `sim/ground_truth` (at the
 // odometry rate) and `health` (every second). The simulated camera sits at the body origin facing
 // forward, so its detections are in the body frame: the perception adapter's identity camera pose.
+// In camera mode (SimConfig::camera_mode, docs/camera.md) it publishes `camera_detections`
+// instead: the pixels a camera on the robot's scanning head sees, its model, and the head and
+// torso angles as the robot measures them (or, with camera_pose_whole, the camera pose made of
+// them).
 //
 // What it publishes is sim::SimulatedRobot's (ilm/sim/simulated_robot.hpp), which
 // ilm-make-sample-log writes offline: the same settings and seed give the same samples in both.
@@ -15,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 
 #include "ilm/config/sim_config.hpp"
@@ -40,8 +45,10 @@ struct SimFaults {
 class SimApp {
  public:
   /// `config` must have passed validate_sim_config. Throws for an unknown shape.
+  /// `camera_pose_whole`: in camera mode, publish each frame's camera pose (made of the measured
+  /// head and torso angles through the robot file's chain) instead of the angles.
   SimApp(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
-         std::string process_name = "ilm-sim");
+         std::string process_name = "ilm-sim", bool camera_pose_whole = false);
 
   /// Fault hooks to obey (nullptr: none); must outlive run().
   void set_faults(SimFaults* faults) { faults_ = faults; }
@@ -62,6 +69,7 @@ class SimApp {
   msg::Odometry make_odometry(std::int64_t t_ns, const Odometry& noisy) const;
   msg::GroundTruth make_truth(std::int64_t t_ns, const sim::TrajectorySample& truth) const;
   msg::Detections make_frame(std::int64_t t_ns, const std::vector<sim::SimDetection>& frame) const;
+  msg::CameraDetections make_camera_frame(std::int64_t t_ns, const sim::CameraSimFrame& frame) const;
   void publish_health(msg::HealthState state, const std::string& detail);
   msg::TimeStamp stamp_of(std::int64_t t_ns) const;
   void count(bool written);
@@ -78,8 +86,12 @@ class SimApp {
   std::int64_t clock_offset_ns_ = 0, odometry_gap_end_ns_ = 0;
   std::deque<msg::Odometry> recent_odometry_;
   std::deque<msg::Detections> recent_frames_;
+  std::deque<msg::CameraDetections> recent_camera_frames_;
   unsigned long long frames_ = 0;
+  /// Camera mode with camera_pose_whole: the chain that turns the measured angles into a pose.
+  std::optional<camera::RobotKinematics> whole_pose_kinematics_;
   dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;
+  dds::Writer<msg::CameraDetections, msg::CameraDetectionsPubSubType> camera_detections_;
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType> ground_truth_;
   dds::HealthReporter health_;

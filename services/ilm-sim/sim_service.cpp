@@ -43,14 +43,15 @@ void add_fault_options(CLI::App& cli, SimFaults& faults, bool& enabled) {
 }
 
 SimService::SimService(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
-                       const std::string& process_name, SimFaults* faults, int domain)
-    : app_(participant, map, config, process_name) {
+                       const std::string& process_name, SimFaults* faults, int domain, bool camera_pose_whole)
+    : app_(participant, map, config, process_name, camera_pose_whole) {
   if (faults) {
     app_.set_faults(faults);
     install_fault_signals(*faults);
   }
-  spdlog::info("robot '{}' on domain {}: shape {}, seed {}, {} Hz frames, {} Hz odometry, {}",
-               config.robot_id, domain, config.shape, config.seed, config.frame_rate, config.odometry_rate,
+  spdlog::info("robot '{}' on domain {}: shape {}, seed {}, {} Hz {}, {} Hz odometry, {}", config.robot_id,
+               domain, config.shape, config.seed, config.frame_rate,
+               config.camera_mode ? "camera_detections" : "detections", config.odometry_rate,
                std::isfinite(app_.stop_time()) ? fmt::format("stopping at t={:.3f} s", app_.stop_time())
                                                : std::string("until SIGINT/SIGTERM"));
 }

@@ -21,7 +21,7 @@ class SimService : public dds::ServiceApplication {
  public:
   /// `faults`: installed as the signals' target (nullptr: no fault signals); must outlive the run.
   SimService(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
-             const std::string& process_name, SimFaults* faults, int domain);
+             const std::string& process_name, SimFaults* faults, int domain, bool camera_pose_whole = false);
   void run(dds::ShutdownSignal& shutdown, double /*duration: the config's*/) override { app_.run(shutdown); }
 
  private:

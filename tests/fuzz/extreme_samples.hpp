@@ -123,12 +123,132 @@ inline DetectionItems extreme_items(std::mt19937& rng) {
     d.y(mostly_plausible(rng, -6.0, 6.0));
     d.confidence(chance(rng, 0.9) ? std::uniform_real_distribution<double>(0.05, 1.0)(rng)
                                   : extreme_double(rng));
+    // A point covariance now and then (zero = unknown): plausible mostly, else at extreme values.
+    bool bad_covariance = false;
+    if (chance(rng, 0.3)) {
+      std::array<double, 4> c{};
+      if (chance(rng, 0.7)) {
+        const double v = std::uniform_real_distribution<double>(1e-4, 1.0)(rng);
+        c = {v, 0.0, 0.0, v};
+      } else {
+        for (double& v : c) v = extreme_double(rng);
+      }
+      d.covariance(c);
+      const bool given = c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0 || c[3] != 0.0;
+      bad_covariance = given && (!(finite(c[0]) && finite(c[1]) && finite(c[2]) && finite(c[3])) ||
+                                 !(c[0] >= 0.0) || !(c[3] >= 0.0));
+    }
     out.unknown_type = out.unknown_type || unknown;
     // The perception filter's malformed input (detection_filter.hpp): 20 m is its default bound.
     out.malformed = out.malformed || unknown || !finite(d.x()) || !finite(d.y()) || std::abs(d.x()) > 20.0 ||
-                    std::abs(d.y()) > 20.0 || !(d.confidence() >= 0.0 && d.confidence() <= 1.0);
+                    std::abs(d.y()) > 20.0 || !(d.confidence() >= 0.0 && d.confidence() <= 1.0) ||
+                    bad_covariance;
     out.items.push_back(d);
   }
+  return out;
+}
+
+/// A `camera_detections` frame: `malformed` when ilm-perception (run without a robot file) must
+/// drop something of it: the frame as a whole (an empty or absurd camera model, an unknown
+/// distortion model, a non-finite pose or angle, head and torso angles without a robot file), or a
+/// pixel (not finite or outside the image, an unknown type, a confidence outside [0, 1]).
+struct CameraFrameSample {
+  msg::CameraDetections sample;
+  bool malformed = false;
+};
+
+/// A plausible camera: 640 x 480, 460 px focal length, looking down 0.35 rad from 1.25 m.
+inline msg::CameraDetections plain_camera_frame(const std::string& robot, unsigned long long frame,
+                                                const msg::TimeStamp& stamp) {
+  msg::CameraDetections s;
+  s.robot_id(robot);
+  s.frame_id(frame);
+  s.stamp(stamp);
+  s.camera_id("head");
+  msg::CameraModel& m = s.camera();
+  m.fx(460.0), m.fy(460.0), m.cx(319.5), m.cy(239.5), m.width(640), m.height(480);
+  m.distortion_model(msg::DISTORTION_PLUMB_BOB);
+  m.distortion({-0.1, 0.03, 0.0005, -0.0003, 0.0});
+  s.has_camera_pose(true);
+  s.camera_pose().z(1.25);
+  s.camera_pose().pitch(0.35);
+  // Three pixels well below the horizon (v about 71 here): ground points 1.5 to 3 m ahead.
+  const double pixels[3][2] = {{320.0, 400.0}, {200.0, 380.0}, {450.0, 340.0}};
+  for (const auto& uv : pixels) {
+    msg::PixelDetection d;
+    d.type(msg::LANDMARK_L);
+    d.u(uv[0]);
+    d.v(uv[1]);
+    d.confidence(1.0);
+    s.pixels().push_back(d);
+  }
+  return s;
+}
+
+inline CameraFrameSample extreme_camera_frame(std::mt19937& rng, const std::string& robot,
+                                              unsigned long long frame, const msg::TimeStamp& stamp) {
+  CameraFrameSample out{plain_camera_frame(robot, frame, stamp), false};
+  msg::CameraDetections& s = out.sample;
+  msg::CameraModel& m = s.camera();
+  // The frame as a whole: one fault in three frames.
+  switch (pick(rng, 18)) {
+    case 0:
+      m = msg::CameraModel{};  // no model
+      out.malformed = true;
+      break;
+    case 1: {
+      const double v = extreme_double(rng);
+      m.fx(v);  // implausible unless in [1, 1e6]
+      out.malformed = !(v >= 1.0 && v <= 1e6);
+      break;
+    }
+    case 2:
+      m.width(chance(rng, 0.5) ? 0u : std::numeric_limits<std::uint32_t>::max());
+      out.malformed = true;
+      break;
+    case 3:
+      m.distortion_model(static_cast<msg::DistortionModel>(chance(rng, 0.5) ? 2 : 77));
+      out.malformed = true;
+      break;
+    case 4:
+      m.distortion()[pick(rng, 5)] = chance(rng, 0.5) ? std::nan("") : 1e300;
+      out.malformed = true;
+      break;
+    case 5: {
+      const double v = extreme_double(rng);
+      s.camera_pose().roll(v);
+      out.malformed = !finite(v);
+      break;
+    }
+    case 6:
+      s.has_camera_pose(false);  // head and torso angles: no robot file to use them
+      s.head_torso().head_pitch(mostly_plausible(rng, 0.0, 0.6));
+      out.malformed = true;
+      break;
+    default:
+      break;
+  }
+  // The pixels: a few at extreme values.
+  static const std::vector<std::size_t> sizes = {0, 1, 2, 5, 12, 40, 256};
+  const std::size_t n = chance(rng, 0.6) ? 3 : pick_from(rng, sizes);
+  s.pixels().resize(std::min<std::size_t>(n, 256),
+                    s.pixels().empty() ? msg::PixelDetection{} : s.pixels()[0]);
+  for (std::size_t k = 3; k < s.pixels().size(); ++k) {
+    s.pixels()[k].u(mostly_plausible(rng, 0.0, 640.0));
+    s.pixels()[k].v(mostly_plausible(rng, 100.0, 480.0));
+  }
+  for (msg::PixelDetection& d : s.pixels()) {
+    if (!chance(rng, 0.2)) continue;
+    bool unknown = false;
+    d.type(extreme_enum<msg::LandmarkType>(rng, 4, unknown));
+    d.u(mostly_plausible(rng, 0.0, 640.0));
+    d.v(mostly_plausible(rng, 100.0, 480.0));
+    d.confidence(chance(rng, 0.8) ? 1.0 : extreme_double(rng));
+  }
+  for (const msg::PixelDetection& d : s.pixels())
+    out.malformed = out.malformed || static_cast<int>(d.type()) < 0 || static_cast<int>(d.type()) > 3 ||
+                    !(d.u() >= 0.0 && d.u() < 640.0 && d.v() >= 0.0 && d.v() < 480.0) ||
+                    !(d.confidence() >= 0.0 && d.confidence() <= 1.0);
   return out;
 }
 

@@ -307,6 +307,63 @@ TEST(FuzzHandlers, PerceptionCountsRejectsAndKeepsFiltering) {
       << "ilm-perception publishes no current frame after the fuzz: " << s.latest()->detail;
 }
 
+// ---- ilm-perception: camera_detections ---------------------------------------------------------
+
+/// ilm-perception without a robot file (so head-angle frames are refused too) under camera frames:
+/// whole frames with an empty or absurd model, non-finite poses, head angles; pixels NaN, outside
+/// the image, of unknown types, with bad confidences.
+TEST(FuzzHandlers, PerceptionCountsMalformedCameraFramesAndKeepsProjecting) {
+  constexpr int kDomain = test::domain(6);
+  ServiceUnderFuzz s(
+      {test::service_binary("ilm-perception"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
+      kDomain, "ilm-perception");
+  dds::Writer<msg::CameraDetections, msg::CameraDetectionsPubSubType> camera(s.participant(),
+                                                                             "camera_detections");
+  std::atomic<unsigned long long> last_published{0};
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> out(
+      s.participant(), "landmarks",
+      [&](const msg::Landmarks& l, const dds::fdds::SampleInfo&) { last_published = l.frame_id(); });
+  ASSERT_TRUE(test::wait_until([&] { return camera.matched() > 0 && out.matched() > 0 && s.latest(); }, 15s));
+
+  // A NaN focal length in every frame: each frame received is dropped once, whole.
+  const std::optional<Counters> c1 = invalid_burst(
+      s, 30, "camera frames with a NaN focal length to ilm-perception", [&](int k, Sent& all_invalid) {
+        msg::CameraDetections c = fuzz::plain_camera_frame(kRobot, static_cast<unsigned long long>(k),
+                                                           dds::to_stamp(dds::now_seconds()));
+        c.camera().fx(std::nan(""));
+        send(camera, c, true, true, all_invalid);
+      });
+  ASSERT_TRUE(c1);
+
+  fuzz::Budget budget("handlers.ilm-perception.camera", 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;
+  unsigned long long id = 100;
+  while (budget.next()) {
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    const fuzz::CameraFrameSample c = fuzz::extreme_camera_frame(
+        rng, robot, ++id, fuzz::extreme_stamp(rng, dds::now_seconds(), /*far_ahead=*/false));
+    send(camera, c.sample, own, c.malformed, sent);
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << "ilm-perception stopped reporting health";
+  ASSERT_TRUE(s.child().running()) << "ilm-perception died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + c2->detail);
+  // `dropped` counts pixels and frames, so it may exceed the frames received.
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent, /*dropped_at_most_received=*/false), "");
+
+  // Still projecting: a current, plain camera frame comes out on `landmarks`.
+  const unsigned long long first = id + 1;
+  EXPECT_TRUE(test::wait_until(
+      [&] {
+        camera.write(fuzz::plain_camera_frame(kRobot, ++id, dds::to_stamp(dds::now_seconds())));
+        return last_published >= first;
+      },
+      5s))
+      << "ilm-perception publishes no current camera frame after the fuzz: " << s.latest()->detail;
+}
+
 // ---- ilm-fusion: odometry, pose_estimate, control -------------------------------------------
 
 TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {

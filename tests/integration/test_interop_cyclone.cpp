@@ -1,7 +1,9 @@
 // Another DDS vendor reads the topics: ilm-cyclone-echo (Eclipse Cyclone DDS, its types generated
 // from idl/ilm_msgs.idl by Cyclone's own IDL compiler, no Fast DDS linked) subscribes to the
 // running pipeline over loopback, and every sample it prints must equal, field for field, the
-// sample a Fast DDS reader of the same topic received with the same stamp.
+// sample a Fast DDS reader of the same topic received with the same stamp. Once with the paper-noise
+// pipeline (config/deploy/sim.yaml), and once from pixels (sim_camera.yaml), whose landmarks carry
+// each point's covariance: Cyclone must read those too.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -20,7 +22,6 @@ using namespace std::chrono_literals;
 using test::ChildProcess;
 using Json = nlohmann::json;
 
-constexpr int kDomain = test::domain(0);
 constexpr double kEchoSeconds = 3.0;
 
 Json pose_json(const msg::Pose2D& p) {
@@ -72,7 +73,9 @@ class FastDdsSide {
                        items.push_back({{"type", static_cast<int>(d.type())},
                                         {"x", d.x()},
                                         {"y", d.y()},
-                                        {"confidence", d.confidence()}});
+                                        {"confidence", d.confidence()},
+                                        {"covariance",
+                                         std::vector<double>(d.covariance().begin(), d.covariance().end())}});
                      keep("landmarks", {{"robot_id", l.robot_id().to_string()},
                                         {"stamp_ns", dds::ns_of(l.stamp())},
                                         {"frame_id", l.frame_id()},
@@ -118,11 +121,11 @@ class FastDdsSide {
 };
 
 /// ilm-cyclone-echo on `topic` for kEchoSeconds, its JSON lines in `output`.
-std::unique_ptr<ChildProcess> start_echo(const std::string& topic, const std::string& output) {
+std::unique_ptr<ChildProcess> start_echo(const std::string& topic, const std::string& output, int domain) {
   return std::make_unique<ChildProcess>(std::vector<std::string>{
       "/bin/sh", "-c",
       "exec " + test::tool_binary("ilm-cyclone-echo") + " --topic " + topic + " --domain " +
-          std::to_string(kDomain) + " --duration " + std::to_string(kEchoSeconds) + " > " + output});
+          std::to_string(domain) + " --duration " + std::to_string(kEchoSeconds) + " > " + output});
 }
 
 std::vector<Json> read_lines(const std::string& path) {
@@ -132,31 +135,46 @@ std::vector<Json> read_lines(const std::string& path) {
   return lines;
 }
 
-TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) {
+/// Runs `deployment`'s pipeline on `domain` and ilm-cyclone-echo on each topic of `at_least` (the
+/// samples expected in kEchoSeconds); every echoed sample must equal the Fast DDS reader's. Returns
+/// the echoed samples by topic.
+std::map<std::string, std::vector<Json>> echo_and_compare(
+    const std::string& deployment, int domain, const std::map<std::string, std::size_t>& at_least) {
+  std::map<std::string, std::vector<Json>> out;
   const TempDir dir;
-  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_interop_cyclone");
+  dds::Participant participant(domain, dds::default_profiles_path(), "test_interop_cyclone");
   FastDdsSide fast_dds(participant);
   const test::HealthWatch health(participant);
   // config/deploy/sim.yaml's consumers in its order (the monitor aside: the test reads every topic),
   // running before the simulator starts.
-  const std::vector<std::string> consumers = test::deployment_processes("sim", {"ilm-monitor", "ilm-sim"});
+  const std::vector<std::string> consumers =
+      test::deployment_processes(deployment, {"ilm-monitor", "ilm-sim"});
+  const auto command = [&](const std::string& name) {
+    return std::make_unique<ChildProcess>(
+        test::for_test(test::deployment_command(deployment, name, domain), name, ""));
+  };
   std::vector<std::unique_ptr<ChildProcess>> processes;
-  for (const std::string& name : consumers)
-    processes.push_back(std::make_unique<ChildProcess>(test::pipeline_command(name, kDomain)));
-  ASSERT_TRUE(health.wait_for(consumers, 10s)) << "the consumers did not start";
-  processes.push_back(std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", kDomain)));
-  ASSERT_TRUE(test::wait_until([&] { return fast_dds.localized(); }, 10s)) << "the pipeline never localized";
+  for (const std::string& name : consumers) processes.push_back(command(name));
+  if (!health.wait_for(consumers, 10s)) {
+    ADD_FAILURE() << "the consumers did not start";
+    return out;
+  }
+  processes.push_back(command("ilm-sim"));
+  if (!test::wait_until([&] { return fast_dds.localized(); }, 10s)) {
+    ADD_FAILURE() << "the pipeline never localized";
+    return out;
+  }
 
-  // Expected in kEchoSeconds, less the echo's start and discovery (about 0.5 s here).
-  const std::map<std::string, std::size_t> at_least{
-      {"fused_state", 150}, {"pose_estimate", 30}, {"odometry", 150}, {"landmarks", 30}};
   std::map<std::string, std::unique_ptr<ChildProcess>> echoes;
-  for (const auto& [topic, count] : at_least) echoes[topic] = start_echo(topic, dir.path(topic + ".jsonl"));
+  for (const auto& [topic, count] : at_least)
+    echoes[topic] = start_echo(topic, dir.path(topic + ".jsonl"), domain);
   for (auto& [topic, echo] : echoes) {
     const auto status =
         echo->wait_for_exit(std::chrono::milliseconds(static_cast<int>(kEchoSeconds * 1000) + 5000));
-    ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
-        << "ilm-cyclone-echo --topic " << topic;
+    if (!(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0)) {
+      ADD_FAILURE() << "ilm-cyclone-echo --topic " << topic;
+      return out;
+    }
   }
   // The last samples reach the Fast DDS side too: wait for the last one echoed of each topic (a
   // keep-last-1 reader may miss one, which the counts below allow for, so no assertion here).
@@ -187,9 +205,36 @@ TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) 
                 topic.c_str(), echoed.size(), same, unseen);
     EXPECT_GE(echoed.size(), count) << topic;
     EXPECT_GE(same, echoed.size() * 95 / 100) << topic;
-    ASSERT_FALSE(echoed.empty()) << topic;
-    EXPECT_EQ(echoed.back().at("robot_id"), "robot1") << topic;
+    EXPECT_FALSE(echoed.empty()) << topic;
+    if (!echoed.empty()) EXPECT_EQ(echoed.back().at("robot_id"), "robot1") << topic;
+    out[topic] = echoed;
   }
+  return out;
+}
+
+TEST(InteropCyclone, CycloneDdsReadsEveryTopicItSubscribesExactlyAsFastDdsDoes) {
+  // Expected in kEchoSeconds, less the echo's start and discovery (about 0.5 s here).
+  echo_and_compare("sim", test::domain(0),
+                   {{"fused_state", 150}, {"pose_estimate", 30}, {"odometry", 150}, {"landmarks", 30}});
+}
+
+// From pixels, perception publishes each point's covariance: Cyclone reads the new field, the same
+// to the bit as Fast DDS, and it is not zero.
+TEST(InteropCyclone, CycloneDdsReadsTheLandmarksCovariances) {
+  const auto echoed = echo_and_compare("sim_camera", test::domain(1), {{"landmarks", 30}});
+  const auto it = echoed.find("landmarks");
+  ASSERT_TRUE(it != echoed.end());
+  std::size_t points = 0, with_covariance = 0;
+  for (const Json& frame : it->second)
+    for (const Json& item : frame.at("items")) {
+      ++points;
+      const std::vector<double> c = item.at("covariance").get<std::vector<double>>();
+      ASSERT_EQ(c.size(), 4u);
+      with_covariance += c[0] > 0.0 && c[3] > 0.0;
+    }
+  std::printf("landmarks from pixels: %zu points, %zu with a covariance\n", points, with_covariance);
+  EXPECT_GT(points, 30u);
+  EXPECT_EQ(with_covariance, points) << "every projected point carries its covariance";
 }
 
 }  // namespace

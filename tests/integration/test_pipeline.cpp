@@ -1,6 +1,9 @@
 // The whole simulated pipeline as real processes started by ilm-launch from config/deploy/sim.yaml:
 // ilm-sim -> ilm-perception -> ilm-solver -> ilm-fusion over loopback DDS. The fused pose must
-// follow the simulator's ground truth (paper, "Simulation": ILM fused with odometry).
+// follow the simulator's ground truth (paper, "Simulation": ILM fused with odometry). And the same
+// from pixels (config/deploy/sim_camera.yaml): ilm-sim's camera mode publishes camera_detections,
+// ilm-perception projects them with the AdultSize robot file, the solver weights by the points'
+// covariances.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,13 +23,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
-  constexpr int kDomain = test::domain(0);
+/// Runs `deployment` (config/deploy/<name>.yaml) for 25 s on `domain` and returns the fused pose's
+/// error against the ground truth at the same stamps (empty on a failure, which it reports).
+AccuracyStats run_deployment(const std::string& deployment, int domain) {
   const TempDir dir;
   std::mutex mutex;
   std::map<std::int64_t, Pose2> truth_by_ms;  // ground truth by stamp [ms]
   std::vector<std::pair<std::int64_t, Pose2>> fused;
-  dds::Participant participant(kDomain, dds::default_profiles_path(), "test_pipeline");
+  dds::Participant participant(domain, dds::default_profiles_path(), "test_pipeline");
   dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth(
       participant, "sim/ground_truth", [&](const msg::GroundTruth& g, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -40,27 +44,49 @@ TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
       });
 
   test::ChildProcess launcher({test::tool_binary("ilm-launch"),
-                               std::string(ILM_SOURCE_DIR) + "/config/deploy/sim.yaml", "--duration", "25",
-                               "--domain", std::to_string(kDomain), "--out", dir.path("run")});
+                               std::string(ILM_SOURCE_DIR) + "/config/deploy/" + deployment + ".yaml",
+                               "--duration", "25", "--domain", std::to_string(domain), "--out",
+                               dir.path("run")});
   const auto status = launcher.wait_for_exit(60s);
-  ASSERT_TRUE(status.has_value()) << "ilm-launch did not end after its 25 s";
+  AccuracyStats error;
+  if (!status.has_value()) {
+    ADD_FAILURE() << "ilm-launch did not end after its 25 s";
+    return error;
+  }
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "a process of the pipeline died";
 
   std::lock_guard<std::mutex> lock(mutex);
-  ASSERT_GT(truth_by_ms.size(), 1000u) << "ground truth did not flow";
+  EXPECT_GT(truth_by_ms.size(), 1000u) << "ground truth did not flow";
   // Fused states at 100 Hz for most of the ~20 s the robot is simulated.
-  ASSERT_GT(fused.size(), 1000u) << "fused_state did not flow or never localized";
-  AccuracyStats error;
+  EXPECT_GT(fused.size(), 1000u) << "fused_state did not flow or never localized";
   for (const auto& [ms, pose] : fused) {
     const auto it = truth_by_ms.find(ms);  // the same 10 ms tick grid
     if (it != truth_by_ms.end()) error.add(pose, it->second);
   }
+  std::cout << deployment << ": " << error.count() << " fused states, position RMSE " << error.position_rmse()
+            << " m, heading RMSE " << error.heading_rmse() * 180.0 / M_PI << " deg\n";
+  return error;
+}
+
+TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
+  const AccuracyStats error = run_deployment("sim", test::domain(0));
   ASSERT_GT(error.count(), 500);
   EXPECT_LT(error.position_rmse(), 0.25);
   EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 5.0);
   RecordProperty("position_rmse_m", std::to_string(error.position_rmse()));
-  std::cout << "pipeline: " << error.count() << " fused states, position RMSE " << error.position_rmse()
-            << " m, heading RMSE " << error.heading_rmse() * 180.0 / M_PI << " deg\n";
+}
+
+// From pixels: the AdultSize robot's scanning camera with its shipped sensor errors (1.5 px pixel
+// noise, 0.5 deg IMU tilt error, 0.3 deg encoder errors), its rectangle, seed 1. Offline the same
+// chain fuses to about 0.13 m and 1.6 deg (docs/camera.md); the bound leaves room for the live
+// path's timing (frames lost on best-effort topics, the first seconds before localizing), as the
+// paper-noise test's does.
+TEST(Pipeline, FusedPoseFollowsTheSimulatedRobotFromPixels) {
+  const AccuracyStats error = run_deployment("sim_camera", test::domain(1));
+  ASSERT_GT(error.count(), 500);
+  EXPECT_LT(error.position_rmse(), 0.25);
+  EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 5.0);
+  RecordProperty("position_rmse_m", std::to_string(error.position_rmse()));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "ilm_msgs.h"
 
@@ -84,8 +85,11 @@ Json landmarks_json(const void* sample) {
   Json items = Json::array();
   for (std::uint32_t k = 0; k < l.items._length; ++k) {
     const ilm_msg_LandmarkDetection& d = l.items._buffer[k];
-    items.push_back(
-        {{"type", static_cast<int>(d.type)}, {"x", d.x}, {"y", d.y}, {"confidence", d.confidence}});
+    items.push_back({{"type", static_cast<int>(d.type)},
+                     {"x", d.x},
+                     {"y", d.y},
+                     {"confidence", d.confidence},
+                     {"covariance", std::vector<double>(d.covariance, d.covariance + 4)}});
   }
   return {
       {"robot_id", l.robot_id}, {"stamp_ns", stamp_ns(l.stamp)}, {"frame_id", l.frame_id}, {"items", items}};

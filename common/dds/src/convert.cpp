@@ -112,14 +112,33 @@ msg::PoseStatus to_msg(SolveStatus status) {
   return msg::POSE_INVALID_INPUT;
 }
 
+std::array<double, 4> point_covariance_to_msg(const Eigen::Matrix2d& covariance) {
+  return {covariance(0, 0), covariance(0, 1), covariance(1, 0), covariance(1, 1)};
+}
+
+Eigen::Matrix2d point_covariance_from_msg(const std::array<double, 4>& row_major) {
+  Eigen::Matrix2d covariance;
+  covariance << row_major[0], row_major[1], row_major[2], row_major[3];
+  return covariance;
+}
+
 bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out) {
   out.clear();
   for (const msg::LandmarkDetection& d : sample.items()) {
     const auto type = from_msg(d.type());
     if (!type) return false;
-    out.push_back({*type, {d.x(), d.y()}, d.confidence()});
+    out.push_back(observation_of(d, *type));
   }
   return true;
+}
+
+ilm::Observation observation_of(const msg::LandmarkDetection& item, ilm::LandmarkType type) {
+  ilm::Observation o;
+  o.type = type;
+  o.p_body = {item.x(), item.y()};
+  o.confidence = item.confidence();
+  o.covariance = point_covariance_from_msg(item.covariance());
+  return o;
 }
 
 msg::LandmarkDetection to_msg(const ilm::Observation& observation) {
@@ -128,6 +147,7 @@ msg::LandmarkDetection to_msg(const ilm::Observation& observation) {
   d.x(observation.p_body.x());
   d.y(observation.p_body.y());
   d.confidence(observation.confidence);
+  d.covariance(point_covariance_to_msg(observation.covariance));
   return d;
 }
 

@@ -11,7 +11,7 @@ msg::Health make_health(const std::string& process, const std::string& robot_id,
   h.robot_id(robot_id);
   h.stamp(to_stamp(now_seconds()));
   h.state(state);
-  h.detail(detail.substr(0, 255));
+  h.detail(detail.substr(0, 511));
   h.received(counters.received);
   h.published(counters.published);
   h.dropped(counters.dropped);

@@ -34,6 +34,8 @@ const char* to_string(DetectionDrop reason) {
       return "out_of_bounds";
     case DetectionDrop::BadConfidence:
       return "bad_confidence";
+    case DetectionDrop::BadCovariance:
+      return "bad_covariance";
     case DetectionDrop::LowConfidence:
       return "low_confidence";
     case DetectionDrop::OutOfRange:
@@ -65,6 +67,10 @@ DetectionDrop DetectionFilter::check(const Observation& d, DetectionFrame frame,
       std::abs(d.p_body.y()) > config_.max_abs_coordinate)
     return DetectionDrop::OutOfBounds;
   if (!in_unit_interval(d.confidence)) return DetectionDrop::BadConfidence;
+  // The solver takes a non-finite covariance as invalid input for the whole frame: dropped here.
+  if (d.has_covariance() &&
+      (!d.covariance.allFinite() || !(d.covariance(0, 0) >= 0.0) || !(d.covariance(1, 1) >= 0.0)))
+    return DetectionDrop::BadCovariance;
   if (d.confidence < config_.min_confidence) return DetectionDrop::LowConfidence;
   // p_body = R_body_camera p_camera + t_body_camera
   p_body = frame == DetectionFrame::Camera ? config_.T_body_camera.transform(d.p_body) : d.p_body;
@@ -116,7 +122,13 @@ const DetectionFilterResult& DetectionFilter::filter(double t, const std::vector
       ++result_.dropped[static_cast<std::size_t>(reason)];
       continue;
     }
-    result_.kept.push_back({d.type, p_body, d.confidence});
+    Observation kept{d.type, p_body, d.confidence, d.covariance};
+    // A camera-frame covariance turns with the camera: C_body = R C_camera R^T.
+    if (frame == DetectionFrame::Camera && d.has_covariance()) {
+      const Eigen::Matrix2d r = config_.T_body_camera.rotation();
+      kept.covariance = r * d.covariance * r.transpose();
+    }
+    result_.kept.push_back(kept);
   }
   for (std::size_t i = 0; i < kDetectionDropCount; ++i) totals_.dropped[i] += result_.dropped[i];
   return result_;

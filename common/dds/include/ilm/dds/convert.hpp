@@ -43,9 +43,19 @@ std::optional<ilm::LandmarkType> from_msg(msg::LandmarkType type);
 msg::LandmarkType to_msg(ilm::LandmarkType type);
 msg::PoseStatus to_msg(SolveStatus status);
 
-/// The body-frame observations of a `landmarks` sample; false when a detection has an unknown type.
+/// A point's 2 x 2 covariance as the IDL's row-major double[4] (LandmarkDetection.covariance), and
+/// back. All zero means unknown, both ways (Observation::has_covariance).
+std::array<double, 4> point_covariance_to_msg(const Eigen::Matrix2d& covariance);
+Eigen::Matrix2d point_covariance_from_msg(const std::array<double, 4>& row_major);
+
+/// The body-frame observations of a `landmarks` sample, with their covariances (zero where the
+/// writer gave none); false when a detection has an unknown type.
 bool from_msg(const msg::Landmarks& sample, std::vector<ilm::Observation>& out);
-/// One item of a `detections` or `landmarks` sample (the frame is the topic's).
+/// One item of a `detections` or `landmarks` sample as an Observation of `type` (the item's own,
+/// converted by the caller), its covariance included. Values are copied unchecked.
+ilm::Observation observation_of(const msg::LandmarkDetection& item, ilm::LandmarkType type);
+/// One item of a `detections` or `landmarks` sample (the frame is the topic's), its covariance
+/// included.
 msg::LandmarkDetection to_msg(const ilm::Observation& observation);
 
 /// A `pose_estimate` sample for a solve of the frame `frame_id` observed at `stamp`.

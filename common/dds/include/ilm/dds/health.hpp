@@ -14,7 +14,7 @@ struct HealthCounters {
   unsigned long long dropped = 0;    ///< malformed or rejected samples
 };
 
-/// A `health` sample stamped with the current time; `detail` is cut to the IDL's 255 characters.
+/// A `health` sample stamped with the current time; `detail` is cut to the IDL's 511 characters.
 msg::Health make_health(const std::string& process, const std::string& robot_id, msg::HealthState state,
                         const std::string& detail, const HealthCounters& counters);
 

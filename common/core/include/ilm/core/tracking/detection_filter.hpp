@@ -32,12 +32,13 @@ struct DetectionFilterConfig {
 /// Which frame the input detections are given in.
 enum class DetectionFrame { Camera, Body };
 
-/// Why one detection was dropped. The first four are malformed input, the rest are filters.
+/// Why one detection was dropped. The first five are malformed input, the rest are filters.
 enum class DetectionDrop : std::size_t {
   UnknownType = 0,  ///< an enumerator no LandmarkType has
   NonFinite,        ///< x or y NaN or infinite
   OutOfBounds,      ///< |x| or |y| above max_abs_coordinate
   BadConfidence,    ///< confidence NaN or outside [0, 1]
+  BadCovariance,    ///< a covariance given (not all zero) that is not finite or has a negative variance
   LowConfidence,    ///< below min_confidence
   OutOfRange,       ///< body-frame distance outside [min_range, max_range]
   Overflow,         ///< beyond max_detections in one frame
@@ -57,7 +58,9 @@ using DetectionDropCounts = std::array<unsigned long long, kDetectionDropCount>;
 
 struct DetectionFilterResult {
   FrameStatus status = FrameStatus::Accepted;
-  std::vector<Observation> kept;  ///< body frame; empty unless Accepted
+  /// Body frame, each with its covariance (turned into the body frame for camera-frame input);
+  /// empty unless Accepted.
+  std::vector<Observation> kept;
   DetectionDropCounts dropped{};  ///< this frame's dropped detections (all zero unless Accepted)
 };
 
