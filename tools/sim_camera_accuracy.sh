@@ -8,12 +8,13 @@
 # target: position under 0.15 m, heading under 3 deg).
 #
 #   tools/sim_camera_accuracy.sh [--seeds "1 2"] [--shapes "rectangle c x zigzag random_walk"]
-#                                [--duration S] [--extra "ilm-sim options"] [--out DIR]
+#                                [--duration S] [--extra "ilm-sim options"] [--out DIR] [--lock FILE]
 #
 # --extra adds options to ilm-sim's command line (e.g. "--misclassification 0.05 --false-positives
 # 0.3 --miss-rate 0.1" for a detector that also errs). On a DDS domain of its own
-# (tests/domains.txt); hold the shared DDS lock when other DDS tests may run:
-#   flock /tmp/ilm-dds-tests.lock tools/sim_camera_accuracy.sh
+# (tests/domains.txt). --lock FILE holds flock FILE for each run (not for the whole script), so that
+# other DDS tests sharing the machine wait for one run at most:
+#   tools/sim_camera_accuracy.sh --lock /tmp/ilm-dds-tests.lock
 # Build first (deploy/build.sh). Takes DURATION + about 4 s per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +23,7 @@ shapes="rectangle c x zigzag random_walk"
 duration=40
 extra=""
 out="runs/sim-camera-accuracy-$(date +%Y%m%d-%H%M%S)"
+lock=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
@@ -29,7 +31,8 @@ while [ $# -gt 0 ]; do
     --duration) duration=$2; shift 2 ;;
     --extra) extra=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--seeds \"1 2\"] [--shapes \"rectangle c ...\"] [--duration S] [--extra \"...\"] [--out DIR]" >&2
+    --lock) lock=$2; shift 2 ;;
+    *) echo "usage: $0 [--seeds \"1 2\"] [--shapes \"rectangle c ...\"] [--duration S] [--extra \"...\"] [--out DIR] [--lock FILE]" >&2
        exit 2 ;;
   esac
 done
@@ -55,7 +58,7 @@ for p in d["processes"]:
 d["name"] = f"sim_camera_{shape}_{seed}"
 yaml.safe_dump(d, open(dst, "w"), sort_keys=False)
 PY
-    "$bin/tools/ilm-launch" "$run/deploy.yaml" --duration "$duration" --domain "$domain" --out "$run/run" \
+    ${lock:+flock "$lock"} "$bin/tools/ilm-launch" "$run/deploy.yaml" --duration "$duration" --domain "$domain" --out "$run/run" \
       > "$run/launch.log" 2>&1 || { echo "run $shape seed $seed failed, see $run/launch.log" >&2; exit 1; }
     python3 - "$run/run/report.json" "$shape" "$seed" <<'PY'
 import json, re, sys

@@ -78,14 +78,14 @@ TEST(Pipeline, FusedPoseFollowsTheSimulatedRobot) {
 
 // From pixels: the AdultSize robot's scanning camera with its shipped sensor errors (1.5 px pixel
 // noise, 0.5 deg IMU tilt error, 0.3 deg encoder errors), its rectangle, seed 1. Offline the same
-// chain fuses to about 0.13 m and 1.6 deg (docs/camera.md); the bound leaves room for the live
-// path's timing (frames lost on best-effort topics, the first seconds before localizing), as the
-// paper-noise test's does.
+// chain fuses to about 0.13 m and 1.6 deg (docs/camera.md), live 0.117 m and 1.57 deg here; the
+// bound (0.2 m, 4 deg) leaves room for the live path's timing (frames lost on best-effort topics
+// on a loaded machine).
 TEST(Pipeline, FusedPoseFollowsTheSimulatedRobotFromPixels) {
   const AccuracyStats error = run_deployment("sim_camera", test::domain(1));
   ASSERT_GT(error.count(), 500);
-  EXPECT_LT(error.position_rmse(), 0.25);
-  EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 5.0);
+  EXPECT_LT(error.position_rmse(), 0.2);
+  EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 4.0);
   RecordProperty("position_rmse_m", std::to_string(error.position_rmse()));
 }
 
