@@ -1,5 +1,6 @@
 // The perception adapter's filter: the camera transform against hand-computed points, every drop
-// reason on its own, the frame-order rules, and a reused output buffer (no allocation per frame).
+// reason on its own, the frame-order rules, a reused output buffer (no allocation per frame), and
+// the points' covariances kept (turned with the camera for camera-frame input).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +86,50 @@ TEST(DetectionFilter, EveryDropReasonIsCountedOnItsOwn) {
   EXPECT_EQ(count(r, DetectionDrop::Overflow), 0u);
   EXPECT_EQ(f.totals().dropped_detections(), 11u);
   for (const auto& o : r.kept) EXPECT_TRUE(std::isfinite(o.p_body.x()) && std::isfinite(o.p_body.y()));
+}
+
+Observation with_covariance(double x, double y, const Eigen::Matrix2d& covariance) {
+  Observation o = obs(x, y);
+  o.covariance = covariance;
+  return o;
+}
+
+TEST(DetectionFilter, CovariancesAreKeptAndTurnedWithTheCamera) {
+  Eigen::Matrix2d c;
+  c << 0.04, 0.01, 0.01, 0.09;
+  DetectionFilter body{DetectionFilterConfig{}};
+  const auto& kept = body.filter(1.0, {with_covariance(2.0, 1.0, c), obs(1.0, 0.0)}, DetectionFrame::Body);
+  ASSERT_EQ(kept.kept.size(), 2u);
+  EXPECT_EQ(kept.kept[0].covariance, c);
+  EXPECT_FALSE(kept.kept[1].has_covariance()) << "no covariance stays none";
+
+  DetectionFilterConfig config;
+  config.T_body_camera = {0.1, 0.0, M_PI / 2};  // yawed a quarter turn left: camera x is body y
+  DetectionFilter camera(config);
+  const auto& turned = camera.filter(1.0, {with_covariance(2.0, 1.0, c)}, DetectionFrame::Camera);
+  ASSERT_EQ(turned.kept.size(), 1u);
+  // The camera's x variance (0.04) is the body's y variance, and the correlation changes sign.
+  EXPECT_NEAR(turned.kept[0].covariance(0, 0), 0.09, 1e-12);
+  EXPECT_NEAR(turned.kept[0].covariance(1, 1), 0.04, 1e-12);
+  EXPECT_NEAR(turned.kept[0].covariance(0, 1), -0.01, 1e-12);
+  EXPECT_NEAR(turned.kept[0].covariance(1, 0), -0.01, 1e-12);
+}
+
+TEST(DetectionFilter, AMalformedCovarianceIsDropped) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  DetectionFilter f{DetectionFilterConfig{}};
+  Eigen::Matrix2d not_finite, negative, fine;
+  not_finite << 0.01, nan, nan, 0.01;
+  negative << -0.01, 0.0, 0.0, 0.01;
+  fine << 0.01, 0.0, 0.0, 0.01;
+  const auto& r = f.filter(1.0,
+                           {with_covariance(1.0, 1.0, not_finite), with_covariance(1.0, 1.0, negative),
+                            with_covariance(1.0, 1.0, fine)},
+                           DetectionFrame::Body);
+  EXPECT_EQ(count(r, DetectionDrop::BadCovariance), 2u);
+  ASSERT_EQ(r.kept.size(), 1u);
+  EXPECT_EQ(r.kept[0].covariance, fine);
+  EXPECT_STREQ(to_string(DetectionDrop::BadCovariance), "bad_covariance");
 }
 
 TEST(DetectionFilter, RangeIsMeasuredInTheBodyFrame) {
