@@ -8,10 +8,14 @@
 # target: position under 0.15 m, heading under 3 deg).
 #
 #   tools/sim_camera_accuracy.sh [--seeds "1 2"] [--shapes "rectangle c x zigzag random_walk"]
-#                                [--duration S] [--extra "ilm-sim options"] [--out DIR] [--lock FILE]
+#                                [--duration S] [--extra "ilm-sim options"] [--unit-weights]
+#                                [--out DIR] [--lock FILE]
 #
 # --extra adds options to ilm-sim's command line (e.g. "--misclassification 0.05 --false-positives
-# 0.3 --miss-rate 0.1" for a detector that also errs). On a DDS domain of its own
+# 0.3 --miss-rate 0.1" for a detector that also errs, or "--robot FILE" to simulate other sensor
+# errors than the robot file perception projects with). --unit-weights runs ilm-solver with
+# covariance_weighting off (a copy of config/localizer/ilm.yaml): each point weighted by its
+# confidence alone, for the comparison with the propagated covariances. On a DDS domain of its own
 # (tests/domains.txt). --lock FILE holds flock FILE for each run (not for the whole script), so that
 # other DDS tests sharing the machine wait for one run at most:
 #   tools/sim_camera_accuracy.sh --lock /tmp/ilm-dds-tests.lock
@@ -24,6 +28,7 @@ duration=40
 extra=""
 out="runs/sim-camera-accuracy-$(date +%Y%m%d-%H%M%S)"
 lock=""
+unit_weights=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
@@ -32,13 +37,20 @@ while [ $# -gt 0 ]; do
     --extra) extra=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --lock) lock=$2; shift 2 ;;
-    *) echo "usage: $0 [--seeds \"1 2\"] [--shapes \"rectangle c ...\"] [--duration S] [--extra \"...\"] [--out DIR] [--lock FILE]" >&2
+    --unit-weights) unit_weights=1; shift ;;
+    *) echo "usage: $0 [--seeds \"1 2\"] [--shapes \"rectangle c ...\"] [--duration S] [--extra \"...\"] [--unit-weights] [--out DIR] [--lock FILE]" >&2
        exit 2 ;;
   esac
 done
 bin=${ILM_BUILD:-build/release}
 domain=$(tests/domains.sh tools/sim_camera_accuracy.sh)
 mkdir -p "$out"
+solver_config=config/localizer/ilm.yaml
+if [ "$unit_weights" = 1 ]; then
+  solver_config="$out/ilm_unit_weights.yaml"
+  sed 's/^covariance_weighting: true/covariance_weighting: false/' config/localizer/ilm.yaml > "$solver_config"
+  grep -q '^covariance_weighting: false' "$solver_config" || { echo "cannot turn covariance_weighting off" >&2; exit 1; }
+fi
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); ${duration} s per run, domain $domain"
 echo
 echo "| shape | seed | fused states | position RMSE | heading RMSE | max position error | pixels projected | refused (above horizon, beyond range, outside image) |"
@@ -48,13 +60,15 @@ for shape in $shapes; do
     run="$out/$shape-$seed"
     mkdir -p "$run"
     # The deployment with ilm-sim's shape and seed (and --extra) added to its arguments.
-    python3 - config/deploy/sim_camera.yaml "$run/deploy.yaml" "$shape" "$seed" "$extra" <<'PY'
+    python3 - config/deploy/sim_camera.yaml "$run/deploy.yaml" "$shape" "$seed" "$extra" "$solver_config" <<'PY'
 import sys, yaml
-src, dst, shape, seed, extra = sys.argv[1:6]
+src, dst, shape, seed, extra, solver_config = sys.argv[1:7]
 d = yaml.safe_load(open(src))
 for p in d["processes"]:
     if p["command"] == "ilm-sim":
         p["args"] = p.get("args", []) + ["--shape", shape, "--seed", seed] + extra.split()
+    if p["command"] == "ilm-solver":
+        p["args"] = [solver_config if a == "config/localizer/ilm.yaml" else a for a in p["args"]]
 d["name"] = f"sim_camera_{shape}_{seed}"
 yaml.safe_dump(d, open(dst, "w"), sort_keys=False)
 PY

@@ -93,7 +93,8 @@ fov: 110
 # file's camera model (its image bounds and distortion decide what is seen, `range` still limits
 # the detector), with the robot file's pixel noise, IMU tilt error and head encoder errors, plus the
 # misclassification, false positives and misses above. Frames then carry pixels, the intrinsics and
-# the measured head and torso angles. ilm-make-sample-log --camera writes them to a log.
+# the measured head and torso angles; ilm-sim publishes them on `camera_detections` instead of
+# `detections` (config/deploy/sim_camera.yaml), ilm-make-sample-log --camera writes them to a log.
 camera_mode: false
 # Robot file (config/robot/*.yaml), relative to this file's directory unless absolute. Required
 # in camera mode.

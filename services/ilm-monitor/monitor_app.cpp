@@ -15,8 +15,9 @@ using Info = dds::fdds::SampleInfo;
 }  // namespace
 
 const std::vector<std::string>& monitored_topics() {
-  static const std::vector<std::string> topics{"detections",  "landmarks",        "odometry", "pose_estimate",
-                                               "fused_state", "sim/ground_truth", "health"};
+  static const std::vector<std::string> topics{
+      "detections",    "camera_detections", "landmarks",        "odometry",
+      "pose_estimate", "fused_state",       "sim/ground_truth", "health"};
   return topics;
 }
 
@@ -24,6 +25,10 @@ MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& confi
     : config_(config),
       detections_(
           participant, "detections", [this](const msg::Detections& s, const Info&) { on_detections(s); },
+          dds::for_robot(config.robot_id)),
+      camera_detections_(
+          participant, "camera_detections",
+          [this](const msg::CameraDetections& s, const Info&) { on_camera_detections(s); },
           dds::for_robot(config.robot_id)),
       landmarks_(
           participant, "landmarks", [this](const msg::Landmarks& s, const Info&) { on_landmarks(s); },
@@ -107,6 +112,16 @@ void MonitorApp::on_detections(const msg::Detections& s) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("detections");
+  state_.detections_gaps.add(s.frame_id());
+  state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
+}
+
+// A camera frame (pixels) is the same frame as `detections` for the latency breakdown and the loss:
+// a robot sends one or the other, with one frame_id sequence.
+void MonitorApp::on_camera_detections(const msg::CameraDetections& s) {
+  const double arrival = dds::now_seconds();
+  std::lock_guard<std::mutex> lock(mutex_);
+  count("camera_detections");
   state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
 }

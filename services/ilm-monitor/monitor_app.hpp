@@ -106,6 +106,7 @@ class MonitorApp {
  private:
   void count(const std::string& topic);
   void on_detections(const msg::Detections& s);
+  void on_camera_detections(const msg::CameraDetections& s);
   void on_landmarks(const msg::Landmarks& s);
   void on_odometry(const msg::Odometry& s);
   void on_estimate(const msg::PoseEstimate& s);
@@ -122,6 +123,7 @@ class MonitorApp {
   std::ofstream log_;
   // Readers last: destroyed first, so no callback runs into a half-destroyed app.
   dds::Reader<msg::Detections, msg::DetectionsPubSubType> detections_;
+  dds::Reader<msg::CameraDetections, msg::CameraDetectionsPubSubType> camera_detections_;
   dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
