@@ -109,8 +109,8 @@ TEST(CameraConvert, APixelsOwnFaultsAreLeftToThePixel) {
   camera::CameraFrame out;
   ASSERT_FALSE(dds::from_msg(s, out).has_value());
   ASSERT_EQ(out.pixels.size(), 2u);
-  EXPECT_TRUE(std::isnan(out.pixels[0].pixel.x()));   // the projection refuses it (outside_image)
-  EXPECT_FALSE(is_valid(out.pixels[1].type));         // the filter drops it (unknown_type)
+  EXPECT_TRUE(std::isnan(out.pixels[0].pixel.x()));  // the projection refuses it (outside_image)
+  EXPECT_FALSE(is_valid(out.pixels[1].type));        // the filter drops it (unknown_type)
 }
 
 TEST(CameraConvert, ThePointCovarianceIsCarriedBothWays) {
