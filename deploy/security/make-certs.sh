@@ -25,8 +25,8 @@
 #   robot,  team variant: publish + subscribe team/pose (its own pose out, teammates' in).
 #   laptop, team variant: subscribe team/pose only: a bench laptop watches the team but is not a
 #           player, so it must never inject a teammate pose.
-#   robot,  all variant:  additionally publish + subscribe detections, landmarks, odometry,
-#           pose_estimate, fused_state, health, sim/ground_truth (every process of the pipeline runs
+#   robot,  all variant:  additionally publish + subscribe detections, camera_detections, landmarks,
+#           odometry, pose_estimate, fused_state, health, sim/ground_truth (every process of the pipeline runs
 #           on the robot, ilm-monitor included, and ilm-sim stands in for vision and odometry), and
 #           subscribe control. Robots do not publish control: only operator tools (ilm-ctl) set
 #           poses or swap solvers, and those run on a laptop; a robot with a stolen key then cannot
@@ -319,7 +319,7 @@ $(topic_rule '*' false false)" >"$OUT_DIR/governance_team.xml"
 governance ENCRYPT "$(topic_rule '*' true true)" >"$OUT_DIR/governance_all.xml"
 
 # --- permissions -----------------------------------------------------------------------------------
-LOCAL_TOPICS=(detections landmarks odometry pose_estimate fused_state health sim/ground_truth)
+LOCAL_TOPICS=(detections camera_detections landmarks odometry pose_estimate fused_state health sim/ground_truth)
 
 criteria() { # <publish|subscribe> <topics...>: nothing when there are no topics
   local what="$1"
