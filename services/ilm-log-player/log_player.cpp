@@ -14,7 +14,8 @@ LogPlayer::LogPlayer(const std::string& path) {
     if (const auto error = recording::parse_line(line, record))
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " + *error);
     if (record.kind == recording::Record::Kind::Ignored) continue;
-    // Pixels need the camera model, which the live adapter does not apply yet (docs/camera.md).
+    // Camera frames (pixels) would go on camera_detections, which ilm-perception projects; the player
+    // does not publish them yet (docs/camera.md).
     if (record.kind == recording::Record::Kind::CameraFrame)
       throw std::runtime_error(
           path + ":" + std::to_string(number) +
