@@ -206,7 +206,9 @@ std::map<std::string, std::vector<Json>> echo_and_compare(
     EXPECT_GE(echoed.size(), count) << topic;
     EXPECT_GE(same, echoed.size() * 95 / 100) << topic;
     EXPECT_FALSE(echoed.empty()) << topic;
-    if (!echoed.empty()) EXPECT_EQ(echoed.back().at("robot_id"), "robot1") << topic;
+    if (!echoed.empty()) {
+      EXPECT_EQ(echoed.back().at("robot_id"), "robot1") << topic;
+    }
     out[topic] = echoed;
   }
   return out;

@@ -306,7 +306,8 @@ TEST(PerceptionService, CameraFramesBecomeLandmarksWithTheirCovariances) {
   unsigned long long id = 0;
   ASSERT_TRUE(test::wait_until(
       [&] {
-        h.send_camera(camera_sample(whole, ++id, 100.0 + 0.05 * static_cast<double>(id)));
+        ++id;
+        h.send_camera(camera_sample(whole, id, 100.0 + 0.05 * static_cast<double>(id)));
         return !h.landmarks().empty();
       },
       5s));
