@@ -3,10 +3,11 @@ include(GoogleTest)
 
 # Every tests/unit/test_<name>.cpp is its own executable, registered with ctest per test case.
 file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
-# test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL), and
-# test_gamecontroller_app the logic of a service's folder: services only.
+# test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL), test_camera_convert
+# the camera_detections type (ilm_dds_camera), and test_gamecontroller_app the logic of a service's
+# folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|gamecontroller_app)\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -19,6 +20,7 @@ foreach(test_source ${ILM_UNIT_TESTS})
 endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
+  target_link_libraries(test_camera_convert PRIVATE ilm_dds_camera)
 endif()
 # These two test ilm_core's internals (the association step and its grid): its private headers.
 target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
@@ -106,7 +108,7 @@ if(ILM_BUILD_SERVICES)
     add_executable(${test_name} ${test_source})
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_recording ilm_dds GTest::gtest_main
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_sim ilm_config ilm_recording ilm_dds ilm_dds_camera GTest::gtest_main
                                                GTest::gmock ilm_warnings)
     # Service binaries by name: ILM_SERVICE_BINARY("ilm-solver") in child_process.hpp.
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"

@@ -29,6 +29,8 @@ McapRecorder::McapRecorder(Participant& participant, const std::string& path) : 
   // A topic this participant may not read (DDS-Security permissions that do not grant it) is left
   // out with a warning: the recording holds the rest.
   record<msg::Detections, msg::DetectionsPubSubType>(participant, "detections", "ilm::msg::Detections");
+  record<msg::CameraDetections, msg::CameraDetectionsPubSubType>(participant, "camera_detections",
+                                                                 "ilm::msg::CameraDetections");
   record<msg::Landmarks, msg::LandmarksPubSubType>(participant, "landmarks", "ilm::msg::Landmarks");
   record<msg::Odometry, msg::OdometryPubSubType>(participant, "odometry", "ilm::msg::Odometry");
   record<msg::PoseEstimate, msg::PoseEstimatePubSubType>(participant, "pose_estimate",
