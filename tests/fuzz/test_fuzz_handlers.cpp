@@ -108,6 +108,28 @@ msg::PoseEstimate extreme_estimate(std::mt19937& rng, const std::string& robot, 
   return e;
 }
 
+/// A game_state sample as a broken or hostile ilm-gamecontroller could send: any flags, enumerators
+/// in and out of the IDL's range, any penalty. Nothing in it is counted (a game state is no input
+/// the health counters cover); the services must take it without dying and keep working.
+msg::GameState extreme_game_state(std::mt19937& rng, const std::string& robot, double now) {
+  msg::GameState g;
+  bool unknown = false;
+  g.robot_id(robot);
+  g.stamp(fuzz::extreme_stamp(rng, now));
+  g.heard(fuzz::chance(rng, 0.9));
+  g.gamecontroller_alive(fuzz::chance(rng, 0.9));
+  g.packet_age(fuzz::extreme_double(rng));
+  g.state(fuzz::extreme_enum<msg::GamePlayState>(rng, 5, unknown));
+  g.phase(fuzz::extreme_enum<msg::GamePhase>(rng, 4, unknown));
+  g.first_half(fuzz::chance(rng, 0.5));
+  g.our_kick_off(fuzz::chance(rng, 0.5));
+  g.penalty(fuzz::chance(rng, 0.5) ? msg::PENALTY_NONE
+                                   : fuzz::extreme_enum<msg::GamePenalty>(rng, 12, unknown));
+  g.penalized(fuzz::chance(rng, 0.5));
+  g.secs_till_unpenalised(static_cast<std::uint8_t>(rng()));
+  return g;
+}
+
 /// Writes `sample` and tallies it: `invalid` says whether the service must drop it.
 template <class W, class T>
 void send(W& writer, const T& sample, bool own, bool invalid, Sent& sent) {
@@ -163,6 +185,7 @@ void fuzz_solver(const std::string& service, int domain) {
   dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(s.participant(), "fused_state");
   dds::Writer<msg::Control, msg::ControlPubSubType> control(s.participant(), "control");
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
+  dds::Writer<msg::GameState, msg::GameStatePubSubType> game(s.participant(), "game_state");
   std::mutex mutex;
   unsigned long long last_answered = 0;
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(
@@ -196,7 +219,7 @@ void fuzz_solver(const std::string& service, int domain) {
     const double now = dds::now_seconds();
     bool own = false;
     const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
-    const std::size_t topic = fuzz::pick(rng, 20);
+    const std::size_t topic = fuzz::pick(rng, 22);
     if (topic < 13) {
       fuzz::DetectionItems items = fuzz::extreme_items(rng);
       send(frames,
@@ -206,6 +229,8 @@ void fuzz_solver(const std::string& service, int domain) {
       send(fused, extreme_fused(rng, robot, now), own, false, side);
     } else if (topic < 18) {
       send(control, fuzz::extreme_control(rng, robot, now), own, false, side);
+    } else if (topic < 20) {
+      send(game, extreme_game_state(rng, robot, now), own, false, side);  // holds and placements
     } else if (amcl) {
       send(odometry, fuzz::extreme_odometry(rng, robot, now), own, false, side);
     }
@@ -214,7 +239,7 @@ void fuzz_solver(const std::string& service, int domain) {
   ASSERT_TRUE(c2) << service << " stopped reporting health after the random samples";
   ASSERT_TRUE(s.child().running()) << service << " died";
   budget.report(fuzz::describe(sent, *c1, *c2) + "; " + std::to_string(side.own + side.other) +
-                " fused_state/control/odometry samples");
+                " fused_state/control/game_state/odometry samples");
   // aMCL's `dropped` also counts malformed odometry, which `received` does not.
   EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent, /*dropped_at_most_received=*/!amcl), "");
 
@@ -377,6 +402,7 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
   dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry(s.participant(), "odometry");
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(s.participant(), "pose_estimate");
   dds::Writer<msg::Control, msg::ControlPubSubType> control(s.participant(), "control");
+  dds::Writer<msg::GameState, msg::GameStatePubSubType> game(s.participant(), "game_state");
   std::atomic<double> last_state{0.0};
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused(
       s.participant(), "fused_state",
@@ -434,6 +460,16 @@ TEST(FuzzHandlers, FusionCountsRejectsAndKeepsFusing) {
   }
   ASSERT_TRUE(s.health_after(dds::now_seconds())) << "ilm-fusion stopped reporting health after the commands";
   ASSERT_TRUE(s.child().running()) << "ilm-fusion died on a command";
+  // Game states at extreme values: holds and placements in any order.
+  for (int k = 0; k < 100; ++k) {
+    bool own = false;
+    const std::string robot = fuzz::extreme_robot(rng, kRobot, own);
+    game.write(extreme_game_state(rng, robot, dds::now_seconds()));
+    pace();
+  }
+  ASSERT_TRUE(s.health_after(dds::now_seconds()))
+      << "ilm-fusion stopped reporting health after the game states";
+  ASSERT_TRUE(s.child().running()) << "ilm-fusion died on a game state";
 
   // Still fusing: current odometry gives a fused state.
   const double after = dds::now_seconds();
