@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "ilm/dds/convert.hpp"
+#include "ilm/dds/game_state.hpp"
 #include "ilm/recording/jsonl_log.hpp"
 
 namespace ilm {
@@ -45,7 +46,10 @@ MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& confi
       // Every robot's truth with a team (its team/pose track's accuracy), and every process's health.
       truth_(participant, "sim/ground_truth",
              [this](const msg::GroundTruth& s, const Info&) { on_truth(s); }),
-      health_(participant, "health", [this](const msg::Health& s, const Info&) { on_health(s); }) {
+      health_(participant, "health", [this](const msg::Health& s, const Info&) { on_health(s); }),
+      game_state_(
+          participant, "game_state", [this](const msg::GameState& s, const Info&) { on_game_state(s); },
+          dds::for_robot(config.robot_id)) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& topic : monitored_topics()) state_.counts[topic] = 0;
   // Opened after the readers exist but before any callback can write (they take the mutex).
@@ -229,6 +233,23 @@ void MonitorApp::on_health(const msg::Health& s) {
   p.received = s.received();
   p.published = s.published();
   p.dropped = s.dropped();
+}
+
+void MonitorApp::on_game_state(const msg::GameState& s) {
+  if (!s.heard()) return;  // no GameController yet: nothing of the game to record
+  GameStateChange c;
+  c.time = dds::now_seconds();
+  c.state = dds::to_string(s.state());
+  c.phase = dds::to_string(s.phase());
+  c.penalty = dds::to_string(s.penalty());
+  c.first_half = s.first_half();
+  c.penalized = s.penalized();
+  c.alive = s.gamecontroller_alive();
+  c.own_score = s.own_score();
+  c.opponent_score = s.opponent_score();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!state_.game_states.empty() && state_.game_states.back().same_game(c)) return;  // the 1 Hz repeat
+  state_.game_states.push_back(c);
 }
 
 MonitorSnapshot MonitorApp::snapshot() const {

@@ -53,6 +53,19 @@ struct PoseSourceChange {
   double gap_s = 0.0;  ///< [s] since the estimate before it (of any solver); 0 for the first
 };
 
+/// One change of the game as ilm-gamecontroller published it (game_state of the watched robot):
+/// the report's `game_states` timeline.
+struct GameStateChange {
+  double time = 0.0;  ///< [s] arrival, system clock
+  std::string state, phase, penalty;
+  bool first_half = true, penalized = false, alive = false;
+  int own_score = 0, opponent_score = 0;
+  bool same_game(const GameStateChange& o) const {
+    return state == o.state && phase == o.phase && penalty == o.penalty && first_half == o.first_half &&
+           alive == o.alive && own_score == o.own_score && opponent_score == o.opponent_score;
+  }
+};
+
 /// Everything the report, the figure and the live view need, copied under the mutex.
 struct MonitorSnapshot {
   RunStatistics stats;
@@ -80,6 +93,8 @@ struct MonitorSnapshot {
   std::map<std::string, TeamRobotTrack> team_robots;
   std::vector<std::string> team_members;  ///< robot ids that sent team/pose (counters() too)
   std::vector<Teammate> teammates;
+  /// The game's timeline (empty without a GameController): a change per entry.
+  std::vector<GameStateChange> game_states;
 };
 
 /// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.
@@ -113,6 +128,7 @@ class MonitorApp {
   void on_fused(const msg::FusedState& s);
   void on_truth(const msg::GroundTruth& s);
   void on_health(const msg::Health& s);
+  void on_game_state(const msg::GameState& s);
   void take_team(const std::vector<Teammate>& held, bool snapshot);
   void poll_team();
 
@@ -130,6 +146,7 @@ class MonitorApp {
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
   dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_;
   dds::Reader<msg::Health, msg::HealthPubSubType> health_;
+  dds::Reader<msg::GameState, msg::GameStatePubSubType> game_state_;
   // The team reader and its poller: stopped and destroyed first, in the destructor.
   std::unique_ptr<dds::TeammatePoses> team_;
   std::mutex poll_mutex_;

@@ -126,6 +126,17 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
                        {"dropped_per_s", rate(p.first_dropped, p.dropped, span)}};
   }
   report["processes"] = processes;
+  json game_states = json::array();
+  for (const GameStateChange& g : snapshot.game_states)
+    game_states.push_back({{"time", g.time},
+                           {"state", g.state},
+                           {"phase", g.phase},
+                           {"first_half", g.first_half},
+                           {"penalty", g.penalty},
+                           {"penalized", g.penalized},
+                           {"gamecontroller_alive", g.alive},
+                           {"score", {g.own_score, g.opponent_score}}});
+  report["game_states"] = game_states;
   report["team"] = team_report(snapshot);
   report["error_series"] = snapshot.errors.to_json();
   return report;

@@ -10,8 +10,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +22,7 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/gamecontroller/packets.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
+#include "temp_dir.hpp"
 #include "test_domains.hpp"
 #include "test_udp_socket.hpp"
 
@@ -217,6 +220,12 @@ std::string text(const msg::GameState& s) {
 TEST(GameControllerService, PacketsOfBothVersionsAndSidesBecomeGameStateAndSilenceIsReported) {
   GameControllerHarness h(test::domain(0), {"--silence-timeout", "1.5"});
   ASSERT_TRUE(h.up()) << "ilm-gamecontroller sent no health or game_state within 15 s";
+  // ilm-monitor records the game's timeline in its report (game_states).
+  const TempDir dir;
+  test::ChildProcess monitor({test::service_binary("ilm-monitor"), "--domain", std::to_string(h.domain_),
+                              "--robot-id", "robot1", "--no-live", "--no-mcap", "--out", dir.path("run")});
+  // The monitor has no health topic to wait on: an allowance for its start and matching.
+  std::this_thread::sleep_for(1500ms);
   EXPECT_FALSE(h.state().heard()) << "nothing sent yet";
   EXPECT_FALSE(h.state().gamecontroller_alive());
   EXPECT_EQ(h.state().team_number(), kTeam);
@@ -320,6 +329,20 @@ TEST(GameControllerService, PacketsOfBothVersionsAndSidesBecomeGameStateAndSilen
 
   h.process_->signal(SIGTERM);
   EXPECT_EQ(test::exit_problem(h.process_->wait_for_exit(3s)), "") << "ilm-gamecontroller";
+
+  // The monitor's timeline: every change above, in order, the 1 Hz repeats left out.
+  monitor.signal(SIGTERM);
+  ASSERT_EQ(test::exit_problem(monitor.wait_for_exit(5s)), "") << "ilm-monitor";
+  std::ifstream report_file(dir.path("run") + "/report.json");
+  ASSERT_TRUE(report_file) << "no report.json";
+  const nlohmann::json timeline = nlohmann::json::parse(report_file)["game_states"];
+  std::vector<std::string> seen;
+  for (const nlohmann::json& g : timeline)
+    seen.push_back(g["state"].get<std::string>() + (g["penalized"].get<bool>() ? " penalized" : "") +
+                   (g["gamecontroller_alive"].get<bool>() ? "" : " silent"));
+  const std::vector<std::string> expected = {"ready", "playing penalized", "playing", "playing silent",
+                                             "finished"};
+  EXPECT_EQ(seen, expected) << timeline.dump();
 }
 
 TEST(GameControllerService, MalformedDatagramsAreCountedByReasonAndOtherTeamsApart) {
