@@ -4,8 +4,8 @@
 # processes over loopback DDS in real time), over several seeds and trajectory shapes. Each run is
 # the deployment with ilm-sim's --shape and --seed set, for DURATION seconds; the monitor's
 # report.json gives the fused pose's position and heading RMSE against the simulator's truth.
-# Prints a Markdown table, one row per run, and the pooled RMSE over all of them (issue 22's
-# target: position under 0.15 m, heading under 3 deg).
+# Prints a Markdown table, one row per run, and the pooled RMSE over all of them (the camera
+# target, docs/camera.md: position under 0.15 m, heading under 3 deg).
 #
 #   tools/sim_camera_accuracy.sh [--seeds "1 2"] [--shapes "rectangle c x zigzag random_walk"]
 #                                [--duration S] [--extra "ilm-sim options"] [--unit-weights]
