@@ -101,9 +101,15 @@ void FusionApp::on_game_state(const msg::GameState& sample) {
   }
   penalized_ = false;
   if (!fusion_->initialized() || !std::isfinite(fusion_->time())) return;  // nothing to forget yet
+  forget_pose();
+  last_solver_ = "game";
+}
+
+void FusionApp::forget_pose() {
+  // Forget the pose without leaving it: a covariance this wide is no guess for any solver
+  // (dds::usable_prior) and gates no estimate out, so the first global fix is taken.
   const Pose2 pose = fusion_->pose();  // a copy: reset() replaces the state it refers to
   fusion_->reset(pose, pose_covariance(kRelocalizeSigma, M_PI), fusion_->time());
-  last_solver_ = "game";
 }
 
 void FusionApp::on_control(const msg::Control& sample) {
@@ -128,10 +134,7 @@ void FusionApp::on_control(const msg::Control& sample) {
       break;
     }
     case msg::CONTROL_RELOCALIZE: {
-      // Forget the pose without leaving it: a covariance this wide is no guess for any solver
-      // (dds::usable_prior) and gates no estimate out, so the first global fix is taken.
-      const Pose2 pose = fusion_->pose();  // a copy: reset() replaces the state it refers to
-      fusion_->reset(pose, pose_covariance(kRelocalizeSigma, M_PI), fusion_->time());
+      forget_pose();
       last_solver_ = "relocalize";
       break;
     }

@@ -81,6 +81,9 @@ class FusionApp {
   /// solver's first fix from the rules' poses is taken, not gated out as a jump.
   void on_game_state(const msg::GameState& sample);
   bool penalized() const;
+  /// CONTROL_RELOCALIZE and a game placement: the pose stays, its covariance grows so wide that the
+  /// next fix is taken wherever it is. With mutex_ held, fusion initialized.
+  void forget_pose();
   /// Writes a new swap command again as this process's own, durable sample (swap_keeper_).
   void keep_swap(const msg::Control& sample);
   /// Fuses one estimate and counts its outcome; true when the state changed. With mutex_ held.

@@ -37,7 +37,7 @@ std::string GameControllerAppConfig::validate() const {
   return "";
 }
 
-bool game_changed(const GameView& a, const GameView& b) {
+bool game_changed(const GameControllerView& a, const GameControllerView& b) {
   return a.heard != b.heard || a.alive != b.alive || a.state != b.state || a.phase != b.phase ||
          a.set_play != b.set_play || a.stopped != b.stopped || a.first_half != b.first_half ||
          a.kicking_team != b.kicking_team || a.team_index != b.team_index ||
@@ -91,7 +91,7 @@ DatagramResult GameControllerApp::on_datagram(const std::uint8_t* bytes, std::si
     return result;
   }
   ++counters_.taken;
-  const GameView before = view_;
+  const GameControllerView before = view_;
   const gc::TeamInfo& opponent = d.teams[static_cast<std::size_t>(1 - own->team_index)];
   view_.heard = true;
   view_.alive = true;

@@ -28,7 +28,7 @@ struct GameControllerAppConfig {
 };
 
 /// What `game_state` says: the last packet taken for this robot's team and its entry in it.
-struct GameView {
+struct GameControllerView {
   bool heard = false;        ///< a packet for our team has been taken
   bool alive = false;        ///< the last one within the silence timeout
   double received_at = 0.0;  ///< [s] steady clock, of the last packet taken
@@ -58,7 +58,7 @@ struct GameView {
 /// and cautions, whether the GameController is heard and alive. Counters that run down with the
 /// clock (secs_remaining, secondary_time, secs_till_unpenalised) and the packet number are not
 /// changes: the periodic sample carries them.
-bool game_changed(const GameView& before, const GameView& after);
+bool game_changed(const GameControllerView& before, const GameControllerView& after);
 
 /// Datagrams by what became of them, and the return packets (ilm-gamecontroller's health).
 struct GameControllerCounters {
@@ -108,7 +108,7 @@ class GameControllerApp {
   /// The return packet for the newest fused pose: mm, mm, rad, fallen 0, no ball (-1).
   gamecontroller::ReturnData return_data() const;
 
-  const GameView& view() const { return view_; }
+  const GameControllerView& view() const { return view_; }
   const GameControllerCounters& counters() const { return counters_; }
   const GameControllerAppConfig& config() const { return config_; }
   /// "taken=.. other_team=.. wrong_header=.. .. since_last=1.2" (since_last=never before any).
@@ -118,7 +118,7 @@ class GameControllerApp {
 
  private:
   GameControllerAppConfig config_;
-  GameView view_;
+  GameControllerView view_;
   GameControllerCounters counters_;
   double last_published_ = -1e300;
   double last_return_ = -1e300;

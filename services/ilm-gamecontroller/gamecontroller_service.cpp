@@ -23,7 +23,7 @@ constexpr int kMaxDatagramsPerTick = 256;
 
 }  // namespace
 
-msg::GameState to_game_state(const GameView& view, const GameControllerAppConfig& config,
+msg::GameState to_game_state(const GameControllerView& view, const GameControllerAppConfig& config,
                              const std::string& robot_id, double now, double wall_now) {
   msg::GameState s;
   s.robot_id(robot_id);

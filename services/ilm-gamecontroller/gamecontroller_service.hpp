@@ -27,7 +27,7 @@ struct GameControllerOptions {
 
 /// The game_state sample of `view` for `robot_id` at `now` [s, steady clock, as the view's];
 /// `wall_now` [s since the epoch] dates the packet.
-msg::GameState to_game_state(const GameView& view, const GameControllerAppConfig& config,
+msg::GameState to_game_state(const GameControllerView& view, const GameControllerAppConfig& config,
                              const std::string& robot_id, double now, double wall_now);
 
 class GameControllerService : public dds::ServiceApplication {

@@ -101,7 +101,10 @@ void SolverNode::on_control(const msg::Control& sample) {
     default:
       return;  // not a command of this IDL's version
   }
-  // The fused state still holds the pose the operator corrected: not a guess for a while.
+  ignore_fused_prior();  // it still holds the pose the operator corrected
+}
+
+void SolverNode::ignore_fused_prior() {
   if (algorithm_.forgets_prior_on_command()) prior_.reset();
   ignore_prior_until_ = last_frame_stamp_ + kIgnorePriorAfterCommand;
 }
@@ -119,9 +122,7 @@ void SolverNode::on_game_state(const msg::GameState& sample) {
     return;
   }
   algorithm_.place(placement->hypotheses, placement->own_half_only);
-  // As after a pose command: the fused state still holds where the robot was before.
-  if (algorithm_.forgets_prior_on_command()) prior_.reset();
-  ignore_prior_until_ = last_frame_stamp_ + kIgnorePriorAfterCommand;
+  ignore_fused_prior();  // it still holds where the robot was before it was put somewhere
 }
 
 void SolverNode::publish(const msg::PoseEstimate& estimate) {

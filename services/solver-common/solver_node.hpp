@@ -65,11 +65,14 @@ class SolverNode {
   const dds::FusedPrior* usable_prior_at(double t) const;
   /// The primary missed its deadline: a backup publishes its newest estimate again (primary_watch.hpp).
   void on_primary_lost();
+  /// After a pose command or a game placement: the fused state is no guess for a while
+  /// (kIgnorePriorAfterCommand), and forgotten when the algorithm asks. With mutex_ held.
+  void ignore_fused_prior();
   /// Sends `estimate` and keeps it for on_primary_lost(). With mutex_ held.
   void publish(const msg::PoseEstimate& estimate);
 
-  /// [s] after a CONTROL_RELOCALIZE or CONTROL_SET_POSE the fused state is no guess for this
-  /// long: it still holds the pose the operator does not trust.
+  /// [s] after a CONTROL_RELOCALIZE or CONTROL_SET_POSE (or a game placement) the fused state is
+  /// no guess for this long: it still holds the pose the operator does not trust.
   static constexpr double kIgnorePriorAfterCommand = 2.0;
 
   SolverIdentity identity_;

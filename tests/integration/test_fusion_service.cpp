@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "game_state_sample.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/sim/odometry.hpp"
@@ -142,16 +143,7 @@ class FusionHarness {
   }
   /// What ilm-gamecontroller publishes for robot1 while playing, with this penalty.
   void game(msg::GamePenalty penalty) {
-    msg::GameState g;
-    g.robot_id("robot1");
-    g.stamp(dds::to_stamp(dds::now_seconds()));
-    g.heard(true);
-    g.gamecontroller_alive(true);
-    g.state(msg::GAME_PLAYING);
-    g.first_half(true);
-    g.penalty(penalty);
-    g.penalized(penalty != msg::PENALTY_NONE);
-    game_state_.write(g);
+    game_state_.write(test::heard_game_state("robot1", msg::GAME_PLAYING, penalty));
   }
   std::optional<msg::FusedState> latest() {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "child_process.hpp"
+#include "game_state_sample.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
@@ -52,16 +53,7 @@ class SolverHarness {
   }
   /// What ilm-gamecontroller publishes for robot1 while its GameController is alive.
   void game(msg::GamePlayState state, msg::GamePenalty penalty) {
-    msg::GameState g;
-    g.robot_id("robot1");
-    g.stamp(dds::to_stamp(dds::now_seconds()));
-    g.heard(true);
-    g.gamecontroller_alive(true);
-    g.state(state);
-    g.first_half(true);
-    g.penalty(penalty);
-    g.penalized(penalty != msg::PENALTY_NONE);
-    game_state_.write(g);
+    game_state_.write(test::heard_game_state("robot1", state, penalty));
   }
   void send(const std::string& robot_id, unsigned long long frame_id, double t,
             const std::vector<msg::LandmarkDetection>& detections) {

@@ -63,7 +63,7 @@ TEST(GameControllerApp, PacketBecomesThisRobotsViewOnEitherSideInBothVersions) {
       const DatagramResult r = feed(app, game(version, side), 10.0);
       ASSERT_EQ(r.outcome, DatagramOutcome::kTaken) << "version " << int(version) << " side " << side;
       EXPECT_TRUE(r.changed);
-      const GameView& v = app.view();
+      const GameControllerView& v = app.view();
       EXPECT_TRUE(v.heard);
       EXPECT_TRUE(v.alive);
       EXPECT_EQ(v.version, version);

@@ -59,13 +59,15 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
     channel = writer_.add_channel(schema, topic, "cdr", {{"dds_topic", topic}});
   }
   auto sequence = std::make_shared<std::uint32_t>(0);
+  // One type support per channel, made once: its callbacks run on one reader thread at a time.
+  auto type = std::make_shared<PubSubType>();
   try {
     readers_.push_back(std::make_shared<Reader<T, PubSubType>>(
-        participant, topic, [this, channel, sequence](const T& sample, const fdds::SampleInfo& info) {
-          PubSubType type;
-          T copy = sample;  // serialize() takes a non-const pointer
-          eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-          if (!type.serialize(&copy, &payload)) return;
+        participant, topic, [this, channel, sequence, type](const T& sample, const fdds::SampleInfo& info) {
+          // serialize() and the size provider take a non-const pointer but only read the sample.
+          void* data = const_cast<T*>(&sample);
+          eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(data)());
+          if (!type->serialize(data, &payload)) return;
           const std::uint64_t received = now_ns();
           std::lock_guard<std::mutex> lock(mutex_);
           if (closed_) return;
