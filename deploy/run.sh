@@ -20,4 +20,4 @@ if [ "${1:-}" = "--offline" ]; then
 fi
 out="runs/sim-$(date +%Y%m%d-%H%M%S)"
 ./build/release/tools/ilm-launch config/deploy/sim.yaml --duration "${ILM_RUN_DURATION:-60}" --out "$out" "$@"
-echo "run folder: $out (report.json, log.jsonl, trajectory.png, one log per process)"
+echo "run folder: $out (report.json, log.jsonl, trajectory.png, run.mcap, one log per process)"
