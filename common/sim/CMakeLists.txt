@@ -4,4 +4,4 @@
 file(GLOB ILM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ilm_sim STATIC ${ILM_SIM_SOURCES})
 target_include_directories(ilm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ilm_sim PUBLIC ilm_core ilm_config ilm_camera_frame PRIVATE ilm_warnings)
+target_link_libraries(ilm_sim PUBLIC ilm_core ilm_config ilm_camera_frame ilm_gamecontroller PRIVATE ilm_warnings)

@@ -14,7 +14,7 @@
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/service.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
-#include "udp_socket.hpp"
+#include "ilm/gamecontroller/udp_socket.hpp"
 
 namespace ilm {
 

@@ -8,7 +8,8 @@
 //   ilm-sim [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--shape NAME] [--speed V]
 //           [--laps N | --duration S] [--frame-rate HZ] [--odometry-rate HZ] [--seed N]
 //           [--noise M] [--misclassification P] [--false-positives N] [--miss-rate P]
-//           [--range M] [--fov DEG] [--dds-profiles FILE] ...   (--help lists them all)
+//           [--range M] [--fov DEG] [--game-script FILE [--gamecontroller ADDRESS:PORT]]
+//           [--dds-profiles FILE] ...   (--help lists them all)
 //
 // Settings come from --config (config/services/sim.yaml), overridden by the command line.
 #include <stdexcept>
@@ -35,6 +36,10 @@ int main(int argc, char** argv) {
       "--camera-pose-whole", camera_pose_whole,
       "camera mode: publish each frame's camera pose (T_body_camera, from the measured head "
       "and torso angles) instead of the angles, for a perception without the robot file");
+  std::string gamecontroller;
+  service.cli().add_option("--gamecontroller", gamecontroller,
+                           "ADDRESS:PORT: send the game script's GameController packets there by UDP "
+                           "(e.g. 127.0.0.1:3838, where ilm-gamecontroller listens)");
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const SimConfig config = resolve_sim_config(options);
     if (camera_pose_whole && !config.camera_mode)
@@ -42,7 +47,9 @@ int main(int argc, char** argv) {
     const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                               : load_field_map(config.field);
     const ilm::dds::ServiceOptions& shared = context.options();
-    return std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
-                                        fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
+    auto sim = std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
+                                            fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
+    if (!gamecontroller.empty()) sim->send_game_packets(gamecontroller);
+    return sim;
   });
 }

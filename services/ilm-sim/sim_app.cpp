@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "ilm/config/robot_config.hpp"
@@ -65,6 +67,14 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
       odometry_(participant, "odometry"),
       ground_truth_(participant, "sim/ground_truth"),
       health_(participant, process_name_, config.robot_id) {}
+
+void SimApp::send_game_packets(const std::string& target) {
+  if (robot_.game_script().events.empty())
+    throw std::invalid_argument("--gamecontroller needs a game script (--game-script or the config's game_script)");
+  game_packets_ = std::make_unique<GamePacketSender>(target, robot_.game_script());
+  spdlog::info("sending GameController packets (version {}) to {} at {} Hz", robot_.game_script().version, target,
+               robot_.game_script().packet_rate);
+}
 
 msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {
   return dds::stamp_from_ns(start_ns_ + clock_offset_ns_ + t_ns);
@@ -138,7 +148,9 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
   std::int64_t health_k = 0, max_lag_ns = 0;
   for (;;) {
     const std::int64_t t_health = health_k * kNsPerSecond;
-    const std::int64_t t_ns = std::min(robot_.next_ns(), t_health);
+    const std::int64_t t_packet =
+        game_packets_ ? game_packets_->next_ns() : std::numeric_limits<std::int64_t>::max();
+    const std::int64_t t_ns = std::min({robot_.next_ns(), t_health, t_packet});
     if (t_ns >= robot_.stop_ns()) break;
     const Clock::time_point deadline = start + std::chrono::nanoseconds(t_ns);
     // The samples of this instant are drawn before it comes, so that they leave at their stamp
@@ -190,10 +202,15 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
         if (recent_odometry_.size() > static_cast<std::size_t>(faults_->burst)) recent_odometry_.pop_front();
       }
     }
+    if (t_ns == t_packet) game_packets_->send_next();
     if (t_ns == t_health) {
       const std::string where =
           fmt::format("t={:.0f} s, {} frames, shape {}", seconds_of(t_ns), frames_, config_.shape);
-      if (max_lag_ns > kLagWarningNs)
+      if (game_packets_ && game_packets_->failed() > 0)
+        publish_health(msg::HEALTH_DEGRADED,
+                       fmt::format("{} of {} GameController packets refused; {}", game_packets_->failed(),
+                                   game_packets_->failed() + game_packets_->sent(), where));
+      else if (max_lag_ns > kLagWarningNs)
         publish_health(msg::HEALTH_DEGRADED,
                        fmt::format("behind real time by {} ms; {}", max_lag_ns / 1000000, where));
       else

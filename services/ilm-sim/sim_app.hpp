@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -28,6 +29,7 @@
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/shutdown.hpp"
 #include "ilm/sim/simulated_robot.hpp"
+#include "game_packet_sender.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
@@ -52,6 +54,9 @@ class SimApp {
 
   /// Fault hooks to obey (nullptr: none); must outlive run().
   void set_faults(SimFaults* faults) { faults_ = faults; }
+  /// Sends the game script's GameController packets to `target` (ADDRESS:PORT) while it runs.
+  /// Throws std::invalid_argument without a game script or for a bad target.
+  void send_game_packets(const std::string& target);
   /// Runs the simulation from now until its laps or duration end, or until SIGINT/SIGTERM.
   /// Publishes a last `health` sample with HEALTH_STOPPING.
   void run(dds::ShutdownSignal& shutdown);
@@ -88,6 +93,7 @@ class SimApp {
   std::deque<msg::Detections> recent_frames_;
   std::deque<msg::CameraDetections> recent_camera_frames_;
   unsigned long long frames_ = 0;
+  std::unique_ptr<GamePacketSender> game_packets_;  ///< --gamecontroller; null without
   /// Camera mode with camera_pose_whole: the chain that turns the measured angles into a pose.
   std::optional<camera::RobotKinematics> whole_pose_kinematics_;
   dds::Writer<msg::Detections, msg::DetectionsPubSubType> detections_;

@@ -23,6 +23,8 @@ class SimService : public dds::ServiceApplication {
   SimService(dds::Participant& participant, const FieldMap& map, const SimConfig& config,
              const std::string& process_name, SimFaults* faults, int domain, bool camera_pose_whole = false);
   void run(dds::ShutdownSignal& shutdown, double /*duration: the config's*/) override { app_.run(shutdown); }
+  /// SimApp::send_game_packets.
+  void send_game_packets(const std::string& target) { app_.send_game_packets(target); }
 
  private:
   SimApp app_;

@@ -75,6 +75,8 @@ void SimCommandLine::add_to(CLI::App& cli) {
     if (camera->count() > 0) config.camera_mode = true;
   });
   add_setting(cli, "--robot", &SimConfig::robot, "robot file for camera mode (config/robot/*.yaml)");
+  add_setting(cli, "--game-script", &SimConfig::game_script,
+              "game script (config/sim/games/*.yaml): the game's states, penalties, placements, kidnaps");
   add_setting(cli, "--head-yaw-amplitude", &SimConfig::head_yaw_amplitude, "head yaw sweep +- [deg]")
       ->check(CLI::Range(0.0, 120.0));
   add_setting(cli, "--head-scan-frequency", &SimConfig::head_scan_frequency, "head sweeps per second [Hz]")

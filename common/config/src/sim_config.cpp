@@ -46,7 +46,8 @@ const std::vector<std::string> kKeys = {"robot_id",
                                         "gait_frequency",
                                         "sway_roll",
                                         "sway_pitch",
-                                        "tilt_error_time"};
+                                        "tilt_error_time",
+                                        "game_script"};
 
 std::string number_text(double value) {
   std::ostringstream out;
@@ -130,6 +131,7 @@ SimConfig load_sim_config(const std::string& path) {
   };
   path_key("field", c.field);
   path_key("robot", c.robot);
+  path_key("game_script", c.game_script);
   if (map.has("camera_mode")) c.camera_mode = map.boolean("camera_mode");
   read_double(map, "head_yaw_amplitude", c.head_yaw_amplitude);
   read_double(map, "head_scan_frequency", c.head_scan_frequency);

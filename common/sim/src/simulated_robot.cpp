@@ -16,6 +16,10 @@ Trajectory make_trajectory(const FieldMap& map, const SimConfig& config) {
   return Trajectory::make(*shape, map.dimensions(), trajectory_config_of(config));
 }
 
+GameScript game_script_of(const SimConfig& config) {
+  return config.game_script.empty() ? GameScript{} : load_game_script(config.game_script);
+}
+
 }  // namespace
 
 TrajectoryConfig trajectory_config_of(const SimConfig& config) {
@@ -76,7 +80,8 @@ std::int64_t tick_ns(std::int64_t k, double rate_hz) {
 SimulatedRobot::SimulatedRobot(const FieldMap& map, const SimConfig& config)
     : map_(map),
       config_(config),
-      trajectory_(make_trajectory(map, config)),
+      game_script_(game_script_of(config)),
+      motion_(make_trajectory(map, config), game_script_, config.speed, config.turn_rate),
       camera_(camera_of(config)),
       detection_noise_(detection_noise_of(config)),
       odometry_noise_(odometry_noise_of(config)),
@@ -89,7 +94,7 @@ SimulatedRobot::SimulatedRobot(const FieldMap& map, const SimConfig& config)
   if (config.duration > 0.0) stop_time_ = config.duration;
   if (config.laps > 0.0)
     stop_time_ =
-        std::min(stop_time_, trajectory_.entry_duration() + config.laps * trajectory_.lap_duration());
+        std::min(stop_time_, trajectory().entry_duration() + config.laps * trajectory().lap_duration());
   if (std::isfinite(stop_time_)) stop_ns_ = std::llround(stop_time_ * 1e9);
 }
 
@@ -100,7 +105,7 @@ std::int64_t SimulatedRobot::next_ns() const {
 SimulatedInstant SimulatedRobot::next() {
   SimulatedInstant out;
   out.t_ns = next_ns();
-  out.truth = trajectory_.at(static_cast<double>(out.t_ns) * 1e-9);
+  out.truth = motion_.at(static_cast<double>(out.t_ns) * 1e-9);
   if (tick_ns(frame_k_, config_.frame_rate) == out.t_ns) {
     if (camera_view_) {
       const Odometry& v = out.truth.velocity;

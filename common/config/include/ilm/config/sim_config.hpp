@@ -8,7 +8,7 @@
 //   robot_id, field, shape, speed, turn_rate, standing_time, start_x_fraction, laps, duration, frame_rate,
 //   odometry_rate, odometry_noise, seed, noise, misclassification, false_positives, miss_rate,
 //   range, min_range, fov, camera_mode, robot, head_yaw_amplitude, head_scan_frequency,
-//   gait_frequency, sway_roll, sway_pitch, tilt_error_time
+//   gait_frequency, sway_roll, sway_pitch, tilt_error_time, game_script
 // An unknown key, a value of the wrong type or out of range throws ilm::ConfigError naming the
 // file, the key and the reason.
 
@@ -71,6 +71,10 @@ struct SimConfig {
   /// [s] correlation time of the IMU's tilt error (a Gauss-Markov process of the robot file's
   /// sigma), > 0.
   double tilt_error_time = 2.0;
+
+  /// Game script (ilm/config/game_script.hpp, config/sim/games/), relative to the sim file's
+  /// directory unless absolute; empty: no game, the robot walks its trajectory undisturbed.
+  std::string game_script;
 };
 
 /// The trajectory names `shape` accepts: rectangle, c, x, zigzag, random_walk.

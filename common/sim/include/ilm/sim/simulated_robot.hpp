@@ -11,7 +11,9 @@
 // generator seeded with (seed, 0x0d0), so the odometry noise does not depend on how many
 // detections were drawn, and the other way round. In camera mode (SimConfig::camera_mode) the
 // frames are pixels of a CameraView (camera_view.hpp), whose sensor errors draw from a third
-// generator seeded with (seed, 0xca3).
+// generator seeded with (seed, 0xca3). With a game script (SimConfig::game_script) the true
+// motion is the trajectory as the game interrupts it (ScriptedMotion: penalties, placements,
+// kidnaps).
 
 #include <cstdint>
 #include <optional>
@@ -23,6 +25,7 @@
 #include "ilm/sim/camera.hpp"
 #include "ilm/sim/camera_view.hpp"
 #include "ilm/sim/odometry.hpp"
+#include "ilm/sim/scripted_motion.hpp"
 #include "ilm/sim/trajectory.hpp"
 
 namespace ilm::sim {
@@ -50,7 +53,8 @@ struct SimulatedInstant {
 
 class SimulatedRobot {
  public:
-  /// `config` must have passed validate_sim_config. Throws std::invalid_argument for an unknown shape.
+  /// `config` must have passed validate_sim_config. Throws std::invalid_argument for an unknown
+  /// shape, ConfigError for a bad game script.
   SimulatedRobot(const FieldMap& map, const SimConfig& config);
 
   /// [ns] simulation time of the next due sample.
@@ -65,13 +69,16 @@ class SimulatedRobot {
   /// Draws what is due at next_ns() and moves on.
   SimulatedInstant next();
 
-  const Trajectory& trajectory() const { return trajectory_; }
+  const Trajectory& trajectory() const { return motion_.trajectory(); }
   const SimConfig& config() const { return config_; }
+  /// The game script of the config (empty events without one).
+  const GameScript& game_script() const { return game_script_; }
 
  private:
   FieldMap map_;
   SimConfig config_;
-  Trajectory trajectory_;
+  GameScript game_script_;
+  ScriptedMotion motion_;
   CameraModel camera_;
   DetectionNoise detection_noise_;
   OdometryNoise odometry_noise_;

@@ -1,4 +1,4 @@
-#include "udp_socket.hpp"
+#include "ilm/gamecontroller/udp_socket.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

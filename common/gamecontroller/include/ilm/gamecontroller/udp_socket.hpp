@@ -2,6 +2,7 @@
 // The GameController's UDP socket, plain POSIX: bound to one IPv4 address and port, read without
 // blocking, and used to send the return packets. It never sets SO_BROADCAST, so a send to a
 // broadcast address fails instead of going out on the network.
+// ilm-gamecontroller receives on it and answers; ilm-sim --gamecontroller sends a script's packets.
 
 #include <cstddef>
 #include <cstdint>
