@@ -1,5 +1,5 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_executable(ilm-monitor main.cpp monitor_app.cpp monitor_service.cpp report.cpp figure.cpp live_view.cpp team_tracks.cpp)
+add_executable(ilm-monitor main.cpp monitor_app.cpp monitor_service.cpp report.cpp recovery_report.cpp figure.cpp live_view.cpp team_tracks.cpp)
 # OpenCV's headers are system headers here, so the project's warnings stay on our code only.
 target_include_directories(ilm-monitor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ilm-monitor PRIVATE ilm_core ilm_config ilm_recording ilm_dds opencv_core opencv_imgproc

@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "recovery_report.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -137,6 +139,7 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
                            {"gamecontroller_alive", g.alive},
                            {"score", {g.own_score, g.opponent_score}}});
   report["game_states"] = game_states;
+  report["recoveries"] = recoveries_report(snapshot);
   report["team"] = team_report(snapshot);
   report["error_series"] = snapshot.errors.to_json();
   return report;

@@ -83,6 +83,28 @@ TEST(GlobalLocalizer, AnywhereReportsTheTrueAndTheMirroredPose) {
   EXPECT_EQ(tried, 10);
 }
 
+// The result's `best` is the solution of the first candidate, whichever of a tied pose and mirror
+// that is: a caller that picks a candidate and compares it with the first relies on it (the tracker
+// took a mirror's matches for the pose it had chosen before this held).
+TEST(GlobalLocalizer, BestIsTheFirstCandidatesSolution) {
+  GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> along(-6.0, 6.0), across(-4.0, 4.0), heading(-M_PI, M_PI);
+  sim::DetectionNoise noise;
+  noise.position_noise = 0.3;
+  int checked = 0;
+  for (int k = 0; k < 150; ++k) {
+    const Pose2 pose{along(rng), across(rng), heading(rng)};
+    const GlobalLocalizerResult r =
+        g.localize_anywhere(sim::observations_of(sim::observe(adult_map(), pose, {}, noise, rng)));
+    if (r.candidates.empty()) continue;
+    ++checked;
+    EXPECT_NEAR(position_distance(r.best.pose, r.candidates.front().pose), 0.0, 1e-9) << "frame " << k;
+    EXPECT_NEAR(heading_distance(r.best.pose, r.candidates.front().pose), 0.0, 1e-9) << "frame " << k;
+  }
+  EXPECT_GT(checked, 30);
+}
+
 TEST(GlobalLocalizer, FrameErrorsPassThrough) {
   GlobalLocalizer g(adult_map(), IlmConfig{}, GlobalLocalizerConfig{});
   auto frame = noiseless_frame({-3.5, -4.5, M_PI / 2.0});

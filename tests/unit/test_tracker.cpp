@@ -120,6 +120,49 @@ TEST(Tracker, RecoversFromAKidnapping) {
   EXPECT_POSE_NEAR(*tracker.pose(), after, 0.5, 0.2);
 }
 
+// Pushed or carried a metre or two and turned, anywhere on the field: the whole-field search finds
+// the pose and its mirror through the centre spot equally good (the field is point-symmetric), and
+// the tracker must take the one nearer where it was, never the mirror. 24 kidnaps, none tuned on.
+TEST(Tracker, AfterAShortKidnapItTakesThePoseNotItsMirror) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> along(-5.5, 5.5), across(-3.5, 3.5), heading(-M_PI, M_PI),
+      distance(1.0, 2.0);
+  sim::DetectionNoise noise;
+  noise.position_noise = 0.2;
+  int kidnaps = 0, recovered = 0;
+  while (kidnaps < 24) {
+    const Pose2 before{along(rng), across(rng), heading(rng)};
+    const double d = distance(rng), direction = heading(rng);
+    const Pose2 after{before.x + d * std::cos(direction), before.y + d * std::sin(direction), heading(rng)};
+    // Near the centre spot a pose and its mirror are close: the rules' hypotheses decide there.
+    if (std::hypot(after.x, after.y) < 2.0 || std::abs(after.x) > 6.0 || std::abs(after.y) > 4.0) continue;
+    int visible = 0;
+    for (const Landmark& l : adult_map().landmarks()) visible += sim::is_visible({}, after, l.p_world) ? 1 : 0;
+    if (visible <= 7) continue;  // relocalization needs more than five matches (paper, "Global Localization")
+    ++kidnaps;
+    Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
+    tracker.set_pose(before, 0.0);
+    double t = 0.0;
+    for (int k = 0; k < 10; ++k, t += 0.05)
+      tracker.update(t, sim::observations_of(sim::observe(adult_map(), before, {}, noise, rng)));
+    const Pose2 mirror = mirrored_through_centre(after);
+    bool back = false;
+    for (int k = 0; k < 60 && !back; ++k, t += 0.05) {
+      const TrackUpdate& u =
+          tracker.update(t, sim::observations_of(sim::observe(adult_map(), after, {}, noise, rng)));
+      if (!u.accepted) continue;
+      ASSERT_GT(position_distance(u.result.pose, mirror), 1.0)
+          << "kidnap " << kidnaps << " took the mirror of (" << after.x << ", " << after.y << ", " << after.theta
+          << ") at frame " << k;
+      back = position_distance(u.result.pose, after) < 0.5;
+    }
+    recovered += back ? 1 : 0;
+  }
+  // A short move is sometimes taken for a walk onto a wrong matching nearby; those stay out of
+  // the 3 s (the running system's fusion and teammates see them later: test_game_recovery).
+  EXPECT_GE(recovered, 20) << "of 24 kidnaps";
+}
+
 TEST(Tracker, FramesWithTooFewLandmarksDoNotMakeItLost) {
   Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
   tracker.set_pose({0.0, 0.0, 0.0}, 0.0);

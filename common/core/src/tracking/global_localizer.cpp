@@ -101,8 +101,10 @@ GlobalLocalizerResult GlobalLocalizer::localize(const std::vector<Observation>& 
       out.status = SolveStatus::NotLocalized;
     return out;
   }
-  std::sort(accepted.begin(), accepted.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  // Stable: among equal scores (a pose and its mirror tie exactly on a symmetric field) the first
+  // hypothesis stays first, and out.best is that one's solution: candidates.front() is out.best.
+  std::stable_sort(accepted.begin(), accepted.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
   // Keep distinct poses that fit (nearly) as well as the best.
   for (const Candidate& c : accepted) {
     if (c.score > best_score + config_.ambiguity_margin) break;

@@ -42,7 +42,7 @@ struct Candidate {
 
 struct GlobalLocalizerResult {
   SolveStatus status = SolveStatus::NotLocalized;  ///< Ok, Ambiguous, NotLocalized or a frame error
-  SolveResult best;                                ///< the full result of the best hypothesis
+  SolveResult best;                                ///< the full result of candidates.front()
   std::vector<Candidate> candidates;               ///< best first; two or more when Ambiguous
   int hypotheses_tried = 0;
 };
