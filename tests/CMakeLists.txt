@@ -37,6 +37,7 @@ target_link_libraries(test_camera_model PRIVATE ilm_camera opencv_core opencv_ca
 target_link_libraries(test_mcap_writer PRIVATE ilm_mcap nlohmann_json::nlohmann_json)
 # test_gamecontroller_packets builds the GameController's datagrams byte by byte from its layout.
 target_link_libraries(test_gamecontroller_packets PRIVATE ilm_gamecontroller)
+# test_game_script decodes the simulated GameController's packets (ilm_sim links the packets).
 if(ILM_BUILD_SERVICES)
   # ilm-gamecontroller's logic without DDS (services/ilm-gamecontroller/gamecontroller_app).
   target_link_libraries(test_gamecontroller_app PRIVATE ilm_gamecontroller_app)

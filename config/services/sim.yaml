@@ -112,3 +112,11 @@ sway_pitch: 1.0
 # Correlation time [s] of the IMU's tilt error (a Gauss-Markov process with the robot file's
 # imu_tilt_sigma_deg): a state estimator's tilt drifts slowly rather than jumping frame by frame. > 0.
 tilt_error_time: 2.0
+
+# --- A game (config/deploy/sim_game.yaml) -------------------------------------------------------
+# Game script (config/games/*.yaml), relative to this file's directory unless absolute: the
+# GameController's states, penalties (the robot carried to a put-back pose), placements for a half
+# and kidnaps, at simulation times. The robot is moved as the script says (and walks back to its
+# trajectory), and `ilm-sim --gamecontroller ADDRESS:PORT` sends the GameController packets of the
+# script there. Absent or empty: no game, the robot walks its trajectory undisturbed.
+# game_script: ../games/sim_game.yaml

@@ -303,8 +303,16 @@ void FusionApp::on_estimate(const msg::PoseEstimate& sample) {
 }
 
 bool FusionApp::apply_estimate(double t, const msg::PoseEstimate& sample) {
-  switch (
-      fusion_->add_estimate(t, dds::from_msg(sample.pose()), dds::covariance_from_msg(sample.covariance()))) {
+  const Pose2 pose = dds::from_msg(sample.pose());
+  const Eigen::Matrix3d covariance = dds::covariance_from_msg(sample.covariance());
+  // A relocalized pose is where the robot is now, whatever the state says (it was carried): it
+  // replaces the state at its stamp and the odometry since is replayed on it (PoseFusion::restore).
+  const FusionOutcome outcome = sample.relocalized() && fusion_->initialized()
+                                    ? fusion_->restore(t, pose, covariance)
+                                    : fusion_->add_estimate(t, pose, covariance);
+  if (sample.relocalized() && (outcome == FusionOutcome::Applied || outcome == FusionOutcome::Reset))
+    ++restarts_;
+  switch (outcome) {
     case FusionOutcome::Applied:
     case FusionOutcome::Reset:
       ++applied_;
@@ -358,7 +366,8 @@ void FusionApp::publish_health(msg::HealthState state, const std::string& detail
   }
   const std::string text = detail + resumed + solver + ": applied " + std::to_string(applied_) + ", gated " +
                            std::to_string(gated_) + ", not ok " + std::to_string(ignored_) + ", too old " +
-                           std::to_string(too_old_);
+                           std::to_string(too_old_) + ", restarted from relocalized " +
+                           std::to_string(restarts_);
   health_.publish(state, text);
 }
 

@@ -115,6 +115,7 @@ class FusionApp {
   mutable bool odometry_gap_open_ = false;
   mutable double odometry_gap_s_ = 0.0;
   std::atomic<unsigned long long> applied_{0}, gated_{0}, ignored_{0}, too_old_{0};
+  std::atomic<unsigned long long> restarts_{0};  ///< relocalized estimates the state restarted from
   // Created when the resume window closes, so that the window's reader only matches other writers.
   std::optional<dds::Writer<msg::FusedState, msg::FusedStatePubSubType>> fused_;
   dds::HealthReporter health_;

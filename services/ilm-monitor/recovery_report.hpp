@@ -23,7 +23,13 @@ namespace ilm {
 /// (0.5 s) and the way through ilm-gamecontroller.
 inline constexpr double kAnnounceDelay = 1.0;
 
-std::vector<RecoveryEvent> recovery_events(const MonitorSnapshot& snapshot);
+struct RecoveryEvents {
+  std::vector<RecoveryEvent> events;
+  /// When a penalized robot was carried off (its carry's jump, or the penalty's game_state when
+  /// the truth shows none): an event's window ends there.
+  std::vector<double> interruptions;
+};
+RecoveryEvents recovery_events(const MonitorSnapshot& snapshot);
 nlohmann::json recoveries_report(const MonitorSnapshot& snapshot);
 
 }  // namespace ilm

@@ -87,7 +87,8 @@ TEST(SimConfig, ShippedFileDocumentsEveryKey) {
                           "gait_frequency",
                           "sway_roll",
                           "sway_pitch",
-                          "tilt_error_time"}) {
+                          "tilt_error_time",
+                          "game_script"}) {
     // Set, or shown commented out, at the start of a line.
     EXPECT_TRUE(std::regex_search(text.str(), std::regex(std::string("(^|\n)(# )?") + key + ":")))
         << key << " is not in " << kShipped;
