@@ -27,20 +27,23 @@ events:
   - {t: 2, state: ready}
   - {t: 6, state: set}
   - {t: 7, state: playing}
-  # Pushing: carried off, put back on the left touch line.
-  - {t: 18, penalize: pushing, put_back: {x: -4.9, y: 4.5, theta: -1.5708}}
+  # Pushing: carried off, put back on the left touch line, by hand: 0.4 m from the re-entry point,
+  # turned by 0.2 rad.
+  - {t: 18, penalize: pushing, put_back: {x: -4.5, y: 4.45, theta: -1.37}}
   - {t: 26, unpenalize: true}
-  # Pushed by an opponent: at about (4.05, 1.27) facing 2.1 rad, it lands 1.1 m away, turned by
-  # 1.5 rad.
+  # Pushed by an opponent: at about (4.4, 1.0) facing 1.1 rad, it lands 1.2 m away, turned by
+  # 0.5 rad.
   - {t: 40, move: {x: 3.2, y: 0.6, theta: 0.6}}
   - {t: 52, state: finished}
-  # Half-time: the robot is put down on its own half's right touch line for the second half.
-  - {t: 55, state: initial, half: second, place: {x: -3.5, y: -4.5, theta: 1.5708}}
+  # Half-time: the robot is put down on its own half's right touch line for the second half, not
+  # quite where the first half started.
+  - {t: 55, state: initial, half: second, place: {x: -3.2, y: -4.45, theta: 1.45}}
   - {t: 57, state: ready}
   - {t: 61, state: set}
   - {t: 62, state: playing}
-  # Picked up (pick-up penalty), put back on the right touch line.
-  - {t: 72, penalize: pick_up, put_back: {x: -4.9, y: -4.5, theta: 1.5708}}
+  # Picked up (pick-up penalty), put back on the right touch line 0.6 m behind the re-entry
+  # point, turned by 0.3 rad.
+  - {t: 72, penalize: pick_up, put_back: {x: -5.5, y: -4.4, theta: 1.87}}
   - {t: 80, unpenalize: true}
   # Carried by hand: at about (-1.3, -2.0) facing +x, it is put down 1.9 m away facing -2.5 rad.
   - {t: 92, move: {x: 0.5, y: -2.6, theta: -2.5}}
