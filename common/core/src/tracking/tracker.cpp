@@ -8,6 +8,13 @@
 #include "ilm/core/estimation/pose_estimation.hpp"
 
 namespace ilm {
+namespace {
+
+/// [m per rad] the heading's weight against the position when a relocalization chooses between a
+/// pose and its mirror by the last pose (relocalize()).
+constexpr double kMirrorChoiceHeadingWeight = 0.3;
+
+}  // namespace
 
 std::string_view to_string(TrackState state) {
   switch (state) {
@@ -363,10 +370,15 @@ void Tracker::relocalize(double t, const std::vector<Observation>& observations,
     return;
   }
   // Mirrored candidates cannot be told apart from this frame; the one nearer the last known pose
-  // is the better bet (a carried robot rarely lands in the opposite half, turned around).
-  // Position and heading both count (1 m per radian): mirrored candidates differ by pi in heading.
+  // is the better bet (a carried or pushed robot rarely lands in the opposite half). Position
+  // counts most: a push or a fall turns a robot more than it moves it, and the heading is the part
+  // of the last pose that the frames between a kidnap and the lost state corrupt first. Live, a
+  // robot pushed 1.9 m and turned by 2.5 rad took fixes of two and three landmarks that turned its
+  // pose by 2.8 rad before it counted as lost; at 1 m per radian its mirror then scored 4.10
+  // against the true pose's 4.07 and won on the next frame's noise. The heading still tells the
+  // two apart near the centre spot, where their positions are close.
   const auto distance_to_last = [&](const Candidate& c) {
-    return position_distance(c.pose, pose_) + heading_distance(c.pose, pose_);
+    return position_distance(c.pose, pose_) + kMirrorChoiceHeadingWeight * heading_distance(c.pose, pose_);
   };
   const Candidate* chosen = &g.candidates.front();
   if (has_pose_)
