@@ -15,7 +15,7 @@ set -euo pipefail
 #                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
 #   tests     -> clang-format and git (the format test checks every file git lists)
 #   tests     -> pytest and Pillow (the tools tests, tests/tools/: pytest runs them, Pillow reads the figures)
-#   mcap      -> zlib (the MCAP format's CRC-32)
+#   mcap      -> zlib (the MCAP format's CRC-32), libzstd and liblz4 (reading chunks other writers compress)
 #   tests     -> Node.js and npm, then the npm packages of tools/mcap-check (package-lock.json): the MCAP
 #                project's own reader, @mcap/core, checks our MCAP files. npm only when its command is
 #                missing (NodeSource's nodejs, found on some machines, brings its own and conflicts with
@@ -40,7 +40,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   clang-format git
   python3-pytest python3-pil
-  zlib1g-dev
+  zlib1g-dev libzstd-dev liblz4-dev
   nodejs
 )
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)

@@ -35,6 +35,8 @@ target_include_directories(test_camera_model SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 target_link_libraries(test_camera_model PRIVATE ilm_camera opencv_core opencv_calib3d)
 # test_mcap_writer reads its files back with @mcap/core under Node.js (tools/mcap-check/check_mcap.mjs).
 target_link_libraries(test_mcap_writer PRIVATE ilm_mcap nlohmann_json::nlohmann_json)
+# test_mcap_reader reads files of our writer and of @mcap/core's (tools/mcap-check/write_mcap.mjs).
+target_link_libraries(test_mcap_reader PRIVATE ilm_mcap nlohmann_json::nlohmann_json)
 # test_gamecontroller_packets builds the GameController's datagrams byte by byte from its layout.
 target_link_libraries(test_gamecontroller_packets PRIVATE ilm_gamecontroller)
 if(ILM_BUILD_SERVICES)
