@@ -16,6 +16,8 @@ set -euo pipefail
 #   tests     -> clang-format and git (the format test checks every file git lists)
 #   tests     -> pytest and Pillow (the tools tests, tests/tools/: pytest runs them, Pillow reads the figures)
 #   mcap      -> zlib (the MCAP format's CRC-32)
+#   ros       -> python3-rosidl (rosidl's .msg parser: idl/ros/generate_ros_types.py makes the ROS 2 types of
+#                ilm-ros-bridge from the public .msg files; Debian 12 has no ROS 2 itself)
 #   tests     -> Node.js and npm, then the npm packages of tools/mcap-check (package-lock.json): the MCAP
 #                project's own reader, @mcap/core, checks our MCAP files. npm only when its command is
 #                missing (NodeSource's nodejs, found on some machines, brings its own and conflicts with
@@ -41,6 +43,7 @@ PACKAGES=(
   clang-format git
   python3-pytest python3-pil
   zlib1g-dev
+  python3-rosidl
   nodejs
 )
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)

@@ -4,10 +4,10 @@ include(GoogleTest)
 # Every tests/unit/test_<name>.cpp is its own executable, registered with ctest per test case.
 file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 # test_security_files checks DDS-Security files with ilm_dds (Fast DDS, OpenSSL), test_camera_convert
-# the camera_detections type (ilm_dds_camera), and test_gamecontroller_app the logic of a service's
+# the camera_detections type (ilm_dds_camera), test_ros_convert the ROS 2 types (ilm_ros), and test_gamecontroller_app the logic of a service's
 # folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app)\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -21,6 +21,8 @@ endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
   target_link_libraries(test_camera_convert PRIVATE ilm_dds_camera)
+  # The ROS 2 conversions (common/ros) and the generated ROS types' CDR layout.
+  target_link_libraries(test_ros_convert PRIVATE ilm_ros)
 endif()
 # These two test ilm_core's internals (the association step and its grid): its private headers.
 target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)

@@ -1,0 +1,3 @@
+vision_msgs/BoundingBox3D bb
+soccer_vision_attribute_msgs/Goalpost attributes
+soccer_vision_attribute_msgs/Confidence confidence

@@ -1,0 +1,4 @@
+std_msgs/Header header
+MarkingEllipse[] ellipses
+MarkingIntersection[] intersections
+MarkingSegment[] segments

@@ -1,0 +1,3 @@
+float64 diameter
+geometry_msgs/Pose center
+soccer_vision_attribute_msgs/Confidence confidence

@@ -1,0 +1,3 @@
+geometry_msgs/Point start
+geometry_msgs/Point end
+soccer_vision_attribute_msgs/Confidence confidence

@@ -1,0 +1,3 @@
+float32 CONFIDENCE_UNKNOWN=-1
+
+float32 confidence -1

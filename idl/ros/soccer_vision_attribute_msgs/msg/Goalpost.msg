@@ -1,0 +1,10 @@
+uint8 SIDE_UNKNOWN=0
+uint8 SIDE_LEFT=1
+uint8 SIDE_RIGHT=2
+
+uint8 TEAM_UNKNOWN=0
+uint8 TEAM_OWN=1
+uint8 TEAM_OPPONENT=2
+
+uint8 side
+uint8 team
