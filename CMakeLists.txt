@@ -64,6 +64,7 @@ if(ILM_BUILD_SERVICES)
   add_subdirectory(common/ros)
   add_subdirectory(common/dds)
   add_subdirectory(common/dds_camera)
+  add_subdirectory(common/mcap_log)
   add_subdirectory(services)
 endif()
 

@@ -1,6 +1,11 @@
 # Offline programs. They link the core plus the config layer and the CLI/JSON/logging libraries.
 add_executable(ilm-localize ilm-localize/main.cpp ilm-localize/localize_session.cpp)
 target_link_libraries(ilm-localize PRIVATE ilm_core ilm_config ilm_recording CLI11::CLI11 spdlog::spdlog ilm_warnings)
+if(ILM_BUILD_SERVICES)
+  # --mcap: recordings decoded with the DDS types (and the ROS 2 ones).
+  target_link_libraries(ilm-localize PRIVATE ilm_mcap_log)
+  target_compile_definitions(ilm-localize PRIVATE ILM_LOCALIZE_MCAP)
+endif()
 
 add_executable(ilm-make-sample-log ilm-make-sample-log/main.cpp)
 target_link_libraries(ilm-make-sample-log PRIVATE ilm_core ilm_sim ilm_config ilm_recording CLI11::CLI11 ilm_warnings)

@@ -43,23 +43,15 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Reads the log line by line: malformed lines are reported and counted, odometry and frames go to
-/// the callbacks (a camera frame once projected into landmarks), other records are skipped.
+/// Feeds the log's records to the callbacks: odometry and frames (a camera frame once projected
+/// into landmarks); other records are skipped. A JSON-lines log is read line by line, its malformed
+/// lines reported and counted; an MCAP recording's records come decoded (ilm_mcap_log).
 template <typename OnOdometry, typename OnFrame>
-void read_log(std::istream& in, const std::string& source, SessionSummary& summary,
-              camera::FrameProjector& projector, OnOdometry on_odometry, OnFrame on_frame) {
-  recording::Record record;
+void read_log(const LogInput& input, SessionSummary& summary, camera::FrameProjector& projector,
+              OnOdometry on_odometry, OnFrame on_frame) {
   recording::FrameRecord projected;
-  std::string line;
-  long line_number = 0;
   double projection_seconds = 0.0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (const auto error = recording::parse_line(line, record)) {
-      ++summary.malformed_lines;
-      spdlog::warn("{}:{}: skipped malformed line: {}", source, line_number, *error);
-      continue;
-    }
+  const auto dispatch = [&](const recording::Record& record, const auto& where) {
     if (record.kind == recording::Record::Kind::Odometry) {
       ++summary.odometry_samples;
       on_odometry(record.odometry);
@@ -72,14 +64,31 @@ void read_log(std::istream& in, const std::string& source, SessionSummary& summa
       projection_seconds += seconds_since(start);
       if (error) {
         ++summary.malformed_lines;
-        spdlog::warn("{}:{}: skipped camera frame: {}", source, line_number, *error);
-        continue;
+        spdlog::warn("{}: skipped camera frame: {}", where(), *error);
+        return;
       }
       projected.t = record.camera_frame.t;
       projected.ground_truth = record.camera_frame.ground_truth;
       ++summary.frames;
       ++summary.camera_frames;
       on_frame(projected);
+    }
+  };
+  if (input.records) {
+    for (std::size_t i = 0; i < input.records->size(); ++i)
+      dispatch((*input.records)[i], [&] { return input.source + ": record " + std::to_string(i + 1); });
+  } else {
+    recording::Record record;
+    std::string line;
+    long line_number = 0;
+    while (std::getline(*input.in, line)) {
+      ++line_number;
+      if (const auto error = recording::parse_line(line, record)) {
+        ++summary.malformed_lines;
+        spdlog::warn("{}:{}: skipped malformed line: {}", input.source, line_number, *error);
+        continue;
+      }
+      dispatch(record, [&] { return input.source + ":" + std::to_string(line_number); });
     }
   }
   summary.projection = projector.counts();
@@ -128,7 +137,7 @@ LocalizeSession::LocalizeSession(const FieldMap& map, const IlmConfig& config,
   if (initial) localizer_.set_pose(*initial, initial_covariance, 0.0);
 }
 
-SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const std::string& source) {
+SessionSummary LocalizeSession::run(const LogInput& input, std::ostream& out) {
   SessionSummary summary;
   summary.fusion_filter = filter_name_;
   double solve_seconds = 0.0;
@@ -151,7 +160,7 @@ SessionSummary LocalizeSession::run(std::istream& in, std::ostream& out, const s
       if (fused) summary.fused.add(*fused, *frame.ground_truth);
     }
   };
-  read_log(in, source, summary, projector_, on_odometry, on_frame);
+  read_log(input, summary, projector_, on_odometry, on_frame);
   summary.fusion = localizer_.fusing();
   summary.mean_solve_us = summary.frames ? 1e6 * solve_seconds / static_cast<double>(summary.frames) : 0.0;
   return summary;
@@ -163,7 +172,7 @@ AmclSession::AmclSession(const FieldMap& map, const AmclConfig& config, std::opt
   if (initial) amcl_.initialize_around(*initial);  // otherwise the rules' start on the own touch lines
 }
 
-SessionSummary AmclSession::run(std::istream& in, std::ostream& out, const std::string& source) {
+SessionSummary AmclSession::run(const LogInput& input, std::ostream& out) {
   SessionSummary summary;
   summary.amcl = true;
   double frame_seconds = 0.0, motion_seconds = 0.0;
@@ -185,7 +194,7 @@ SessionSummary AmclSession::run(std::istream& in, std::ostream& out, const std::
     converged = converged || e.status == AmclStatus::Ok;
     if (frame.ground_truth && converged) summary.amcl_pose.add(e.pose, *frame.ground_truth);
   };
-  read_log(in, source, summary, projector_, on_odometry, on_frame);
+  read_log(input, summary, projector_, on_odometry, on_frame);
   summary.mean_solve_us = summary.frames ? 1e6 * frame_seconds / static_cast<double>(summary.frames) : 0.0;
   summary.mean_motion_us =
       summary.odometry_samples ? 1e6 * motion_seconds / static_cast<double>(summary.odometry_samples) : 0.0;

@@ -9,12 +9,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ilm/camera/camera_frame.hpp"
 #include "ilm/core/amcl/amcl.hpp"
 #include "ilm/core/evaluation/accuracy.hpp"
 #include "ilm/core/fused_localizer.hpp"
 #include "ilm/core/fusion/pose_fusion_factory.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 
 namespace ilm {
 
@@ -42,6 +44,13 @@ struct CameraInput {
   std::optional<camera::RobotDescription> robot;  ///< for head + torso angles, intrinsics left out
 };
 
+/// The log to localize: a JSON-lines stream, or records already decoded (an MCAP recording).
+struct LogInput {
+  std::istream* in = nullptr;
+  const std::vector<recording::Record>* records = nullptr;  ///< used when set
+  std::string source;                                       ///< the file's name, for the warnings
+};
+
 class LocalizeSession {
  public:
   /// With `filter`, the frames are fused by that PoseFusion filter (make_pose_fusion); without it
@@ -54,7 +63,7 @@ class LocalizeSession {
   /// Reads the whole log; writes one JSON line per frame to `out`; reports malformed lines on the
   /// log with their line number. Camera frames are projected into landmarks first; one that
   /// cannot be (no pose, bad intrinsics) is malformed too.
-  SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
+  SessionSummary run(const LogInput& input, std::ostream& out);
 
  private:
   FusedLocalizer localizer_;
@@ -68,7 +77,7 @@ class AmclSession {
  public:
   AmclSession(const FieldMap& map, const AmclConfig& config, std::optional<Pose2> initial,
               const CameraInput& camera = {});
-  SessionSummary run(std::istream& in, std::ostream& out, const std::string& source);
+  SessionSummary run(const LogInput& input, std::ostream& out);
 
  private:
   Amcl amcl_;

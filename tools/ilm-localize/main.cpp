@@ -15,6 +15,9 @@
 // `--robot FILE` (config/robot/) gives the chain for head + torso angles, the intrinsics a frame
 // leaves out, the sensor errors the points' covariances come from and the projection's limits.
 // `--point-weights unit` fits with the confidences alone, ignoring those covariances.
+// `--mcap FILE` reads an MCAP recording instead (ilm-monitor's run.mcap, a ROS 2 bag): its frames,
+// camera frames, odometry and ground truth decoded from the channels' CDR (ilm_mcap_log; `--topic`
+// names the frame channels, `--robot-id` the robot of a team's recording).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -28,6 +31,9 @@
 #include "ilm/config/localizer_config.hpp"
 #include "ilm/config/robot_config.hpp"
 #include "localize_session.hpp"
+#ifdef ILM_LOCALIZE_MCAP
+#include "ilm/mcap_log/mcap_log.hpp"
+#endif
 
 namespace {
 
@@ -62,6 +68,8 @@ int main(int argc, char** argv) {
   std::string log_path, field_path, config_path, initial_text,
       method = "ilm", matching, estimator, fuse = "auto", solver = "ilm", fusion_filter, tracker, robot_path,
       point_weights;
+  std::string mcap_path, robot_id;
+  std::vector<std::string> topics;
   int max_iterations = 0;
   double max_match_distance = -1.0;
   bool show_map = false, quiet = false;
@@ -104,6 +112,17 @@ int main(int argc, char** argv) {
          "covariance: weight each projected point by its propagated covariance; unit: confidence only; "
          "default: the config file's covariance_weighting (true)")
       ->check(CLI::IsMember({"covariance", "unit"}));
+  auto* mcap_option = app.add_option(
+      "--mcap", mcap_path,
+      "MCAP recording to localize instead of a JSON-lines log: ilm-monitor's run.mcap (landmarks or "
+      "detections, camera_detections, odometry, sim/ground_truth) or a ROS 2 bag "
+      "(soccer_vision_3d_msgs MarkingArray and GoalpostArray, nav_msgs Odometry)");
+  app.add_option("--topic", topics,
+                 "with --mcap: the channel(s) whose messages are the frames; default: chosen by schema "
+                 "(perception's landmarks when recorded, else detections and camera_detections)")
+      ->needs(mcap_option);
+  app.add_option("--robot-id", robot_id, "with --mcap: the robot to read; default: the first frame's")
+      ->needs(mcap_option);
   app.add_flag("--print-map", show_map, "print the landmark map as JSON lines and exit");
   app.add_flag("--quiet", quiet, "no summary on standard error");
   CLI11_PARSE(app, argc, argv);
@@ -145,6 +164,33 @@ int main(int argc, char** argv) {
       spdlog::error("--initial: expected X,Y,THETA as three finite numbers, got '{}'", initial_text);
       return 2;
     }
+    if (!mcap_path.empty() && !log_path.empty()) {
+      spdlog::error("give a JSON-lines log or --mcap FILE, not both");
+      return 2;
+    }
+    std::vector<recording::Record> mcap_records;
+    if (!mcap_path.empty()) {
+#ifdef ILM_LOCALIZE_MCAP
+      const mcap_log::McapLog log = mcap_log::read_mcap_log(mcap_path, {topics, robot_id});
+      std::string from;
+      for (const std::string& topic : log.frame_topics) from += (from.empty() ? "" : ", ") + topic;
+      spdlog::info("{}: {} records of robot '{}' (frames from {}), {} ground truth samples", mcap_path,
+                   log.records.size(), log.robot_id, from, log.truth_samples);
+      if (log.malformed > 0)
+        spdlog::warn("{}: {} messages did not decode, left out", mcap_path, log.malformed);
+      if (log.other_robots > 0)
+        spdlog::info("{}: {} messages of other robots left out (--robot-id picks one)", mcap_path,
+                     log.other_robots);
+      if (log.ros_dropped > 0)
+        spdlog::warn("{}: {} ROS vision items refused (wrong frame, bad values: ilm_ros's drops)", mcap_path,
+                     log.ros_dropped);
+      if (log.truncation) spdlog::warn("{} (every complete message before it is read)", *log.truncation);
+      mcap_records = std::move(log.records);
+#else
+      spdlog::error("--mcap: this ilm-localize was built without the DDS types (ILM_BUILD_SERVICES=OFF)");
+      return 2;
+#endif
+    }
     std::ifstream file;
     if (!log_path.empty()) {
       file.open(log_path);
@@ -153,15 +199,17 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    std::istream& in = log_path.empty() ? std::cin : file;
-    const std::string source = log_path.empty() ? "<stdin>" : log_path;
+    LogInput input;
+    input.in = log_path.empty() ? &std::cin : &file;
+    input.source = !mcap_path.empty() ? mcap_path : log_path.empty() ? "<stdin>" : log_path;
+    if (!mcap_path.empty()) input.records = &mcap_records;
     const FusionMode fusion = fuse == "on"    ? FusionMode::On
                               : fuse == "off" ? FusionMode::Off
                                               : FusionMode::Auto;
     SessionSummary summary;
     if (solver == "amcl") {
       AmclSession session(map, loaded.amcl, initial, camera_input);
-      summary = session.run(in, std::cout, source);
+      summary = session.run(input, std::cout);
     } else {
       // The built-in EKF unless --fusion (or the config file's fusion.filter: particle) asks for a
       // PoseFusion filter.
@@ -171,7 +219,7 @@ int main(int argc, char** argv) {
         if (!fusion_filter.empty()) filter->filter = *fusion_filter_from_string(fusion_filter);
       }
       LocalizeSession session(map, config, loaded.tracker, loaded.ekf, initial, fusion, filter, camera_input);
-      summary = session.run(in, std::cout, source);
+      summary = session.run(input, std::cout);
     }
     if (!quiet) print_summary(summary, std::cerr);
     return 0;

@@ -4,20 +4,32 @@
 // indexes, message indexes). It prints one JSON object: what each way saw, so the test compares
 // it with what it wrote. Exit 1 with the reader's error on a malformed file.
 // With --decode, every message of an "omgidl" channel is also decoded by Foxglove's own IDL
-// parser and CDR reader (@foxglove/omgidl-parser, @foxglove/omgidl-serialization) from the schema
-// text stored in the file, and printed as "decoded": [{topic, value}] (64-bit integers as strings).
+// parser and CDR reader (@foxglove/omgidl-parser, @foxglove/omgidl-serialization), and every one of
+// a "ros2msg" channel by Foxglove's .msg parser and ROS 2 CDR reader (@foxglove/rosmsg,
+// @foxglove/rosmsg2-serialization), from the schema text stored in the file, and printed as
+// "decoded": [{topic, value}] (64-bit integers as strings). zstd and lz4 chunks are decompressed.
 //   node check_mcap.mjs FILE.mcap [--decode]
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
+import { parse as parseMsg } from "@foxglove/rosmsg";
+import { MessageReader as RosReader } from "@foxglove/rosmsg2-serialization";
+import * as zstd from "@foxglove/wasm-zstd";
+import lz4 from "lz4js";
 import { open, readFile } from "node:fs/promises";
 
 const path = process.argv[2];
 const decode = process.argv.includes("--decode");
 const hex = (bytes) => Buffer.from(bytes).toString("hex");
+// Chunks other writers compress (our writer does not).
+await zstd.isLoaded;
+const decompressHandlers = {
+  zstd: (data, size) => zstd.decompress(data, Number(size)),
+  lz4: (data, size) => lz4.decompress(data, Number(size)),
+};
 
 async function streamed() {
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   reader.append(await readFile(path));
   const out = { messages: [], opcodes: {} };
   for (let record; (record = reader.nextRecord()); ) {
@@ -42,7 +54,7 @@ async function indexed() {
     },
   };
   try {
-    const reader = await McapIndexedReader.Initialize({ readable });
+    const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
     const channels = [...reader.channelsById.values()].map((c) => ({
       id: c.id, topic: c.topic, messageEncoding: c.messageEncoding, metadata: Object.fromEntries(c.metadata),
       schema: reader.schemasById.get(c.schemaId)?.name, schemaEncoding: reader.schemasById.get(c.schemaId)?.encoding,
@@ -53,6 +65,9 @@ async function indexed() {
       const schema = reader.schemasById.get(c.schemaId);
       if (decode && schema?.encoding === "omgidl" && c.messageEncoding === "cdr")
         decoders.set(c.id, new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data))));
+      // ROS 2 channels (profile ros2): Foxglove's .msg parser and ROS 2 CDR reader.
+      if (decode && schema?.encoding === "ros2msg" && c.messageEncoding === "cdr")
+        decoders.set(c.id, new RosReader(parseMsg(new TextDecoder().decode(schema.data), { ros2: true })));
     }
     for await (const m of reader.readMessages({ validateCrcs: true })) {
       if (decode) {
