@@ -9,5 +9,5 @@ target_include_directories(ilm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # same generic error.
 find_package(OpenSSL REQUIRED)
 find_package(tinyxml2 REQUIRED)
-target_link_libraries(ilm_dds PUBLIC ilm_core ilm_msgs ilm_mcap fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE ilm_warnings OpenSSL::Crypto tinyxml2::tinyxml2)
+target_link_libraries(ilm_dds PUBLIC ilm_core ilm_msgs ilm_mcap ilm_ros fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE ilm_warnings OpenSSL::Crypto tinyxml2::tinyxml2)
 target_compile_definitions(ilm_dds PUBLIC ILM_DEFAULT_DDS_PROFILES="${PROJECT_SOURCE_DIR}/config/dds/loopback.xml")

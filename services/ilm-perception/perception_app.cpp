@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <sstream>
+#include <thread>
 
 #include "ilm/dds/convert.hpp"
 
@@ -33,15 +34,20 @@ PerceptionApp::PerceptionApp(dds::Participant& participant, const DetectionFilte
       projector_(config.projection, config.robot),
       observations_(with_capacity(filter_config.max_detections)),
       health_(participant, config.process_name, config.robot_id),
-      landmarks_(participant, "landmarks"),
-      detections_(
-          participant, "detections",
-          [this](const msg::Detections& s, const dds::fdds::SampleInfo&) { on_detections(s); },
-          dds::for_robot(config_.robot_id)),
-      camera_detections_(
-          participant, "camera_detections",
-          [this](const msg::CameraDetections& s, const dds::fdds::SampleInfo&) { on_camera_detections(s); },
-          dds::for_robot(config_.robot_id)) {}
+      landmarks_(participant, "landmarks") {
+  if (config_.replay) {
+    odometry_.emplace(participant, "odometry");
+    return;
+  }
+  detections_.emplace(
+      participant, "detections",
+      [this](const msg::Detections& s, const dds::fdds::SampleInfo&) { on_detections(s); },
+      dds::for_robot(config_.robot_id));
+  camera_detections_.emplace(
+      participant, "camera_detections",
+      [this](const msg::CameraDetections& s, const dds::fdds::SampleInfo&) { on_camera_detections(s); },
+      dds::for_robot(config_.robot_id));
+}
 
 void PerceptionApp::on_detections(const msg::Detections& sample) {
   health_.count_received();
@@ -73,13 +79,54 @@ void PerceptionApp::on_camera_detections(const msg::CameraDetections& sample) {
           sample.frame_id(), camera_totals_.no_robot);
     return;
   }
-  // The model and pose were checked above; the projector refuses nothing else as a whole.
+  project_and_publish_locked(sample.stamp(), sample.frame_id());
+}
+
+void PerceptionApp::project_and_publish_locked(const msg::TimeStamp& stamp, unsigned long long frame_id) {
+  // The model and pose were checked before; the projector refuses nothing else as a whole.
   if (const auto error = projector_.project(camera_frame_, observations_)) {
     ++camera_totals_.malformed[static_cast<std::size_t>(dds::CameraSampleFault::BadModel)];
-    spdlog::warn("camera_detections frame {} dropped: {}", sample.frame_id(), *error);
+    spdlog::warn("camera_detections frame {} dropped: {}", frame_id, *error);
     return;
   }
-  filter_and_publish_locked(sample.stamp(), sample.frame_id(), DetectionFrame::Body);
+  filter_and_publish_locked(stamp, frame_id, DetectionFrame::Body);
+}
+
+void PerceptionApp::replay_frame(const recording::FrameRecord& frame, unsigned long long frame_id) {
+  health_.count_received();
+  std::lock_guard<std::mutex> lock(mutex_);
+  observations_ = frame.landmarks;
+  filter_and_publish_locked(dds::to_stamp(frame.t), frame_id, DetectionFrame::Body);
+}
+
+void PerceptionApp::replay_camera_frame(const recording::CameraFrameRecord& frame,
+                                        unsigned long long frame_id) {
+  health_.count_received();
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++camera_totals_.frames;
+  camera_frame_ = frame.frame;
+  if (!camera_frame_.camera_pose && !config_.robot) {
+    if (worth_a_warning(++camera_totals_.no_robot))
+      spdlog::warn("recorded camera frame {} dropped (#{}): head and torso angles need --robot FILE",
+                   frame_id, camera_totals_.no_robot);
+    return;
+  }
+  project_and_publish_locked(dds::to_stamp(frame.t), frame_id);
+}
+
+void PerceptionApp::replay_odometry(const recording::OdometryRecord& odometry) {
+  if (odometry_)
+    odometry_->write(dds::to_msg(odometry.odometry, config_.robot_id, dds::to_stamp(odometry.t)));
+}
+
+bool PerceptionApp::wait_for_subscriber(std::chrono::milliseconds timeout,
+                                        const std::atomic<bool>& stop) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (landmarks_.matched() == 0) {
+    if (stop || std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
 }
 
 void PerceptionApp::filter_and_publish_locked(const msg::TimeStamp& stamp, unsigned long long frame_id,

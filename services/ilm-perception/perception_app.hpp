@@ -6,6 +6,7 @@
 // `landmarks` (body frame, with each point's covariance when known) with the frame's stamp,
 // frame_id and robot_id, and `health` on request.
 
+#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "ilm/dds/camera_convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
+#include "ilm/recording/jsonl_log.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
@@ -29,6 +31,9 @@ struct PerceptionAppConfig {
   /// The robot file's chain and camera (--robot FILE): needed for frames that give head and torso
   /// angles instead of T_body_camera; without it those frames are refused and counted.
   std::optional<camera::RobotDescription> robot;
+  /// --replay: the frames come from a recording (replay_frame), not from `detections` and
+  /// `camera_detections`, which are then not read; the recording's odometry goes out on `odometry`.
+  bool replay = false;
 };
 
 /// What became of the `camera_detections` frames, beside the projection's per-pixel counts.
@@ -50,6 +55,15 @@ class PerceptionApp {
 
   unsigned long long frames_published() const { return health_.published(); }
 
+  /// --replay: one recorded frame of body-frame landmarks, or of pixels (projected first), through
+  /// the same filter as a live one, published on `landmarks` with its recorded stamp.
+  void replay_frame(const recording::FrameRecord& frame, unsigned long long frame_id);
+  void replay_camera_frame(const recording::CameraFrameRecord& frame, unsigned long long frame_id);
+  /// --replay: one recorded odometry sample on `odometry` (the robot that measured it is not there).
+  void replay_odometry(const recording::OdometryRecord& odometry);
+  /// --replay: waits up to `timeout` for a `landmarks` reader; false when none matched.
+  bool wait_for_subscriber(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) const;
+
  private:
   void on_detections(const msg::Detections& sample);
   void on_camera_detections(const msg::CameraDetections& sample);
@@ -57,6 +71,8 @@ class PerceptionApp {
   /// the accepted frame. Under mutex_.
   void filter_and_publish_locked(const msg::TimeStamp& stamp, unsigned long long frame_id,
                                  DetectionFrame frame);
+  /// The pixels of camera_frame_ projected into observations_, filtered and published. Under mutex_.
+  void project_and_publish_locked(const msg::TimeStamp& stamp, unsigned long long frame_id);
   void publish_frame(const msg::TimeStamp& stamp, unsigned long long frame_id,
                      const std::vector<Observation>& landmarks);
   std::string detail_locked() const;
@@ -71,9 +87,10 @@ class PerceptionApp {
   std::vector<Observation> observations_;
   dds::HealthReporter health_;  ///< received and published: frames
   dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
-  // Readers last: destroyed first, so no callback runs into a half-destroyed app.
-  dds::Reader<msg::Detections, msg::DetectionsPubSubType> detections_;
-  dds::Reader<msg::CameraDetections, msg::CameraDetectionsPubSubType> camera_detections_;
+  std::optional<dds::Writer<msg::Odometry, msg::OdometryPubSubType>> odometry_;  // --replay only
+  // Readers last: destroyed first, so no callback runs into a half-destroyed app. Not with --replay.
+  std::optional<dds::Reader<msg::Detections, msg::DetectionsPubSubType>> detections_;
+  std::optional<dds::Reader<msg::CameraDetections, msg::CameraDetectionsPubSubType>> camera_detections_;
 };
 
 }  // namespace ilm

@@ -111,8 +111,11 @@ TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
   std::set<std::string> topics;
   for (const nlohmann::json& c : seen["indexed"]["channels"]) {
     topics.insert(c["topic"].get<std::string>());
-    EXPECT_EQ(c["schemaEncoding"], "omgidl") << c.dump();
+    // Our topics in our IDL; the ROS view in ROS 2's (profile ros2's encodings).
+    EXPECT_EQ(c["schemaEncoding"], c["topic"] == "/ilm/pose" ? "ros2msg" : "omgidl") << c.dump();
+    if (c["topic"] == "/ilm/pose") EXPECT_EQ(c["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
   }
+  EXPECT_TRUE(topics.count("/ilm/pose")) << "no ROS channel /ilm/pose in run.mcap";
   for (const char* topic : {"detections", "landmarks", "odometry", "pose_estimate", "fused_state",
                             "sim/ground_truth", "health", "control"})
     EXPECT_TRUE(topics.count(topic)) << "no channel " << topic << " in run.mcap";
@@ -129,13 +132,68 @@ TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
     if (topic == "health") processes.insert(v["process"].get<std::string>());
   }
   AccuracyStats accuracy;
+  // The recorder writes a fused_state's /ilm/pose with the state's own log time: the pair's key.
+  std::map<std::string, const nlohmann::json*> fused_by_log_time;
   for (const nlohmann::json& m : seen["indexed"]["decoded"]) {
     if (m["topic"] != "fused_state" || !m["value"]["localized"].get<bool>()) continue;
     const nlohmann::json& v = m["value"];
+    fused_by_log_time[m["logTime"].get<std::string>()] = &v;
     const auto it = truth.find(stamp_ms(v["stamp"]));
     if (it != truth.end())
       accuracy.add(Pose2{v["pose"]["x"], v["pose"]["y"], v["pose"]["theta"]}, it->second);
   }
+  // /ilm/pose, decoded by Foxglove's .msg parser and ROS 2 CDR reader from the schema text in the
+  // file: one message per localized fused_state, with its stamp, pose and covariance.
+  long ros_poses = 0, matched_poses = 0;
+  for (const nlohmann::json& m : seen["indexed"]["decoded"]) {
+    if (m["topic"] != "/ilm/pose") continue;
+    ++ros_poses;
+    const nlohmann::json& v = m["value"];
+    EXPECT_EQ(v["header"]["frame_id"], "map");
+    const auto it = fused_by_log_time.find(m["logTime"].get<std::string>());
+    if (it == fused_by_log_time.end()) continue;
+    ++matched_poses;
+    const nlohmann::json& f = *it->second;
+    EXPECT_EQ(v["header"]["stamp"]["sec"], f["stamp"]["sec"]);
+    EXPECT_EQ(v["header"]["stamp"]["nanosec"], f["stamp"]["nanosec"]);
+    const nlohmann::json& p = v["pose"]["pose"];
+    EXPECT_DOUBLE_EQ(p["position"]["x"].get<double>(), f["pose"]["x"].get<double>());
+    EXPECT_DOUBLE_EQ(p["position"]["y"].get<double>(), f["pose"]["y"].get<double>());
+    EXPECT_DOUBLE_EQ(p["position"]["z"].get<double>(), 0.0);
+    const double yaw =
+        2.0 * std::atan2(p["orientation"]["z"].get<double>(), p["orientation"]["w"].get<double>());
+    EXPECT_NEAR(std::remainder(yaw - f["pose"]["theta"].get<double>(), 2.0 * M_PI), 0.0, 1e-9);
+    // Row-major (x, y, z, roll, pitch, yaw) against our row-major (x, y, theta).
+    const nlohmann::json& c6 = v["pose"]["covariance"];
+    const nlohmann::json& c3 = f["covariance"];
+    for (const auto& [ros, ours] :
+         {std::pair{0, 0}, {1, 1}, {5, 2}, {6, 3}, {7, 4}, {11, 5}, {30, 6}, {31, 7}, {35, 8}})
+      EXPECT_DOUBLE_EQ(c6[ros].get<double>(), c3[ours].get<double>()) << "covariance " << ros;
+  }
+  std::printf("run.mcap: /ilm/pose %ld messages, %ld matched a localized fused_state (of %zu)\n", ros_poses,
+              matched_poses, fused_by_log_time.size());
+  EXPECT_EQ(matched_poses, ros_poses);
+  EXPECT_EQ(static_cast<std::size_t>(ros_poses), fused_by_log_time.size());
+
+  // Our own reader and the offline localizer take run.mcap as they take log.jsonl: perception's
+  // landmarks (the frames log.jsonl holds), the odometry, and the ground truth for the accuracy.
+  const std::string from_mcap = dir.path("localized_mcap.jsonl");
+  const std::string mcap_command = test::tool_binary("ilm-localize") + " --mcap " + mcap + " > " + from_mcap +
+                                   " 2> " + dir.path("localize_mcap.err");
+  ASSERT_EQ(std::system(mcap_command.c_str()), 0) << mcap_command;
+  std::ifstream mcap_lines(from_mcap);
+  std::size_t mcap_frames = 0;
+  for (std::string line; std::getline(mcap_lines, line);) mcap_frames += !line.empty();
+  std::ifstream mcap_summary(dir.path("localize_mcap.err"));
+  const std::string summary((std::istreambuf_iterator<char>(mcap_summary)), std::istreambuf_iterator<char>());
+  std::printf("ilm-localize --mcap run.mcap: %zu frames (log.jsonl %zu)\n%s", mcap_frames, frames,
+              summary.c_str());
+  EXPECT_NEAR(static_cast<double>(mcap_frames), static_cast<double>(frames),
+              0.05 * static_cast<double>(frames));
+  const std::size_t fused_at = summary.find("ILM + odometry EKF vs ground truth over ");
+  ASSERT_NE(fused_at, std::string::npos) << summary;
+  const std::size_t rmse_at = summary.find("position RMSE ", fused_at);
+  EXPECT_LT(std::stod(summary.substr(rmse_at + 14)), 0.25) << summary;
   std::printf(
       "run.mcap: %zu messages decoded; fused_state %ld (report %ld), odometry %ld, health %ld; fused vs "
       "ground truth in the file: position RMSE %.3f m over %ld states\n",

@@ -52,6 +52,11 @@ ilm_add_pytests(test_ilm_localize.py ilm_localize 120 --localize $<TARGET_FILE:i
 # Camera-frame logs: ilm-make-sample-log --camera and ilm-localize --robot (docs/camera.md).
 ilm_add_pytests(test_camera_logs.py camera_logs 120 --localize $<TARGET_FILE:ilm-localize>
                 --generate $<TARGET_FILE:ilm-make-sample-log> --source ${PROJECT_SOURCE_DIR})
+if(ILM_BUILD_SERVICES)
+  # ilm-localize --mcap on recordings of an independent writer (Node: tools/mcap-check/log_to_mcap.mjs).
+  ilm_add_pytests(test_mcap_logs.py mcap_logs 180 --localize $<TARGET_FILE:ilm-localize>
+                  --generate $<TARGET_FILE:ilm-make-sample-log> --source ${PROJECT_SOURCE_DIR})
+endif()
 # tools/tracker_sweep_tables.py: docs/tracker-sweep.md's tables from the sweep's lines.
 ilm_add_pytests(test_tracker_sweep_tables.py tracker_sweep_tables 60 --source ${PROJECT_SOURCE_DIR})
 # ilm-experiments --quick: files, results.json shapes, the paper's qualitative claims, REPORT.md.

@@ -7,7 +7,7 @@
 // parser and CDR reader (@foxglove/omgidl-parser, @foxglove/omgidl-serialization), and every one of
 // a "ros2msg" channel by Foxglove's .msg parser and ROS 2 CDR reader (@foxglove/rosmsg,
 // @foxglove/rosmsg2-serialization), from the schema text stored in the file, and printed as
-// "decoded": [{topic, value}] (64-bit integers as strings). zstd and lz4 chunks are decompressed.
+// "decoded": [{topic, logTime, value}] (64-bit integers as strings). zstd and lz4 chunks are decompressed.
 //   node check_mcap.mjs FILE.mcap [--decode]
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { parseIDL } from "@foxglove/omgidl-parser";
@@ -72,7 +72,9 @@ async function indexed() {
     for await (const m of reader.readMessages({ validateCrcs: true })) {
       if (decode) {
         const decoder = decoders.get(m.channelId);
-        if (decoder) decoded.push({ topic: reader.channelsById.get(m.channelId).topic, value: decoder.readMessage(m.data) });
+        if (decoder)
+          decoded.push({ topic: reader.channelsById.get(m.channelId).topic, logTime: m.logTime.toString(),
+                         value: decoder.readMessage(m.data) });
         continue;  // the decoded values stand for the bytes
       }
       messages.push({ channel: m.channelId, sequence: m.sequence, logTime: m.logTime.toString(), data: hex(m.data) });
@@ -92,7 +94,9 @@ async function indexed() {
 try {
   const result = { stream: await streamed(), indexed: await indexed() };
   if (decode) result.stream.messages = [];  // the decoded values are what the caller wants
-  console.log(JSON.stringify(result, (_, v) => (typeof v === "bigint" ? v.toString() : v)));
+  // Fixed-size numeric arrays (a covariance) decode as typed arrays: printed as JSON arrays.
+  console.log(JSON.stringify(result, (_, v) =>
+    typeof v === "bigint" ? v.toString() : ArrayBuffer.isView(v) ? Array.from(v) : v));
 } catch (error) {
   console.error(`${path}: ${error.message}`);
   process.exit(1);

@@ -5,9 +5,13 @@
 
 #include <map>
 
+#include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/ros/pose.hpp"
+#include "ilm/ros/schemas.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "ilm_msgs/ilm_msgs_idl.hpp"
+#include "ilm_ros_msgs/ilm_ros_msgsPubSubTypes.h"
 
 namespace ilm::dds {
 namespace {
@@ -35,7 +39,8 @@ McapRecorder::McapRecorder(Participant& participant, const std::string& path) : 
   record<msg::Odometry, msg::OdometryPubSubType>(participant, "odometry", "ilm::msg::Odometry");
   record<msg::PoseEstimate, msg::PoseEstimatePubSubType>(participant, "pose_estimate",
                                                          "ilm::msg::PoseEstimate");
-  record<msg::FusedState, msg::FusedStatePubSubType>(participant, "fused_state", "ilm::msg::FusedState");
+  record<msg::FusedState, msg::FusedStatePubSubType>(participant, "fused_state", "ilm::msg::FusedState",
+                                                     ros_pose_channel());
   record<msg::GroundTruth, msg::GroundTruthPubSubType>(participant, "sim/ground_truth",
                                                        "ilm::msg::GroundTruth");
   record<msg::Health, msg::HealthPubSubType>(participant, "health", "ilm::msg::Health");
@@ -50,8 +55,37 @@ McapRecorder::~McapRecorder() {
   }
 }
 
+McapRecorder::Also<msg::FusedState> McapRecorder::ros_pose_channel() {
+  // The ROS view (profile ros2's encodings): /ilm/pose as ilm-ros-bridge publishes it, so that a
+  // ROS tool (Foxglove's 3D panel, a team's bag scripts) reads the robot's pose without our IDL.
+  const char* type = "geometry_msgs/msg/PoseWithCovarianceStamped";
+  std::uint16_t channel = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint16_t schema = writer_.add_schema(type, "ros2msg", std::string(ros::ros2msg_schema(type)));
+    channel = writer_.add_channel(schema, "/ilm/pose", "cdr", {{"from", "fused_state"}, {"frame_id", "map"}});
+  }
+  auto sequence = std::make_shared<std::uint32_t>(0);
+  auto support = std::make_shared<geometry_msgs::msg::dds_::PoseWithCovarianceStamped_PubSubType>();
+  // Under mutex_. Only localized states: PoseWithCovarianceStamped cannot say "no pose yet".
+  return [this, channel, sequence, support](const msg::FusedState& s, std::uint64_t received,
+                                            std::uint64_t published) {
+    if (!s.localized()) return;
+    ros::Time stamp;
+    stamp.sec(s.stamp().sec());
+    stamp.nanosec(s.stamp().nanosec());
+    ros::PoseWithCovarianceStamped pose =
+        ros::to_pose_with_covariance(from_msg(s.pose()), covariance_from_msg(s.covariance()), stamp, "map");
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(support->getSerializedSizeProvider(&pose)());
+    if (!support->serialize(&pose, &payload)) return;
+    writer_.write(channel, ++*sequence, received, published, payload.data, payload.length);
+    ++recorded_;
+  };
+}
+
 template <class T, class PubSubType>
-void McapRecorder::record(Participant& participant, const std::string& topic, const std::string& type_name) {
+void McapRecorder::record(Participant& participant, const std::string& topic, const std::string& type_name,
+                          Also<T> also) {
   std::uint16_t channel = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -63,7 +97,8 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
   auto type = std::make_shared<PubSubType>();
   try {
     readers_.push_back(std::make_shared<Reader<T, PubSubType>>(
-        participant, topic, [this, channel, sequence, type](const T& sample, const fdds::SampleInfo& info) {
+        participant, topic,
+        [this, channel, sequence, type, also](const T& sample, const fdds::SampleInfo& info) {
           // serialize() and the size provider take a non-const pointer but only read the sample.
           void* data = const_cast<T*>(&sample);
           eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(data)());
@@ -74,6 +109,7 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
           writer_.write(channel, ++*sequence, received, to_ns(info.source_timestamp), payload.data,
                         payload.length);
           ++recorded_;
+          if (also) also(sample, received, to_ns(info.source_timestamp));
         }));
   } catch (const std::exception& e) {
     spdlog::warn("{}: not recording '{}': {}", path_, topic, e.what());

@@ -4,12 +4,16 @@
 // under an "omgidl" schema that is the whole of idl/ilm_msgs.idl, named by the type's full IDL name
 // (ilm::msg::FusedState), which is what Foxglove and @foxglove/omgidl-serialization decode with.
 // Log time: when the sample arrived here; publish time: the writer's source timestamp.
+// The ROS view beside them (MCAP profile ros2's encodings: schema "ros2msg", the .msg text of
+// idl/ros; message "cdr"): /ilm/pose, geometry_msgs/msg/PoseWithCovarianceStamped of every localized
+// fused_state (frame map, the state's stamp, ilm_ros's conversion, as ilm-ros-bridge publishes it).
 //
 // The readers use each topic's own reader profile (config/dds/topics.xml), so the recording holds
 // what a subscriber of the system gets: pose_estimate's EXCLUSIVE ownership gives the primary
 // solver's estimates only; best-effort topics can miss samples under load, as any reader does.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -17,6 +21,7 @@
 
 #include "ilm/dds/participant.hpp"
 #include "ilm/mcap/mcap_writer.hpp"
+#include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
 
@@ -35,8 +40,13 @@ class McapRecorder {
   const std::string& path() const { return path_; }
 
  private:
+  /// Called with each recorded sample, its log and publish times, under mutex_: a second channel of it.
+  template <class T>
+  using Also = std::function<void(const T&, std::uint64_t, std::uint64_t)>;
   template <class T, class PubSubType>
-  void record(Participant& participant, const std::string& topic, const std::string& type_name);
+  void record(Participant& participant, const std::string& topic, const std::string& type_name,
+              Also<T> also = {});
+  Also<msg::FusedState> ros_pose_channel();
 
   std::string path_;
   std::mutex mutex_;  // the writer: samples arrive on each reader's own Fast DDS thread
