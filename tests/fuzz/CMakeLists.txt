@@ -9,6 +9,13 @@ target_compile_definitions(test_fuzz_log PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURC
 add_dependencies(test_fuzz_log ilm-localize)
 gtest_discover_tests(test_fuzz_log DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
 
+# The MCAP reader (ilm-localize --mcap, ilm-perception --replay): damaged files of ours and of
+# @mcap/core's (tools/mcap-check/write_mcap.mjs under Node.js).
+add_executable(test_fuzz_mcap test_fuzz_mcap.cpp)
+target_link_libraries(test_fuzz_mcap PRIVATE ilm_mcap nlohmann_json::nlohmann_json GTest::gtest_main ilm_warnings)
+target_compile_definitions(test_fuzz_mcap PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_mcap DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz TIMEOUT 120)
+
 add_executable(test_fuzz_config test_fuzz_config.cpp)
 # yaml-cpp directly too: the mutations edit the parsed files.
 target_link_libraries(test_fuzz_config PRIVATE ilm_config yaml-cpp GTest::gtest_main ilm_warnings)

@@ -82,8 +82,7 @@ def test_our_recording_localizes_exactly_as_its_log(tool):
     assert "ILM + odometry EKF vs ground truth over" in p.stderr, p.stderr
 
 
-@pytest.mark.parametrize("shape", ["rectangle", "zigzag"])
-def test_ros_bag_of_markings_localizes_to_the_walks_truth(tool, shape):
+def ros_bag_accuracy(tool, shape):
     """The figures of docs/tools.md ("ilm-localize --mcap"): the walk at the paper's detection noise
     (0.5 m), 60 s, as a ROS 2 bag with zstd chunks."""
     log = walk(tool, "walk_" + shape, "--duration", "60", "--shape", shape, "--seed", "5")
@@ -101,8 +100,23 @@ def test_ros_bag_of_markings_localizes_to_the_walks_truth(tool, shape):
     assert "frames from /vision/markings, /vision/goalposts" in p.stderr, p.stderr
 
 
-@pytest.mark.parametrize("compression", ["lz4", "none"])
-def test_ros_bag_other_compressions(tool, compression):
+def test_ros_bag_of_markings_localizes_to_the_walks_truth_rectangle(tool):
+    ros_bag_accuracy(tool, "rectangle")
+
+
+def test_ros_bag_of_markings_localizes_to_the_walks_truth_zigzag(tool):
+    ros_bag_accuracy(tool, "zigzag")
+
+
+def test_ros_bag_with_lz4_chunks_localizes_as_with_zstd(tool):
+    ros_bag_compression(tool, "lz4")
+
+
+def test_ros_bag_without_compression_localizes_as_with_zstd(tool):
+    ros_bag_compression(tool, "none")
+
+
+def ros_bag_compression(tool, compression):
     log = walk(tool, "short", "--duration", "15", "--seed", "6")
     reference = outputs_of(run([tool.localize, "--mcap", to_mcap(tool, log, "ros2", "zstd")]).stdout)
     other = outputs_of(run([tool.localize, "--mcap", to_mcap(tool, log, "ros2", compression)]).stdout)

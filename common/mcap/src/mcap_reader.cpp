@@ -35,6 +35,10 @@ constexpr std::size_t kMagicSize = sizeof kMagic;
 constexpr std::size_t kRecordHead = 1 + 8;             // opcode, content length
 constexpr std::size_t kFooterSize = kRecordHead + 20;  // summary start, summary offset start, CRC
 constexpr std::size_t kMessageHead = 2 + 4 + 8 + 8;    // channel, sequence, log time, publish time
+// [bytes] the largest decompressed chunk taken: writers close chunks at a few MB (ours at 1 MiB,
+// @mcap/core's and rosbag2's defaults a few MiB); a claim beyond is a damaged file, not a reason to
+// allocate gigabytes.
+constexpr std::uint64_t kMaxChunk = std::uint64_t{1} << 30;
 
 std::uint64_t le(const std::uint8_t* p, int n) {
   std::uint64_t v = 0;
@@ -323,7 +327,10 @@ void Reader::scan_linear() {
       std::string kept;
       if (opcode == kChunk) {
         const std::size_t before = messages_.size();
-        read_chunk(pos, content, false);
+        try {
+          read_chunk(pos, content, false);
+        } catch (const FormatError&) {  // the cut fell inside the chunk's own fields: none to keep
+        }
         kept = "; " + std::to_string(messages_.size() - before) + " complete messages of it kept";
       }
       cut(pos, "record (opcode " + std::to_string(opcode) + ") of " + std::to_string(length) +
@@ -373,7 +380,8 @@ void Reader::read_chunk(std::uint64_t offset, const Span& content, bool whole) {
   const std::uint32_t uncompressed_crc = f.u32();
   const std::string compression = f.str();
   const std::uint64_t records_size = f.u64();
-  if (whole && records_size != f.left()) fail(offset, "the Chunk's records do not fill the record");
+  // Fields a later version of the specification adds would follow the records.
+  if (whole && records_size > f.left()) fail(offset, "the Chunk's records run past the record");
   ++chunks_read_;
   if (!whole) {
     // Cut short: only uncompressed records can be read in part (no CRC to check them by).
@@ -383,7 +391,7 @@ void Reader::read_chunk(std::uint64_t offset, const Span& content, bool whole) {
   }
   const std::uint8_t* records = f.here();
   if (compression == "zstd" || compression == "lz4") {
-    if (uncompressed_size > (std::uint64_t{1} << 32))
+    if (uncompressed_size > kMaxChunk)
       fail(offset, "the Chunk claims " + std::to_string(uncompressed_size) + " uncompressed bytes");
     std::vector<std::uint8_t> out(static_cast<std::size_t>(uncompressed_size));
     if (compression == "zstd") {
@@ -490,6 +498,7 @@ void Reader::add_channel(std::uint64_t offset, const Span& content) {
   const auto [it, added] = channels_.emplace(c.id, c);
   if (!added && (it->second.topic != c.topic || it->second.schema_id != c.schema_id))
     fail(offset, "Channel " + std::to_string(c.id) + " given twice with different contents");
+  channel_offsets_.emplace(c.id, offset);
 }
 
 void Reader::add_message(std::uint64_t offset, const std::uint8_t* content, std::size_t size) {
@@ -512,8 +521,9 @@ void Reader::check_messages_have_channels() const {
                                     ", which no Channel record defines");
   for (const auto& [id, channel] : channels_)
     if (channel.schema_id != 0 && !schemas_.count(channel.schema_id))
-      fail(0, "Channel " + std::to_string(id) + " ('" + channel.topic + "') names schema " +
-                  std::to_string(channel.schema_id) + ", which no Schema record defines");
+      fail(channel_offsets_.at(id), "Channel " + std::to_string(id) + " ('" + channel.topic +
+                                        "') names schema " + std::to_string(channel.schema_id) +
+                                        ", which no Schema record defines");
 }
 
 }  // namespace ilm::mcap

@@ -127,6 +127,7 @@ class Reader {
   std::string profile_, library_;
   std::map<std::uint16_t, Schema> schemas_;
   std::map<std::uint16_t, Channel> channels_;
+  std::map<std::uint16_t, std::uint64_t> channel_offsets_;  // where each was first defined
   std::vector<MessageView> messages_;
   std::vector<std::uint64_t> message_offsets_;  // where each message was found, for the errors
   std::optional<Statistics> statistics_;
