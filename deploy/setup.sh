@@ -59,7 +59,10 @@ done
 install_npm_packages() {
   local dir
   dir="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
-  if [ ! -d "$dir/node_modules/@mcap/core" ]; then
+  # Again whenever a package of package.json is missing (a checkout that added one to the lock file).
+  if ! node -e 'const fs = require("fs"), dir = process.argv[1];
+    const deps = Object.keys(JSON.parse(fs.readFileSync(dir + "/package.json")).dependencies);
+    process.exit(deps.every((d) => fs.existsSync(dir + "/node_modules/" + d + "/package.json")) ? 0 : 1)' "$dir"; then
     echo "setup: npm ci in $dir"
     npm ci --prefix "$dir" --no-audit --no-fund
   fi

@@ -16,6 +16,11 @@ PerceptionService::PerceptionService(dds::Participant& participant, const Detect
                  replay.as_fast_as_possible ? ", as fast as possible" : "", config.robot_id,
                  participant.domain_id());
     if (log.truncation) spdlog::warn("{} (every complete message before it is replayed)", *log.truncation);
+    if (log.malformed > 0)
+      spdlog::warn("{}: {} messages did not decode, left out", replay.path, log.malformed);
+    if (log.ros_dropped > 0)
+      spdlog::warn("{}: {} ROS vision items refused (wrong frame, bad values: ilm_ros's drops)", replay.path,
+                   log.ros_dropped);
     replay_->start(app_, replay.as_fast_as_possible,
                    std::chrono::milliseconds(static_cast<long long>(replay.wait_for_subscriber * 1000.0)));
     return;
