@@ -283,6 +283,26 @@ TEST(McapReader, CorruptFilesAreRefusedNamingTheFileAndTheOffset) {
   error = error_of(bad);
   EXPECT_NE(error.find("summary CRC mismatch"), std::string::npos) << error;
 
+  // Statistics that count more messages than the chunks hold: a linear scan looks for messages
+  // outside the chunks (a writer may mix both), finds none, and says so. (CRCs zeroed: not computed.)
+  b = bytes;
+  const std::size_t footer = b.size() - 8 - 29;
+  std::uint64_t summary_start = 0;
+  for (int i = 7; i >= 0; --i)
+    summary_start = (summary_start << 8) | b[footer + 9 + static_cast<std::size_t>(i)];
+  std::fill_n(b.begin() + static_cast<long>(footer + 25), 4, 0);  // the Footer's CRC
+  std::size_t pos = summary_start;
+  while (b[pos] != 0x0B) {
+    std::uint64_t length = 0;
+    for (int i = 7; i >= 0; --i) length = (length << 8) | b[pos + 1 + static_cast<std::size_t>(i)];
+    pos += 9 + length;
+  }
+  b[pos + 9] ^= 0x01;  // message_count 300 -> 301
+  write_bytes(bad, b);
+  error = error_of(bad);
+  EXPECT_EQ(error, bad + ": offset " + std::to_string(summary_start) +
+                       ": the Statistics count 301 messages, the file holds 300");
+
   // A chunk whose length runs past the end of the file, found through the index.
   b = bytes;
   b[chunk_at + 8] = 0x7f;  // the length's most significant byte

@@ -137,7 +137,17 @@ Reader::Reader(const std::string& path, ReaderOptions options) : path_(path), op
 
   if (read_summary()) {
     read_indexed();
-  } else {
+    // Messages outside the chunks (a writer may mix both) have no index: the statistics count them,
+    // and a linear scan finds them.
+    if (statistics_ && statistics_->message_count != messages_.size()) {
+      messages_.clear();
+      message_offsets_.clear();
+      decompressed_.clear();
+      chunks_read_ = 0;
+      indexed_ = false;
+    }
+  }
+  if (!indexed_) {
     scan_linear();
     if (!closed_ && !truncation_) cut(file_.size(), "the file ends without its Footer and closing magic");
     if (statistics_ && !truncation_ && statistics_->message_count != messages_.size())
@@ -301,9 +311,6 @@ void Reader::read_indexed() {
       fail(data_end_at, "data section CRC mismatch: the Data End says " + hex32(stored) + ", the data has " +
                             hex32(crc_of(file_.data(), data_end_at)));
   }
-  if (statistics_ && statistics_->message_count != messages_.size())
-    fail(summary_start_, "the Statistics count " + std::to_string(statistics_->message_count) +
-                             " messages, the indexed chunks hold " + std::to_string(messages_.size()));
 }
 
 void Reader::scan_linear() {
