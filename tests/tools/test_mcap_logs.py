@@ -151,3 +151,22 @@ def test_wrong_topic_and_file_are_refused(tool):
     assert "frames from /vision/markings)" in p.stderr, p.stderr
     p = run([tool.localize, "--mcap", log], check=False)  # a JSON log is no MCAP file
     assert p.returncode == 1 and f"{log}: offset 0: not an MCAP file (bad magic)" in p.stderr, p.stderr
+
+
+def test_shipped_bag_localizes_as_the_sample_log(tool):
+    """tests/data/sample_log_ros2.mcap: tests/data/sample_log.jsonl written as a ROS 2 bag by
+    log_to_mcap.mjs (--format ros2, zstd), shipped so that `ilm-localize --mcap` can be tried without
+    Node.js. It localizes frame for frame as the log does; the truth stays in the log."""
+    log = os.path.join(tool.source, "tests/data/sample_log.jsonl")
+    bag = os.path.join(tool.source, "tests/data/sample_log_ros2.mcap")
+    from_log = outputs_of(run([tool.localize, log]).stdout)
+    from_bag = outputs_of(run([tool.localize, "--mcap", bag]).stdout)
+    assert len(from_bag) == len(from_log) == 1650
+    for a, b in zip(from_log, from_bag):
+        # The bag lists a frame's intersections before its goal posts, so the matches' observation
+        # indices differ from the log's; the poses do not.
+        assert a["status"] == b["status"] and len(a["matches"]) == len(b["matches"]), f"t={a['t']}"
+        assert abs(a["fused"]["x"] - b["fused"]["x"]) < 1e-6 and abs(a["fused"]["y"] - b["fused"]["y"]) < 1e-6
+    fused, n = rmse(from_bag, truth_by_time(log), "fused")
+    print(f"shipped bag: fused position RMSE {fused:.4f} m over {n} frames")
+    assert fused < 0.2
