@@ -15,7 +15,9 @@ set -euo pipefail
 #                cyclonedds-tools: its IDL compiler idlc, which cyclonedds-dev only recommends)
 #   tests     -> clang-format and git (the format test checks every file git lists)
 #   tests     -> pytest and Pillow (the tools tests, tests/tools/: pytest runs them, Pillow reads the figures)
-#   mcap      -> zlib (the MCAP format's CRC-32)
+#   mcap      -> zlib (the MCAP format's CRC-32), libzstd and liblz4 (reading chunks other writers compress)
+#   ros       -> python3-rosidl (rosidl's .msg parser: idl/ros/generate_ros_types.py makes the ROS 2 types of
+#                ilm-ros-bridge from the public .msg files; Debian 12 has no ROS 2 itself)
 #   tests     -> Node.js and npm, then the npm packages of tools/mcap-check (package-lock.json): the MCAP
 #                project's own reader, @mcap/core, checks our MCAP files. npm only when its command is
 #                missing (NodeSource's nodejs, found on some machines, brings its own and conflicts with
@@ -40,7 +42,8 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   clang-format git
   python3-pytest python3-pil
-  zlib1g-dev
+  zlib1g-dev libzstd-dev liblz4-dev
+  python3-rosidl
   nodejs
 )
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
@@ -56,7 +59,10 @@ done
 install_npm_packages() {
   local dir
   dir="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
-  if [ ! -d "$dir/node_modules/@mcap/core" ]; then
+  # Again whenever a package of package.json is missing (a checkout that added one to the lock file).
+  if ! node -e 'const fs = require("fs"), dir = process.argv[1];
+    const deps = Object.keys(JSON.parse(fs.readFileSync(dir + "/package.json")).dependencies);
+    process.exit(deps.every((d) => fs.existsSync(dir + "/node_modules/" + d + "/package.json")) ? 0 : 1)' "$dir"; then
     echo "setup: npm ci in $dir"
     npm ci --prefix "$dir" --no-audit --no-fund
   fi
