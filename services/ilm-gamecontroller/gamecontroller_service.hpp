@@ -13,8 +13,8 @@
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/service.hpp"
-#include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "ilm/gamecontroller/udp_socket.hpp"
+#include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
 

@@ -1,11 +1,11 @@
 #include "report.hpp"
 
-#include "recovery_report.hpp"
-
 #include <cstdio>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+
+#include "recovery_report.hpp"
 
 namespace ilm {
 namespace {

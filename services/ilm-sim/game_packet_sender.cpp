@@ -47,7 +47,8 @@ std::int64_t GamePacketSender::next_ns() const {
 
 bool GamePacketSender::send_next() {
   const double t = static_cast<double>(next_ns()) * 1e-9;
-  const std::vector<std::uint8_t> bytes = gamecontroller::encode(packets_.at(t, static_cast<std::uint8_t>(k_)));
+  const std::vector<std::uint8_t> bytes =
+      gamecontroller::encode(packets_.at(t, static_cast<std::uint8_t>(k_)));
   ++k_;
   if (socket_.send_to(target_.address, target_.port, bytes.data(), bytes.size())) {
     ++sent_;

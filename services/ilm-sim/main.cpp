@@ -47,8 +47,9 @@ int main(int argc, char** argv) {
     const FieldMap map = config.field.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                               : load_field_map(config.field);
     const ilm::dds::ServiceOptions& shared = context.options();
-    auto sim = std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
-                                            fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
+    auto sim =
+        std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
+                                     fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
     if (!gamecontroller.empty()) sim->send_game_packets(gamecontroller);
     return sim;
   });

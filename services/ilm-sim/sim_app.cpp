@@ -70,10 +70,11 @@ SimApp::SimApp(dds::Participant& participant, const FieldMap& map, const SimConf
 
 void SimApp::send_game_packets(const std::string& target) {
   if (robot_.game_script().events.empty())
-    throw std::invalid_argument("--gamecontroller needs a game script (--game-script or the config's game_script)");
+    throw std::invalid_argument(
+        "--gamecontroller needs a game script (--game-script or the config's game_script)");
   game_packets_ = std::make_unique<GamePacketSender>(target, robot_.game_script());
-  spdlog::info("sending GameController packets (version {}) to {} at {} Hz", robot_.game_script().version, target,
-               robot_.game_script().packet_rate);
+  spdlog::info("sending GameController packets (version {}) to {} at {} Hz", robot_.game_script().version,
+               target, robot_.game_script().packet_rate);
 }
 
 msg::TimeStamp SimApp::stamp_of(std::int64_t t_ns) const {

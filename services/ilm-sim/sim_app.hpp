@@ -23,13 +23,13 @@
 #include <optional>
 #include <string>
 
+#include "game_packet_sender.hpp"
 #include "ilm/config/sim_config.hpp"
 #include "ilm/core/model/field_map.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/shutdown.hpp"
 #include "ilm/sim/simulated_robot.hpp"
-#include "game_packet_sender.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {

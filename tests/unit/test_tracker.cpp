@@ -137,7 +137,8 @@ TEST(Tracker, AfterAShortKidnapItTakesThePoseNotItsMirror) {
     // Near the centre spot a pose and its mirror are close: the rules' hypotheses decide there.
     if (std::hypot(after.x, after.y) < 2.0 || std::abs(after.x) > 6.0 || std::abs(after.y) > 4.0) continue;
     int visible = 0;
-    for (const Landmark& l : adult_map().landmarks()) visible += sim::is_visible({}, after, l.p_world) ? 1 : 0;
+    for (const Landmark& l : adult_map().landmarks())
+      visible += sim::is_visible({}, after, l.p_world) ? 1 : 0;
     if (visible <= 7) continue;  // relocalization needs more than five matches (paper, "Global Localization")
     ++kidnaps;
     Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
@@ -152,8 +153,8 @@ TEST(Tracker, AfterAShortKidnapItTakesThePoseNotItsMirror) {
           tracker.update(t, sim::observations_of(sim::observe(adult_map(), after, {}, noise, rng)));
       if (!u.accepted) continue;
       ASSERT_GT(position_distance(u.result.pose, mirror), 1.0)
-          << "kidnap " << kidnaps << " took the mirror of (" << after.x << ", " << after.y << ", " << after.theta
-          << ") at frame " << k;
+          << "kidnap " << kidnaps << " took the mirror of (" << after.x << ", " << after.y << ", "
+          << after.theta << ") at frame " << k;
       back = position_distance(u.result.pose, after) < 0.5;
     }
     recovered += back ? 1 : 0;

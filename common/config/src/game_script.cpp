@@ -10,9 +10,10 @@ namespace {
 
 using config_detail::YamlMap;
 
-const std::vector<std::string> kTopKeys = {"version",     "team_number",  "opponent_team_number", "player_number",
-                                           "packet_rate", "half_duration", "events"};
-const std::vector<std::string> kEventKeys = {"t",        "state",      "half", "penalize",
+const std::vector<std::string> kTopKeys = {"version",       "team_number", "opponent_team_number",
+                                           "player_number", "packet_rate", "half_duration",
+                                           "events"};
+const std::vector<std::string> kEventKeys = {"t",        "state",      "half",  "penalize",
                                              "put_back", "unpenalize", "place", "move"};
 
 /// A field frame pose {x, y, theta}; a robot is never put down farther than this from the centre.
@@ -94,9 +95,9 @@ GameScriptEvent read_event(const YamlMap& e, double previous_t, bool& penalized)
 
 const std::vector<std::string>& game_script_penalties() {
   static const std::vector<std::string> names = {
-      "none",         "illegal_positioning", "motion_in_set",     "local_game_stuck",
-      "incapable_robot", "pick_up",          "ball_holding",      "leaving_the_field",
-      "arms_hands",   "pushing",             "sent_off",          "substitute"};
+      "none",     "illegal_positioning", "motion_in_set",     "local_game_stuck", "incapable_robot",
+      "pick_up",  "ball_holding",        "leaving_the_field", "arms_hands",       "pushing",
+      "sent_off", "substitute"};
   return names;
 }
 

@@ -57,7 +57,8 @@ gamecontroller::GameControlData GameScriptPackets::at(double t, std::uint8_t pac
   d.state = packet_state(state);
   d.first_half = first_half;
   const double played = half_clock_start < 0.0 ? 0.0 : t - half_clock_start;
-  d.secs_remaining = static_cast<std::int16_t>(std::clamp(std::ceil(script_.half_duration - played), 0.0, 32767.0));
+  d.secs_remaining =
+      static_cast<std::int16_t>(std::clamp(std::ceil(script_.half_duration - played), 0.0, 32767.0));
   d.kicking_team = static_cast<std::uint8_t>(script_.team_number);
   const int own = first_half ? 0 : 1;
   d.teams[own].team_number = static_cast<std::uint8_t>(script_.team_number);

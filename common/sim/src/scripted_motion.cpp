@@ -15,7 +15,8 @@ bool game_lets_walk(GameState state) {
 
 }  // namespace
 
-ScriptedMotion::ScriptedMotion(Trajectory trajectory, const GameScript& script, double speed, double turn_rate)
+ScriptedMotion::ScriptedMotion(Trajectory trajectory, const GameScript& script, double speed,
+                               double turn_rate)
     : trajectory_(std::move(trajectory)), speed_(speed), turn_rate_(turn_rate) {
   segments_.push_back({Kind::Follow, 0.0, {}, {}, 0.0});
   bool game_walks = true;  // before the script's first state: as without a game
@@ -50,7 +51,8 @@ void ScriptedMotion::rejoin(double t, const Pose2& pose) {
   double duration = kMinRejoinDuration;
   Pose2 to = trajectory_.at(t + duration).pose;
   for (int k = 0; k < 200; ++k) {
-    const double needed = std::max(position_distance(pose, to) / max_speed, heading_distance(pose, to) / max_turn);
+    const double needed =
+        std::max(position_distance(pose, to) / max_speed, heading_distance(pose, to) / max_turn);
     if (needed <= duration) break;
     duration = needed;
     to = trajectory_.at(t + duration).pose;

@@ -54,8 +54,8 @@ struct GameScript {
   int team_number = 1;
   int opponent_team_number = 2;
   int player_number = 1;
-  double packet_rate = 2.0;      ///< [Hz]
-  double half_duration = 600.0;  ///< [s]
+  double packet_rate = 2.0;             ///< [Hz]
+  double half_duration = 600.0;         ///< [s]
   std::vector<GameScriptEvent> events;  ///< ascending t
 };
 

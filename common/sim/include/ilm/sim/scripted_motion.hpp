@@ -35,9 +35,9 @@ class ScriptedMotion {
   enum class Kind { Follow, Stand, Rejoin };
   struct Segment {
     Kind kind = Kind::Follow;
-    double t0 = 0.0;   ///< [s] start; a segment ends where the next starts
-    Pose2 from;        ///< Stand: the pose; Rejoin: where the walk back starts
-    Pose2 to;          ///< Rejoin: the trajectory's pose at t0 + duration
+    double t0 = 0.0;        ///< [s] start; a segment ends where the next starts
+    Pose2 from;             ///< Stand: the pose; Rejoin: where the walk back starts
+    Pose2 to;               ///< Rejoin: the trajectory's pose at t0 + duration
     double duration = 0.0;  ///< Rejoin [s]
   };
 
