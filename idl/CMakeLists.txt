@@ -46,8 +46,8 @@ if(NOT ILM_ROS_GEN_RESULT EQUAL 0)
   message(FATAL_ERROR "idl/ros/generate_ros_types.py failed (is python3-rosidl installed? deploy/setup.sh):\n"
                       "${ILM_ROS_GEN_ERROR}")
 endif()
-# The generated IDL, for other vendors' compilers (tools/ilm-ros-cyclone-peer builds it with idlc).
-set(ILM_ROS_MSGS_IDL ${ILM_ROS_MSGS_GEN_DIR}/ilm_ros_msgs.idl CACHE INTERNAL "ROS 2 types as DDS IDL")
+# The generated IDL is also the input of other vendors' compilers: tools/ilm-ros-cyclone-peer
+# builds it with idlc.
 set(ILM_ROS_MSGS_GENERATED ${ILM_ROS_MSGS_GEN_DIR}/ilm_ros_msgs.cxx ${ILM_ROS_MSGS_GEN_DIR}/ilm_ros_msgs.h
                            ${ILM_ROS_MSGS_GEN_DIR}/ilm_ros_msgsPubSubTypes.cxx
                            ${ILM_ROS_MSGS_GEN_DIR}/ilm_ros_msgsPubSubTypes.h)

@@ -62,4 +62,12 @@ if(ILM_BUILD_SERVICES)
   target_link_libraries(ilm-cyclone-echo PRIVATE ilm_msgs_cyclone CycloneDDS::ddsc CLI11::CLI11
                                                  nlohmann_json::nlohmann_json ilm_warnings)
   target_compile_definitions(ilm-cyclone-echo PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # A ROS 2 node's side of ilm-ros-bridge, with Cyclone DDS: the ROS 2 types of idl/ros (the IDL that
+  # idl/ros/generate_ros_types.py writes from the .msg files) through idlc, no Fast DDS.
+  # (Written at configure time by idl/CMakeLists.txt, which CMake reads after this folder.)
+  idlc_generate(TARGET ilm_ros_msgs_cyclone FILES ${PROJECT_BINARY_DIR}/idl/generated/ilm_ros_msgs/ilm_ros_msgs.idl)
+  add_executable(ilm-ros-cyclone-peer ilm-ros-cyclone-peer/main.cpp)
+  target_link_libraries(ilm-ros-cyclone-peer PRIVATE ilm_ros_msgs_cyclone CycloneDDS::ddsc CLI11::CLI11
+                                                     nlohmann_json::nlohmann_json ilm_warnings)
+  target_compile_definitions(ilm-ros-cyclone-peer PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

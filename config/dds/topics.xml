@@ -205,5 +205,75 @@
         </resourceLimitsQos>
       </topic>
     </data_reader>
+
+    <!-- ROS 2 topics of ilm-ros-bridge (docs/ros.md), named ros/<the ROS topic without its
+         namespace>: the QoS a ROS 2 node uses, so that its endpoints match ours. ROS's default
+         profile (rclcpp::QoS(10), rmw_qos_profile_default: reliable, volatile, keep last 10) for
+         state and commands, the sensor data profile (rmw_qos_profile_sensor_data: best effort,
+         volatile, keep last 5) for measurements; no ownership or partition settings: SHARED and the
+         default partition, as every ROS endpoint. A best-effort reader also matches a reliable
+         writer, so a team's vision may publish either way. The bridge's reliable writers repeat
+         their heartbeat every 100 ms as ours do. -->
+    <data_writer profile_name="ros/ilm/pose">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="ros/ilm/pose">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+    </data_reader>
+    <data_writer profile_name="ros/ilm/status">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="ros/ilm/status">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+    </data_reader>
+    <data_writer profile_name="ros/initialpose">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="ros/initialpose">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+    </data_reader>
+    <!-- tf2_ros broadcasters and listeners keep 100 (tf2_ros DynamicBroadcasterQoS, DynamicListenerQoS) -->
+    <data_writer profile_name="ros/tf">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="ros/tf">
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+    </data_reader>
+    <data_writer profile_name="ros/vision/markings">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="ros/vision/markings">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_reader>
+    <data_writer profile_name="ros/vision/goalposts">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="ros/vision/goalposts">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_reader>
+    <data_writer profile_name="ros/odom">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="ros/odom">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+    </data_reader>
   </profiles>
 </dds>

@@ -16,6 +16,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/participant_entity.hpp"
@@ -96,6 +97,13 @@ inline ReaderOptions for_robot(const std::string& robot_id) {
   return options;
 }
 
+/// True for a type with a robot_id() member: ours. ROS 2 types (ilm-ros-bridge) have none; their
+/// readers cannot filter by robot (ReaderOptions::robot_id must stay empty).
+template <class T, class = void>
+struct has_robot_id : std::false_type {};
+template <class T>
+struct has_robot_id<T, std::void_t<decltype(std::declval<const T&>().robot_id())>> : std::true_type {};
+
 /// Calls `on_sample` on a Fast DDS thread for every valid sample taken (of `options.robot_id`
 /// only, when that is set), and counts the samples DDS reports lost (lost()).
 template <class T, class PubSubType>
@@ -133,7 +141,8 @@ class Reader : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (!robot_id_.empty() && sample.robot_id() != robot_id_) continue;  // a teammate's
+      if constexpr (has_robot_id<T>::value)
+        if (!robot_id_.empty() && sample.robot_id() != robot_id_) continue;  // a teammate's
       on_sample_(sample, info);
     }
   }
