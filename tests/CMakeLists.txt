@@ -90,7 +90,7 @@ set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
 # test_sim_service too: its simulators beside a pipeline test starved it (Failover's swap test then
 # counted odometry samples fusion never got, twice in three full runs).
 foreach(test_name test_security test_control test_interop_cyclone test_monitor_service test_pipeline
-                  test_team_monitor test_sim_service)
+                  test_team_monitor test_sim_service test_ros_bridge)
   set(ILM_INTEGRATION_LOCKS_${test_name} cpu_timing)
 endforeach()
 
@@ -124,6 +124,9 @@ if(ILM_BUILD_SERVICES)
       ilm_resource_locks(${test_name} ${ILM_INTEGRATION_LOCKS_${test_name}})
     endif()
   endforeach()
+  # test_ros_bridge plays a ROS 2 node with Cyclone DDS (tools/ilm-ros-cyclone-peer) against the
+  # pipeline that ilm-launch starts.
+  add_dependencies(test_ros_bridge ilm-ros-cyclone-peer ilm-launch)
   # test_gamecontroller_service plays the GameController: it builds its packets.
   target_link_libraries(test_gamecontroller_service PRIVATE ilm_gamecontroller)
 endif()

@@ -9,11 +9,12 @@
 //
 // --echo prints each sample of those topics as a JSON line {"topic": ..., ...}, and once per
 // matched bridge writer a line {"matched": topic, "type_name", "ownership", "partitions", "keyed"}.
-// --script publishes JSON lines, each {"topic": "odom"|"vision/markings"|"vision/goalposts"|
-// "initialpose", "at": S [, "every": S, "until": S], fields...} at `at` seconds after every writer
-// of the script matched a reader (and then every `every` s until `until`), stamped with the system
-// clock unless the line gives "sec" and "nanosec". Fields: odom {v_forward, v_side, yaw_rate, x, y,
-// yaw, frame_id ("odom"), child_frame_id ("base_footprint")}; vision/markings {frame_id
+// --script publishes JSON lines (and says, once its writers matched or --wait-match passed, how
+// many readers each has: {"writer_matched": topic, "readers": N}), each {"topic":
+// "odom"|"vision/markings"|"vision/goalposts"| "initialpose", "at": S [, "every": S, "until": S], fields...}
+// at `at` seconds after every writer of the script matched a reader (and then every `every` s until `until`),
+// stamped with the system clock unless the line gives "sec" and "nanosec". Fields: odom {v_forward, v_side,
+// yaw_rate, x, y, yaw, frame_id ("odom"), child_frame_id ("base_footprint")}; vision/markings {frame_id
 // ("base_footprint"), intersections [{x, y, rays, confidence}]}; vision/goalposts {frame_id,
 // posts [{x, y, confidence}]}; initialpose {x, y, yaw, frame_id ("map")}.
 #include <dds/dds.h>
@@ -370,6 +371,11 @@ int main(int argc, char** argv) {
     }
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (const auto& [name, w] : writers) {
+    dds_publication_matched_status_t status;
+    dds_get_publication_matched_status(w.writer, &status);
+    std::cout << Json{{"writer_matched", name}, {"readers", status.current_count}}.dump() << "\n";
   }
   std::vector<Scheduled> queue;
   for (const Json& line : script) queue.push_back({line.value("at", 0.0), line});
