@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "ilm/core/team/teammate_table.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
@@ -97,6 +100,18 @@ void RosBridge::count_drop_locked(ros::DropReason reason) {
 void RosBridge::on_fused_state(const msg::FusedState& state) {
   health_.count_received();
   std::lock_guard<std::mutex> lock(mutex_);
+  // Fusion checks its own output, but a sample on the wire may come from anyone's writer: nothing
+  // non-finite reaches a ROS consumer.
+  const auto& c = state.covariance();
+  if (!pose_of(state).is_finite() ||
+      !std::all_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); })) {
+    count_drop_locked(ros::DropReason::NonFinite);
+    return;
+  }
+  if (!ros::is_valid(to_ros(state.stamp()))) {
+    count_drop_locked(ros::DropReason::OutOfRange);
+    return;
+  }
   last_fused_ = state;
   // Before fusion's first accepted estimate its pose is no localization: a ROS consumer (Nav2, a
   // planner) would take it for one. /ilm/status says "not localized" meanwhile.

@@ -22,7 +22,8 @@ if(ILM_BUILD_SERVICES)
     add_executable(${test_name} ${test_name}.cpp)
     target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
     # ilm_gamecontroller: the GameController's packets, to ilm-gamecontroller's game port.
-    target_link_libraries(${test_name} PRIVATE ilm_core ilm_dds ilm_gamecontroller nlohmann_json::nlohmann_json
+    # ilm_ros_msgs: the ROS 2 types, to ilm-ros-bridge's ROS topics.
+    target_link_libraries(${test_name} PRIVATE ilm_core ilm_dds ilm_ros_msgs ilm_gamecontroller nlohmann_json::nlohmann_json
                                                GTest::gtest_main ilm_warnings)
     target_compile_definitions(${test_name} PRIVATE ILM_SERVICES_BUILD_DIR="${PROJECT_BINARY_DIR}/services"
                                                     ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

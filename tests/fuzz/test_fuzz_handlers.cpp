@@ -17,6 +17,7 @@
 #include "extreme_samples.hpp"
 #include "fuzz_budget.hpp"
 #include "ilm/gamecontroller/packets.hpp"
+#include "ilm_ros_msgs/ilm_ros_msgsPubSubTypes.h"
 #include "service_under_fuzz.hpp"
 #include "test_domains.hpp"
 #include "test_udp_socket.hpp"
@@ -701,6 +702,257 @@ TEST(FuzzHandlers, PerceptionRecoversFromOneFrameStampedFarAhead) {
       },
       5s))
       << "no current frame published after one stamped " << far_ahead.sec() << " s";
+}
+
+// ---- ilm-ros-bridge: the ROS 2 inputs and fused_state -------------------------------------------
+
+namespace ros_fuzz {
+
+using MarkingArray = soccer_vision_3d_msgs::msg::dds_::MarkingArray_;
+using GoalpostArray = soccer_vision_3d_msgs::msg::dds_::GoalpostArray_;
+using RosOdometry = nav_msgs::msg::dds_::Odometry_;
+using PoseStamped = geometry_msgs::msg::dds_::PoseWithCovarianceStamped_;
+
+// The bridge's documented limits (docs/ros.md), restated here: what a ROS sample must meet.
+constexpr double kMaxCoordinate = 20.0, kMaxSpeed = 5.0, kMaxYawRate = 20.0;
+
+bool stamp_ok(const builtin_interfaces::msg::dds_::Time_& t) {
+  return t.sec() >= 0 && t.nanosec() < 1000000000u;
+}
+bool coordinate_ok(double v) {
+  return std::isfinite(v) && std::abs(v) <= kMaxCoordinate;
+}
+bool confidence_ok(float c) {
+  return c == -1.0f || (c > 0.0f && c <= 1.0f);
+}
+float extreme_confidence(std::mt19937& rng) {
+  static const std::vector<float> odd = {-1.0f, 0.0f, -0.5f, 1.5f, std::nanf(""), 1e30f, -1e30f};
+  return fuzz::chance(rng, 0.7) ? std::uniform_real_distribution<float>(0.01f, 1.0f)(rng)
+                                : fuzz::pick_from(rng, odd);
+}
+std::string extreme_frame(std::mt19937& rng, const std::string& right) {
+  static const std::vector<std::string> others = {"", "camera_optical_frame", "odom", std::string(300, 'f'),
+                                                  "\xff"};
+  return fuzz::chance(rng, 0.8) ? right : fuzz::pick_from(rng, others);
+}
+builtin_interfaces::msg::dds_::Time_ extreme_ros_stamp(std::mt19937& rng, double now) {
+  const msg::TimeStamp s = fuzz::extreme_stamp(rng, now);
+  builtin_interfaces::msg::dds_::Time_ t;
+  t.sec(s.sec());
+  t.nanosec(s.nanosec());
+  return t;
+}
+
+/// A MarkingArray as a buggy vision could send; `invalid` when the bridge must drop something of it.
+MarkingArray extreme_markings(std::mt19937& rng, double now, bool& invalid) {
+  MarkingArray m;
+  m.header().stamp(extreme_ros_stamp(rng, now));
+  m.header().frame_id(extreme_frame(rng, "base_footprint"));
+  const std::size_t n = fuzz::pick(rng, 12);
+  bool item_invalid = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    soccer_vision_3d_msgs::msg::dds_::MarkingIntersection_ item;
+    item.center().x(fuzz::mostly_plausible(rng, -6.0, 6.0));
+    item.center().y(fuzz::mostly_plausible(rng, -6.0, 6.0));
+    item.center().z(fuzz::extreme_double(rng));  // z is not used
+    item.num_rays(fuzz::chance(rng, 0.8) ? static_cast<std::int32_t>(2 + fuzz::pick(rng, 3))
+                                         : static_cast<std::int32_t>(rng()));
+    item.rays().resize(fuzz::pick(rng, 5));
+    item.confidence().confidence(extreme_confidence(rng));
+    item_invalid = item_invalid || item.num_rays() < 2 || item.num_rays() > 4 ||
+                   !coordinate_ok(item.center().x()) || !coordinate_ok(item.center().y()) ||
+                   !confidence_ok(item.confidence().confidence());
+    m.intersections().push_back(item);
+  }
+  m.segments().resize(fuzz::pick(rng, 3));
+  m.ellipses().resize(fuzz::pick(rng, 2));
+  const bool frame_wrong = !m.header().frame_id().empty() && m.header().frame_id() != "base_footprint";
+  invalid = n > 0 && (frame_wrong || !stamp_ok(m.header().stamp()) || item_invalid);
+  return m;
+}
+
+GoalpostArray extreme_goalposts(std::mt19937& rng, double now, bool& invalid) {
+  GoalpostArray g;
+  g.header().stamp(extreme_ros_stamp(rng, now));
+  g.header().frame_id(extreme_frame(rng, "base_footprint"));
+  const std::size_t n = fuzz::pick(rng, 4);
+  bool item_invalid = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    soccer_vision_3d_msgs::msg::dds_::Goalpost_ post;
+    post.bb().center().position().x(fuzz::mostly_plausible(rng, -6.0, 6.0));
+    post.bb().center().position().y(fuzz::mostly_plausible(rng, -6.0, 6.0));
+    post.bb().size().z(fuzz::extreme_double(rng));
+    post.attributes().side(static_cast<std::uint8_t>(rng()));
+    post.confidence().confidence(extreme_confidence(rng));
+    item_invalid = item_invalid || !coordinate_ok(post.bb().center().position().x()) ||
+                   !coordinate_ok(post.bb().center().position().y()) ||
+                   !confidence_ok(post.confidence().confidence());
+    g.posts().push_back(post);
+  }
+  const bool frame_wrong = !g.header().frame_id().empty() && g.header().frame_id() != "base_footprint";
+  invalid = n > 0 && (frame_wrong || !stamp_ok(g.header().stamp()) || item_invalid);
+  return g;
+}
+
+RosOdometry extreme_ros_odometry(std::mt19937& rng, double now, bool& invalid) {
+  RosOdometry o;
+  o.header().stamp(extreme_ros_stamp(rng, now));
+  o.header().frame_id(extreme_frame(rng, "odom"));
+  o.pose().pose().position().x(fuzz::extreme_double(rng));
+  o.pose().pose().orientation().w(fuzz::extreme_double(rng));
+  o.twist().twist().linear().x(fuzz::mostly_plausible(rng, -1.0, 1.0));
+  o.twist().twist().linear().y(fuzz::mostly_plausible(rng, -1.0, 1.0));
+  o.twist().twist().angular().z(fuzz::mostly_plausible(rng, -2.0, 2.0));
+  const auto& t = o.twist().twist();
+  const auto speed_ok = [](double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; };
+  invalid = !speed_ok(t.linear().x(), kMaxSpeed) || !speed_ok(t.linear().y(), kMaxSpeed) ||
+            !speed_ok(t.angular().z(), kMaxYawRate) || !stamp_ok(o.header().stamp());
+  return o;
+}
+
+PoseStamped extreme_initial_pose(std::mt19937& rng, double now, bool& invalid) {
+  PoseStamped p;
+  p.header().stamp(extreme_ros_stamp(rng, now));
+  p.header().frame_id(extreme_frame(rng, "map"));
+  auto& pose = p.pose().pose();
+  pose.position().x(fuzz::mostly_plausible(rng, -4.0, 4.0));
+  pose.position().y(fuzz::mostly_plausible(rng, -3.0, 3.0));
+  pose.position().z(fuzz::chance(rng, 0.9) ? 0.0 : fuzz::extreme_double(rng));
+  const double yaw = fuzz::mostly_plausible(rng, -3.0, 3.0);
+  // Now and then a zero quaternion, which is no rotation at all.
+  const bool zero = fuzz::chance(rng, 0.05);
+  pose.orientation().z(zero ? 0.0 : std::sin(yaw / 2));
+  pose.orientation().w(zero ? 0.0 : std::cos(yaw / 2));
+  const auto& q = pose.orientation();
+  const double norm2 = q.x() * q.x() + q.y() * q.y() + q.z() * q.z() + q.w() * q.w();
+  const bool frame_ok = p.header().frame_id().empty() || p.header().frame_id() == "map";
+  invalid = !frame_ok || !std::isfinite(pose.position().z()) || !coordinate_ok(pose.position().x()) ||
+            !coordinate_ok(pose.position().y()) || !std::isfinite(yaw) || !(norm2 > 1e-12);
+  return p;
+}
+
+}  // namespace ros_fuzz
+
+TEST(FuzzHandlers, RosBridgeCountsMalformedRosSamplesAndKeepsBridging) {
+  using namespace ros_fuzz;
+  constexpr int kDomain = test::domain(8);
+  ServiceUnderFuzz s(
+      {test::service_binary("ilm-ros-bridge"), "--domain", std::to_string(kDomain), "--robot-id", kRobot},
+      kDomain, "ilm-ros-bridge");
+  dds::Participant& p = s.participant();
+  dds::Writer<MarkingArray, soccer_vision_3d_msgs::msg::dds_::MarkingArray_PubSubType> markings(
+      p, "rt/vision/markings", "ros/vision/markings");
+  dds::Writer<GoalpostArray, soccer_vision_3d_msgs::msg::dds_::GoalpostArray_PubSubType> goalposts(
+      p, "rt/vision/goalposts", "ros/vision/goalposts");
+  dds::Writer<RosOdometry, nav_msgs::msg::dds_::Odometry_PubSubType> odometry(p, "rt/odom", "ros/odom");
+  dds::Writer<PoseStamped, geometry_msgs::msg::dds_::PoseWithCovarianceStamped_PubSubType> initial_pose(
+      p, "rt/initialpose", "ros/initialpose");
+  dds::Writer<msg::FusedState, msg::FusedStatePubSubType> fused(p, "fused_state");
+  std::atomic<unsigned long long> detections_out{0}, poses_out{0};
+  dds::Reader<msg::Detections, msg::DetectionsPubSubType> detections(
+      p, "detections", [&](const msg::Detections&, const dds::fdds::SampleInfo&) { ++detections_out; });
+  dds::Reader<PoseStamped, geometry_msgs::msg::dds_::PoseWithCovarianceStamped_PubSubType> poses(
+      p, "rt/ilm/pose", [&](const PoseStamped&, const dds::fdds::SampleInfo&) { ++poses_out; },
+      dds::ReaderOptions{"ros/ilm/pose", "", 0});
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        return markings.matched() > 0 && goalposts.matched() > 0 && odometry.matched() > 0 &&
+               initial_pose.matched() > 0 && fused.matched() > 0 && detections.matched() > 0 &&
+               poses.matched() > 0 && s.latest();
+      },
+      15s))
+      << "ilm-ros-bridge did not match within 15 s";
+
+  // Every marking sample holds one intersection of 9 rays: each one received drops one item.
+  const std::optional<Counters> c1 = invalid_burst(
+      s, 30, "markings with a 9-ray intersection to ilm-ros-bridge", [&](int, Sent& all_invalid) {
+        MarkingArray m;
+        m.header().frame_id("base_footprint");
+        m.header().stamp().sec(static_cast<std::int32_t>(dds::now_seconds()));
+        soccer_vision_3d_msgs::msg::dds_::MarkingIntersection_ item;
+        item.center().x(1.0);
+        item.num_rays(9);
+        m.intersections().push_back(item);
+        send(markings, m, true, true, all_invalid);
+      });
+  ASSERT_TRUE(c1);
+
+  fuzz::Budget budget("handlers.ilm-ros-bridge", 800, 4.0);
+  std::mt19937& rng = budget.rng();
+  Sent sent;
+  Sent poses_sent;  // /initialpose: own = valid ones here
+  while (budget.next()) {
+    const double now = dds::now_seconds();
+    bool invalid = false;
+    switch (fuzz::pick(rng, 10)) {
+      case 0:
+      case 1:
+      case 2: {
+        const auto sample = extreme_markings(rng, now, invalid);  // sets invalid: before send() reads it
+        send(markings, sample, true, invalid, sent);
+      } break;
+      case 3: {
+        const auto sample = extreme_goalposts(rng, now, invalid);  // sets invalid: before send() reads it
+        send(goalposts, sample, true, invalid, sent);
+      } break;
+      case 4:
+      case 5:
+      case 6: {
+        const auto sample = extreme_ros_odometry(rng, now, invalid);  // sets invalid: before send() reads it
+        send(odometry, sample, true, invalid, sent);
+      } break;
+      case 7: {
+        const auto sample = extreme_initial_pose(rng, now, invalid);  // sets invalid: before send() reads it
+        send(initial_pose, sample, true, invalid, sent);
+        ++(invalid ? poses_sent.invalid : poses_sent.own);
+      } break;
+      default: {
+        bool own = false;
+        const msg::FusedState f = extreme_fused(rng, fuzz::extreme_robot(rng, kRobot, own), now);
+        const auto& c = f.covariance();
+        invalid = !fuzz::is_finite(f.pose()) ||
+                  !std::all_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); }) ||
+                  f.stamp().sec() < 0 || f.stamp().nanosec() >= 1000000000u;
+        send(fused, f, own, invalid, sent);
+      }
+    }
+  }
+  const std::optional<Counters> c2 = s.health_after(dds::now_seconds());
+  ASSERT_TRUE(c2) << "ilm-ros-bridge stopped reporting health";
+  ASSERT_TRUE(s.child().running()) << "ilm-ros-bridge died";
+  budget.report(fuzz::describe(sent, *c1, *c2) + "; " + c2->detail);
+  // `dropped` counts the items of a vision sample, so it may exceed the samples received.
+  EXPECT_EQ(fuzz::check_counts(*c1, *c2, sent, /*dropped_at_most_received=*/false), "");
+  // /initialpose is reliable (nothing lost on loopback) and one sample is one command or one drop:
+  // exactly the valid ones became set poses.
+  const std::string expected_poses = "initialpose=" + std::to_string(poses_sent.own) + "/" +
+                                     std::to_string(poses_sent.own + poses_sent.invalid);
+  EXPECT_NE(c2->detail.find(expected_poses), std::string::npos) << expected_poses << " in " << c2->detail;
+
+  // Still bridging: a clean marking sample becomes `detections`, a localized fused state /ilm/pose.
+  const unsigned long long detections_before = detections_out, poses_before = poses_out;
+  EXPECT_TRUE(test::wait_until(
+      [&] {
+        MarkingArray m;
+        m.header().frame_id("base_footprint");
+        m.header().stamp().sec(static_cast<std::int32_t>(dds::now_seconds()));
+        soccer_vision_3d_msgs::msg::dds_::MarkingIntersection_ item;
+        item.center().x(1.0);
+        item.num_rays(3);
+        item.confidence().confidence(0.8f);
+        m.intersections().push_back(item);
+        markings.write(m);
+        msg::FusedState f;
+        f.robot_id(kRobot);
+        f.stamp(dds::to_stamp(dds::now_seconds()));
+        f.localized(true);
+        f.covariance({0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001});
+        fused.write(f);
+        pace();
+        return detections_out > detections_before && poses_out > poses_before;
+      },
+      5s))
+      << "ilm-ros-bridge bridges nothing after the fuzz: " << s.latest()->detail;
 }
 
 }  // namespace
