@@ -6,8 +6,9 @@
 //   - ilm-launch config/deploy/sim_ros.yaml localizes as sim.yaml does, and every localized fused
 //     state reaches the ROS reader on /ilm/pose with its stamp, pose and covariance in ROS's layout;
 //   - a ROS /initialpose moves the fused pose (set pose reaches fusion);
-//   - ROS /vision/markings, /vision/goalposts and /odom alone localize the pipeline, and malformed
-//     ROS samples among them are dropped and counted in the bridge's health.
+//   - ROS /vision/markings, /vision/goalposts and /odom alone localize the pipeline, malformed ROS
+//     samples among them are dropped and counted in the bridge's health, and /tf's map -> odom
+//     composed with the odometry's pose is the fused pose.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -328,20 +329,29 @@ TEST(RosBridge, RosMarkingsGoalpostsAndOdometryAloneLocalizeThePipeline) {
   Observer observer(participant);
   // sim_ros.yaml without the simulator (and the monitor): every input comes from the ROS side.
   std::vector<std::unique_ptr<ChildProcess>> processes;
-  for (const std::string& name : test::deployment_processes("sim_ros", {"ilm-monitor", "ilm-sim"}))
-    processes.push_back(std::make_unique<ChildProcess>(test::for_test(
-        test::deployment_command("sim_ros", name, kDomain), name, dir.path("fusion_state.json"))));
+  // The bridge with an odometry frame: /tf map -> odom too.
+  for (const std::string& name : test::deployment_processes("sim_ros", {"ilm-monitor", "ilm-sim"})) {
+    std::vector<std::string> argv = test::for_test(test::deployment_command("sim_ros", name, kDomain), name,
+                                                   dir.path("fusion_state.json"));
+    if (name == "ilm-ros-bridge") argv.insert(argv.end(), {"--odom-frame", "odom"});
+    processes.push_back(std::make_unique<ChildProcess>(argv));
+  }
 
   // A robot standing still at `truth`: odometry at 50 Hz, its vision at 10 Hz for 8 s, and among
   // them malformed samples a buggy vision could send.
   const FieldMap field = load_field_map(test::source_path("config/field/adult_size.yaml"));
   const Pose2 truth{-2.0, 1.0, 0.3};
   const View view = view_from(field, truth, 6.0);
+  const Pose2 odom_pose{0.5, -0.2, 0.4};
   ASSERT_GE(view.intersections.size(), 4u);
   const std::string script = dir.path("vision.jsonl");
   {
     std::ofstream out(script);
-    out << Json{{"topic", "odom"}, {"at", 0.0}, {"every", 0.02}, {"until", 8.0}}.dump() << "\n";
+    // Standing still where the odometry's frame put it: odom_pose in `odom`.
+    out << Json{{"topic", "odom"},  {"at", 0.0},        {"every", 0.02},         {"until", 8.0},
+                {"x", odom_pose.x}, {"y", odom_pose.y}, {"yaw", odom_pose.theta}}
+               .dump()
+        << "\n";
     out << Json{{"topic", "vision/markings"},
                 {"at", 0.05},
                 {"every", 0.1},
@@ -376,7 +386,7 @@ TEST(RosBridge, RosMarkingsGoalpostsAndOdometryAloneLocalizeThePipeline) {
         << "\n";
     out << Json{{"topic", "odom"}, {"at", 2.01}, {"v_forward", 40.0}}.dump() << "\n";
   }
-  auto peer = start_peer(kDomain, dir.path("peer.jsonl"), "--script " + script + " --duration 9");
+  auto peer = start_peer(kDomain, dir.path("peer.jsonl"), "--script " + script + " --echo tf --duration 9");
   ASSERT_TRUE(peer->wait_for_exit(25s).has_value()) << "the peer did not end";
 
   const std::vector<Json> lines = read_lines(dir.path("peer.jsonl"));
@@ -407,6 +417,24 @@ TEST(RosBridge, RosMarkingsGoalpostsAndOdometryAloneLocalizeThePipeline) {
   EXPECT_NE(detail.find("wrong_frame=" + std::to_string(5 * view.intersections.size())), std::string::npos)
       << detail;
   EXPECT_GE(observer.bridge_dropped(), 16u + 5 * view.intersections.size());
+  // /tf: map -> odom such that map -> odom -> base_footprint is the fused pose of the same stamp.
+  std::size_t transforms = 0, checked = 0;
+  for (const Json& line : lines) {
+    if (line.value("topic", "") != "tf") continue;
+    ++transforms;
+    const Json& t = line.at("transforms").at(0);
+    EXPECT_EQ(t.at("frame_id"), "map");
+    EXPECT_EQ(t.at("child_frame_id"), "odom");
+    const Pose2 map_odom{t["translation"][0], t["translation"][1], yaw_of(t["rotation"])};
+    const Pose2 through = map_odom.compose(odom_pose);
+    bool found = false;
+    for (const msg::FusedState& f : observer.fused_at(t.at("stamp_ns")))
+      found = found || (position_distance(through, dds::from_msg(f.pose())) < 1e-9 &&
+                        heading_distance(through, dds::from_msg(f.pose())) < 1e-9);
+    checked += found ? 1 : 0;
+  }
+  EXPECT_GT(transforms, 100u) << "/tf did not flow";
+  EXPECT_EQ(checked, transforms) << "map -> odom -> base_footprint is not the fused pose of its stamp";
   std::printf("ROS vision alone: fused %.3f m, %.3f rad from the truth (or its mirror); bridge: %s\n", error,
               heading, detail.c_str());
 }
