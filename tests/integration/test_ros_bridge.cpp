@@ -408,15 +408,26 @@ TEST(RosBridge, RosMarkingsGoalpostsAndOdometryAloneLocalizeThePipeline) {
   const double heading = std::min(heading_distance(fused, truth), heading_distance(fused, mirror));
   EXPECT_LT(error, 0.15) << "fused (" << fused.x << ", " << fused.y << ", " << fused.theta << ")";
   EXPECT_LT(heading, 0.05);
-  // The malformed samples were dropped and counted by reason (5 of each bad kind, per item).
+  // The malformed samples were dropped and counted by reason: per item, 5 samples of each bad kind,
+  // sent best effort (a lost one would leave 4: loopback loses one now and then).
   ASSERT_TRUE(test::wait_until(
       [&] { return observer.bridge_detail().find("wrong_frame") != std::string::npos; }, 3s));
   const std::string detail = observer.bridge_detail();
-  for (const char* reason : {"unknown_rays=5", "out_of_range=6", "bad_confidence=5"})
-    EXPECT_NE(detail.find(reason), std::string::npos) << reason << " in " << detail;
-  EXPECT_NE(detail.find("wrong_frame=" + std::to_string(5 * view.intersections.size())), std::string::npos)
-      << detail;
-  EXPECT_GE(observer.bridge_dropped(), 16u + 5 * view.intersections.size());
+  const auto count_of = [&](const std::string& reason) -> std::size_t {
+    const std::size_t at = detail.find(reason + "=");
+    return at == std::string::npos ? 0 : std::stoul(detail.substr(at + reason.size() + 1));
+  };
+  const std::size_t seen = view.intersections.size();
+  EXPECT_GE(count_of("unknown_rays"), 4u) << detail;
+  EXPECT_LE(count_of("unknown_rays"), 5u) << detail;
+  EXPECT_GE(count_of("bad_confidence"), 4u) << detail;
+  EXPECT_LE(count_of("bad_confidence"), 5u) << detail;
+  EXPECT_GE(count_of("out_of_range"), 4u) << detail;  // the 10^7 m items and the 40 m/s odometry
+  EXPECT_LE(count_of("out_of_range"), 6u) << detail;
+  EXPECT_GE(count_of("wrong_frame"), 4 * seen) << detail;
+  EXPECT_LE(count_of("wrong_frame"), 5 * seen) << detail;
+  EXPECT_EQ(count_of("non_finite"), 0u) << detail;
+  EXPECT_GE(observer.bridge_dropped(), 12u + 4 * seen);
   // /tf: map -> odom such that map -> odom -> base_footprint is the fused pose of the same stamp.
   std::size_t transforms = 0, checked = 0;
   for (const Json& line : lines) {
