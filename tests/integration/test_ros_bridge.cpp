@@ -5,12 +5,14 @@
 // over loopback DDS, each test on its own domain (tests/domains.txt).
 //   - ilm-launch config/deploy/sim_ros.yaml localizes as sim.yaml does, and every localized fused
 //     state reaches the ROS reader on /ilm/pose with its stamp, pose and covariance in ROS's layout;
-//   - a ROS /initialpose moves the fused pose (set pose reaches fusion);
+//   - a ROS /robot1/initialpose moves the fused pose (set pose reaches fusion; the bridge in the
+//     namespace robot1);
 //   - ROS /vision/markings, /vision/goalposts and /odom alone localize the pipeline, malformed ROS
 //     samples among them are dropped and counted in the bridge's health, and /tf's map -> odom
 //     composed with the odometry's pose is the fused pose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -261,9 +263,14 @@ TEST(RosBridge, InitialPoseFromRosMovesTheFusedPose) {
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_ros_bridge");
   Observer observer(participant);
   std::vector<std::unique_ptr<ChildProcess>> processes;
-  for (const std::string& name : test::deployment_processes("sim_ros", {"ilm-monitor"}))
-    processes.push_back(std::make_unique<ChildProcess>(test::for_test(
-        test::deployment_command("sim_ros", name, kDomain), name, dir.path("fusion_state.json"))));
+  // A robot of a team: the bridge in the namespace robot1, the ROS side publishing there.
+  for (const std::string& name : test::deployment_processes("sim_ros", {"ilm-monitor"})) {
+    std::vector<std::string> argv = test::for_test(test::deployment_command("sim_ros", name, kDomain), name,
+                                                   dir.path("fusion_state.json"));
+    const auto ns = std::find(argv.begin(), argv.end(), "--namespace");
+    if (ns != argv.end() && ns + 1 != argv.end()) *(ns + 1) = "robot1";
+    processes.push_back(std::make_unique<ChildProcess>(argv));
+  }
   ASSERT_TRUE(test::wait_until([&] { return observer.localized_and_sharp(); }, 15s)) << "never localized";
   std::this_thread::sleep_for(1s);  // tracking, not the first fix
 
@@ -279,7 +286,8 @@ TEST(RosBridge, InitialPoseFromRosMovesTheFusedPose) {
                                .dump()
                         << "\n";
   const double sent_at = dds::now_seconds();
-  auto peer = start_peer(kDomain, dir.path("peer.jsonl"), "--script " + script + " --duration 1.5");
+  auto peer = start_peer(kDomain, dir.path("peer.jsonl"),
+                         "--namespace /robot1 --script " + script + " --duration 1.5");
   double closest = 1e9;
   const auto near_commanded = [&] {
     for (const auto& f : observer.fused_since(sent_at))
