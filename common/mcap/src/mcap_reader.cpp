@@ -13,24 +13,12 @@
 #include <numeric>
 #include <set>
 
+#include "mcap_format.hpp"
+
 namespace ilm::mcap {
 namespace {
 
-// Record opcodes (specification, "Records"); the writer's, plus those only other writers use.
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kDataEnd = 0x0F,
-};
-
-constexpr std::uint8_t kMagic[] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+using namespace format;  // the opcodes and the magic (mcap_format.hpp)
 constexpr std::size_t kMagicSize = sizeof kMagic;
 constexpr std::size_t kRecordHead = 1 + 8;             // opcode, content length
 constexpr std::size_t kFooterSize = kRecordHead + 20;  // summary start, summary offset start, CRC

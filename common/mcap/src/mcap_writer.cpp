@@ -5,25 +5,12 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "mcap_format.hpp"
+
 namespace ilm::mcap {
 namespace {
 
-// Record opcodes (specification, "Records").
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
-
-constexpr std::uint8_t kMagic[] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+using namespace format;  // the opcodes and the magic (mcap_format.hpp)
 
 /// Little-endian serialization of the specification's field types.
 class Bytes {
