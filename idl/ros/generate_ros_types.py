@@ -20,6 +20,7 @@ the type's .msg text, then each dependency (depth first, each once) after a line
 line `MSG: pkg/Name`.
 """
 import pathlib
+import re
 import sys
 
 from rosidl_adapter.parser import parse_message_string
@@ -116,10 +117,27 @@ def write_idl(messages, out):
     out.write_text('\n'.join(lines) + '\n', encoding='utf-8')
 
 
+def qualified(text, pkg):
+    """The .msg text with every type of its own package named with the package (`Goalpost[] posts`
+    in soccer_vision_3d_msgs -> `soccer_vision_3d_msgs/Goalpost[] posts`): the schema text holds
+    several packages' types, two of them may share a name (soccer_vision_3d_msgs/Goalpost and
+    soccer_vision_attribute_msgs/Goalpost), and a reader of the text (Foxglove's @foxglove/rosmsg)
+    refuses a name it cannot resolve unambiguously."""
+    out = []
+    for line in text.splitlines():
+        body = line.split('#', 1)[0]
+        tokens = body.split()
+        if len(tokens) >= 2 and '=' not in tokens[0]:
+            type_token = tokens[0]
+            base = re.split(r'[\[<]', type_token, maxsplit=1)[0]
+            if '/' not in base and base not in IDL_PRIMITIVES and base not in ('string', 'wstring'):
+                line = line.replace(type_token, f'{pkg}/{type_token}', 1)
+        out.append(line)
+    return '\n'.join(out) + '\n'
+
+
 def schema_text(messages, name):
-    text = messages[name][0]
-    if not text.endswith('\n'):
-        text += '\n'
+    text = qualified(messages[name][0], name.split('/')[0])
     seen = set()
 
     def append(dep_of):
@@ -128,10 +146,8 @@ def schema_text(messages, name):
             if dep in seen:
                 continue
             seen.add(dep)
-            dep_text = messages[dep][0]
+            dep_text = qualified(messages[dep][0], dep.split('/')[0])
             text += f'{SEPARATOR}\nMSG: {dep}\n{dep_text}'
-            if not dep_text.endswith('\n'):
-                text += '\n'
             append(dep)
 
     append(name)

@@ -112,7 +112,8 @@ TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
   for (const nlohmann::json& c : seen["indexed"]["channels"]) {
     topics.insert(c["topic"].get<std::string>());
     // Our topics in our IDL; the ROS view in ROS 2's (profile ros2's encodings).
-    EXPECT_EQ(c["schemaEncoding"], c["topic"] == "/ilm/pose" ? "ros2msg" : "omgidl") << c.dump();
+    const bool ros_topic = c["topic"].get<std::string>().front() == '/';  // ROS 2 names start with '/'
+    EXPECT_EQ(c["schemaEncoding"], ros_topic ? "ros2msg" : "omgidl") << c.dump();
     if (c["topic"] == "/ilm/pose") EXPECT_EQ(c["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
   }
   EXPECT_TRUE(topics.count("/ilm/pose")) << "no ROS channel /ilm/pose in run.mcap";

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -255,6 +256,31 @@ TEST(RosBridge, SimRosLocalizesAndEveryLocalizedFusedStateArrivesOnIlmPose) {
   EXPECT_EQ(entry.at("values").at("localized"), "true");
   EXPECT_EQ(entry.at("values").at("active_solver"), "ilm");
   EXPECT_GT(std::stod(entry.at("values").at("quality").get<std::string>()), 0.0);
+
+  // The monitor's run.mcap records the ROS view as it was on the wire: /ilm/status as the bridge
+  // published it, decoded by Foxglove's .msg parser and ROS 2 CDR reader from the file's schema.
+  const std::string decoded = dir.path("decoded.json");
+  const std::string check = "node " + test::source_path("tools/mcap-check/check_mcap.mjs") + " " +
+                            dir.path("run/run.mcap") + " --decode > " + decoded + " 2>&1";
+  ASSERT_EQ(std::system(check.c_str()), 0) << check;
+  std::ifstream decoded_file(decoded);
+  const Json seen = Json::parse(decoded_file);
+  bool status_channel = false;
+  for (const Json& c : seen["indexed"]["channels"])
+    if (c["topic"] == "/ilm/status") {
+      status_channel = true;
+      EXPECT_EQ(c["schemaEncoding"], "ros2msg");
+      EXPECT_EQ(c["schema"], "diagnostic_msgs/msg/DiagnosticArray");
+    }
+  EXPECT_TRUE(status_channel) << "no /ilm/status channel in run.mcap";
+  std::size_t recorded_statuses = 0;
+  for (const Json& m : seen["indexed"]["decoded"]) {
+    if (m["topic"] != "/ilm/status") continue;
+    ++recorded_statuses;
+    EXPECT_EQ(m["value"]["status"][0]["hardware_id"], "robot1");
+  }
+  // Once a second over the ~20 s the bridge ran.
+  EXPECT_GE(recorded_statuses, 12u);
 }
 
 TEST(RosBridge, InitialPoseFromRosMovesTheFusedPose) {

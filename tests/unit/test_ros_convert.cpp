@@ -86,10 +86,22 @@ TEST(RosTypes, PoseWithCovarianceStampedCdrLayout) {
   EXPECT_EQ(read_double(payload, cov + 14 * 8), kUnknownVariance);  // zz
 }
 
+// Two packages' Goalpost types meet in GoalpostArray's text (soccer_vision_3d_msgs and
+// soccer_vision_attribute_msgs): every reference names its package, or Foxglove's parser refuses
+// the text ("Cannot unambiguously determine fully-qualified type name for 'Goalpost'").
+TEST(RosSchemas, GoalpostArrayNamesEveryTypeWithItsPackage) {
+  const std::string schema(ros2msg_schema("soccer_vision_3d_msgs/msg/GoalpostArray"));
+  ASSERT_FALSE(schema.empty());
+  EXPECT_NE(schema.find("soccer_vision_3d_msgs/Goalpost[] posts"), std::string::npos) << schema;
+  EXPECT_EQ(schema.find("\nGoalpost[]"), std::string::npos) << schema;
+  EXPECT_EQ(schema.find("\nGoalpost "), std::string::npos) << schema;
+}
+
 TEST(RosSchemas, PoseWithCovarianceStampedCarriesItsDependencies) {
   const std::string_view schema = ros2msg_schema("geometry_msgs/msg/PoseWithCovarianceStamped");
   ASSERT_FALSE(schema.empty());
-  const std::string_view own = "std_msgs/Header header\nPoseWithCovariance pose\n";
+  // Its own package's types named with the package, so that no reader has to resolve a bare name.
+  const std::string_view own = "std_msgs/Header header\ngeometry_msgs/PoseWithCovariance pose\n";
   EXPECT_EQ(schema.substr(0, own.size()), own);
   const std::string separator = std::string(80, '=') + "\n";
   for (const char* dep : {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/PoseWithCovariance",

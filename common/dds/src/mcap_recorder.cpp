@@ -7,6 +7,7 @@
 
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/ros/names.hpp"
 #include "ilm/ros/pose.hpp"
 #include "ilm/ros/schemas.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -46,6 +47,20 @@ McapRecorder::McapRecorder(Participant& participant, const std::string& path) : 
   record<msg::Health, msg::HealthPubSubType>(participant, "health", "ilm::msg::Health");
   record<msg::Control, msg::ControlPubSubType>(participant, "control", "ilm::msg::Control");
   record<msg::GameState, msg::GameStatePubSubType>(participant, "game_state", "ilm::msg::GameState");
+  // The ROS 2 side of a bridge (or of a team's own ROS nodes) in the default namespace. /ilm/pose
+  // is not among them: it is made from fused_state above, bridge or not.
+  record_ros<ros::DiagnosticArray, diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>(
+      participant, "/ilm/status", "diagnostic_msgs/msg/DiagnosticArray");
+  record_ros<ros::TFMessage, tf2_msgs::msg::dds_::TFMessage_PubSubType>(participant, "/tf",
+                                                                        "tf2_msgs/msg/TFMessage");
+  record_ros<ros::PoseWithCovarianceStamped, geometry_msgs::msg::dds_::PoseWithCovarianceStamped_PubSubType>(
+      participant, "/initialpose", "geometry_msgs/msg/PoseWithCovarianceStamped");
+  record_ros<ros::MarkingArray, soccer_vision_3d_msgs::msg::dds_::MarkingArray_PubSubType>(
+      participant, "/vision/markings", "soccer_vision_3d_msgs/msg/MarkingArray");
+  record_ros<ros::GoalpostArray, soccer_vision_3d_msgs::msg::dds_::GoalpostArray_PubSubType>(
+      participant, "/vision/goalposts", "soccer_vision_3d_msgs/msg/GoalpostArray");
+  record_ros<ros::OdometryMsg, nav_msgs::msg::dds_::Odometry_PubSubType>(participant, "/odom",
+                                                                         "nav_msgs/msg/Odometry");
 }
 
 McapRecorder::~McapRecorder() {
@@ -92,6 +107,29 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
     const std::uint16_t schema = writer_.add_schema(type_name, "omgidl", msg::kIlmMsgsIdl);
     channel = writer_.add_channel(schema, topic, "cdr", {{"dds_topic", topic}});
   }
+  read_into<T, PubSubType>(participant, channel, topic, ReaderOptions{}, std::move(also));
+}
+
+template <class T, class PubSubType>
+void McapRecorder::record_ros(Participant& participant, const std::string& ros_topic,
+                              const std::string& ros_type) {
+  const std::string dds_topic = ros::dds_topic(ros_topic);
+  std::uint16_t channel = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint16_t schema =
+        writer_.add_schema(ros_type, "ros2msg", std::string(ros::ros2msg_schema(ros_type)));
+    channel = writer_.add_channel(schema, ros_topic, "cdr", {{"dds_topic", dds_topic}});
+  }
+  ReaderOptions options;
+  options.profile = "ros" + ros_topic;  // config/dds/topics.xml: ros/ilm/status, ...
+  options.depth = 10;                   // every sample of a burst, as ROS's default keeps 10
+  read_into<T, PubSubType>(participant, channel, dds_topic, options, {});
+}
+
+template <class T, class PubSubType>
+void McapRecorder::read_into(Participant& participant, std::uint16_t channel, const std::string& topic,
+                             const ReaderOptions& options, Also<T> also) {
   auto sequence = std::make_shared<std::uint32_t>(0);
   // One type support per channel, made once: its callbacks run on one reader thread at a time.
   auto type = std::make_shared<PubSubType>();
@@ -110,7 +148,8 @@ void McapRecorder::record(Participant& participant, const std::string& topic, co
                         payload.length);
           ++recorded_;
           if (also) also(sample, received, to_ns(info.source_timestamp));
-        }));
+        },
+        options));
   } catch (const std::exception& e) {
     spdlog::warn("{}: not recording '{}': {}", path_, topic, e.what());
   }

@@ -6,7 +6,10 @@
 // Log time: when the sample arrived here; publish time: the writer's source timestamp.
 // The ROS view beside them (MCAP profile ros2's encodings: schema "ros2msg", the .msg text of
 // idl/ros; message "cdr"): /ilm/pose, geometry_msgs/msg/PoseWithCovarianceStamped of every localized
-// fused_state (frame map, the state's stamp, ilm_ros's conversion, as ilm-ros-bridge publishes it).
+// fused_state (frame map, the state's stamp, ilm_ros's conversion, as ilm-ros-bridge publishes it),
+// and the other ROS 2 topics of the default namespace as they are on the wire when a bridge or a
+// ROS node publishes them (docs/ros.md): /ilm/status, /tf, /initialpose, /vision/markings,
+// /vision/goalposts and /odom (a channel each, empty when nothing publishes it).
 //
 // The readers use each topic's own reader profile (config/dds/topics.xml), so the recording holds
 // what a subscriber of the system gets: pose_estimate's EXCLUSIVE ownership gives the primary
@@ -24,6 +27,8 @@
 #include "ilm_msgs/ilm_msgs.h"
 
 namespace ilm::dds {
+
+struct ReaderOptions;  // ilm/dds/endpoints.hpp
 
 class McapRecorder {
  public:
@@ -46,6 +51,14 @@ class McapRecorder {
   template <class T, class PubSubType>
   void record(Participant& participant, const std::string& topic, const std::string& type_name,
               Also<T> also = {});
+  /// ROS 2 topic `ros_topic` ("/ilm/status": DDS topic rt/ilm/status, QoS profile ros/ilm/status)
+  /// of `ros_type` ("diagnostic_msgs/msg/DiagnosticArray"), as it is on the wire.
+  template <class T, class PubSubType>
+  void record_ros(Participant& participant, const std::string& ros_topic, const std::string& ros_type);
+  /// The reader of one channel: each sample's CDR bytes as they are, then `also`.
+  template <class T, class PubSubType>
+  void read_into(Participant& participant, std::uint16_t channel, const std::string& dds_topic,
+                 const ReaderOptions& options, Also<T> also);
   Also<msg::FusedState> ros_pose_channel();
 
   std::string path_;
