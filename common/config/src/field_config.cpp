@@ -161,12 +161,6 @@ std::vector<NamedLandmark> read_extra_landmarks(const YamlMap& root) {
   return out;
 }
 
-Pose2 read_pose(const YamlMap& placements, const std::string& key) {
-  const YamlMap pose = placements.map(key);
-  pose.reject_unknown_keys({"x", "y", "theta"});
-  return {pose.number("x"), pose.number("y"), pose.number("theta")};
-}
-
 /// The optional `placements` section: each key it sets replaces the default derived from the
 /// dimensions (default_placements), so it is read after the dimensions are merged.
 GamePlacements read_placements(const YamlMap& placements, const FieldDimensions& dims) {
@@ -180,9 +174,10 @@ GamePlacements read_placements(const YamlMap& placements, const FieldDimensions&
         placements.fail("reentry_x", "x = " + std::to_string(x) + " is not in the own half [" +
                                          std::to_string(-dims.field_length / 2.0) + ", 0]");
   }
-  if (placements.has("shootout_striker")) out.shootout_striker = read_pose(placements, "shootout_striker");
+  if (placements.has("shootout_striker"))
+    out.shootout_striker = config_detail::read_pose(placements, "shootout_striker");
   if (placements.has("shootout_goalkeeper"))
-    out.shootout_goalkeeper = read_pose(placements, "shootout_goalkeeper");
+    out.shootout_goalkeeper = config_detail::read_pose(placements, "shootout_goalkeeper");
   return out;
 }
 

@@ -19,12 +19,8 @@ const std::vector<std::string> kEventKeys = {"t",        "state",      "half",  
 /// A field frame pose {x, y, theta}; a robot is never put down farther than this from the centre.
 constexpr double kMaxCoordinate = 50.0;
 
-Pose2 read_pose(const YamlMap& event, const std::string& key) {
-  const YamlMap pose = event.map(key);
-  pose.reject_unknown_keys({"x", "y", "theta"});
-  for (const char* k : {"x", "y", "theta"})
-    if (!pose.has(k)) pose.fail(k, "is missing (a pose is {x, y, theta})");
-  const Pose2 p{pose.number("x"), pose.number("y"), pose.number("theta")};
+Pose2 read_put_down_pose(const YamlMap& event, const std::string& key) {
+  const Pose2 p = config_detail::read_pose(event, key);
   if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate)
     event.fail(key, "lies more than 50 m from the centre spot");
   return p;
@@ -69,7 +65,7 @@ GameScriptEvent read_event(const YamlMap& e, double previous_t, bool& penalized)
   }
   if (e.has("put_back")) {
     if (out.penalize == 0) e.fail("put_back", "belongs to a penalize event");
-    out.put_back = read_pose(e, "put_back");
+    out.put_back = read_put_down_pose(e, "put_back");
   }
   if (out.penalize != 0 && out.penalize != kMotionInSetPenalty && !out.put_back)
     e.fail("penalize", "carries the robot off: put_back (where it is put down) is missing");
@@ -81,8 +77,8 @@ GameScriptEvent read_event(const YamlMap& e, double previous_t, bool& penalized)
     if (out.unpenalize && !penalized) e.fail("unpenalize", "the robot is not penalized");
     if (out.unpenalize) penalized = false;
   }
-  if (e.has("place")) out.place = read_pose(e, "place");
-  if (e.has("move")) out.move = read_pose(e, "move");
+  if (e.has("place")) out.place = read_put_down_pose(e, "place");
+  if (e.has("move")) out.move = read_put_down_pose(e, "move");
   if ((out.place || out.move) && out.penalize != 0)
     e.fail(out.place ? "place" : "move", "cannot be in the event that penalizes (put_back says where)");
   if (out.place && out.move) e.fail("move", "cannot be in the event that places");

@@ -198,4 +198,12 @@ void read_number(const YamlMap& map, const std::string& key, double min, Bound b
   out = value;
 }
 
+Pose2 read_pose(const YamlMap& map, const std::string& key) {
+  const YamlMap pose = map.map(key);
+  pose.reject_unknown_keys({"x", "y", "theta"});
+  for (const char* k : {"x", "y", "theta"})
+    if (!pose.has(k)) pose.fail(k, "is missing (a pose is {x, y, theta})");
+  return {pose.number("x"), pose.number("y"), pose.number("theta")};
+}
+
 }  // namespace ilm::config_detail

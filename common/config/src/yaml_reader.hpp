@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ilm/config/config_error.hpp"
+#include "ilm/core/model/pose2.hpp"
 
 namespace ilm::config_detail {
 
@@ -70,6 +71,10 @@ void read_integer(const YamlMap& map, const std::string& key, long long min, lon
   }
   out = static_cast<Int>(value);
 }
+
+/// The pose {x, y, theta} at `key` of `map` (a field file's placements, a game script's put-downs):
+/// each of the three required and a finite number, no other key.
+Pose2 read_pose(const YamlMap& map, const std::string& key);
 
 /// "a map", "a list", "a number '3'": what a node is, for "expected X, got Y" messages.
 std::string describe(const YAML::Node& node);
