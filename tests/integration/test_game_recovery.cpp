@@ -30,13 +30,6 @@ using namespace std::chrono_literals;
 
 constexpr double kKidnapTime = 24.0, kDuration = 42.0;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// The game without its kidnap, and the kidnap: 1.2 m to the robot's left and turned 1.5 rad
 /// from wherever the game has walked it by then.
 std::string game_script(const std::string& dir) {

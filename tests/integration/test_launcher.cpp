@@ -19,13 +19,6 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// Runs ilm-launch on `deployment` (YAML text) with extra arguments; its output goes to a file.
 class LaunchRun {
  public:

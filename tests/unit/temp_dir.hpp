@@ -1,14 +1,23 @@
 #pragma once
-// A scratch directory for tests that write files.
+// A scratch directory for tests that write files, and reading a file back whole.
 
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace ilm {
+
+/// The whole of a file, bytes as they are (empty when it cannot be read).
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 /// A fresh directory under the system temp dir, removed with everything in it on destruction.
 /// mkdtemp makes the name unique (tests run in parallel processes), with no random seed.

@@ -37,20 +37,13 @@ using ::testing::HasSubstr;
 const std::string kSecurityDir = std::string(ILM_SOURCE_DIR) + "/deploy/security/";
 constexpr fdds::DomainId_t kDomain = 200;  // this test's own domain (loopback only)
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// Runs make-certs.sh on the example team into `out`; false (with its output printed) on failure.
 bool make_certs(const std::string& out, const std::string& options = "") {
   const std::string log = out + ".log";
   const std::string command = "bash '" + kSecurityDir + "make-certs.sh' '" + kSecurityDir +
                               "team.example.yaml' --out '" + out + "' " + options + " >'" + log + "' 2>&1";
   const int status = std::system(command.c_str());
-  if (status != 0) ADD_FAILURE() << command << " failed:\n" << slurp(log);
+  if (status != 0) ADD_FAILURE() << command << " failed:\n" << read_file(log);
   return status == 0;
 }
 
@@ -178,18 +171,18 @@ TEST(SecurityFiles, FreshSetPassesForEveryMemberAndVariant) {
 
 TEST(SecurityFiles, RerunKeepsTheCaAndMemberKeys) {
   const std::string dir = set("fresh");
-  const std::string ca = slurp(dir + "/ca_cert.pem"), key = slurp(dir + "/robot1_key.pem");
-  const std::string cert = slurp(dir + "/robot1_cert.pem");
+  const std::string ca = read_file(dir + "/ca_cert.pem"), key = read_file(dir + "/robot1_key.pem");
+  const std::string cert = read_file(dir + "/robot1_cert.pem");
   ASSERT_FALSE(ca.empty());
   ASSERT_TRUE(make_certs(dir));
-  EXPECT_EQ(slurp(dir + "/ca_cert.pem"), ca);
-  EXPECT_EQ(slurp(dir + "/robot1_key.pem"), key);
-  EXPECT_EQ(slurp(dir + "/robot1_cert.pem"), cert);
+  EXPECT_EQ(read_file(dir + "/ca_cert.pem"), ca);
+  EXPECT_EQ(read_file(dir + "/robot1_key.pem"), key);
+  EXPECT_EQ(read_file(dir + "/robot1_cert.pem"), cert);
   EXPECT_NO_THROW(check_security_files(robot1()));
   // --force starts over: a new CA, so an old certificate no longer belongs to the team.
   ASSERT_TRUE(make_certs(dir, "--force"));
-  EXPECT_NE(slurp(dir + "/ca_cert.pem"), ca);
-  EXPECT_NE(slurp(dir + "/robot1_key.pem"), key);
+  EXPECT_NE(read_file(dir + "/ca_cert.pem"), ca);
+  EXPECT_NE(read_file(dir + "/robot1_key.pem"), key);
 }
 
 TEST(SecurityFiles, ApplySecuritySetsAbsoluteFileUris) {
