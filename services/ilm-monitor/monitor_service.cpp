@@ -42,7 +42,7 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
   if (!options.no_mcap) {
     const std::string mcap =
         options.mcap_path.empty() ? (fs::path(options.out_dir) / "run.mcap").string() : options.mcap_path;
-    recorder_ = std::make_unique<dds::McapRecorder>(participant, mcap);
+    recorder_ = std::make_unique<dds::McapRecorder>(participant, mcap, config_.team);
     spdlog::info("recording every topic to {}", mcap);
   }
   if (!config_.team.empty())

@@ -853,7 +853,7 @@ TEST(FuzzHandlers, RosBridgeCountsMalformedRosSamplesAndKeepsBridging) {
       p, "detections", [&](const msg::Detections&, const dds::fdds::SampleInfo&) { ++detections_out; });
   dds::Reader<PoseStamped, geometry_msgs::msg::dds_::PoseWithCovarianceStamped_PubSubType> poses(
       p, "rt/ilm/pose", [&](const PoseStamped&, const dds::fdds::SampleInfo&) { ++poses_out; },
-      dds::ReaderOptions{"ros/ilm/pose", "", 0});
+      dds::ReaderOptions{"ros/ilm/pose", "", 0, ""});
   ASSERT_TRUE(test::wait_until(
       [&] {
         return markings.matched() > 0 && goalposts.matched() > 0 && odometry.matched() > 0 &&

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -136,12 +137,45 @@ TEST(TeamMonitor, ReportHasEveryRobotsAccuracyAndPoseAgeAndTheFigureIsDrawn) {
   png.read(magic, 4);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 
+  // run.mcap holds team/pose of every robot (read in the team's partition), decoded by
+  // Foxglove's IDL parser and CDR reader from the schema in the file (tools/mcap-check).
+  const std::string decoded_path = dir.path("decoded.json");
+  const std::string check = "node " + std::string(ILM_SOURCE_DIR) + "/tools/mcap-check/check_mcap.mjs " +
+                            team_run + "/run.mcap --decode > " + decoded_path + " 2>&1";
+  ASSERT_EQ(std::system(check.c_str()), 0) << check;
+  const nlohmann::json seen = read_json(decoded_path);
+  bool team_channel = false;
+  for (const nlohmann::json& c : seen["indexed"]["channels"])
+    if (c["topic"] == "team/pose") {
+      team_channel = true;
+      EXPECT_EQ(c["schema"], "ilm::msg::TeamPose") << c.dump();
+      EXPECT_EQ(c["metadata"]["dds_partition"], "team_team1") << c.dump();
+    }
+  ASSERT_TRUE(team_channel) << "no channel team/pose in the team monitor's run.mcap";
+  std::map<std::string, long> recorded_team_poses;
+  for (const nlohmann::json& m : seen["indexed"]["decoded"])
+    if (m["topic"] == "team/pose") {
+      const nlohmann::json& v = m["value"];
+      EXPECT_EQ(v["team"], "team1") << v.dump();
+      ++recorded_team_poses[v["robot_id"].get<std::string>()];
+    }
+  for (const std::string& robot : kRobots) {
+    // 10 Hz for about 16 s: best effort on loopback loses few.
+    EXPECT_GT(recorded_team_poses[robot], 120) << robot << "'s team/pose in run.mcap";
+    std::printf("run.mcap: %ld team/pose of %s\n", recorded_team_poses[robot], robot.c_str());
+  }
+
   // Without --team: no team reader, and the single-robot report as before.
   const nlohmann::json plain = read_json(plain_run + "/report.json");
   ASSERT_FALSE(plain.is_null()) << "no report.json in " << plain_run;
   EXPECT_TRUE(plain["team"].is_null()) << plain["team"].dump();
   EXPECT_FALSE(plain["counts"].contains("team/pose"));
   EXPECT_GT(plain["matched_states"].get<long>(), 500);
+  const std::string plain_check = "node " + std::string(ILM_SOURCE_DIR) + "/tools/mcap-check/check_mcap.mjs " +
+                                  plain_run + "/run.mcap > " + decoded_path + " 2>&1";
+  ASSERT_EQ(std::system(plain_check.c_str()), 0) << plain_check;
+  for (const nlohmann::json& c : read_json(decoded_path)["indexed"]["channels"])
+    EXPECT_NE(c["topic"], "team/pose") << "a monitor without --team recorded team/pose";
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "ilm/dds/endpoints.hpp"
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastrtps/types/TypesBase.h>
 
 namespace ilm::dds {
@@ -28,6 +31,34 @@ fdds::DataReaderQos with_depth(fdds::DataReaderQos qos, int depth) {
       qos.resource_limits().max_samples_per_instance = depth;
   }
   return qos;
+}
+
+fdds::DataReader* create_reader_in(Participant& participant, fdds::TopicDescription* topic,
+                                   const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener,
+                                   const std::string& partition) {
+  if (partition.empty()) {
+    if (!participant.subscriber()) return nullptr;
+    return participant.subscriber()->create_datareader(topic, qos, listener);
+  }
+  fdds::DomainParticipant* domain = participant.get();
+  if (!domain) return nullptr;
+  fdds::SubscriberQos subscriber_qos = domain->get_default_subscriber_qos();
+  subscriber_qos.partition().push_back(partition.c_str());
+  fdds::Subscriber* subscriber = domain->create_subscriber(subscriber_qos);
+  if (!subscriber) return nullptr;
+  fdds::DataReader* reader = subscriber->create_datareader(topic, qos, listener);
+  if (!reader) domain->delete_subscriber(subscriber);
+  return reader;
+}
+
+void delete_reader_in(Participant& participant, fdds::DataReader* reader, const std::string& partition) {
+  if (partition.empty()) {
+    participant.subscriber()->delete_datareader(reader);
+    return;
+  }
+  auto* subscriber = const_cast<fdds::Subscriber*>(reader->get_subscriber());
+  subscriber->delete_datareader(reader);
+  participant.get()->delete_subscriber(subscriber);
 }
 
 }  // namespace ilm::dds

@@ -7,6 +7,7 @@
 
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/team.hpp"
 #include "ilm/ros/names.hpp"
 #include "ilm/ros/pose.hpp"
 #include "ilm/ros/schemas.hpp"
@@ -30,7 +31,8 @@ std::uint64_t now_ns() {
 
 }  // namespace
 
-McapRecorder::McapRecorder(Participant& participant, const std::string& path) : path_(path), writer_(path) {
+McapRecorder::McapRecorder(Participant& participant, const std::string& path, const std::string& team)
+    : path_(path), writer_(path) {
   // A topic this participant may not read (DDS-Security permissions that do not grant it) is left
   // out with a warning: the recording holds the rest.
   record<msg::Detections, msg::DetectionsPubSubType>(participant, "detections", "ilm::msg::Detections");
@@ -47,6 +49,9 @@ McapRecorder::McapRecorder(Participant& participant, const std::string& path) : 
   record<msg::Health, msg::HealthPubSubType>(participant, "health", "ilm::msg::Health");
   record<msg::Control, msg::ControlPubSubType>(participant, "control", "ilm::msg::Control");
   record<msg::GameState, msg::GameStatePubSubType>(participant, "game_state", "ilm::msg::GameState");
+  if (!team.empty())
+    record<msg::TeamPose, msg::TeamPosePubSubType>(participant, kTeamPoseTopic, "ilm::msg::TeamPose", {},
+                                                   team_partition(team));
   // The ROS 2 side of a bridge (or of a team's own ROS nodes) in the default namespace. /ilm/pose
   // is not among them: it is made from fused_state above, bridge or not.
   record_ros<ros::DiagnosticArray, diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>(
@@ -100,14 +105,18 @@ McapRecorder::Also<msg::FusedState> McapRecorder::ros_pose_channel() {
 
 template <class T, class PubSubType>
 void McapRecorder::record(Participant& participant, const std::string& topic, const std::string& type_name,
-                          Also<T> also) {
+                          Also<T> also, const std::string& partition) {
   std::uint16_t channel = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::uint16_t schema = writer_.add_schema(type_name, "omgidl", msg::kIlmMsgsIdl);
-    channel = writer_.add_channel(schema, topic, "cdr", {{"dds_topic", topic}});
+    std::map<std::string, std::string> metadata{{"dds_topic", topic}};
+    if (!partition.empty()) metadata["dds_partition"] = partition;
+    channel = writer_.add_channel(schema, topic, "cdr", metadata);
   }
-  read_into<T, PubSubType>(participant, channel, topic, ReaderOptions{}, std::move(also));
+  ReaderOptions options;
+  options.partition = partition;
+  read_into<T, PubSubType>(participant, channel, topic, options, std::move(also));
 }
 
 template <class T, class PubSubType>

@@ -7,7 +7,6 @@
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <stdexcept>
 
 #include "ilm/dds/convert.hpp"
@@ -123,21 +122,12 @@ TeammatePoses::TeammatePoses(Participant& participant, const std::string& team,
       participant, "'team/pose' in partition " + team_partition(team),
       [this, &participant, partition = team_partition(team),
        qos = reader_qos_from_profile(participant, kTeamPoseTopic)]() -> fdds::DataReader* {
-        fdds::DomainParticipant* domain = participant.get();
-        if (!domain) return nullptr;
-        fdds::SubscriberQos subscriber_qos = domain->get_default_subscriber_qos();
-        subscriber_qos.partition().push_back(partition.c_str());
-        fdds::Subscriber* subscriber = domain->create_subscriber(subscriber_qos);
-        if (!subscriber) return nullptr;
-        fdds::DataReader* reader = subscriber->create_datareader(
-            participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic), qos, &listener_);
-        if (!reader) domain->delete_subscriber(subscriber);
-        return reader;
+        if (!participant.get()) return nullptr;
+        return create_reader_in(participant, participant.topic<msg::TeamPosePubSubType>(kTeamPoseTopic), qos,
+                                &listener_, partition);
       },
-      [&participant](fdds::DataReader* reader) {
-        auto* subscriber = const_cast<fdds::Subscriber*>(reader->get_subscriber());
-        subscriber->delete_datareader(reader);
-        participant.get()->delete_subscriber(subscriber);
+      [&participant, partition = team_partition(team)](fdds::DataReader* reader) {
+        delete_reader_in(participant, reader, partition);
       });
 }
 

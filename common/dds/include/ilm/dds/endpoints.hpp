@@ -32,6 +32,15 @@ fdds::DataWriterQos writer_qos_from_profile(Participant& participant, const std:
 /// The same for a DataReader profile.
 fdds::DataReaderQos reader_qos_from_profile(Participant& participant, const std::string& profile);
 
+/// A DataReader of `topic` on the participant's subscriber (`partition` empty) or on a Subscriber
+/// of its own in DDS partition `partition` (the participant's subscriber has none: team/pose lives
+/// in team_<team>, ilm/dds/team.hpp); nullptr when it cannot be made.
+fdds::DataReader* create_reader_in(Participant& participant, fdds::TopicDescription* topic,
+                                   const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener,
+                                   const std::string& partition);
+/// Deletes a reader create_reader_in() made with the same `partition`, and its own Subscriber.
+void delete_reader_in(Participant& participant, fdds::DataReader* reader, const std::string& partition);
+
 template <class T, class PubSubType>
 class Writer {
  public:
@@ -81,6 +90,9 @@ struct ReaderOptions {
   /// takes only the newest of a burst that arrives before its callback runs; a recorder or a test
   /// that counts every sample keeps more).
   int depth = 0;
+  /// Non-empty: the reader is in this DDS partition (on a Subscriber of its own), e.g.
+  /// team_partition("team1") for team/pose; empty: the default partition, as every other topic.
+  std::string partition;
 };
 
 /// The options of a reader that keeps `depth` samples per instance, with the topic's own profile.
@@ -116,18 +128,19 @@ class Reader : public fdds::DataReaderListener {
         robot_id_(options.robot_id),
         entity_(
             participant, "'" + topic + "'",
-            [this, &participant, topic,
+            [this, &participant, topic, partition = options.partition,
              qos = with_depth(
                  reader_qos_from_profile(participant, options.profile.empty() ? topic : options.profile),
                  options.depth)]() -> fdds::DataReader* {
               if (!participant.subscriber()) return nullptr;
-              return participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), qos,
-                                                                 this);
+              return create_reader_in(participant, participant.topic<PubSubType>(topic), qos, this, partition);
             },
-            [&participant](fdds::DataReader* r) { participant.subscriber()->delete_datareader(r); }) {}
+            [&participant, partition = options.partition](fdds::DataReader* r) {
+              delete_reader_in(participant, r, partition);
+            }) {}
   Reader(Participant& participant, const std::string& topic, Callback on_sample,
          const std::string& profile = "")
-      : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string(), 0}) {}
+      : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string(), 0, std::string()}) {}
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 

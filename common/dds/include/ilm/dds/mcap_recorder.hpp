@@ -11,6 +11,9 @@
 // ROS node publishes them (docs/ros.md): /ilm/status, /tf, /initialpose, /vision/markings,
 // /vision/goalposts and /odom (a channel each, empty when nothing publishes it).
 //
+// With a team, team/pose of every robot of that team too, read in the team's partition
+// (team_<team>, ilm/dds/team.hpp), the channel's metadata naming it.
+//
 // The readers use each topic's own reader profile (config/dds/topics.xml), so the recording holds
 // what a subscriber of the system gets: pose_estimate's EXCLUSIVE ownership gives the primary
 // solver's estimates only; best-effort topics can miss samples under load, as any reader does.
@@ -33,7 +36,9 @@ struct ReaderOptions;  // ilm/dds/endpoints.hpp
 class McapRecorder {
  public:
   /// Starts recording into `path` (created or truncated); throws std::runtime_error naming it.
-  McapRecorder(Participant& participant, const std::string& path);
+  /// `team` non-empty: team/pose of that team as well (std::invalid_argument for a name
+  /// valid_team_name() refuses).
+  McapRecorder(Participant& participant, const std::string& path, const std::string& team = "");
   ~McapRecorder();
   McapRecorder(const McapRecorder&) = delete;
   McapRecorder& operator=(const McapRecorder&) = delete;
@@ -50,7 +55,7 @@ class McapRecorder {
   using Also = std::function<void(const T&, std::uint64_t, std::uint64_t)>;
   template <class T, class PubSubType>
   void record(Participant& participant, const std::string& topic, const std::string& type_name,
-              Also<T> also = {});
+              Also<T> also = {}, const std::string& partition = "");
   /// ROS 2 topic `ros_topic` ("/ilm/status": DDS topic rt/ilm/status, QoS profile ros/ilm/status)
   /// of `ros_type` ("diagnostic_msgs/msg/DiagnosticArray"), as it is on the wire.
   template <class T, class PubSubType>
