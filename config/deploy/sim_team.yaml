@@ -34,7 +34,7 @@ processes:
   - command: ilm-solver
     name: ilm-solver-robot1
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --robot-id, robot1,
-           --process-name, ilm-solver-robot1]
+           --process-name, ilm-solver-robot1, --team, team1]
     restart: on-failure
   - command: ilm-perception
     name: ilm-perception-robot1
@@ -55,7 +55,7 @@ processes:
   - command: ilm-solver
     name: ilm-solver-robot2
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --robot-id, robot2,
-           --process-name, ilm-solver-robot2]
+           --process-name, ilm-solver-robot2, --team, team1]
     restart: on-failure
   - command: ilm-perception
     name: ilm-perception-robot2
@@ -76,7 +76,7 @@ processes:
   - command: ilm-solver
     name: ilm-solver-robot3
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --robot-id, robot3,
-           --process-name, ilm-solver-robot3]
+           --process-name, ilm-solver-robot3, --team, team1]
     restart: on-failure
   - command: ilm-perception
     name: ilm-perception-robot3

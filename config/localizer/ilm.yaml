@@ -193,6 +193,11 @@ tracker:
   # error [m] below confident_max_mean_error (> 0).
   confident_min_inliers: 5
   confident_max_mean_error: 0.35
+  # [m] Two robots' centres are never closer than this: with a team (ilm-solver --team), a fix or a
+  # relocalization candidate within it of a teammate's sharp shared position, while the spot's
+  # mirror is free, is not taken (the robot cannot stand there; its mirror can). Below a humanoid's
+  # body width, so that a robot truly beside a teammate is not pushed away. 0 = off. >= 0.
+  teammate_clearance: 0.3
   # With a fused prior, a frame of exactly one landmark gives a position fix: the prior's heading
   # turns the landmark's body-frame position into the robot's position (ILM needs two landmarks).
   # Only while tracking. common/core/include/ilm/core/tracking/single_landmark_fix.hpp. Measured on the 30

@@ -4,7 +4,8 @@
 // (global localization when there is none or the robot is lost, outlier dropping). On `control`:
 // CONTROL_SET_POSE puts the tracker at the pose, CONTROL_RELOCALIZE starts it afresh. On
 // `game_state` (solver_node.hpp): a carried, penalized robot holds; placed by the game (a half's
-// start, back from a penalty, a shoot-out) it localizes from the rules' poses only.
+// start, back from a penalty, a shoot-out) it localizes from the rules' poses only. With a team,
+// where the teammates stand tells a relocalized pose from its mirror (Tracker::set_teammates()).
 
 #include <optional>
 
@@ -25,6 +26,10 @@ class IlmSolverAlgorithm final : public SolverAlgorithm {
   void hold() override { tracker_->hold(); }
   void place(const std::vector<Pose2>& hypotheses, bool own_half_only) override {
     tracker_->place(hypotheses, own_half_only);
+  }
+  /// The tracker keeps a fix or a mirrored candidate off a teammate's spot (Tracker::set_teammates()).
+  void set_teammates(const std::vector<Eigen::Vector2d>& positions) override {
+    tracker_->set_teammates(positions);
   }
   /// Yes: the tracker would otherwise take the pose the operator corrected as its guess.
   bool forgets_prior_on_command() const override { return true; }

@@ -60,6 +60,9 @@ class SolverAlgorithm {
   /// The game put the robot at one of `hypotheses` (empty: the rules' start poses), in the own half
   /// when `own_half_only`. An algorithm that cannot start from hypotheses localizes globally.
   virtual void place(const std::vector<Pose2>& /*hypotheses*/, bool /*own_half_only*/) { relocalize(); }
+  /// Where the robot's teammates stand (ilm/core/team/standing_teammates.hpp), before every frame
+  /// when the process reads its team's team/pose (--team). An algorithm that cannot use it ignores it.
+  virtual void set_teammates(const std::vector<Eigen::Vector2d>& /*positions*/) {}
   /// Whether a pose command also forgets the fused state received before it. Both algorithms
   /// ignore the fused state for a while after a command (it still holds the pose the operator
   /// overrode); ILM also drops it, aMCL keeps it (the node hands it on only while it is current).

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "ilm/core/estimation/ilm_config.hpp"
+#include "ilm/core/team/standing_teammates.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/game_state.hpp"
@@ -24,6 +25,9 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
       estimates_(participant, "pose_estimate",
                  [this](dds::fdds::DataWriterQos& qos) { ownership_.configure(qos); }),
       switcher_(ownership_, estimates_.entity()),
+      team_(identity.team.empty() ? nullptr
+                                  : std::make_unique<dds::TeammatePoses>(participant, identity.team,
+                                                                         identity.robot_id)),
       fused_(
           participant, "fused_state",
           [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); },
@@ -70,6 +74,7 @@ void SolverNode::on_landmarks(const msg::Landmarks& sample) {
   }
   const SolverFrame frame{
       t, observations_, sample, identity_.robot_id, identity_.solver_name, std::chrono::steady_clock::now()};
+  if (team_) algorithm_.set_teammates(standing_teammates(team_->latest()));
   const SolverAnswer answer = algorithm_.solve(frame, usable_prior_at(t));
   if (answer.invalid_input) {
     health_.count_dropped();

@@ -10,6 +10,7 @@
 // it at the rules' poses when the game says where the robot stands. Without a GameController
 // nothing arrives there and nothing changes.
 
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -23,6 +24,7 @@
 #include "ilm/dds/health_reporter.hpp"
 #include "ilm/dds/ownership.hpp"
 #include "ilm/dds/primary_watch.hpp"
+#include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "solver_algorithm.hpp"
 
@@ -34,6 +36,9 @@ struct SolverIdentity {
   std::string solver_name;   ///< the `solver` field of pose_estimate
   std::string process_name;  ///< the `process` field of health
   int strength = 0;          ///< rank of its pose_estimate writer among the solvers (dds/ownership.hpp)
+  /// Non-empty: the teammates' team/pose of this team (partition team_<team>) go to the algorithm
+  /// before every frame (SolverAlgorithm::set_teammates()); empty: no team reader.
+  std::string team;
 };
 
 /// The field as the game's placements need it (the field file's dimensions and `placements`).
@@ -91,6 +96,7 @@ class SolverNode {
   dds::HealthReporter health_;
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
   dds::OwnershipSwitcher switcher_;  // after the writer it changes: stopped before it is deleted
+  std::unique_ptr<dds::TeammatePoses> team_;  ///< with SolverIdentity::team; polled per frame
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed node.
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;
   dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;

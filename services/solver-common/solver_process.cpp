@@ -13,6 +13,7 @@ struct SolverOptions {
   std::string field_path, config_path;
   std::string solver_name;
   int strength = 0;
+  std::string team;  ///< SolverIdentity::team
 };
 
 /// The field, the algorithm on it and the node around them: `health` once a second until the
@@ -50,15 +51,17 @@ int run_solver_process(int argc, char** argv, const SolverProcess& process) {
   dds::ServiceOptions defaults;
   defaults.process_name = process.defaults.process_name;
   dds::Service service({process.title, "robot whose frames to solve"}, defaults);
-  SolverOptions o{"", "", process.defaults.solver_name, process.defaults.strength};
+  SolverOptions o{"", "", process.defaults.solver_name, process.defaults.strength, ""};
   CLI::App& cli = service.cli();
   cli.add_option("--field", o.field_path, "field YAML; default RoboCup AdultSize");
   cli.add_option("--config", o.config_path, process.config_help);
   cli.add_option("--solver-name", o.solver_name, "name in pose_estimate.solver");
   cli.add_option("--strength", o.strength, process.strength_help)->check(CLI::Range(0, 999));
+  cli.add_option("--team", o.team,
+                 "team whose team/pose (partition team_<NAME>) tells a relocalized pose from its mirror");
   return service.run(argc, argv, [&](dds::ServiceContext& context) {
     const dds::ServiceOptions& shared = context.options();
-    const SolverIdentity identity{shared.robot_id, o.solver_name, shared.process_name, o.strength};
+    const SolverIdentity identity{shared.robot_id, o.solver_name, shared.process_name, o.strength, o.team};
     FieldMap map = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
                                         : load_field_map(o.field_path);
     const GamePlacements placements = o.field_path.empty() ? default_placements(map.dimensions())

@@ -110,9 +110,12 @@ TEST(GameRecovery, EveryPenaltyKidnapAndPlacementIsRecoveredWithoutTheMirror) {
     ASSERT_TRUE(r["recovered"].get<bool>());
     EXPECT_FALSE(r["mirror_taken"].get<bool>());
     const double after = r["recovery_s"];
-    if (event == "unpenalized") EXPECT_LT(after, 2.0);
-    if (event == "kidnapped") EXPECT_LT(after, 5.0);
-    if (event == "placed") EXPECT_LT(after, 5.0);
+    // Braces: EXPECT_* is an if/else of its own.
+    if (event == "unpenalized") {
+      EXPECT_LT(after, 2.0);
+    } else {
+      EXPECT_LT(after, 5.0);  // kidnapped, placed
+    }
   }
   EXPECT_EQ(seen["unpenalized"], 1);
   EXPECT_EQ(seen["kidnapped"], 1);

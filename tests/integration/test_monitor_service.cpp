@@ -114,7 +114,9 @@ TEST(MonitorService, ReportsRecordsAndDrawsASimulatedRun) {
     // Our topics in our IDL; the ROS view in ROS 2's (profile ros2's encodings).
     const bool ros_topic = c["topic"].get<std::string>().front() == '/';  // ROS 2 names start with '/'
     EXPECT_EQ(c["schemaEncoding"], ros_topic ? "ros2msg" : "omgidl") << c.dump();
-    if (c["topic"] == "/ilm/pose") EXPECT_EQ(c["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
+    if (c["topic"] == "/ilm/pose") {
+      EXPECT_EQ(c["schema"], "geometry_msgs/msg/PoseWithCovarianceStamped");
+    }
   }
   EXPECT_TRUE(topics.count("/ilm/pose")) << "no ROS channel /ilm/pose in run.mcap";
   for (const char* topic : {"detections", "landmarks", "odometry", "pose_estimate", "fused_state",

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <mutex>
 #include <random>
+#include <thread>
 
 #include "child_process.hpp"
 #include "game_state_sample.hpp"
 #include "ilm/dds/control.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
+#include "ilm/dds/team.hpp"
 #include "ilm/sim/camera.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 #include "test_domains.hpp"
@@ -25,9 +27,8 @@ using namespace std::chrono_literals;
 /// The test's side of the DDS conversation with one ilm-solver process.
 class SolverHarness {
  public:
-  explicit SolverHarness(int domain)
-      : solver_(
-            {test::service_binary("ilm-solver"), "--domain", std::to_string(domain), "--robot-id", "robot1"}),
+  explicit SolverHarness(int domain, const std::vector<std::string>& extra_args = {})
+      : solver_(solver_command(domain, extra_args)),
         participant_(domain, dds::default_profiles_path(), "test_solver_service"),
         landmarks_(participant_, "landmarks"),
         control_(participant_, "control"),
@@ -75,6 +76,13 @@ class SolverHarness {
   test::ChildProcess& solver() { return solver_; }
 
  private:
+  static std::vector<std::string> solver_command(int domain, const std::vector<std::string>& extra_args) {
+    std::vector<std::string> argv{test::service_binary("ilm-solver"), "--domain", std::to_string(domain),
+                                  "--robot-id", "robot1"};
+    argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+    return argv;
+  }
+
   test::ChildProcess solver_;
   dds::Participant participant_;
   dds::Writer<msg::Landmarks, msg::LandmarksPubSubType> landmarks_;
@@ -190,6 +198,74 @@ TEST(SolverService, PutBackAfterAPenaltyItTakesItsOwnHalfNotTheMirror) {
     EXPECT_NEAR(e.pose().y(), truth.y, 1e-6) << "frame " << e.frame_id();
   }
   EXPECT_GE(ok, 8) << "of " << after.size() << " estimates after the robot was put back";
+}
+
+// A robot carried across the field without notice, to a spot whose mirror is near where it was:
+// the frames from there fit the mirror as well, as if it had only turned, and an unaided tracker
+// takes the mirror (the control, without a team). With --team the solver reads its teammates'
+// team/pose; robot2 shares a sharp pose on the mirror's spot, so robot1 cannot stand there and
+// takes the true pose (Tracker::set_teammates(), TrackerConfig::teammate_clearance).
+TEST(SolverService, CarriedAcrossTheFieldItTakesThePoseNotTheMirrorATeammateStandsOn) {
+  const int team_domain = test::domain(4);
+  SolverHarness control(test::domain(3));
+  SolverHarness team(team_domain, {"--team", "team1"});
+  dds::Participant participant(team_domain, dds::default_profiles_path(), "test_solver_teammate");
+  dds::TeamPosePublisher robot2(participant, "team1", "robot2");
+  ASSERT_TRUE(control.connected() && team.connected()) << "no DDS match with ilm-solver within 10 s";
+  ASSERT_TRUE(test::wait_until([&] { return robot2.matched() > 0; }, 10s)) << "the solver reads no team/pose";
+
+  // In the own half, 3 m or more from the centre spot, where the camera sees the most landmarks.
+  Pose2 truth;
+  std::vector<msg::LandmarkDetection> frame;
+  for (double x = -5.0; x <= -3.0; x += 0.5)
+    for (double y = -3.0; y <= 3.0; y += 1.0)
+      for (double theta = -M_PI; theta < M_PI; theta += M_PI / 8.0) {
+        auto seen = noiseless_frame({x, y, theta});
+        if (seen.size() > frame.size()) frame = std::move(seen), truth = {x, y, theta};
+      }
+  ASSERT_GT(frame.size(), 7u);
+  const Pose2 mirror = mirrored_through_centre(truth);
+  std::atomic<bool> sharing{true};
+  std::thread share([&] {  // 20 Hz, sharp and fresh: what a tracked teammate's fusion shares
+    while (sharing) {
+      robot2.publish(dds::now_seconds(), mirror, Eigen::Matrix3d::Identity() * 0.05 * 0.05, true, "ilm");
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  std::this_thread::sleep_for(300ms);
+  // Where robot1 was before the carry: 0.6 m from the mirror, facing elsewhere.
+  const Pose2 before{mirror.x + 0.6, mirror.y - 0.3, mirror.theta + 1.5};
+  const auto near = [](const msg::PoseEstimate& e, const Pose2& p) {
+    return std::hypot(e.pose().x() - p.x, e.pose().y() - p.y) < 0.1;
+  };
+  int control_mirror = 0, team_mirror = 0, team_truth = 0;
+  {
+    control.set_pose(before);
+    team.set_pose(before);
+    std::this_thread::sleep_for(300ms);  // the command's way to the solver
+    for (int k = 0; k < 40; ++k) {
+      const double t = 300.0 + 0.05 * k;
+      control.send("robot1", static_cast<unsigned long long>(k + 1), t, frame);
+      team.send("robot1", static_cast<unsigned long long>(k + 1), t, frame);
+      std::this_thread::sleep_for(25ms);  // 40 Hz into keep-last-1 readers
+    }
+    test::wait_until([&] { return team.estimates().size() >= 35 && control.estimates().size() >= 35; }, 3s);
+  }
+  sharing = false;
+  share.join();
+  for (const auto& e : control.estimates())
+    if (e.status() == msg::POSE_OK && near(e, mirror)) ++control_mirror;
+  for (const auto& e : team.estimates()) {
+    if (e.status() != msg::POSE_OK) continue;
+    team_mirror += near(e, mirror) ? 1 : 0;
+    team_truth += near(e, truth) ? 1 : 0;
+  }
+  std::printf("40 frames after the carry: the control took the mirror in %d; with the teammate the mirror in "
+              "%d, the true pose in %d\n",
+              control_mirror, team_mirror, team_truth);
+  EXPECT_GE(control_mirror, 20) << "the control: an unaided solver takes the mirror here";
+  EXPECT_EQ(team_mirror, 0) << "a fix on the teammate's spot was taken";
+  EXPECT_GE(team_truth, 20) << "the true pose, once the tracker counts as lost and relocalizes";
 }
 
 TEST(SolverService, DropsMalformedFramesAndKeepsWorking) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "ilm/core/team/standing_teammates.hpp"
 #include "ilm/core/team/teammate_table.hpp"
 
 namespace ilm {
@@ -152,6 +153,29 @@ TEST(TeamName, OnlyPlainNamesMakePartitions) {
   EXPECT_FALSE(valid_team_name(std::string(33, 'a')));
   // Partition wildcards would match other teams' partitions.
   for (const char* bad : {"*", "team?", "te[a]m", "a b", "x/y"}) EXPECT_FALSE(valid_team_name(bad)) << bad;
+}
+
+TEST(StandingTeammates, OnlyLocalizedSharpAndFreshTeammatesStandWhereTheySay) {
+  // Only those the tracker may rely on to rule a spot out (Tracker::set_teammates()): a vague or
+  // stale pose, one not localized or not finite would decide for the robot with its own error.
+  const auto mate = [](const std::string& robot, double sigma, bool localized, double age) {
+    Teammate t{sample(robot, 0.0), age};
+    t.sample.covariance = Eigen::Matrix3d::Identity() * sigma * sigma;
+    t.sample.localized = localized;
+    return t;
+  };
+  std::vector<Teammate> team{mate("sharp", 0.05, true, 0.1), mate("vague", 0.4, true, 0.1),
+                             mate("lost", 0.05, false, 0.1), mate("stale", 0.05, true, 0.45),
+                             mate("edge", 0.15, true, 0.3)};
+  Teammate broken = mate("broken", 0.05, true, 0.1);
+  broken.sample.covariance(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  team.push_back(broken);
+  const std::vector<Eigen::Vector2d> standing = standing_teammates(team);
+  ASSERT_EQ(standing.size(), 2u);  // sharp and edge (at the limits)
+  EXPECT_EQ(standing[0], team[0].sample.pose.translation());
+  StandingTeammatesConfig strict;
+  strict.max_position_sigma = 0.1;
+  EXPECT_EQ(standing_teammates(team, strict).size(), 1u);
 }
 
 }  // namespace

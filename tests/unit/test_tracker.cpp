@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <optional>
 #include <random>
 
 #include "ilm/core/estimation/iterative_solver.hpp"
@@ -162,6 +163,82 @@ TEST(Tracker, AfterAShortKidnapItTakesThePoseNotItsMirror) {
   // A short move is sometimes taken for a walk onto a wrong matching nearby; those stay out of
   // the 3 s (the running system's fusion and teammates see them later: test_game_recovery).
   EXPECT_GE(recovered, 20) << "of 24 kidnaps";
+}
+
+/// A robot carried across the field without notice: it stood at `before`, now stands at `after`,
+/// whose mirror may lie nearer `before` than `after` does. Returns whether the tracker, with
+/// `teammates` standing where they are, took the mirror (nullopt: neither within 3 s).
+std::optional<bool> takes_the_mirror_after_a_long_carry(const Pose2& before, const Pose2& after,
+                                                        const std::vector<Eigen::Vector2d>& teammates,
+                                                        std::mt19937& rng) {
+  sim::DetectionNoise noise;
+  noise.position_noise = 0.2;
+  Tracker tracker(adult_map(), IlmConfig{}, TrackerConfig{});
+  tracker.set_pose(before, 0.0);
+  tracker.set_teammates(teammates);
+  double t = 0.0;
+  for (int k = 0; k < 10; ++k, t += 0.05)
+    tracker.update(t, sim::observations_of(sim::observe(adult_map(), before, {}, noise, rng)));
+  for (int k = 0; k < 60; ++k, t += 0.05) {
+    const TrackUpdate& u =
+        tracker.update(t, sim::observations_of(sim::observe(adult_map(), after, {}, noise, rng)));
+    if (!u.accepted) continue;
+    if (position_distance(u.result.pose, after) < 0.5) return false;
+    if (position_distance(u.result.pose, mirrored_through_centre(after)) < 0.5) return true;
+  }
+  return std::nullopt;
+}
+
+TEST(Tracker, CarriedAcrossTheFieldItTakesThePoseNotTheMirrorATeammateStandsOn) {
+  // The whole-field search cannot tell `after` from its mirror; the last pose prefers the mirror
+  // (nearer it). A teammate that shares a sharp pose on the mirror's spot rules the mirror out:
+  // two robots do not stand in one place. Without the teammate (the control) the mirror is taken.
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<double> along(-5.5, 5.5), across(-3.5, 3.5), heading(-M_PI, M_PI),
+      offset(-0.8, 0.8), mate_error(-0.1, 0.1);
+  int carries = 0, mirror_without = 0, mirror_with = 0, right_without = 0, right_with = 0;
+  while (carries < 16) {
+    const Pose2 after{along(rng), across(rng), heading(rng)};
+    if (std::hypot(after.x, after.y) < 2.5) continue;  // near the centre spot the two are close
+    int visible = 0;
+    for (const Landmark& l : adult_map().landmarks())
+      visible += sim::is_visible({}, after, l.p_world) ? 1 : 0;
+    if (visible <= 7) continue;
+    const Pose2 mirror = mirrored_through_centre(after);
+    const Pose2 before{mirror.x + offset(rng), mirror.y + offset(rng), heading(rng)};
+    if (std::abs(before.x) > 5.5 || std::abs(before.y) > 3.5) continue;
+    ++carries;
+    const Eigen::Vector2d mate = mirror.translation() + Eigen::Vector2d(mate_error(rng), mate_error(rng));
+    const std::optional<bool> without = takes_the_mirror_after_a_long_carry(before, after, {}, rng);
+    const std::optional<bool> with = takes_the_mirror_after_a_long_carry(before, after, {mate}, rng);
+    mirror_without += without.value_or(false) ? 1 : 0;
+    mirror_with += with.value_or(false) ? 1 : 0;
+    right_without += without.has_value() && !*without ? 1 : 0;
+    right_with += with.has_value() && !*with ? 1 : 0;
+  }
+  // The rest (with the teammate, 6 of 16 at seed 47) took a wrong matching near the mirror but
+  // 0.5 m or more from it: beyond teammate_clearance, which the team rule cannot tell apart.
+  std::printf("16 carries: mirror taken %d without the teammate, %d with it; the pose %d and %d\n",
+              mirror_without, mirror_with, right_without, right_with);
+  EXPECT_GE(mirror_without, 12) << "of 16 carries: the control, without the teammate";
+  EXPECT_LE(mirror_with, 2) << "of 16 carries, with a teammate on the mirror's spot";
+  EXPECT_GE(right_with, right_without + 6) << "of 16 carries";
+}
+
+TEST(Tracker, ATeammateBesideTheRobotDoesNotPushItToTheMirror) {
+  // The team rule must never make a relocalization worse: a teammate standing 0.35 m beside the
+  // robot's true pose (closer than any rule would like, but beyond teammate_clearance) changes
+  // nothing, and one on the true pose itself with its mirror free is the only case the rule acts.
+  std::mt19937 rng(53);
+  const Pose2 after{3.0, 1.5, 0.3};
+  const Pose2 before{after.x - 1.0, after.y + 0.5, -0.5};  // a short push: the last pose says `after`
+  const Eigen::Vector2d beside = after.translation() + Eigen::Vector2d(0.35, 0.0);
+  EXPECT_EQ(takes_the_mirror_after_a_long_carry(before, after, {}, rng), std::optional<bool>(false));
+  EXPECT_EQ(takes_the_mirror_after_a_long_carry(before, after, {beside}, rng), std::optional<bool>(false));
+  // Teammates on both candidates say nothing: the last pose decides as without them.
+  const Eigen::Vector2d on_mirror = mirrored_through_centre(after).translation();
+  EXPECT_EQ(takes_the_mirror_after_a_long_carry(before, after, {after.translation(), on_mirror}, rng),
+            std::optional<bool>(false));
 }
 
 TEST(Tracker, FramesWithTooFewLandmarksDoNotMakeItLost) {

@@ -73,6 +73,7 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
                            "search_headings_after_gap",
                            "confident_min_inliers",
                            "confident_max_mean_error",
+                           "teammate_clearance",
                            "single_landmark"});
   if (map.has("enabled")) out.enabled = map.boolean("enabled");
   read_number(map, "detection_noise", 0.0, Bound::AtLeast, out.detection_noise);
@@ -94,6 +95,7 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   read_number(map, "search_headings_after_gap", 0.0, Bound::AtLeast, out.search_headings_after_gap);
   read_integer(map, "confident_min_inliers", 3, 4096, out.confident_min_inliers);
   read_number(map, "confident_max_mean_error", 0.0, Bound::Above, out.confident_max_mean_error);
+  read_number(map, "teammate_clearance", 0.0, Bound::AtLeast, out.teammate_clearance);
   if (map.has("single_landmark")) {
     const YamlMap single = map.map("single_landmark");
     single.reject_unknown_keys({"gate", "separation", "heading_sigma"});

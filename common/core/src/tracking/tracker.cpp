@@ -137,7 +137,11 @@ bool Tracker::explained_by_noise(const SolveResult& r) const {
 
 bool Tracker::acceptable(const SolveResult& r, const Pose2& reference, double dt,
                          bool reference_is_prior) const {
-  return r.ok() && explained_by_noise(r) && plausible_motion(r.pose, reference, dt, reference_is_prior);
+  // A fix on a teammate's spot (its mirror free) contradicts the team whatever the motion says: a
+  // robot carried across the field to where its mirror is near its last pose fits the frames from
+  // its mirror, as if it had only turned.
+  return r.ok() && explained_by_noise(r) && plausible_motion(r.pose, reference, dt, reference_is_prior) &&
+         !contradicts_team(r.pose);
 }
 
 bool Tracker::plausible_motion(const Pose2& pose, const Pose2& reference, double dt,
@@ -242,7 +246,8 @@ bool Tracker::pair_order_is_decided(const std::vector<Observation>& observations
 bool Tracker::consistent_with_prior(const SolveResult& r, const Pose2& prior,
                                     const Eigen::Matrix3d* prior_covariance) const {
   if (!r.ok() || !(config_.prior_gate > 0.0) || !explained_by_noise(r) ||
-      mirror_is_nearer(r.pose, prior, true) || position_distance(r.pose, prior) > config_.max_jump)
+      mirror_is_nearer(r.pose, prior, true) || position_distance(r.pose, prior) > config_.max_jump ||
+      contradicts_team(r.pose))
     return false;
   const Eigen::Vector3d d(r.pose.x - prior.x, r.pose.y - prior.y, wrap_angle(r.pose.theta - prior.theta));
   if (!r.covariance.allFinite()) return false;
@@ -358,6 +363,43 @@ Pose2 Tracker::other_heading(const Pose2& guess, int h, int n) {
   return {guess.x, guess.y, wrap_angle(guess.theta + 2.0 * M_PI * h / n)};
 }
 
+bool Tracker::contradicts_team(const Pose2& pose) const {
+  if (config_.teammate_clearance <= 0.0 || teammates_.empty()) return false;
+  const auto on_a_teammate = [&](const Pose2& p) {
+    return std::any_of(teammates_.begin(), teammates_.end(), [&](const Eigen::Vector2d& mate) {
+      return (p.translation() - mate).norm() < config_.teammate_clearance;
+    });
+  };
+  // With teammates on both the pose and its mirror the team tells them not apart.
+  return on_a_teammate(pose) && !on_a_teammate(mirrored_through_centre(pose));
+}
+
+const Candidate& Tracker::choose_candidate(const std::vector<Candidate>& candidates) const {
+  // Mirrored candidates cannot be told apart from this frame (paper, "Global Localization": the
+  // field is point-symmetric). First what the team shares: two robots do not stand in one place,
+  // so a candidate on a teammate's position is out, whatever the last pose says; the game's rule
+  // (own half after a penalty) has already removed the other half from the search. Then the one
+  // nearer the last known pose is the better bet (a carried or pushed robot rarely lands in the
+  // opposite half). Position counts most: a push or a fall turns a robot more than it moves it,
+  // and the heading is the part of the last pose that the frames between a kidnap and the lost
+  // state corrupt first. Live, a robot pushed 1.9 m and turned by 2.5 rad took fixes of two and
+  // three landmarks that turned its pose by 2.8 rad before it counted as lost; at 1 m per radian
+  // its mirror then scored 4.10 against the true pose's 4.07 and won on the next frame's noise.
+  // The heading still tells the two apart near the centre spot, where their positions are close.
+  const auto distance_to_last = [&](const Candidate& c) {
+    return position_distance(c.pose, pose_) + kMirrorChoiceHeadingWeight * heading_distance(c.pose, pose_);
+  };
+  const auto on_a_teammate = [&](const Candidate& c) { return contradicts_team(c.pose); };
+  // When every candidate stands on a teammate, the team says nothing that tells them apart.
+  const bool team_decides = !std::all_of(candidates.begin(), candidates.end(), on_a_teammate);
+  const Candidate* chosen = nullptr;
+  for (const Candidate& c : candidates) {
+    if (team_decides && on_a_teammate(c)) continue;
+    if (!chosen || (has_pose_ && distance_to_last(c) < distance_to_last(*chosen))) chosen = &c;
+  }
+  return *chosen;
+}
+
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
   GlobalLocalizerResult g = anywhere ? global_.localize_anywhere(observations)
                             : placement_.empty()
@@ -369,21 +411,7 @@ void Tracker::relocalize(double t, const std::vector<Observation>& observations,
     update_.result.status = g.status;
     return;
   }
-  // Mirrored candidates cannot be told apart from this frame; the one nearer the last known pose
-  // is the better bet (a carried or pushed robot rarely lands in the opposite half). Position
-  // counts most: a push or a fall turns a robot more than it moves it, and the heading is the part
-  // of the last pose that the frames between a kidnap and the lost state corrupt first. Live, a
-  // robot pushed 1.9 m and turned by 2.5 rad took fixes of two and three landmarks that turned its
-  // pose by 2.8 rad before it counted as lost; at 1 m per radian its mirror then scored 4.10
-  // against the true pose's 4.07 and won on the next frame's noise. The heading still tells the
-  // two apart near the centre spot, where their positions are close.
-  const auto distance_to_last = [&](const Candidate& c) {
-    return position_distance(c.pose, pose_) + kMirrorChoiceHeadingWeight * heading_distance(c.pose, pose_);
-  };
-  const Candidate* chosen = &g.candidates.front();
-  if (has_pose_)
-    for (const Candidate& c : g.candidates)
-      if (distance_to_last(c) < distance_to_last(*chosen)) chosen = &c;
+  const Candidate* chosen = &choose_candidate(g.candidates);
   if (chosen != &g.candidates.front()) {
     // Re-solve from the chosen candidate so the result's matches and covariance belong to it.
     solver_.solve(observations.data(), static_cast<int>(observations.size()), chosen->pose, update_.result);

@@ -73,6 +73,11 @@ struct TrackerConfig {
   /// motion limit is off): at least this many matches ...
   int confident_min_inliers = 5;
   double confident_max_mean_error = 0.35;  ///< [m] ... and a mean error under this
+  /// [m] two robots' centres are never closer than this: a relocalization candidate within it of
+  /// a teammate's shared position (set_teammates()) contradicts the team and loses against its
+  /// mirror. Kept below a humanoid's body width (KidSize robots are about 0.3 m across), so that a
+  /// robot truly beside a teammate is not pushed to its mirror by the teammate's own error; 0 = off.
+  double teammate_clearance = 0.3;
   /// With a fused prior, a frame of one landmark gives a position fix (single_landmark_fix.hpp).
   SingleLandmarkConfig single_landmark;
   GlobalLocalizerConfig global;
@@ -106,6 +111,12 @@ class Tracker {
   /// referee's hands) until the next place().
   void hold();
   bool held() const { return held_; }
+  /// Where the robot's teammates stand, as they share it (team/pose; the caller passes only sharp,
+  /// fresh ones: ilm/core/team/standing_teammates.hpp). Kept until the next call. A fix or a
+  /// relocalization candidate on a teammate's spot, while the spot's mirror is free, is out: two
+  /// robots do not stand in one place. The rule trusts the teammate: one that took its own mirror
+  /// and shares it sharp, on this robot's true spot, would push this robot to its mirror as well.
+  void set_teammates(std::vector<Eigen::Vector2d> positions) { teammates_ = std::move(positions); }
   /// Localizes the frame observed at time t [s]. The guess is the last accepted pose, or `prior`
   /// when given (a fused state that already includes the motion since then, paper "Filtering"),
   /// with its covariance when known: a fix is then judged against both uncertainties, as the
@@ -130,6 +141,10 @@ class Tracker {
   bool acceptable(const SolveResult& result, const Pose2& reference, double dt,
                   bool reference_is_prior) const;
   bool mirror_is_nearer(const Pose2& pose, const Pose2& reference, bool use_heading) const;
+  /// A teammate stands within teammate_clearance of `pose` and none of its mirror (set_teammates()).
+  bool contradicts_team(const Pose2& pose) const;
+  /// Which of global localization's candidates to take (relocalize()).
+  const Candidate& choose_candidate(const std::vector<Candidate>& candidates) const;
   /// The motion tests of acceptable(): the mirror, the jump and the turn since the reference.
   bool plausible_motion(const Pose2& pose, const Pose2& reference, double dt, bool reference_is_prior) const;
   bool consistent_with_prior(const SolveResult& result, const Pose2& prior,
@@ -174,6 +189,7 @@ class Tracker {
   std::vector<Pose2> placement_;
   bool placement_own_half_ = false;
   bool held_ = false;
+  std::vector<Eigen::Vector2d> teammates_;  // set_teammates()
   TrackUpdate update_;
   SolveResult retry_scratch_;
 };
