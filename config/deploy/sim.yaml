@@ -38,3 +38,8 @@ processes:
   - command: ilm-sim
     args: [--config, config/services/sim.yaml]
     start_delay: 1.0
+    # The simulator stands in for the robot and the world: restarted within the run (killed, a
+    # crash), it resumes the walk at the time of now from its resume point in the run folder
+    # (--out), as a robot walks on while its software restarts; a new run starts afresh.
+    pass_out_dir: true
+    restart: on-failure

@@ -1,15 +1,10 @@
 #include "state_file.hpp"
 
-#include <unistd.h>
-
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "ilm/config/runtime_files.hpp"
 
 namespace ilm {
 
@@ -25,21 +20,7 @@ bool write_checkpoint(const std::string& path, const FusionCheckpoint& c, std::s
   j["last_frame_id"] = c.last_frame_id;
   if (!c.primary_solver.empty())
     j["primary"] = {{"solver", c.primary_solver}, {"stamp_ns", c.primary_stamp_ns}};
-  // Unique per process: two instances alive at once (a hand-over) never write one temporary file.
-  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!(out << j.dump() << '\n')) {
-      error = "cannot write " + temporary;
-      return false;
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    error = "cannot rename " + temporary + " to " + path + ": " + std::strerror(errno);
-    std::remove(temporary.c_str());
-    return false;
-  }
-  return true;
+  return write_file_atomically(path, j.dump() + "\n", error);
 }
 
 std::optional<FusionCheckpoint> read_checkpoint(const std::string& path, std::string& error) {
@@ -77,12 +58,7 @@ std::optional<FusionCheckpoint> read_checkpoint(const std::string& path, std::st
 }
 
 std::string default_checkpoint_path(const std::string& robot_id, int domain) {
-  const char* runtime_dir = std::getenv("XDG_RUNTIME_DIR");
-  const std::string dir = runtime_dir && *runtime_dir ? runtime_dir : "/tmp";
-  std::string name = robot_id;  // a robot id is free text: keep the file name one path element
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
-  return dir + "/ilm-fusion-" + name + "-domain" + std::to_string(domain) + ".json";
+  return runtime_file_path("fusion", robot_id, domain);
 }
 
 }  // namespace ilm

@@ -30,6 +30,10 @@ class GamePacketSender {
   std::int64_t next_ns() const;
   /// Sends the packet due at next_ns() and moves on; false when the system refused it.
   bool send_next();
+  /// Moves on to the first packet at or after `t_ns` without sending (a resumed run, sim_resume.hpp).
+  void skip_to(std::int64_t t_ns) {
+    while (next_ns() < t_ns) ++k_;
+  }
 
   unsigned long long sent() const { return sent_; }
   unsigned long long failed() const { return failed_; }

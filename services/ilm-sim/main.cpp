@@ -9,12 +9,15 @@
 //           [--laps N | --duration S] [--frame-rate HZ] [--odometry-rate HZ] [--seed N]
 //           [--noise M] [--misclassification P] [--false-positives N] [--miss-rate P]
 //           [--range M] [--fov DEG] [--game-script FILE [--gamecontroller ADDRESS:PORT]]
+//           [--out RUN_DIR | --resume-file PATH] [--resume-max-age S]
 //           [--dds-profiles FILE] ...   (--help lists them all)
 //
 // Settings come from --config (config/services/sim.yaml), overridden by the command line.
+#include <filesystem>
 #include <stdexcept>
 
 #include "ilm/config/field_config.hpp"
+#include "ilm/config/runtime_files.hpp"
 #include "sim_options.hpp"
 #include "sim_service.hpp"
 
@@ -40,6 +43,18 @@ int main(int argc, char** argv) {
   service.cli().add_option("--gamecontroller", gamecontroller,
                            "ADDRESS:PORT: send the game script's GameController packets there by UDP "
                            "(e.g. 127.0.0.1:3838, where ilm-gamecontroller listens)");
+  std::string resume_file, out_dir;
+  double resume_max_age = 10.0;
+  service.cli().add_option("--resume-file", resume_file,
+                           "keep a resume point here and, restarted, resume the run from it (sim_resume.hpp); "
+                           "default: none, or in --out");
+  service.cli().add_option("--out", out_dir,
+                           "the run folder (ilm-launch's pass_out_dir): the resume point is kept there, so "
+                           "that a restart within the run resumes it and a new run starts afresh");
+  service.cli()
+      .add_option("--resume-max-age", resume_max_age, "[s] an older resume point is ignored")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const SimConfig config = resolve_sim_config(options);
     if (camera_pose_whole && !config.camera_mode)
@@ -51,6 +66,10 @@ int main(int argc, char** argv) {
         std::make_unique<SimService>(context.participant(), map, config, shared.process_name,
                                      fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
     if (!gamecontroller.empty()) sim->send_game_packets(gamecontroller);
+    if (resume_file.empty() && !out_dir.empty())
+      resume_file = (std::filesystem::path(out_dir) / ("ilm-sim-" + safe_file_name(config.robot_id) + ".resume.json"))
+                        .string();
+    sim->set_resume_file(resume_file, resume_max_age);
     return sim;
   });
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include "ilm/config/robot_config.hpp"
 #include "ilm/dds/camera_convert.hpp"
 #include "ilm/dds/convert.hpp"
+#include "sim_resume.hpp"
 
 namespace ilm {
 namespace {
@@ -20,6 +22,11 @@ namespace {
 constexpr std::int64_t kNsPerSecond = 1000000000;
 /// A tick later than this behind its schedule makes `health` report HEALTH_DEGRADED.
 constexpr std::int64_t kLagWarningNs = 100000000;
+
+std::int64_t wall_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 double seconds_of(std::int64_t ns) {
   return static_cast<double>(ns) * 1e-9;
@@ -141,12 +148,43 @@ void SimApp::publish_health(msg::HealthState state, const std::string& detail) {
   health_.publish(state, detail);
 }
 
+std::int64_t SimApp::start_or_resume() {
+  const std::int64_t now = wall_now_ns();
+  start_ns_ = now;
+  if (resume_path_.empty()) return 0;
+  std::string why;
+  const std::optional<SimResumePoint> point =
+      load_resume_point(resume_path_, config_, resume_max_age_, seconds_of(now), why);
+  if (!why.empty()) spdlog::warn("{}: the run starts afresh", why);
+  if (!point) return 0;
+  start_ns_ = point->start_ns;
+  const std::int64_t resume_at = now - start_ns_;
+  while (!robot_.finished() && robot_.next_ns() < resume_at) {
+    const sim::SimulatedInstant skipped = robot_.next();
+    if (skipped.frame || skipped.camera_frame) ++frames_;  // frame ids go on where they were
+  }
+  if (game_packets_) game_packets_->skip_to(resume_at);
+  spdlog::warn("resumed the run at t={:.3f} s from {}: the robot walked on meanwhile", seconds_of(resume_at),
+               resume_path_);
+  return resume_at;
+}
+
+void SimApp::write_resume_point(std::int64_t now_wall_ns) {
+  if (resume_path_.empty()) return;
+  std::string error;
+  const SimResumePoint point{config_.robot_id, config_.shape, config_.seed, start_ns_, seconds_of(now_wall_ns)};
+  if (!ilm::write_resume_point(resume_path_, point, error) && !warned_resume_unwritable_) {
+    spdlog::warn("{} (a restarted ilm-sim will start its run afresh)", error);
+    warned_resume_unwritable_ = true;
+  }
+}
+
 void SimApp::run(dds::ShutdownSignal& shutdown) {
-  start_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                  std::chrono::system_clock::now().time_since_epoch())
-                  .count();
-  const Clock::time_point start = Clock::now();
-  std::int64_t health_k = 0, max_lag_ns = 0;
+  const std::int64_t resume_at = start_or_resume();
+  // The steady clock's instant of simulation time 0 (in the past when resumed).
+  const Clock::time_point start = Clock::now() - std::chrono::nanoseconds(resume_at);
+  std::int64_t health_k = (resume_at + kNsPerSecond - 1) / kNsPerSecond, max_lag_ns = 0;
+  bool finished = true;  // false when a signal ends the run: the world goes on without it
   for (;;) {
     const std::int64_t t_health = health_k * kNsPerSecond;
     const std::int64_t t_packet =
@@ -169,7 +207,10 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
         odometry = make_odometry(t_ns, *due.odometry);
       }
     }
-    if (wait_until(shutdown, deadline)) break;
+    if (wait_until(shutdown, deadline)) {
+      finished = false;
+      break;
+    }
     max_lag_ns = std::max<std::int64_t>(
         max_lag_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - deadline).count());
     // At a shared instant the frame goes first: its way through perception, solver and fusion is
@@ -218,8 +259,11 @@ void SimApp::run(dds::ShutdownSignal& shutdown) {
         publish_health(msg::HEALTH_OK, "running: " + where);
       max_lag_ns = 0;
       ++health_k;
+      write_resume_point(wall_now_ns());
     }
   }
+  // A finished run leaves no resume point: the next instance starts a run of its own.
+  if (finished && !resume_path_.empty()) std::remove(resume_path_.c_str());
   publish_health(msg::HEALTH_STOPPING, "stopping after " + std::to_string(frames_) + " frames");
   spdlog::info("stopping after {} frames, {} samples published", frames_, health_.published());
 }

@@ -57,8 +57,15 @@ class SimApp {
   /// Sends the game script's GameController packets to `target` (ADDRESS:PORT) while it runs.
   /// Throws std::invalid_argument without a game script or for a bad target.
   void send_game_packets(const std::string& target);
-  /// Runs the simulation from now until its laps or duration end, or until SIGINT/SIGTERM.
-  /// Publishes a last `health` sample with HEALTH_STOPPING.
+  /// Keeps a resume point in `path` (sim_resume.hpp; empty: none) and resumes from one at most
+  /// `max_age` [s] old.
+  void set_resume_file(std::string path, double max_age) {
+    resume_path_ = std::move(path);
+    resume_max_age_ = max_age;
+  }
+  /// Runs the simulation from now (or from the resume point's simulation time of now) until its
+  /// laps or duration end, or until SIGINT/SIGTERM. Publishes a last `health` sample with
+  /// HEALTH_STOPPING.
   void run(dds::ShutdownSignal& shutdown);
 
   /// [s] simulation time at which run() stops by itself; infinity when it runs until a signal.
@@ -80,6 +87,11 @@ class SimApp {
   void count(bool written);
   /// Takes the fault requests raised since the last tick; false while odometry is to be withheld.
   bool take_faults(std::int64_t t_ns);
+  /// Sets start_ns_ (now, or the resume point's) and returns the simulation time [ns] to go on
+  /// from: the robot and the packets are moved on to it, drawing what they skip (same seed, same
+  /// samples after it).
+  std::int64_t start_or_resume();
+  void write_resume_point(std::int64_t now_wall_ns);
 
   SimConfig config_;
   std::string process_name_;
@@ -93,6 +105,9 @@ class SimApp {
   std::deque<msg::Detections> recent_frames_;
   std::deque<msg::CameraDetections> recent_camera_frames_;
   unsigned long long frames_ = 0;
+  std::string resume_path_;
+  double resume_max_age_ = 10.0;
+  bool warned_resume_unwritable_ = false;
   std::unique_ptr<GamePacketSender> game_packets_;  ///< --gamecontroller; null without
   /// Camera mode with camera_pose_whole: the chain that turns the measured angles into a pose.
   std::optional<camera::RobotKinematics> whole_pose_kinematics_;

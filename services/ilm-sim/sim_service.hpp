@@ -25,6 +25,8 @@ class SimService : public dds::ServiceApplication {
   void run(dds::ShutdownSignal& shutdown, double /*duration: the config's*/) override { app_.run(shutdown); }
   /// SimApp::send_game_packets.
   void send_game_packets(const std::string& target) { app_.send_game_packets(target); }
+  /// SimApp::set_resume_file.
+  void set_resume_file(const std::string& path, double max_age) { app_.set_resume_file(path, max_age); }
 
  private:
   SimApp app_;

@@ -447,5 +447,91 @@ TEST(SimService, TheCommandLineOverridesTheConfigFile) {
   EXPECT_GE(check_frames_against_truth(frames, listener.truth_by_stamp(), 1e-6), frames.size() * 8 / 10);
 }
 
+// ilm-sim stands in for the robot and the world, which go on when a process restarts
+// (services/ilm-sim/sim_resume.hpp): killed and started again with its resume point, it resumes
+// the run at the time of now. The frames after the restart carry the first instance's time base
+// and frame ids and are, frame for frame, those of an uninterrupted run with the same seed: the
+// robot walked on while the simulator was down, nothing jumps back to the touch line.
+TEST(SimService, KilledAndStartedAgainItResumesTheRunAtTheTimeOfNow) {
+  const ScratchDir dir;
+  const std::string resume = dir.path("resume.json");
+  const std::vector<std::string> args = {"--seed", "7", "--standing-time", "0.5"};
+  std::vector<std::string> resumable = args;
+  resumable.insert(resumable.end(), {"--resume-file", resume});
+  SimListener listener(test::domain(7)), reference_listener(test::domain(8));
+  auto first = std::make_unique<test::ChildProcess>(sim_command(test::domain(7), resumable));
+  test::ChildProcess reference(sim_command(test::domain(8), args));
+  std::this_thread::sleep_for(3s);
+  first->signal(SIGKILL);
+  ASSERT_TRUE(first->wait_for_exit(2s).has_value());
+  first.reset();
+  ASSERT_TRUE(std::filesystem::exists(resume)) << "no resume point left by the killed simulator";
+  const SteadyTime killed = std::chrono::steady_clock::now();
+  const auto before = listener.detections();
+  ASSERT_FALSE(before.empty());
+  std::this_thread::sleep_for(1s);  // down for a second (and its start-up): the world goes on
+  test::ChildProcess second(sim_command(test::domain(7), resumable));
+  std::this_thread::sleep_for(2500ms);
+  second.signal(SIGTERM);
+  reference.signal(SIGTERM);
+  EXPECT_TRUE(exited_with_zero(second.wait_for_exit(5s)));
+  EXPECT_TRUE(exited_with_zero(reference.wait_for_exit(5s)));
+  EXPECT_TRUE(std::filesystem::exists(resume)) << "a signal does not end the run: the point stays";
+
+  std::map<unsigned long long, msg::Detections> uninterrupted;
+  for (const auto& f : reference_listener.detections()) uninterrupted[f.sample.frame_id()] = f.sample;
+  const std::int64_t start_ns = sim_start_ns(before.front().sample, 20.0);
+  const unsigned long long last_before = before.back().sample.frame_id();
+  std::size_t after = 0, compared = 0;
+  unsigned long long first_after = 0;
+  for (const auto& f : listener.detections()) {
+    if (f.at < killed) continue;
+    ++after;
+    if (!first_after) first_after = f.sample.frame_id();
+    EXPECT_EQ(sim_start_ns(f.sample, 20.0), start_ns) << "frame " << f.sample.frame_id() << ": another time base";
+    const auto it = uninterrupted.find(f.sample.frame_id());
+    if (it == uninterrupted.end()) continue;
+    ++compared;
+    expect_same_frame(f.sample, it->second);
+  }
+  std::printf("killed after frame %llu; resumed at frame %llu, %zu frames after it, %zu compared\n",
+              last_before, first_after, after, compared);
+  ASSERT_GT(after, 20u) << "the restarted simulator published too few frames";
+  // Down for 1 s plus its start-up: at 20 Hz more than 20 frames were never published.
+  EXPECT_GT(first_after, last_before + 20);
+  EXPECT_GT(compared, 20u) << "too few frames of both runs to compare";
+}
+
+TEST(SimService, AFinishedRunLeavesNoResumePointAndAStaleOneIsIgnored) {
+  const ScratchDir dir;
+  const std::string resume = dir.path("resume.json");
+  const std::string log = dir.path("sim.err");
+  // A run to its end removes its point: the next instance starts a run of its own.
+  ASSERT_TRUE(exited_with_zero(run_to_end(test::domain(7), {"--duration", "1.5", "--resume-file", resume}, log)));
+  EXPECT_FALSE(std::filesystem::exists(resume)) << read_text(log);
+  // A point older than --resume-max-age, another run's (seed) and a malformed one: started afresh,
+  // each said on standard error.
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto point = [&](int seed, double age) {
+    return "{\"robot_id\": \"robot1\", \"shape\": \"rectangle\", \"seed\": " + std::to_string(seed) +
+           ", \"start_ns\": " + std::to_string(static_cast<long long>((now - 100.0) * 1e9)) +
+           ", \"written_at\": " + std::to_string(now - age) + "}";
+  };
+  const std::pair<std::string, std::string> cases[] = {{point(1, 30.0), "s old"},
+                                                       {point(99, 0.0), "another run's resume point"},
+                                                       {"{\"robot_id\": 3", "malformed resume point"}};
+  for (const auto& [text, reason] : cases) {
+    dir.write("resume.json", text);
+    SimListener listener(test::domain(8));
+    ASSERT_TRUE(exited_with_zero(run_to_end(test::domain(8), {"--duration", "1.5", "--resume-file", resume}, log)));
+    const std::string err = read_text(log);
+    EXPECT_NE(err.find(reason), std::string::npos) << err;
+    EXPECT_NE(err.find("the run starts afresh"), std::string::npos) << err;
+    const auto frames = listener.detections();
+    ASSERT_FALSE(frames.empty()) << reason;
+    EXPECT_LE(frames.front().sample.frame_id(), 3u) << reason << ": not started afresh";
+  }
+}
+
 }  // namespace
 }  // namespace ilm
