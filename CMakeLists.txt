@@ -13,6 +13,7 @@ project(ilm_localization VERSION 0.1.0 LANGUAGES CXX)
 #   ilm_ros     common/ros    ROS 2 messages <-> the core's types; no DDS entities
 #   ilm_dds     common/dds    participant, typed endpoints, conversions, signals; links Fast DDS
 #   ilm_dds_camera  common/dds_camera  the camera_detections type <-> ilm_camera's CameraFrame
+#   ilm_web     common/web    an HTTP and WebSocket server (the monitor's live view); websocketpp
 #   services/   one executable per process of the DDS service set
 option(ILM_BUILD_TESTS "Build the unit tests" ON)
 option(ILM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
@@ -58,6 +59,7 @@ add_subdirectory(common/sim)
 add_subdirectory(common/config)
 add_subdirectory(common/recording)
 add_subdirectory(common/mcap)
+add_subdirectory(common/web)
 add_subdirectory(tools)
 if(ILM_BUILD_SERVICES)
   add_subdirectory(idl)

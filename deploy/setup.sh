@@ -22,6 +22,9 @@ set -euo pipefail
 #                project's own reader, @mcap/core, checks our MCAP files. npm only when its command is
 #                missing (NodeSource's nodejs, found on some machines, brings its own and conflicts with
 #                Debian's npm package).
+#   web       -> websocketpp and standalone Asio (header-only: common/web, the monitor's live view)
+#   tests     -> chromium (headless, driven by puppeteer-core of tools/web-check: the live view's test opens
+#                the page in a real browser)
 # Checked by .ci/run after the build: deploy/check-setup-packages lists every package the build found
 # that this list does not install (a machine used before may hold packages a fresh Debian 12 lacks).
 PACKAGES=(
@@ -44,7 +47,8 @@ PACKAGES=(
   python3-pytest python3-pil
   zlib1g-dev libzstd-dev liblz4-dev
   python3-rosidl
-  nodejs
+  libwebsocketpp-dev libasio-dev
+  nodejs chromium
 )
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
@@ -57,15 +61,17 @@ done
 
 # The npm packages the tests run (tools/mcap-check/package-lock.json), once Node.js is there.
 install_npm_packages() {
-  local dir
-  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
-  # Again whenever a package of package.json is missing (a checkout that added one to the lock file).
-  if ! node -e 'const fs = require("fs"), dir = process.argv[1];
-    const deps = Object.keys(JSON.parse(fs.readFileSync(dir + "/package.json")).dependencies);
-    process.exit(deps.every((d) => fs.existsSync(dir + "/node_modules/" + d + "/package.json")) ? 0 : 1)' "$dir"; then
-    echo "setup: npm ci in $dir"
-    npm ci --prefix "$dir" --no-audit --no-fund
-  fi
+  local root dir
+  root="$(cd "$(dirname "$0")/.." && pwd)"
+  for dir in "$root/tools/mcap-check" "$root/tools/web-check"; do
+    # Again whenever a package of package.json is missing (a checkout that added one to the lock file).
+    if ! node -e 'const fs = require("fs"), dir = process.argv[1];
+      const deps = Object.keys(JSON.parse(fs.readFileSync(dir + "/package.json")).dependencies);
+      process.exit(deps.every((d) => fs.existsSync(dir + "/node_modules/" + d + "/package.json")) ? 0 : 1)' "$dir"; then
+      echo "setup: npm ci in $dir"
+      npm ci --prefix "$dir" --no-audit --no-fund
+    fi
+  done
 }
 
 if [ ${#missing[@]} -eq 0 ]; then

@@ -24,6 +24,8 @@ if(ILM_BUILD_SERVICES)
   # The ROS 2 conversions (common/ros) and the generated ROS types' CDR layout.
   target_link_libraries(test_ros_convert PRIVATE ilm_ros)
 endif()
+# test_web_server: the live view's HTTP and WebSocket server, with a raw socket as its client.
+target_link_libraries(test_web_server PRIVATE ilm_web)
 # These two test ilm_core's internals (the association step and its grid): its private headers.
 target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
 target_include_directories(test_nearest_grid PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
@@ -93,7 +95,7 @@ set(ILM_INTEGRATION_LOCKS_test_two_hosts shm_segments netns_iptables cpu_timing)
 # test_sim_service too: its simulators beside a pipeline test starved it (Failover's swap test then
 # counted odometry samples fusion never got, twice in three full runs).
 foreach(test_name test_security test_control test_interop_cyclone test_monitor_service test_pipeline
-                  test_team_monitor test_sim_service test_ros_bridge)
+                  test_team_monitor test_sim_service test_ros_bridge test_web_view)
   set(ILM_INTEGRATION_LOCKS_${test_name} cpu_timing)
 endforeach()
 

@@ -7,6 +7,7 @@
 //
 //   ilm-monitor [--domain N] [--robot-id ID] [--team NAME] [--out DIR] [--field FILE]
 //               [--dds-profiles FILE] [--duration S] [--no-live] [--mcap FILE | --no-mcap]
+//               [--http ADDRESS:PORT | --http '']   (the live view: web_view.hpp)
 #include "ilm/config/field_config.hpp"
 #include "monitor_service.hpp"
 
@@ -27,10 +28,23 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-live", o.no_live, "print no periodic status");
   cli.add_option("--mcap", o.mcap_path, "MCAP file of every topic (default: run.mcap in --out)");
   cli.add_flag("--no-mcap", o.no_mcap, "record no MCAP file");
+  cli.add_option("--http", o.http,
+                 "ADDRESS:PORT of the live view in a browser (docs/web-view.md); '' for none; a port in use "
+                 "is a warning")
+      ->capture_default_str()
+      ->check([](const std::string& value) {
+        if (value.empty()) return std::string();
+        try {
+          web::parse_http_address(value);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const ilm::dds::ServiceOptions& shared = context.options();
-    const FieldDimensions field =
-        o.field_path.empty() ? FieldDimensions::adult_size() : load_field_map(o.field_path).dimensions();
+    const FieldMap field = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
+                                                : load_field_map(o.field_path);
     return std::make_unique<MonitorService>(context.participant(), o, field, shared.robot_id, shared.domain);
   });
 }

@@ -29,9 +29,9 @@ MonitorConfig monitor_config(const MonitorOptions& options, const std::string& r
 }  // namespace
 
 MonitorService::MonitorService(dds::Participant& participant, const MonitorOptions& options,
-                               const FieldDimensions& field, const std::string& robot_id, int domain)
+                               const FieldMap& field, const std::string& robot_id, int domain)
     : options_(options),
-      field_(field),
+      field_(field.dimensions()),
       config_(monitor_config(options, robot_id)),
       view_(stdout),
       app_(participant, config_) {
@@ -47,6 +47,18 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
   }
   if (!config_.team.empty())
     spdlog::info("watching team '{}' on team/pose ({})", config_.team, dds::team_partition(config_.team));
+  if (!options.http.empty()) {
+    WebViewConfig web;
+    web.address = web::parse_http_address(options.http);  // checked by main's option validator
+    web.robot_id = robot_id;
+    web.team = config_.team;
+    try {
+      web_ = std::make_unique<WebView>(participant, field, web);
+      spdlog::info("live view on http://{}:{}/", web.address.host, web_->port());
+    } catch (const std::runtime_error& e) {
+      spdlog::warn("no live view: {}", e.what());
+    }
+  }
 }
 
 bool MonitorService::tick() {

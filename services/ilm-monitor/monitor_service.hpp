@@ -11,6 +11,7 @@
 #include "ilm/dds/service.hpp"
 #include "live_view.hpp"
 #include "monitor_app.hpp"
+#include "web_view.hpp"
 
 namespace ilm {
 
@@ -22,12 +23,16 @@ struct MonitorOptions {
   bool no_live = false;       ///< no periodic status
   std::string mcap_path;      ///< every topic recorded here; empty: <out_dir>/run.mcap
   bool no_mcap = false;       ///< record no MCAP file
+  /// The live view's ADDRESS:PORT (web_view.hpp); empty: none. A port in use is a warning, not a
+  /// failure: a second monitor on one laptop still records and reports.
+  std::string http = "127.0.0.1:8090";
 };
 
 class MonitorService : public dds::ServiceApplication {
  public:
-  /// `field`: the one of --field (for the figure), loaded before the participant existed.
-  MonitorService(dds::Participant& participant, const MonitorOptions& options, const FieldDimensions& field,
+  /// `field`: the one of --field (for the figure and the live view), loaded before the
+  /// participant existed.
+  MonitorService(dds::Participant& participant, const MonitorOptions& options, const FieldMap& field,
                  const std::string& robot_id, int domain);
   /// Writes the report first: it is what a SIGTERM within 2 s must still leave behind.
   void stop() override;
@@ -43,6 +48,7 @@ class MonitorService : public dds::ServiceApplication {
   LiveView view_;
   MonitorApp app_;
   std::unique_ptr<dds::McapRecorder> recorder_;  // every topic as on the wire (ilm/dds/mcap_recorder.hpp)
+  std::unique_ptr<WebView> web_;                 // --http; null without (or when its port was taken)
 };
 
 }  // namespace ilm

@@ -45,9 +45,10 @@ int main(int argc, char** argv) {
                            "(e.g. 127.0.0.1:3838, where ilm-gamecontroller listens)");
   std::string resume_file, out_dir;
   double resume_max_age = 10.0;
-  service.cli().add_option("--resume-file", resume_file,
-                           "keep a resume point here and, restarted, resume the run from it (sim_resume.hpp); "
-                           "default: none, or in --out");
+  service.cli().add_option(
+      "--resume-file", resume_file,
+      "keep a resume point here and, restarted, resume the run from it (sim_resume.hpp); "
+      "default: none, or in --out");
   service.cli().add_option("--out", out_dir,
                            "the run folder (ilm-launch's pass_out_dir): the resume point is kept there, so "
                            "that a restart within the run resumes it and a new run starts afresh");
@@ -67,8 +68,9 @@ int main(int argc, char** argv) {
                                      fault_signals ? &faults : nullptr, shared.domain, camera_pose_whole);
     if (!gamecontroller.empty()) sim->send_game_packets(gamecontroller);
     if (resume_file.empty() && !out_dir.empty())
-      resume_file = (std::filesystem::path(out_dir) / ("ilm-sim-" + safe_file_name(config.robot_id) + ".resume.json"))
-                        .string();
+      resume_file =
+          (std::filesystem::path(out_dir) / ("ilm-sim-" + safe_file_name(config.robot_id) + ".resume.json"))
+              .string();
     sim->set_resume_file(resume_file, resume_max_age);
     return sim;
   });

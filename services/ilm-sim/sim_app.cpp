@@ -24,7 +24,8 @@ constexpr std::int64_t kNsPerSecond = 1000000000;
 constexpr std::int64_t kLagWarningNs = 100000000;
 
 std::int64_t wall_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -172,7 +173,8 @@ std::int64_t SimApp::start_or_resume() {
 void SimApp::write_resume_point(std::int64_t now_wall_ns) {
   if (resume_path_.empty()) return;
   std::string error;
-  const SimResumePoint point{config_.robot_id, config_.shape, config_.seed, start_ns_, seconds_of(now_wall_ns)};
+  const SimResumePoint point{config_.robot_id, config_.shape, config_.seed, start_ns_,
+                             seconds_of(now_wall_ns)};
   if (!ilm::write_resume_point(resume_path_, point, error) && !warned_resume_unwritable_) {
     spdlog::warn("{} (a restarted ilm-sim will start its run afresh)", error);
     warned_resume_unwritable_ = true;

@@ -20,8 +20,8 @@ bool write_resume_point(const std::string& path, const SimResumePoint& point, st
   return write_file_atomically(path, j.dump() + "\n", error);
 }
 
-std::optional<SimResumePoint> load_resume_point(const std::string& path, const SimConfig& config, double max_age,
-                                                double now, std::string& why) {
+std::optional<SimResumePoint> load_resume_point(const std::string& path, const SimConfig& config,
+                                                double max_age, double now, std::string& why) {
   why.clear();
   std::ifstream in(path);
   if (!in) return std::nullopt;  // no file: a first start

@@ -29,7 +29,7 @@ bool write_resume_point(const std::string& path, const SimResumePoint& point, st
 /// written at most `max_age` [s] before `now` [s, system clock], and not after it. Otherwise
 /// nullopt, with the reason in `why` when a file was there but not taken (empty when there was
 /// none): a malformed file, another run's, or a stale one is ignored, never an error.
-std::optional<SimResumePoint> load_resume_point(const std::string& path, const SimConfig& config, double max_age,
-                                                double now, std::string& why);
+std::optional<SimResumePoint> load_resume_point(const std::string& path, const SimConfig& config,
+                                                double max_age, double now, std::string& why);
 
 }  // namespace ilm

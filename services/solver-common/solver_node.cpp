@@ -25,9 +25,9 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
       estimates_(participant, "pose_estimate",
                  [this](dds::fdds::DataWriterQos& qos) { ownership_.configure(qos); }),
       switcher_(ownership_, estimates_.entity()),
-      team_(identity.team.empty() ? nullptr
-                                  : std::make_unique<dds::TeammatePoses>(participant, identity.team,
-                                                                         identity.robot_id)),
+      team_(identity.team.empty()
+                ? nullptr
+                : std::make_unique<dds::TeammatePoses>(participant, identity.team, identity.robot_id)),
       fused_(
           participant, "fused_state",
           [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); },

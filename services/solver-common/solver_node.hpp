@@ -95,7 +95,7 @@ class SolverNode {
   dds::LastEstimate last_estimate_;  ///< the newest one sent, for on_primary_lost()
   dds::HealthReporter health_;
   dds::Writer<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
-  dds::OwnershipSwitcher switcher_;  // after the writer it changes: stopped before it is deleted
+  dds::OwnershipSwitcher switcher_;           // after the writer it changes: stopped before it is deleted
   std::unique_ptr<dds::TeammatePoses> team_;  ///< with SolverIdentity::team; polled per frame
   // Readers last: they are destroyed first, so no callback runs into a half-destroyed node.
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_;

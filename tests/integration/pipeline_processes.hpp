@@ -75,11 +75,12 @@ inline std::vector<std::string> deployment_command(const std::string& name, cons
 
 /// What a test changes on a deployment's command line: fusion keeps its checkpoint in
 /// `fusion_state_file` (empty: none), never in the per-user default file; the monitor draws no
-/// live view (no terminal).
+/// live view (no terminal) and serves no page (its default port is one for the whole machine; a
+/// test of the page gives it a port of its own: test_web_view).
 inline std::vector<std::string> for_test(std::vector<std::string> argv, const std::string& command,
                                          const std::string& fusion_state_file) {
   if (command == "ilm-fusion") argv.insert(argv.end(), {"--state-file", fusion_state_file});
-  if (command == "ilm-monitor") argv.push_back("--no-live");
+  if (command == "ilm-monitor") argv.insert(argv.end(), {"--no-live", "--http", ""});
   return argv;
 }
 

@@ -255,6 +255,8 @@ nlohmann::json monitor_report(const std::string& dir, int domain, const TempDir&
                                      "--domain",
                                      std::to_string(domain),
                                      "--no-live",
+                                     "--http",
+                                     "",
                                      "--out",
                                      out,
                                      "--duration",

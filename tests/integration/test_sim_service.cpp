@@ -488,7 +488,8 @@ TEST(SimService, KilledAndStartedAgainItResumesTheRunAtTheTimeOfNow) {
     if (f.at < killed) continue;
     ++after;
     if (!first_after) first_after = f.sample.frame_id();
-    EXPECT_EQ(sim_start_ns(f.sample, 20.0), start_ns) << "frame " << f.sample.frame_id() << ": another time base";
+    EXPECT_EQ(sim_start_ns(f.sample, 20.0), start_ns)
+        << "frame " << f.sample.frame_id() << ": another time base";
     const auto it = uninterrupted.find(f.sample.frame_id());
     if (it == uninterrupted.end()) continue;
     ++compared;
@@ -507,11 +508,13 @@ TEST(SimService, AFinishedRunLeavesNoResumePointAndAStaleOneIsIgnored) {
   const std::string resume = dir.path("resume.json");
   const std::string log = dir.path("sim.err");
   // A run to its end removes its point: the next instance starts a run of its own.
-  ASSERT_TRUE(exited_with_zero(run_to_end(test::domain(7), {"--duration", "1.5", "--resume-file", resume}, log)));
+  ASSERT_TRUE(
+      exited_with_zero(run_to_end(test::domain(7), {"--duration", "1.5", "--resume-file", resume}, log)));
   EXPECT_FALSE(std::filesystem::exists(resume)) << read_text(log);
   // A point older than --resume-max-age, another run's (seed) and a malformed one: started afresh,
   // each said on standard error.
-  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const auto point = [&](int seed, double age) {
     return "{\"robot_id\": \"robot1\", \"shape\": \"rectangle\", \"seed\": " + std::to_string(seed) +
            ", \"start_ns\": " + std::to_string(static_cast<long long>((now - 100.0) * 1e9)) +
@@ -523,7 +526,8 @@ TEST(SimService, AFinishedRunLeavesNoResumePointAndAStaleOneIsIgnored) {
   for (const auto& [text, reason] : cases) {
     dir.write("resume.json", text);
     SimListener listener(test::domain(8));
-    ASSERT_TRUE(exited_with_zero(run_to_end(test::domain(8), {"--duration", "1.5", "--resume-file", resume}, log)));
+    ASSERT_TRUE(
+        exited_with_zero(run_to_end(test::domain(8), {"--duration", "1.5", "--resume-file", resume}, log)));
     const std::string err = read_text(log);
     EXPECT_NE(err.find(reason), std::string::npos) << err;
     EXPECT_NE(err.find("the run starts afresh"), std::string::npos) << err;

@@ -260,9 +260,10 @@ TEST(SolverService, CarriedAcrossTheFieldItTakesThePoseNotTheMirrorATeammateStan
     team_mirror += near(e, mirror) ? 1 : 0;
     team_truth += near(e, truth) ? 1 : 0;
   }
-  std::printf("40 frames after the carry: the control took the mirror in %d; with the teammate the mirror in "
-              "%d, the true pose in %d\n",
-              control_mirror, team_mirror, team_truth);
+  std::printf(
+      "40 frames after the carry: the control took the mirror in %d; with the teammate the mirror in "
+      "%d, the true pose in %d\n",
+      control_mirror, team_mirror, team_truth);
   EXPECT_GE(control_mirror, 20) << "the control: an unaided solver takes the mirror here";
   EXPECT_EQ(team_mirror, 0) << "a fix on the teammate's spot was taken";
   EXPECT_GE(team_truth, 20) << "the true pose, once the tracker counts as lost and relocalizes";

@@ -40,6 +40,8 @@ std::vector<std::string> monitor_command(const std::string& out, bool team) {
                                 "--robot-id",
                                 "robot1",
                                 "--no-live",
+                                "--http",
+                                "",
                                 "--out",
                                 out};
   if (team) argv.insert(argv.end(), {"--team", "team1"});
@@ -171,8 +173,9 @@ TEST(TeamMonitor, ReportHasEveryRobotsAccuracyAndPoseAgeAndTheFigureIsDrawn) {
   EXPECT_TRUE(plain["team"].is_null()) << plain["team"].dump();
   EXPECT_FALSE(plain["counts"].contains("team/pose"));
   EXPECT_GT(plain["matched_states"].get<long>(), 500);
-  const std::string plain_check = "node " + std::string(ILM_SOURCE_DIR) + "/tools/mcap-check/check_mcap.mjs " +
-                                  plain_run + "/run.mcap > " + decoded_path + " 2>&1";
+  const std::string plain_check = "node " + std::string(ILM_SOURCE_DIR) +
+                                  "/tools/mcap-check/check_mcap.mjs " + plain_run + "/run.mcap > " +
+                                  decoded_path + " 2>&1";
   ASSERT_EQ(std::system(plain_check.c_str()), 0) << plain_check;
   for (const nlohmann::json& c : read_json(decoded_path)["indexed"]["channels"])
     EXPECT_NE(c["topic"], "team/pose") << "a monitor without --team recorded team/pose";

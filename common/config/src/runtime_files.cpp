@@ -20,7 +20,8 @@ std::string safe_file_name(std::string text) {
 std::string runtime_file_path(const std::string& process, const std::string& robot_id, int domain) {
   const char* runtime_dir = std::getenv("XDG_RUNTIME_DIR");
   const std::string dir = runtime_dir && *runtime_dir ? runtime_dir : "/tmp";
-  return dir + "/ilm-" + process + "-" + safe_file_name(robot_id) + "-domain" + std::to_string(domain) + ".json";
+  return dir + "/ilm-" + process + "-" + safe_file_name(robot_id) + "-domain" + std::to_string(domain) +
+         ".json";
 }
 
 bool write_file_atomically(const std::string& path, const std::string& text, std::string& error) {

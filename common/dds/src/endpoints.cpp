@@ -1,9 +1,10 @@
 #include "ilm/dds/endpoints.hpp"
 
+#include <fastrtps/types/TypesBase.h>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
-#include <fastrtps/types/TypesBase.h>
 
 namespace ilm::dds {
 

@@ -133,14 +133,16 @@ class Reader : public fdds::DataReaderListener {
                  reader_qos_from_profile(participant, options.profile.empty() ? topic : options.profile),
                  options.depth)]() -> fdds::DataReader* {
               if (!participant.subscriber()) return nullptr;
-              return create_reader_in(participant, participant.topic<PubSubType>(topic), qos, this, partition);
+              return create_reader_in(participant, participant.topic<PubSubType>(topic), qos, this,
+                                      partition);
             },
             [&participant, partition = options.partition](fdds::DataReader* r) {
               delete_reader_in(participant, r, partition);
             }) {}
   Reader(Participant& participant, const std::string& topic, Callback on_sample,
          const std::string& profile = "")
-      : Reader(participant, topic, std::move(on_sample), ReaderOptions{profile, std::string(), 0, std::string()}) {}
+      : Reader(participant, topic, std::move(on_sample),
+               ReaderOptions{profile, std::string(), 0, std::string()}) {}
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
