@@ -5,11 +5,11 @@
 # src/web_server.cpp includes it (a slow header set): the class is a pimpl.
 find_package(websocketpp REQUIRED)
 find_path(ILM_ASIO_INCLUDE_DIR asio.hpp REQUIRED)
-add_library(ilm_web STATIC src/web_server.cpp)
+add_library(ilm_web STATIC src/web_server.cpp src/foxglove_server.cpp)
 target_include_directories(ilm_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ilm_web SYSTEM PRIVATE ${ILM_ASIO_INCLUDE_DIR} ${WEBSOCKETPP_INCLUDE_DIR})
 target_compile_definitions(ilm_web PRIVATE ASIO_STANDALONE)
-target_link_libraries(ilm_web PRIVATE Threads::Threads ilm_warnings)
+target_link_libraries(ilm_web PRIVATE Threads::Threads nlohmann_json::nlohmann_json ilm_warnings)
 
 # embed_web_files(TARGET BASE_DIR FILE...): TARGET gets a source defining
 # ilm::web::embedded_files() with FILEs (relative to BASE_DIR), rebuilt when one changes.

@@ -1,5 +1,5 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_executable(ilm-monitor main.cpp monitor_app.cpp monitor_service.cpp report.cpp recovery_report.cpp figure.cpp live_view.cpp team_tracks.cpp web_view.cpp)
+add_executable(ilm-monitor main.cpp monitor_app.cpp monitor_service.cpp report.cpp recovery_report.cpp figure.cpp live_view.cpp team_tracks.cpp web_view.cpp foxglove_channels.cpp)
 ilm_embed_web_files(ilm-monitor ${CMAKE_CURRENT_SOURCE_DIR}/web index.html live_view.css live_view.js)
 # OpenCV's headers are system headers here, so the project's warnings stay on our code only.
 target_include_directories(ilm-monitor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -7,7 +7,7 @@
 //
 //   ilm-monitor [--domain N] [--robot-id ID] [--team NAME] [--out DIR] [--field FILE]
 //               [--dds-profiles FILE] [--duration S] [--no-live] [--mcap FILE | --no-mcap]
-//               [--http ADDRESS:PORT | --http '']   (the live view: web_view.hpp)
+//               [--http ADDRESS:PORT | --http ''] [--foxglove ADDRESS:PORT | --foxglove '']
 #include "ilm/config/field_config.hpp"
 #include "monitor_service.hpp"
 
@@ -28,19 +28,24 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-live", o.no_live, "print no periodic status");
   cli.add_option("--mcap", o.mcap_path, "MCAP file of every topic (default: run.mcap in --out)");
   cli.add_flag("--no-mcap", o.no_mcap, "record no MCAP file");
+  const auto address_check = [](const std::string& value) {
+    if (value.empty()) return std::string();
+    try {
+      web::parse_http_address(value);
+      return std::string();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+  };
   cli.add_option("--http", o.http,
                  "ADDRESS:PORT of the live view in a browser (docs/web-view.md); '' for none; a port in use "
                  "is a warning")
       ->capture_default_str()
-      ->check([](const std::string& value) {
-        if (value.empty()) return std::string();
-        try {
-          web::parse_http_address(value);
-          return std::string();
-        } catch (const std::invalid_argument& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(address_check);
+  cli.add_option("--foxglove", o.foxglove,
+                 "ADDRESS:PORT of the Foxglove WebSocket server (foxglove.websocket.v1); '' for none")
+      ->capture_default_str()
+      ->check(address_check);
   return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
     const ilm::dds::ServiceOptions& shared = context.options();
     const FieldMap field = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())

@@ -47,17 +47,14 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
   }
   if (!config_.team.empty())
     spdlog::info("watching team '{}' on team/pose ({})", config_.team, dds::team_partition(config_.team));
-  if (!options.http.empty()) {
+  if (!options.http.empty() || !options.foxglove.empty()) {
     WebViewConfig web;
-    web.address = web::parse_http_address(options.http);  // checked by main's option validator
+    // Both checked by main's option validators.
+    if (!options.http.empty()) web.page = web::parse_http_address(options.http);
+    if (!options.foxglove.empty()) web.foxglove = web::parse_http_address(options.foxglove);
     web.robot_id = robot_id;
     web.team = config_.team;
-    try {
-      web_ = std::make_unique<WebView>(participant, field, web);
-      spdlog::info("live view on http://{}:{}/", web.address.host, web_->port());
-    } catch (const std::runtime_error& e) {
-      spdlog::warn("no live view: {}", e.what());
-    }
+    web_ = std::make_unique<WebView>(participant, field, web);
   }
 }
 

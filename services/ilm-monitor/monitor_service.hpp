@@ -26,6 +26,9 @@ struct MonitorOptions {
   /// The live view's ADDRESS:PORT (web_view.hpp); empty: none. A port in use is a warning, not a
   /// failure: a second monitor on one laptop still records and reports.
   std::string http = "127.0.0.1:8090";
+  /// The Foxglove WebSocket server's ADDRESS:PORT (foxglove_channels.hpp); empty: none. In use:
+  /// a warning, as for `http`.
+  std::string foxglove = "127.0.0.1:8765";
 };
 
 class MonitorService : public dds::ServiceApplication {
@@ -48,7 +51,7 @@ class MonitorService : public dds::ServiceApplication {
   LiveView view_;
   MonitorApp app_;
   std::unique_ptr<dds::McapRecorder> recorder_;  // every topic as on the wire (ilm/dds/mcap_recorder.hpp)
-  std::unique_ptr<WebView> web_;                 // --http; null without (or when its port was taken)
+  std::unique_ptr<WebView> web_;                 // --http, --foxglove; null with neither
 };
 
 }  // namespace ilm

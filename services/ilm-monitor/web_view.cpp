@@ -105,9 +105,24 @@ WebView::WebView(dds::Participant& participant, const FieldMap& map, WebViewConf
           participant, "game_state", [this](const msg::GameState& s, const auto&) { on_game_state(s); },
           dds::for_robot(config_.robot_id)) {
   if (!config_.team.empty()) team_ = std::make_unique<dds::TeammatePoses>(participant, config_.team, "");
-  server_ = std::make_unique<web::WebServer>(config_.address, page_files(), "/live", [this] {
-    return std::vector<std::string>{field_json_, state_message()};
-  });
+  const auto where = [](const web::HttpAddress& a) { return a.host + ":" + std::to_string(a.port); };
+  if (config_.page) try {
+      web::WebSocketEndpoint live;
+      live.on_open = [this](web::ClientId) { return std::vector<std::string>{field_json_, state_message()}; };
+      server_ = std::make_unique<web::WebServer>(*config_.page, page_files(), live);
+      spdlog::info("live view on http://{}:{}/", config_.page->host, server_->port());
+    } catch (const std::runtime_error& e) {
+      spdlog::warn("no live view on {}: {}", where(*config_.page), e.what());
+    }
+  if (config_.foxglove) try {
+      const std::string field = foxglove::field_scene(map_);
+      foxglove_ = std::make_unique<web::FoxgloveServer>(
+          *config_.foxglove, "ilm-monitor " + config_.robot_id, foxglove::channels(),
+          [field](std::uint32_t channel) { return channel == foxglove::kField ? field : std::string(); });
+      spdlog::info("Foxglove WebSocket on ws://{}:{}", config_.foxglove->host, foxglove_->port());
+    } catch (const std::runtime_error& e) {
+      spdlog::warn("no Foxglove WebSocket on {}: {}", where(*config_.foxglove), e.what());
+    }
   pusher_ = std::thread([this] { push_loop(); });
 }
 
@@ -119,15 +134,16 @@ WebView::~WebView() {
   wake_.notify_all();
   pusher_.join();
   server_.reset();
+  foxglove_.reset();
 }
 
 void WebView::push_loop() {
   const auto period = std::chrono::duration<double>(1.0 / config_.update_rate);
   std::unique_lock<std::mutex> lock(wake_mutex_);
   while (!wake_.wait_for(lock, period, [this] { return stop_; })) {
-    if (server_->clients() == 0) continue;  // nobody watching: nothing to build
     lock.unlock();
-    server_->broadcast(state_message());
+    if (server_ && server_->clients() > 0) server_->broadcast(state_message());  // else nobody watches
+    if (foxglove_) publish_foxglove();
     lock.lock();
   }
 }
@@ -215,6 +231,70 @@ void WebView::on_game_state(const msg::GameState& s) {
   game_ = s;
 }
 
+std::optional<WebView::FrameView> WebView::frame_view() {
+  if (!estimate_ || !estimate_frame_) return std::nullopt;
+  FrameView view;
+  view.id = estimate_->frame_id();
+  view.status = status_name(estimate_->status());
+  view.solver = estimate_->solver().to_string();
+  view.stamp = dds::to_seconds(estimate_->stamp());
+  std::vector<Observation> observations;
+  const Pose2 estimate = dds::from_msg(estimate_->pose());
+  if (!dds::from_msg(*estimate_frame_, observations) || estimate_->status() != msg::POSE_OK ||
+      !estimate.is_finite())
+    return view;
+  view.estimate = estimate;
+  // The matching, re-derived (see web_view.hpp): ILM from the frame's own estimate.
+  const SolveResult again = solver_.solve(observations, estimate);
+  std::vector<int> matched(observations.size(), -1);
+  if (again.ok())
+    for (const Match& m : again.matches) matched[static_cast<std::size_t>(m.observation)] = m.landmark;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const Eigen::Vector2d p = estimate.transform(observations[i].p_body);
+    foxglove::PlacedDetection d{std::string(to_string(observations[i].type)), p.x(), p.y(), false, 0.0, 0.0};
+    if (matched[i] >= 0) {
+      const Eigen::Vector2d l = map_.landmarks()[static_cast<std::size_t>(matched[i])].p_world;
+      d.matched = true;
+      d.landmark_x = l.x();
+      d.landmark_y = l.y();
+    }
+    view.detections.push_back(d);
+  }
+  return view;
+}
+
+void WebView::publish_foxglove() {
+  const auto ns = [](double seconds) {
+    return static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * 1e9));
+  };
+  std::vector<std::pair<std::uint32_t, std::pair<double, std::string>>> out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (fused_ && fused_->localized() && dds::to_seconds(fused_->stamp()) != foxglove_fused_stamp_) {
+      const double stamp = dds::to_seconds(fused_->stamp());
+      foxglove_fused_stamp_ = stamp;
+      if (foxglove_->subscribed(foxglove::kPose))
+        out.push_back(
+            {foxglove::kPose, {stamp, foxglove::pose_in_frame(dds::from_msg(fused_->pose()), stamp)}});
+      if (odometry_pose_ && foxglove_->subscribed(foxglove::kOdometry))
+        out.push_back({foxglove::kOdometry, {stamp, foxglove::pose_in_frame(*odometry_pose_, stamp)}});
+      for (const msg::GroundTruth& g : truths_)
+        if (std::abs(dds::to_seconds(g.stamp()) - stamp) < 1e-6 && foxglove_->subscribed(foxglove::kTruth))
+          out.push_back({foxglove::kTruth, {stamp, foxglove::pose_in_frame(dds::from_msg(g.pose()), stamp)}});
+    }
+    if (estimate_ && estimate_->frame_id() != foxglove_frame_ &&
+        foxglove_->subscribed(foxglove::kDetections)) {
+      foxglove_frame_ = estimate_->frame_id();
+      if (const std::optional<FrameView> view = frame_view())
+        out.push_back({foxglove::kDetections,
+                       {view->stamp, foxglove::detections_scene(view->detections, view->stamp)}});
+    }
+  }
+  if (foxglove_->subscribed(foxglove::kState))
+    out.push_back({foxglove::kState, {dds::now_seconds(), state_message()}});
+  for (const auto& [channel, message] : out) foxglove_->publish(channel, ns(message.first), message.second);
+}
+
 std::string WebView::state_message() {
   std::lock_guard<std::mutex> lock(mutex_);
   nlohmann::json robot{{"id", config_.robot_id}};
@@ -242,29 +322,14 @@ std::string WebView::state_message() {
   }
   if (odometry_pose_) robot["odometry"] = pose_json(*odometry_pose_);
   if (game_) robot["penalized"] = game_->penalized();
-  if (estimate_ && estimate_frame_) {
-    nlohmann::json frame{{"id", estimate_->frame_id()},
-                         {"status", status_name(estimate_->status())},
-                         {"solver", estimate_->solver().to_string()}};
-    std::vector<Observation> observations;
-    const bool usable = dds::from_msg(*estimate_frame_, observations);
-    const Pose2 estimate = dds::from_msg(estimate_->pose());
+  if (const std::optional<FrameView> view = frame_view()) {
+    nlohmann::json frame{{"id", view->id}, {"status", view->status}, {"solver", view->solver}};
+    if (view->estimate) frame["estimate"] = pose_json(*view->estimate);
     nlohmann::json detections = nlohmann::json::array();
-    if (usable && estimate_->status() == msg::POSE_OK && estimate.is_finite()) {
-      frame["estimate"] = pose_json(estimate);
-      const SolveResult again = solver_.solve(observations, estimate);
-      std::vector<int> matched(observations.size(), -1);
-      if (again.ok())
-        for (const Match& m : again.matches) matched[static_cast<std::size_t>(m.observation)] = m.landmark;
-      for (std::size_t i = 0; i < observations.size(); ++i) {
-        const Eigen::Vector2d p = estimate.transform(observations[i].p_body);
-        nlohmann::json d{{"type", std::string(to_string(observations[i].type))}, {"x", p.x()}, {"y", p.y()}};
-        if (matched[i] >= 0) {
-          const Eigen::Vector2d l = map_.landmarks()[static_cast<std::size_t>(matched[i])].p_world;
-          d["matched"] = {{"x", l.x()}, {"y", l.y()}};
-        }
-        detections.push_back(d);
-      }
+    for (const foxglove::PlacedDetection& d : view->detections) {
+      nlohmann::json j{{"type", d.type}, {"x", d.x}, {"y", d.y}};
+      if (d.matched) j["matched"] = {{"x", d.landmark_x}, {"y", d.landmark_y}};
+      detections.push_back(j);
     }
     frame["detections"] = detections;
     robot["frame"] = frame;

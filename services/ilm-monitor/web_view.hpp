@@ -1,5 +1,6 @@
 #pragma once
-// The monitor's live view in a browser (`ilm-monitor --http ADDRESS:PORT`, docs/web-view.md):
+// The monitor's live view in a browser (`ilm-monitor --http ADDRESS:PORT`, docs/web-view.md) and
+// for Foxglove Studio (`--foxglove ADDRESS:PORT`, foxglove_channels.hpp):
 // one page, served by the monitor itself (services/ilm-monitor/web/, embedded at build time: no
 // CDN, nothing from the internet at a venue), and a WebSocket at /live that pushes the field once
 // and then, 20 times a second, the robot's state: fused pose and covariance, the truth in
@@ -27,17 +28,20 @@
 #include <thread>
 #include <vector>
 
+#include "foxglove_channels.hpp"
 #include "ilm/core/estimation/iterative_solver.hpp"
 #include "ilm/core/model/field_map.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/team.hpp"
+#include "ilm/web/foxglove_server.hpp"
 #include "ilm/web/web_server.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
 
 namespace ilm {
 
 struct WebViewConfig {
-  web::HttpAddress address;
+  std::optional<web::HttpAddress> page;      ///< the page and /live; none: no page
+  std::optional<web::HttpAddress> foxglove;  ///< the Foxglove WebSocket server; none: none
   std::string robot_id = "robot1";
   std::string team;             ///< teammates' team/pose to show; empty: none
   double update_rate = 20.0;    ///< [Hz] state pushes while a page is open
@@ -49,14 +53,16 @@ std::string field_message(const FieldMap& map);
 
 class WebView {
  public:
-  /// Starts serving at once; throws std::runtime_error naming the address when it cannot.
+  /// Starts serving at once. A server whose address cannot be had (a port in use) is left out
+  /// with a warning naming it; the other still serves.
   WebView(dds::Participant& participant, const FieldMap& map, WebViewConfig config);
   ~WebView();
   WebView(const WebView&) = delete;
   WebView& operator=(const WebView&) = delete;
 
-  int port() const { return server_->port(); }
-  web::WebServerCounts counts() const { return server_->counts(); }
+  /// The page's port (0 without a page) and the Foxglove server's (0 without one).
+  int port() const { return server_ ? server_->port() : 0; }
+  int foxglove_port() const { return foxglove_ ? foxglove_->port() : 0; }
   /// The state message of now (what the next push sends).
   std::string state_message();
 
@@ -72,8 +78,18 @@ class WebView {
   void on_estimate(const msg::PoseEstimate& s);
   void on_health(const msg::Health& s);
   void on_game_state(const msg::GameState& s);
+  /// The newest frame that has its estimate, its detections placed by it (with mutex_ held).
+  struct FrameView {
+    unsigned long long id = 0;
+    std::string status, solver;
+    std::optional<Pose2> estimate;
+    double stamp = 0.0;
+    std::vector<foxglove::PlacedDetection> detections;
+  };
+  std::optional<FrameView> frame_view();
   void add_event(const std::string& kind, const std::string& text);  // with mutex_ held
   void push_loop();
+  void publish_foxglove();
 
   FieldMap map_;
   WebViewConfig config_;
@@ -91,6 +107,10 @@ class WebView {
   std::optional<msg::GameState> game_;
   std::deque<Event> events_;
   std::unique_ptr<web::WebServer> server_;
+  std::unique_ptr<web::FoxgloveServer> foxglove_;
+  // What went to Foxglove last, so that each message leaves once (pusher thread only).
+  double foxglove_fused_stamp_ = -1.0;
+  unsigned long long foxglove_frame_ = 0;
   std::unique_ptr<dds::TeammatePoses> team_;
   std::mutex wake_mutex_;
   std::condition_variable wake_;

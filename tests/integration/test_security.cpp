@@ -257,6 +257,8 @@ nlohmann::json monitor_report(const std::string& dir, int domain, const TempDir&
                                      "--no-live",
                                      "--http",
                                      "",
+                                     "--foxglove",
+                                     "",
                                      "--out",
                                      out,
                                      "--duration",

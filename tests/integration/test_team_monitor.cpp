@@ -42,6 +42,8 @@ std::vector<std::string> monitor_command(const std::string& out, bool team) {
                                 "--no-live",
                                 "--http",
                                 "",
+                                "--foxglove",
+                                "",
                                 "--out",
                                 out};
   if (team) argv.insert(argv.end(), {"--team", "team1"});

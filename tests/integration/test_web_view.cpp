@@ -5,6 +5,9 @@
 // (at least 10 states a second drawn), load nothing from anywhere but the monitor, and show the
 // values the pipeline published: the fused pose of a fused_state this test saw on DDS with the
 // same stamp, the truth beside it, and the frame's detections joined to landmarks of their type.
+// Foxglove's own client library (@foxglove/ws-protocol: tools/web-check/check_foxglove.mjs)
+// connects to the monitor's Foxglove WebSocket server and must receive every channel under
+// Foxglove's schemas, at the push rate, with the same values.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "child_process.hpp"
@@ -30,8 +34,27 @@ using namespace std::chrono_literals;
 constexpr int kDomain = test::domain(0);
 // TCP, beside the UDP ports 30000 + 10 * domain that the UDP tests take.
 constexpr int kHttpPort = 30000 + 10 * kDomain + 5;
+constexpr int kFoxglovePort = kHttpPort + 1;
 
-TEST(WebView, ChromiumShowsThePipelinesFusedPoseTruthAndMatchesLive) {
+/// Runs `command` (stdout into `out`); its exit status and standard error.
+std::pair<int, std::string> run_client(const std::string& command, const std::string& out,
+                                       const std::string& err) {
+  const int status = std::system((command + " > " + out + " 2> " + err).c_str());
+  std::ifstream err_file(err);
+  return {status, std::string((std::istreambuf_iterator<char>(err_file)), std::istreambuf_iterator<char>())};
+}
+
+/// The fused_state of `stamp_ns` among those the test read (within 1 us: a JSON double's rounding).
+std::optional<msg::FusedState> fused_at(std::mutex& mutex,
+                                        const std::map<long long, msg::FusedState>& by_stamp,
+                                        long long stamp_ns) {
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto it = by_stamp.lower_bound(stamp_ns - 1000);
+  if (it == by_stamp.end() || std::abs(it->first - stamp_ns) >= 1000) return std::nullopt;
+  return it->second;
+}
+
+TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatchesLive) {
   const TempDir dir;
   std::mutex mutex;
   std::map<long long, msg::FusedState> fused_by_stamp;  // [ns]
@@ -46,23 +69,27 @@ TEST(WebView, ChromiumShowsThePipelinesFusedPoseTruthAndMatchesLive) {
   std::vector<std::unique_ptr<test::ChildProcess>> processes;
   for (auto [name, argv] : test::sim_pipeline_commands(kDomain, dir.path("run"), "")) {
     if (name == "ilm-monitor")
-      for (std::size_t i = 0; i + 1 < argv.size(); ++i)
+      for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
         if (argv[i] == "--http") argv[i + 1] = "127.0.0.1:" + std::to_string(kHttpPort);
+        if (argv[i] == "--foxglove") argv[i + 1] = "127.0.0.1:" + std::to_string(kFoxglovePort);
+      }
     processes.push_back(std::make_unique<test::ChildProcess>(argv));
   }
   std::this_thread::sleep_for(12s);  // start-up, 2 s on the touch line, localized and walking
 
   const std::string url = "http://127.0.0.1:" + std::to_string(kHttpPort) + "/";
-  const std::string out = dir.path("seen.json"), err = dir.path("seen.err");
-  const std::string command = "node " + std::string(ILM_SOURCE_DIR) +
-                              "/tools/web-check/check_live_view.mjs " + url + " --seconds 4 > " + out +
-                              " 2> " + err;
-  const int status = std::system(command.c_str());
+  const std::string clients = std::string(ILM_SOURCE_DIR) + "/tools/web-check/";
+  const std::string out = dir.path("seen.json"), foxglove_out = dir.path("foxglove.json");
+  const auto [status, err_text] = run_client(
+      "node " + clients + "check_live_view.mjs " + url + " --seconds 4", out, dir.path("seen.err"));
+  const auto [foxglove_status, foxglove_err] =
+      run_client("node " + clients + "check_foxglove.mjs ws://127.0.0.1:" + std::to_string(kFoxglovePort) +
+                     " --seconds 3",
+                 foxglove_out, dir.path("foxglove.err"));
   for (auto& p : processes) EXPECT_TRUE(p->running()) << "a process of the pipeline died";
   processes.clear();
-  std::ifstream err_file(err);
-  const std::string err_text((std::istreambuf_iterator<char>(err_file)), std::istreambuf_iterator<char>());
-  ASSERT_EQ(status, 0) << command << ": " << err_text;
+  ASSERT_EQ(status, 0) << "check_live_view.mjs: " << err_text;
+  ASSERT_EQ(foxglove_status, 0) << "check_foxglove.mjs: " << foxglove_err;
   std::ifstream seen_file(out);
   const nlohmann::json seen = nlohmann::json::parse(seen_file);
 
@@ -85,14 +112,9 @@ TEST(WebView, ChromiumShowsThePipelinesFusedPoseTruthAndMatchesLive) {
   const nlohmann::json& robot = seen["state"]["robots"][0];
   ASSERT_TRUE(robot["localized"].get<bool>()) << robot.dump();
   const long long stamp_ns = std::llround(robot["stamp"].get<double>() * 1e9);
-  msg::FusedState published;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = fused_by_stamp.lower_bound(stamp_ns - 1000);  // the JSON double's rounding: < 1 us
-    ASSERT_TRUE(it != fused_by_stamp.end() && std::abs(it->first - stamp_ns) < 1000)
-        << "no fused_state with the page's stamp " << stamp_ns;
-    published = it->second;
-  }
+  const std::optional<msg::FusedState> page_state = fused_at(mutex, fused_by_stamp, stamp_ns);
+  ASSERT_TRUE(page_state) << "no fused_state with the page's stamp " << stamp_ns;
+  const msg::FusedState& published = *page_state;
   const Pose2 pose = dds::from_msg(published.pose());
   EXPECT_NEAR(robot["pose"]["x"].get<double>(), pose.x, 1e-9);
   EXPECT_NEAR(robot["pose"]["y"].get<double>(), pose.y, 1e-9);
@@ -120,6 +142,56 @@ TEST(WebView, ChromiumShowsThePipelinesFusedPoseTruthAndMatchesLive) {
   EXPECT_NE(seen["robots_text"][0].get<std::string>().find("robot1: localized (ilm)"), std::string::npos)
       << seen["robots_text"][0];
   EXPECT_GE(seen["processes_text"].size(), 4u);  // fusion, perception, sim, solver
+
+  // Foxglove's own client (@foxglove/ws-protocol): the server's info, every channel under its
+  // schema, the messages at the push rate, and the values the pipeline published.
+  std::ifstream foxglove_file(foxglove_out);
+  const nlohmann::json fox = nlohmann::json::parse(foxglove_file);
+  EXPECT_EQ(fox["serverInfo"]["name"], "ilm-monitor robot1");
+  std::map<std::string, std::string> schemas;
+  for (const auto& c : fox["channels"]) {
+    EXPECT_EQ(c["encoding"], "json") << c.dump();
+    EXPECT_EQ(c["schemaEncoding"], "jsonschema") << c.dump();
+    EXPECT_FALSE(nlohmann::json::parse(c["schema"].get<std::string>()).is_discarded());
+    schemas[c["topic"]] = c["schemaName"];
+  }
+  const std::map<std::string, std::string> expected{
+      {"/ilm/pose", "foxglove.PoseInFrame"},     {"/ilm/truth", "foxglove.PoseInFrame"},
+      {"/ilm/odometry", "foxglove.PoseInFrame"}, {"/ilm/detections", "foxglove.SceneUpdate"},
+      {"/ilm/field", "foxglove.SceneUpdate"},    {"/ilm/state", "ilm.LiveState"}};
+  EXPECT_EQ(schemas, expected);
+  const nlohmann::json& topics = fox["topics"];
+  for (const char* topic : {"/ilm/pose", "/ilm/truth", "/ilm/odometry", "/ilm/detections", "/ilm/state"}) {
+    ASSERT_TRUE(topics.contains(topic)) << "nothing on " << topic;
+    EXPECT_GE(topics[topic]["count"].get<int>(), 30) << topic << ": fewer than 10 a second over 3 s";
+    std::printf("Foxglove %s: %d messages in 3 s\n", topic, topics[topic]["count"].get<int>());
+  }
+  ASSERT_TRUE(topics.contains("/ilm/field"));
+  EXPECT_EQ(topics["/ilm/field"]["count"].get<int>(), 1) << "the field once per subscription";
+  EXPECT_EQ(topics["/ilm/field"]["last"]["entities"][0]["spheres"].size(), map.landmarks().size());
+  const nlohmann::json& fox_pose = topics["/ilm/pose"]["last"];
+  const long long fox_stamp = fox_pose["timestamp"]["sec"].get<long long>() * 1000000000LL +
+                              fox_pose["timestamp"]["nsec"].get<long long>();
+  const std::optional<msg::FusedState> fox_state = fused_at(mutex, fused_by_stamp, fox_stamp);
+  ASSERT_TRUE(fox_state) << "no fused_state with the Foxglove pose's stamp " << fox_stamp;
+  const Pose2 fox_published = dds::from_msg(fox_state->pose());
+  EXPECT_EQ(fox_pose["frame_id"], "field");
+  EXPECT_NEAR(fox_pose["pose"]["position"]["x"].get<double>(), fox_published.x, 1e-9);
+  EXPECT_NEAR(fox_pose["pose"]["position"]["y"].get<double>(), fox_published.y, 1e-9);
+  const double yaw = 2.0 * std::atan2(fox_pose["pose"]["orientation"]["z"].get<double>(),
+                                      fox_pose["pose"]["orientation"]["w"].get<double>());
+  EXPECT_NEAR(std::remainder(yaw - fox_published.theta, 2.0 * M_PI), 0.0, 1e-9);
+  const nlohmann::json& fox_truth = topics["/ilm/truth"]["last"]["pose"]["position"];
+  EXPECT_LT(std::hypot(fox_truth["x"].get<double>() - fox_published.x,
+                       fox_truth["y"].get<double>() - fox_published.y),
+            1.0);
+  // Malformed requests are answered, each with a status message, and the connection goes on (the
+  // messages above arrived after them).
+  std::string statuses;
+  for (const auto& st : fox["status"]) statuses += st["message"].get<std::string>() + "; ";
+  EXPECT_NE(statuses.find("no channel 999999"), std::string::npos) << statuses;
+  EXPECT_NE(statuses.find("not a JSON object"), std::string::npos) << statuses;
+  EXPECT_NE(statuses.find("already in use"), std::string::npos) << statuses;
 }
 
 }  // namespace

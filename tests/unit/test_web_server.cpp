@@ -64,7 +64,7 @@ const char* kUpgrade =
 
 TEST(WebServer, ServesItsFilesAndRefusesOtherPaths) {
   WebServer server({"127.0.0.1", 0},
-                   {{"/", {"text/html", "<p>page</p>"}}, {"/a.js", {"text/javascript", "x=1"}}}, "/live", {});
+                   {{"/", {"text/html", "<p>page</p>"}}, {"/a.js", {"text/javascript", "x=1"}}}, WebSocketEndpoint{});
   ASSERT_GT(server.port(), 0);
   const std::string page = get(server.port(), "/");
   EXPECT_NE(page.find("200 OK"), std::string::npos) << page;
@@ -77,7 +77,9 @@ TEST(WebServer, ServesItsFilesAndRefusesOtherPaths) {
 }
 
 TEST(WebServer, GreetsAWebSocketClientAndRefusesOtherWebSocketPaths) {
-  WebServer server({"127.0.0.1", 0}, {}, "/live", [] { return std::vector<std::string>{"hello-field"}; });
+  WebSocketEndpoint live;
+  live.on_open = [](ClientId) { return std::vector<std::string>{"hello-field"}; };
+  WebServer server({"127.0.0.1", 0}, {}, live);
   Client c(server.port());
   c.send(kUpgrade);
   const std::string answer = c.read_until("hello-field");
@@ -94,7 +96,7 @@ TEST(WebServer, GreetsAWebSocketClientAndRefusesOtherWebSocketPaths) {
 
 TEST(WebServer, AClientThatStopsReadingLosesUpdatesInsteadOfQueueingThem) {
   constexpr std::size_t kLimit = 256 * 1024;
-  WebServer server({"127.0.0.1", 0}, {{"/", {"text/html", "ok"}}}, "/live", {}, kLimit);
+  WebServer server({"127.0.0.1", 0}, {{"/", {"text/html", "ok"}}}, WebSocketEndpoint{}, kLimit);
   Client slow(server.port());
   slow.send(kUpgrade);
   slow.read_until("\r\n\r\n");
@@ -116,15 +118,15 @@ TEST(WebServer, AClientThatStopsReadingLosesUpdatesInsteadOfQueueingThem) {
 }
 
 TEST(WebServer, AnAddressInUseOrNotOfThisMachineIsAClearError) {
-  WebServer first({"127.0.0.1", 0}, {}, "/live", {});
+  WebServer first({"127.0.0.1", 0}, {}, WebSocketEndpoint{});
   try {
-    WebServer second({"127.0.0.1", first.port()}, {}, "/live", {});
+    WebServer second({"127.0.0.1", first.port()}, {}, WebSocketEndpoint{});
     FAIL() << "a second server on one port";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("127.0.0.1:" + std::to_string(first.port())), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(WebServer({"192.0.2.1", 0}, {}, "/live", {}), std::runtime_error);  // TEST-NET-1: not ours
+  EXPECT_THROW(WebServer({"192.0.2.1", 0}, {}, WebSocketEndpoint{}), std::runtime_error);  // TEST-NET-1: not ours
 }
 
 TEST(WebServer, ParsesAddressAndPortAndNamesWhatIsWrong) {

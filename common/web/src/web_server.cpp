@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <thread>
 #include <websocketpp/config/asio_no_tls.hpp>
@@ -34,19 +33,20 @@ HttpAddress parse_http_address(const std::string& text) {
 
 class WebServer::Impl {
  public:
-  Impl(const HttpAddress& address, std::map<std::string, StaticFile> files, std::string websocket_path,
-       Greeting greeting, std::size_t max_queued_bytes)
-      : files_(std::move(files)),
-        websocket_path_(std::move(websocket_path)),
-        greeting_(std::move(greeting)),
-        max_queued_(max_queued_bytes) {
+  Impl(const HttpAddress& address, std::map<std::string, StaticFile> files, WebSocketEndpoint endpoint,
+       std::size_t max_queued_bytes)
+      : files_(std::move(files)), endpoint_(std::move(endpoint)), max_queued_(max_queued_bytes) {
     server_.clear_access_channels(websocketpp::log::alevel::all);
     server_.clear_error_channels(websocketpp::log::elevel::all);
     server_.init_asio();
     server_.set_reuse_addr(true);
     server_.set_http_handler([this](Handle h) { on_http(h); });
-    server_.set_validate_handler(
-        [this](Handle h) { return server_.get_con_from_hdl(h)->get_resource() == websocket_path_; });
+    server_.set_validate_handler([this](Handle h) { return validate(h); });
+    server_.set_message_handler([this](Handle h, Server::message_ptr m) {
+      const auto it = clients_.find(h);
+      if (it != clients_.end() && m->get_opcode() == websocketpp::frame::opcode::text && endpoint_.on_text)
+        endpoint_.on_text(it->second, m->get_payload());
+    });
     server_.set_open_handler([this](Handle h) { on_open(h); });
     server_.set_close_handler([this](Handle h) { forget(h); });
     server_.set_fail_handler([this](Handle h) { forget(h); });
@@ -68,7 +68,8 @@ class WebServer::Impl {
     asio::post(server_.get_io_service(), [this] {
       websocketpp::lib::error_code ignored;
       server_.stop_listening(ignored);
-      for (const Handle& h : clients_) server_.close(h, websocketpp::close::status::going_away, "", ignored);
+      for (const auto& [h, id] : clients_)
+        server_.close(h, websocketpp::close::status::going_away, "", ignored);
       clients_.clear();
     });
     // Closing handshakes get a moment; stop() ends whatever is left.
@@ -79,16 +80,16 @@ class WebServer::Impl {
 
   void broadcast(std::string text) {
     asio::post(server_.get_io_service(), [this, text = std::move(text)] {
-      for (const Handle& h : clients_) {
-        websocketpp::lib::error_code ec;
-        Server::connection_ptr c = server_.get_con_from_hdl(h, ec);
-        if (ec) continue;
-        if (c->get_buffered_amount() > max_queued_) {
-          ++counts_.dropped_for_slow_clients;
-          continue;
-        }
-        if (!c->send(text, websocketpp::frame::opcode::text)) ++counts_.messages_sent;
-      }
+      for (const auto& [h, id] : clients_) send_now(h, text, websocketpp::frame::opcode::text);
+      publish_counts();
+    });
+  }
+
+  void send(ClientId client, std::string data, bool binary) {
+    asio::post(server_.get_io_service(), [this, client, data = std::move(data), binary] {
+      for (const auto& [h, id] : clients_)
+        if (id == client)
+          send_now(h, data, binary ? websocketpp::frame::opcode::binary : websocketpp::frame::opcode::text);
       publish_counts();
     });
   }
@@ -123,19 +124,46 @@ class WebServer::Impl {
     publish_counts();
   }
 
+  bool validate(Handle h) {
+    Server::connection_ptr c = server_.get_con_from_hdl(h);
+    if (c->get_resource() != endpoint_.path) return false;
+    if (endpoint_.subprotocol.empty()) return true;
+    for (const std::string& offered : c->get_requested_subprotocols())
+      if (offered == endpoint_.subprotocol) {
+        c->select_subprotocol(offered);
+        return true;
+      }
+    return false;
+  }
+
+  // On the server's thread. A client whose queue is full misses this one.
+  void send_now(const Handle& h, const std::string& data, websocketpp::frame::opcode::value opcode) {
+    websocketpp::lib::error_code ec;
+    Server::connection_ptr c = server_.get_con_from_hdl(h, ec);
+    if (ec) return;
+    if (c->get_buffered_amount() > max_queued_) {
+      ++counts_.dropped_for_slow_clients;
+      return;
+    }
+    if (!c->send(data, opcode)) ++counts_.messages_sent;
+  }
+
   void forget(Handle h) {
-    clients_.erase(h);
+    const auto it = clients_.find(h);
+    if (it == clients_.end()) return;
+    const ClientId id = it->second;
+    clients_.erase(it);
+    if (endpoint_.on_close) endpoint_.on_close(id);
     publish_counts();
   }
 
   void on_open(Handle h) {
-    clients_.insert(h);
+    const ClientId id = ++last_client_;
+    clients_[h] = id;
     ++counts_.clients_opened;
-    if (greeting_) {
-      websocketpp::lib::error_code ec;
-      for (const std::string& message : greeting_())
-        server_.send(h, message, websocketpp::frame::opcode::text, ec);
-    }
+    if (endpoint_.on_open)
+      for (const std::string& message : endpoint_.on_open(id))
+        send_now(h, message, websocketpp::frame::opcode::text);
     publish_counts();
   }
 
@@ -149,11 +177,11 @@ class WebServer::Impl {
 
   Server server_;
   std::map<std::string, StaticFile> files_;
-  std::string websocket_path_;
-  Greeting greeting_;
+  WebSocketEndpoint endpoint_;
   std::size_t max_queued_;
-  std::set<Handle, std::owner_less<Handle>> clients_;  // on the server's thread only
-  WebServerCounts counts_;                             // on the server's thread only
+  std::map<Handle, ClientId, std::owner_less<Handle>> clients_;  // on the server's thread only
+  ClientId last_client_ = 0;
+  WebServerCounts counts_;  // on the server's thread only
   mutable std::mutex counts_mutex_;
   WebServerCounts published_counts_;
   std::size_t client_count_ = 0;
@@ -162,14 +190,16 @@ class WebServer::Impl {
 };
 
 WebServer::WebServer(const HttpAddress& address, std::map<std::string, StaticFile> files,
-                     std::string websocket_path, Greeting greeting, std::size_t max_queued_bytes)
-    : impl_(std::make_unique<Impl>(address, std::move(files), std::move(websocket_path), std::move(greeting),
-                                   max_queued_bytes)) {}
+                     WebSocketEndpoint endpoint, std::size_t max_queued_bytes)
+    : impl_(std::make_unique<Impl>(address, std::move(files), std::move(endpoint), max_queued_bytes)) {}
 
 WebServer::~WebServer() = default;
 
 void WebServer::broadcast(std::string text) {
   impl_->broadcast(std::move(text));
+}
+void WebServer::send(ClientId client, std::string data, bool binary) {
+  impl_->send(client, std::move(data), binary);
 }
 int WebServer::port() const {
   return impl_->port();

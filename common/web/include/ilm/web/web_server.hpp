@@ -1,14 +1,17 @@
 #pragma once
-// One port serving a page and pushing updates to it (the monitor's live view, docs/web-view.md):
-// HTTP GET of a fixed set of files, and WebSocket clients on one path, each sent what the
-// `greeting` returns when it connects and then every broadcast(). Runs on a thread of its own.
+// One port serving files and WebSocket clients (the monitor's live view and its Foxglove
+// WebSocket server, docs/web-view.md): HTTP GET of a fixed set of files, and WebSocket clients on
+// one path (offering the endpoint's subprotocol, when it has one), each sent what on_open returns
+// when it connects and then every broadcast() or send() to it. Runs on a thread of its own; the
+// endpoint's callbacks run on that thread.
 //
-// A client that falls behind loses updates instead of queueing them: broadcast() skips a client
-// whose send queue holds more than max_queued_bytes, so a slow browser (or a laptop on a poor
-// link) always shows the newest state a moment late rather than an ever older one.
+// A client that falls behind loses updates instead of queueing them: broadcast() and send() skip a
+// client whose send queue holds more than max_queued_bytes, so a slow browser (or a laptop on a
+// poor link) always shows the newest state a moment late rather than an ever older one.
 //
-//   ilm::web::WebServer server({"127.0.0.1", 8090}, {{"/", {"text/html", page}}}, "/live",
-//                              [] { return std::vector<std::string>{field_json}; });
+//   ilm::web::WebSocketEndpoint live;
+//   live.on_open = [](ilm::web::ClientId) { return std::vector<std::string>{field_json}; };
+//   ilm::web::WebServer server({"127.0.0.1", 8090}, {{"/", {"text/html", page}}}, live);
 //   server.broadcast(state_json);   // from any thread
 
 #include <cstdint>
@@ -42,19 +45,33 @@ struct WebServerCounts {
   unsigned long long dropped_for_slow_clients = 0;
 };
 
+using ClientId = std::uint64_t;
+
+struct WebSocketEndpoint {
+  std::string path = "/live";  ///< the request path clients connect to
+  /// Non-empty: a client must offer this subprotocol (Sec-WebSocket-Protocol), and it is selected;
+  /// a client that does not is refused.
+  std::string subprotocol;
+  /// Text messages sent to a client when it connects (the field, the server's info).
+  std::function<std::vector<std::string>(ClientId)> on_open;
+  std::function<void(ClientId, const std::string&)> on_text;  ///< a text message from a client
+  std::function<void(ClientId)> on_close;
+};
+
 class WebServer {
  public:
-  using Greeting = std::function<std::vector<std::string>()>;
   /// Listens on `address` at once; throws std::runtime_error naming the address when it cannot
   /// (in use, not an address of this machine). `files` by request path ("/" for the page).
-  WebServer(const HttpAddress& address, std::map<std::string, StaticFile> files, std::string websocket_path,
-            Greeting greeting, std::size_t max_queued_bytes = 1 << 20);
+  WebServer(const HttpAddress& address, std::map<std::string, StaticFile> files, WebSocketEndpoint endpoint,
+            std::size_t max_queued_bytes = 1 << 20);
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;
 
   /// Sends `text` to every WebSocket client that keeps up (see above). Thread-safe.
   void broadcast(std::string text);
+  /// Sends `data` to one client (binary or text) if it is connected and keeps up. Thread-safe.
+  void send(ClientId client, std::string data, bool binary);
   int port() const;
   std::size_t clients() const;
   WebServerCounts counts() const;
