@@ -64,7 +64,8 @@ const char* kUpgrade =
 
 TEST(WebServer, ServesItsFilesAndRefusesOtherPaths) {
   WebServer server({"127.0.0.1", 0},
-                   {{"/", {"text/html", "<p>page</p>"}}, {"/a.js", {"text/javascript", "x=1"}}}, WebSocketEndpoint{});
+                   {{"/", {"text/html", "<p>page</p>"}}, {"/a.js", {"text/javascript", "x=1"}}},
+                   WebSocketEndpoint{});
   ASSERT_GT(server.port(), 0);
   const std::string page = get(server.port(), "/");
   EXPECT_NE(page.find("200 OK"), std::string::npos) << page;
@@ -126,7 +127,8 @@ TEST(WebServer, AnAddressInUseOrNotOfThisMachineIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("127.0.0.1:" + std::to_string(first.port())), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(WebServer({"192.0.2.1", 0}, {}, WebSocketEndpoint{}), std::runtime_error);  // TEST-NET-1: not ours
+  EXPECT_THROW(WebServer({"192.0.2.1", 0}, {}, WebSocketEndpoint{}),
+               std::runtime_error);  // TEST-NET-1: not ours
 }
 
 TEST(WebServer, ParsesAddressAndPortAndNamesWhatIsWrong) {
