@@ -7,9 +7,11 @@
 //
 //   ilm-monitor [--domain N] [--robot-id ID] [--team NAME] [--out DIR] [--field FILE]
 //               [--dds-profiles FILE] [--duration S] [--no-live] [--mcap FILE | --no-mcap]
-//               [--http ADDRESS:PORT | --http ''] [--foxglove ADDRESS:PORT | --foxglove '']
+//               [--http ADDRESS:PORT | --no-http] [--foxglove ADDRESS:PORT | --no-foxglove]
+//   ilm-monitor --replay RUN_DIR_OR_MCAP [--http ADDRESS:PORT] [--foxglove ADDRESS:PORT]
 #include "ilm/config/field_config.hpp"
 #include "monitor_service.hpp"
+#include "replay_service.hpp"
 
 int main(int argc, char** argv) {
   using namespace ilm;
@@ -46,10 +48,22 @@ int main(int argc, char** argv) {
                  "ADDRESS:PORT of the Foxglove WebSocket server (foxglove.websocket.v1); '' for none")
       ->capture_default_str()
       ->check(address_check);
-  return service.run(argc, argv, [&](ilm::dds::ServiceContext& context) {
-    const ilm::dds::ServiceOptions& shared = context.options();
-    const FieldMap field = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
-                                                : load_field_map(o.field_path);
-    return std::make_unique<MonitorService>(context.participant(), o, field, shared.robot_id, shared.domain);
-  });
+  bool no_http = false, no_foxglove = false;
+  cli.add_flag("--no-http", no_http, "serve no live view (as --http '')");
+  cli.add_flag("--no-foxglove", no_foxglove, "serve no Foxglove WebSocket (as --foxglove '')");
+  std::string replay;
+  cli.add_option("--replay", replay,
+                 "RUN_DIR or MCAP file: show that recorded run in the live view (play, pause, a time slider) "
+                 "instead of watching DDS");
+  return service.run(
+      argc, argv, [&](ilm::dds::ServiceContext& context) -> std::unique_ptr<ilm::dds::ServiceApplication> {
+        const ilm::dds::ServiceOptions& shared = context.options();
+        const FieldMap field = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
+                                                    : load_field_map(o.field_path);
+        if (no_http) o.http.clear();
+        if (no_foxglove) o.foxglove.clear();
+        if (!replay.empty()) return std::make_unique<ReplayService>(replay, field, o, shared.robot_id);
+        return std::make_unique<MonitorService>(context.participant(), o, field, shared.robot_id,
+                                                shared.domain);
+      });
 }

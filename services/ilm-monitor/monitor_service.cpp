@@ -54,7 +54,7 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
     if (!options.foxglove.empty()) web.foxglove = web::parse_http_address(options.foxglove);
     web.robot_id = robot_id;
     web.team = config_.team;
-    web_ = std::make_unique<WebView>(participant, field, web);
+    web_ = std::make_unique<WebView>(&participant, field, web);
   }
 }
 

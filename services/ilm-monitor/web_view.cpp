@@ -80,35 +80,19 @@ std::string field_message(const FieldMap& map) {
       .dump();
 }
 
-WebView::WebView(dds::Participant& participant, const FieldMap& map, WebViewConfig config)
-    : map_(map),
-      config_(std::move(config)),
-      field_json_(field_message(map_)),
-      solver_(map_, IlmConfig{}),
-      fused_reader_(
-          participant, "fused_state", [this](const msg::FusedState& s, const auto&) { on_fused(s); },
-          dds::for_robot(config_.robot_id)),
-      truth_reader_(
-          participant, "sim/ground_truth", [this](const msg::GroundTruth& s, const auto&) { on_truth(s); },
-          dds::for_robot(config_.robot_id)),
-      odometry_reader_(
-          participant, "odometry", [this](const msg::Odometry& s, const auto&) { on_odometry(s); },
-          dds::for_robot(config_.robot_id)),
-      landmarks_reader_(
-          participant, "landmarks", [this](const msg::Landmarks& s, const auto&) { on_landmarks(s); },
-          dds::for_robot(config_.robot_id)),
-      estimate_reader_(
-          participant, "pose_estimate", [this](const msg::PoseEstimate& s, const auto&) { on_estimate(s); },
-          dds::for_robot(config_.robot_id)),
-      health_reader_(participant, "health", [this](const msg::Health& s, const auto&) { on_health(s); }),
-      game_reader_(
-          participant, "game_state", [this](const msg::GameState& s, const auto&) { on_game_state(s); },
-          dds::for_robot(config_.robot_id)) {
-  if (!config_.team.empty()) team_ = std::make_unique<dds::TeammatePoses>(participant, config_.team, "");
+WebView::WebView(dds::Participant* participant, const FieldMap& map, WebViewConfig config)
+    : map_(map), config_(std::move(config)), field_json_(field_message(map_)), solver_(map_, IlmConfig{}) {
+  if (participant && !config_.team.empty())
+    team_ = std::make_unique<dds::TeammatePoses>(*participant, config_.team, "");
   const auto where = [](const web::HttpAddress& a) { return a.host + ":" + std::to_string(a.port); };
   if (config_.page) try {
       web::WebSocketEndpoint live;
       live.on_open = [this](web::ClientId) { return std::vector<std::string>{field_json_, state_message()}; };
+      live.on_text = [this](web::ClientId, const std::string& text) {
+        // The page's replay requests; anything else (or anything live) is ignored.
+        const nlohmann::json request = nlohmann::json::parse(text, nullptr, false);
+        if (config_.on_request && request.is_object()) config_.on_request(request);
+      };
       server_ = std::make_unique<web::WebServer>(*config_.page, page_files(), live);
       spdlog::info("live view on http://{}:{}/", config_.page->host, server_->port());
     } catch (const std::runtime_error& e) {
@@ -123,7 +107,41 @@ WebView::WebView(dds::Participant& participant, const FieldMap& map, WebViewConf
     } catch (const std::runtime_error& e) {
       spdlog::warn("no Foxglove WebSocket on {}: {}", where(*config_.foxglove), e.what());
     }
+  if (participant) {
+    dds::Participant& p = *participant;
+    const dds::ReaderOptions mine = dds::for_robot(config_.robot_id);
+    fused_reader_.emplace(
+        p, "fused_state", [this](const msg::FusedState& s, const auto&) { take(s); }, mine);
+    truth_reader_.emplace(
+        p, "sim/ground_truth", [this](const msg::GroundTruth& s, const auto&) { take(s); }, mine);
+    odometry_reader_.emplace(
+        p, "odometry", [this](const msg::Odometry& s, const auto&) { take(s); }, mine);
+    landmarks_reader_.emplace(
+        p, "landmarks", [this](const msg::Landmarks& s, const auto&) { take(s); }, mine);
+    estimate_reader_.emplace(
+        p, "pose_estimate", [this](const msg::PoseEstimate& s, const auto&) { take(s); }, mine);
+    health_reader_.emplace(
+        p, "health", [this](const msg::Health& s, const auto&) { take(s); }, dds::ReaderOptions{});
+    game_reader_.emplace(
+        p, "game_state", [this](const msg::GameState& s, const auto&) { take(s); }, mine);
+  }
   pusher_ = std::thread([this] { push_loop(); });
+}
+
+void WebView::clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fused_.reset();
+  truths_.clear();
+  odometry_pose_.reset();
+  odometry_stamp_ = 0.0;
+  frames_.clear();
+  estimate_.reset();
+  estimate_frame_.reset();
+  processes_.clear();
+  game_.reset();
+  events_.clear();
+  foxglove_fused_stamp_ = -1.0;
+  foxglove_frame_ = 0;
 }
 
 WebView::~WebView() {
@@ -149,11 +167,12 @@ void WebView::push_loop() {
 }
 
 void WebView::add_event(const std::string& kind, const std::string& text) {
-  events_.push_back({dds::now_seconds(), kind, text});
+  events_.push_back({now(), kind, text});
   while (events_.size() > config_.max_events) events_.pop_front();
 }
 
-void WebView::on_fused(const msg::FusedState& s) {
+void WebView::take(const msg::FusedState& s) {
+  if (s.robot_id() != config_.robot_id) return;      // a teammate's
   if (!dds::from_msg(s.pose()).is_finite()) return;  // malformed: the report counts it
   std::lock_guard<std::mutex> lock(mutex_);
   if (fused_) {
@@ -172,7 +191,8 @@ void WebView::on_fused(const msg::FusedState& s) {
   }
 }
 
-void WebView::on_truth(const msg::GroundTruth& s) {
+void WebView::take(const msg::GroundTruth& s) {
+  if (s.robot_id() != config_.robot_id) return;  // a teammate's
   if (!dds::from_msg(s.pose()).is_finite()) return;
   std::lock_guard<std::mutex> lock(mutex_);
   truths_.push_back(s);
@@ -185,7 +205,8 @@ void WebView::on_truth(const msg::GroundTruth& s) {
   }
 }
 
-void WebView::on_odometry(const msg::Odometry& s) {
+void WebView::take(const msg::Odometry& s) {
+  if (s.robot_id() != config_.robot_id) return;  // a teammate's
   const Odometry u{s.v_forward(), s.v_side(), s.yaw_rate()};
   const double t = dds::to_seconds(s.stamp());
   if (!u.is_finite() || !std::isfinite(t)) return;
@@ -197,13 +218,15 @@ void WebView::on_odometry(const msg::Odometry& s) {
   if (dt > 0.0 || dt < -1.0) odometry_stamp_ = t;
 }
 
-void WebView::on_landmarks(const msg::Landmarks& s) {
+void WebView::take(const msg::Landmarks& s) {
+  if (s.robot_id() != config_.robot_id) return;  // a teammate's
   std::lock_guard<std::mutex> lock(mutex_);
   frames_[s.frame_id()] = s;
   while (frames_.size() > kFramesKept) frames_.erase(frames_.begin());
 }
 
-void WebView::on_estimate(const msg::PoseEstimate& s) {
+void WebView::take(const msg::PoseEstimate& s) {
+  if (s.robot_id() != config_.robot_id) return;  // a teammate's
   std::lock_guard<std::mutex> lock(mutex_);
   if (s.relocalized() && s.status() == msg::POSE_OK)
     add_event("relocalized", "relocalized by " + s.solver().to_string());
@@ -214,7 +237,7 @@ void WebView::on_estimate(const msg::PoseEstimate& s) {
   frames_.erase(frames_.begin(), std::next(frame));
 }
 
-void WebView::on_health(const msg::Health& s) {
+void WebView::take(const msg::Health& s) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = processes_.find(s.process().to_string());
   if (it != processes_.end() && it->second.state() != s.state() && s.state() != msg::HEALTH_OK)
@@ -223,7 +246,8 @@ void WebView::on_health(const msg::Health& s) {
   processes_[s.process().to_string()] = s;
 }
 
-void WebView::on_game_state(const msg::GameState& s) {
+void WebView::take(const msg::GameState& s) {
+  if (s.robot_id() != config_.robot_id) return;  // a teammate's
   std::lock_guard<std::mutex> lock(mutex_);
   if (!game_ || game_->penalized() != s.penalized())
     add_event(s.penalized() ? "penalized" : "unpenalized",
@@ -290,8 +314,7 @@ void WebView::publish_foxglove() {
                        {view->stamp, foxglove::detections_scene(view->detections, view->stamp)}});
     }
   }
-  if (foxglove_->subscribed(foxglove::kState))
-    out.push_back({foxglove::kState, {dds::now_seconds(), state_message()}});
+  if (foxglove_->subscribed(foxglove::kState)) out.push_back({foxglove::kState, {now(), state_message()}});
   for (const auto& [channel, message] : out) foxglove_->publish(channel, ns(message.first), message.second);
 }
 
@@ -348,9 +371,10 @@ std::string WebView::state_message() {
                            {"age", mate.age}});
   nlohmann::json events = nlohmann::json::array();
   for (const Event& e : events_) events.push_back({{"time", e.time}, {"kind", e.kind}, {"text", e.text}});
-  return nlohmann::json{{"type", "state"},        {"time", dds::now_seconds()}, {"robots", {robot}},
-                        {"teammates", teammates}, {"processes", processes},     {"events", events}}
-      .dump();
+  nlohmann::json state{{"type", "state"},        {"time", now()},          {"robots", {robot}},
+                       {"teammates", teammates}, {"processes", processes}, {"events", events}};
+  if (config_.replay_status) state["replay"] = config_.replay_status();
+  return state.dump();
 }
 
 }  // namespace ilm

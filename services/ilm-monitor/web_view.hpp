@@ -20,9 +20,11 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -31,6 +33,7 @@
 #include "foxglove_channels.hpp"
 #include "ilm/core/estimation/iterative_solver.hpp"
 #include "ilm/core/model/field_map.hpp"
+#include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/team.hpp"
 #include "ilm/web/foxglove_server.hpp"
@@ -46,6 +49,12 @@ struct WebViewConfig {
   std::string team;             ///< teammates' team/pose to show; empty: none
   double update_rate = 20.0;    ///< [Hz] state pushes while a page is open
   std::size_t max_events = 30;  ///< the newest events kept for a page that opens later
+  /// A replay (replay_player.hpp): the recording's time for events and the state, the player's
+  /// status in every state ("replay": start, end, time, playing), and the page's requests
+  /// ({"op": "play" | "pause" | "seek", "time": s}) handed to it. Unset: live.
+  std::function<double()> clock;
+  std::function<nlohmann::json()> replay_status;
+  std::function<void(const nlohmann::json&)> on_request;
 };
 
 /// The JSON texts the page reads (exposed for tests of their content).
@@ -54,8 +63,9 @@ std::string field_message(const FieldMap& map);
 class WebView {
  public:
   /// Starts serving at once. A server whose address cannot be had (a port in use) is left out
-  /// with a warning naming it; the other still serves.
-  WebView(dds::Participant& participant, const FieldMap& map, WebViewConfig config);
+  /// with a warning naming it; the other still serves. `participant` null: no readers of its own,
+  /// the samples come from take() (a replay).
+  WebView(dds::Participant* participant, const FieldMap& map, WebViewConfig config);
   ~WebView();
   WebView(const WebView&) = delete;
   WebView& operator=(const WebView&) = delete;
@@ -66,18 +76,24 @@ class WebView {
   /// The state message of now (what the next push sends).
   std::string state_message();
 
+  /// A sample, as the readers hand them over (a replay calls these; thread-safe). Another
+  /// robot's are ignored; health is every process's.
+  void take(const msg::FusedState& s);
+  void take(const msg::GroundTruth& s);
+  void take(const msg::Odometry& s);
+  void take(const msg::Landmarks& s);
+  void take(const msg::PoseEstimate& s);
+  void take(const msg::Health& s);
+  void take(const msg::GameState& s);
+  /// Forgets every sample and event (a replay seeking backwards feeds them again).
+  void clear();
+
  private:
   struct Event {
     double time;
     std::string kind, text;
   };
-  void on_fused(const msg::FusedState& s);
-  void on_truth(const msg::GroundTruth& s);
-  void on_odometry(const msg::Odometry& s);
-  void on_landmarks(const msg::Landmarks& s);
-  void on_estimate(const msg::PoseEstimate& s);
-  void on_health(const msg::Health& s);
-  void on_game_state(const msg::GameState& s);
+  double now() const { return config_.clock ? config_.clock() : dds::now_seconds(); }
   /// The newest frame that has its estimate, its detections placed by it (with mutex_ held).
   struct FrameView {
     unsigned long long id = 0;
@@ -116,14 +132,14 @@ class WebView {
   std::condition_variable wake_;
   bool stop_ = false;
   std::thread pusher_;
-  // Readers last: destroyed first, so no callback runs into the members above.
-  dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused_reader_;
-  dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType> truth_reader_;
-  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
-  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks_reader_;
-  dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimate_reader_;
-  dds::Reader<msg::Health, msg::HealthPubSubType> health_reader_;
-  dds::Reader<msg::GameState, msg::GameStatePubSubType> game_reader_;
+  // Readers last: destroyed first, so no callback runs into the members above. None in a replay.
+  std::optional<dds::Reader<msg::FusedState, msg::FusedStatePubSubType>> fused_reader_;
+  std::optional<dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType>> truth_reader_;
+  std::optional<dds::Reader<msg::Odometry, msg::OdometryPubSubType>> odometry_reader_;
+  std::optional<dds::Reader<msg::Landmarks, msg::LandmarksPubSubType>> landmarks_reader_;
+  std::optional<dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType>> estimate_reader_;
+  std::optional<dds::Reader<msg::Health, msg::HealthPubSubType>> health_reader_;
+  std::optional<dds::Reader<msg::GameState, msg::GameStatePubSubType>> game_reader_;
 };
 
 }  // namespace ilm

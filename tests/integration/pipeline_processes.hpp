@@ -80,7 +80,7 @@ inline std::vector<std::string> deployment_command(const std::string& name, cons
 inline std::vector<std::string> for_test(std::vector<std::string> argv, const std::string& command,
                                          const std::string& fusion_state_file) {
   if (command == "ilm-fusion") argv.insert(argv.end(), {"--state-file", fusion_state_file});
-  if (command == "ilm-monitor") argv.insert(argv.end(), {"--no-live", "--http", "", "--foxglove", ""});
+  if (command == "ilm-monitor") argv.insert(argv.end(), {"--no-live", "--no-http", "--no-foxglove"});
   return argv;
 }
 

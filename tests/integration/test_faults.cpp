@@ -160,7 +160,7 @@ TEST(Faults, OdometryGapWhileTheCameraGoesOnIsBackWithinTwoSecondsAndHealthSaysD
   Pipeline pipeline(kDomain, dir, {"--fault-signals", "--fault-odometry-gap", "2"});
   // The monitor records the error series a fault run is analysed from (tools/fault_matrix.py).
   ChildProcess monitor({test::service_binary("ilm-monitor"), "--domain", std::to_string(kDomain), "--out",
-                        dir.path("run"), "--no-live", "--http", "", "--foxglove", ""});
+                        dir.path("run"), "--no-live", "--no-http", "--no-foxglove"});
   pipeline.settle();
   const double start = dds::now_seconds();
   pipeline.processes["ilm-sim"]->signal(SIGUSR1);

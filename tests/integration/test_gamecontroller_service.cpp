@@ -223,8 +223,8 @@ TEST(GameControllerService, PacketsOfBothVersionsAndSidesBecomeGameStateAndSilen
   // ilm-monitor records the game's timeline in its report (game_states).
   const TempDir dir;
   test::ChildProcess monitor({test::service_binary("ilm-monitor"), "--domain", std::to_string(h.domain_),
-                              "--robot-id", "robot1", "--no-live", "--http", "", "--foxglove", "",
-                              "--no-mcap", "--out", dir.path("run")});
+                              "--robot-id", "robot1", "--no-live", "--no-http", "--no-foxglove", "--no-mcap",
+                              "--out", dir.path("run")});
   // The monitor has no health topic to wait on: an allowance for its start and matching.
   std::this_thread::sleep_for(1500ms);
   EXPECT_FALSE(h.state().heard()) << "nothing sent yet";

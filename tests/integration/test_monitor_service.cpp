@@ -35,8 +35,7 @@ std::string deployment(const std::string& source) {
          "  - command: ilm-perception\n    args: [--config, " +
          c +
          "services/perception.yaml]\n"
-         "  - command: ilm-monitor\n    pass_out_dir: true\n    args: [--no-live, --http, \"\", --foxglove, "
-         "\"\"]\n"
+         "  - command: ilm-monitor\n    pass_out_dir: true\n    args: [--no-live, --no-http, --no-foxglove]\n"
          "  - command: ilm-sim\n    args: [--config, " +
          c + "services/sim.yaml]\n    start_delay: 1.0\n";
 }

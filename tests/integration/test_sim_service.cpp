@@ -533,7 +533,9 @@ TEST(SimService, AFinishedRunLeavesNoResumePointAndAStaleOneIsIgnored) {
     EXPECT_NE(err.find("the run starts afresh"), std::string::npos) << err;
     const auto frames = listener.detections();
     ASSERT_FALSE(frames.empty()) << reason;
-    EXPECT_LE(frames.front().sample.frame_id(), 3u) << reason << ": not started afresh";
+    // Afresh, the ids start at 1 (the listener may miss the first few during discovery); resumed
+    // from the point's start 100 s ago, they would start near 2000.
+    EXPECT_LT(frames.front().sample.frame_id(), 100u) << reason << ": not started afresh";
   }
 }
 

@@ -40,10 +40,8 @@ std::vector<std::string> monitor_command(const std::string& out, bool team) {
                                 "--robot-id",
                                 "robot1",
                                 "--no-live",
-                                "--http",
-                                "",
-                                "--foxglove",
-                                "",
+                                "--no-http",
+                                "--no-foxglove",
                                 "--out",
                                 out};
   if (team) argv.insert(argv.end(), {"--team", "team1"});

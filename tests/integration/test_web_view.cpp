@@ -7,9 +7,11 @@
 // same stamp, the truth beside it, and the frame's detections joined to landmarks of their type.
 // Foxglove's own client library (@foxglove/ws-protocol: tools/web-check/check_foxglove.mjs)
 // connects to the monitor's Foxglove WebSocket server and must receive every channel under
-// Foxglove's schemas, at the push rate, with the same values.
+// Foxglove's schemas, at the push rate, with the same values. Then the recording of the run is
+// replayed in the page and driven through its play, pause and slider.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "child_process.hpp"
 #include "ilm/dds/convert.hpp"
@@ -35,6 +38,7 @@ constexpr int kDomain = test::domain(0);
 // TCP, beside the UDP ports 30000 + 10 * domain that the UDP tests take.
 constexpr int kHttpPort = 30000 + 10 * kDomain + 5;
 constexpr int kFoxglovePort = kHttpPort + 1;
+constexpr int kReplayPort = kHttpPort + 2;
 
 /// Runs `command` (stdout into `out`); its exit status and standard error.
 std::pair<int, std::string> run_client(const std::string& command, const std::string& out,
@@ -44,35 +48,44 @@ std::pair<int, std::string> run_client(const std::string& command, const std::st
   return {status, std::string((std::istreambuf_iterator<char>(err_file)), std::istreambuf_iterator<char>())};
 }
 
-/// The fused_state of `stamp_ns` among those the test read (within 1 us: a JSON double's rounding).
+/// Of the fused_states the test read with `stamp_ns` (within 1 us: a JSON double's rounding), the
+/// one whose x is nearest `x`: fusion may publish two states of one stamp (an estimate applied
+/// at the newest odometry's time), and a view shows one of them.
 std::optional<msg::FusedState> fused_at(std::mutex& mutex,
-                                        const std::map<long long, msg::FusedState>& by_stamp,
-                                        long long stamp_ns) {
+                                        const std::map<long long, std::vector<msg::FusedState>>& by_stamp,
+                                        long long stamp_ns, double x) {
   std::lock_guard<std::mutex> lock(mutex);
   const auto it = by_stamp.lower_bound(stamp_ns - 1000);
   if (it == by_stamp.end() || std::abs(it->first - stamp_ns) >= 1000) return std::nullopt;
-  return it->second;
+  const msg::FusedState* best = nullptr;
+  for (const msg::FusedState& s : it->second)
+    if (!best || std::abs(s.pose().x() - x) < std::abs(best->pose().x() - x)) best = &s;
+  return *best;
 }
 
 TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatchesLive) {
   const TempDir dir;
   std::mutex mutex;
-  std::map<long long, msg::FusedState> fused_by_stamp;  // [ns]
+  std::map<long long, std::vector<msg::FusedState>> fused_by_stamp;  // [ns]
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_web_view");
   dds::Reader<msg::FusedState, msg::FusedStatePubSubType> fused(
       participant, "fused_state",
       [&](const msg::FusedState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
-        fused_by_stamp[static_cast<long long>(s.stamp().sec()) * 1000000000LL + s.stamp().nanosec()] = s;
+        fused_by_stamp[static_cast<long long>(s.stamp().sec()) * 1000000000LL + s.stamp().nanosec()]
+            .push_back(s);
       },
       dds::keeping(test::kEveryFusedState));
   std::vector<std::unique_ptr<test::ChildProcess>> processes;
   for (auto [name, argv] : test::sim_pipeline_commands(kDomain, dir.path("run"), "")) {
-    if (name == "ilm-monitor")
-      for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
-        if (argv[i] == "--http") argv[i + 1] = "127.0.0.1:" + std::to_string(kHttpPort);
-        if (argv[i] == "--foxglove") argv[i + 1] = "127.0.0.1:" + std::to_string(kFoxglovePort);
-      }
+    if (name == "ilm-monitor") {  // a port of its own for each server, instead of none
+      argv.erase(
+          std::remove_if(argv.begin(), argv.end(),
+                         [](const std::string& a) { return a == "--no-http" || a == "--no-foxglove"; }),
+          argv.end());
+      argv.insert(argv.end(), {"--http", "127.0.0.1:" + std::to_string(kHttpPort), "--foxglove",
+                               "127.0.0.1:" + std::to_string(kFoxglovePort)});
+    }
     processes.push_back(std::make_unique<test::ChildProcess>(argv));
   }
   std::this_thread::sleep_for(12s);  // start-up, 2 s on the touch line, localized and walking
@@ -112,7 +125,8 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
   const nlohmann::json& robot = seen["state"]["robots"][0];
   ASSERT_TRUE(robot["localized"].get<bool>()) << robot.dump();
   const long long stamp_ns = std::llround(robot["stamp"].get<double>() * 1e9);
-  const std::optional<msg::FusedState> page_state = fused_at(mutex, fused_by_stamp, stamp_ns);
+  const std::optional<msg::FusedState> page_state =
+      fused_at(mutex, fused_by_stamp, stamp_ns, robot["pose"]["x"].get<double>());
   ASSERT_TRUE(page_state) << "no fused_state with the page's stamp " << stamp_ns;
   const msg::FusedState& published = *page_state;
   const Pose2 pose = dds::from_msg(published.pose());
@@ -172,7 +186,8 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
   const nlohmann::json& fox_pose = topics["/ilm/pose"]["last"];
   const long long fox_stamp = fox_pose["timestamp"]["sec"].get<long long>() * 1000000000LL +
                               fox_pose["timestamp"]["nsec"].get<long long>();
-  const std::optional<msg::FusedState> fox_state = fused_at(mutex, fused_by_stamp, fox_stamp);
+  const std::optional<msg::FusedState> fox_state =
+      fused_at(mutex, fused_by_stamp, fox_stamp, fox_pose["pose"]["position"]["x"].get<double>());
   ASSERT_TRUE(fox_state) << "no fused_state with the Foxglove pose's stamp " << fox_stamp;
   const Pose2 fox_published = dds::from_msg(fox_state->pose());
   EXPECT_EQ(fox_pose["frame_id"], "field");
@@ -192,6 +207,49 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
   EXPECT_NE(statuses.find("no channel 999999"), std::string::npos) << statuses;
   EXPECT_NE(statuses.find("not a JSON object"), std::string::npos) << statuses;
   EXPECT_NE(statuses.find("already in use"), std::string::npos) << statuses;
+
+  // The same run again from its recording: `ilm-monitor --replay RUN_DIR`, driven through the
+  // page's own controls (tools/web-check/check_replay.mjs): pause stops the time, the slider
+  // puts the view where the run was at that time, play moves on at the run's pace.
+  test::ChildProcess replay({test::service_binary("ilm-monitor"), "--domain", std::to_string(kDomain),
+                             "--replay", dir.path("run"), "--http",
+                             "127.0.0.1:" + std::to_string(kReplayPort), "--no-foxglove"});
+  const auto [replay_status, replay_err] =
+      run_client("node " + clients + "check_replay.mjs http://127.0.0.1:" + std::to_string(kReplayPort) + "/",
+                 dir.path("replay.json"), dir.path("replay.err"));
+  EXPECT_TRUE(replay.running()) << "the replaying monitor died";
+  ASSERT_EQ(replay_status, 0) << "check_replay.mjs: " << replay_err;
+  std::ifstream replay_file(dir.path("replay.json"));
+  const nlohmann::json steps = nlohmann::json::parse(replay_file);
+  EXPECT_TRUE(steps["errors"].empty()) << steps["errors"].dump();
+  const nlohmann::json& started = steps["started"]["replay"];
+  const double length = started["end"].get<double>() - started["start"].get<double>();
+  EXPECT_GT(length, 10.0) << "the recording holds the whole run";
+  EXPECT_TRUE(started["playing"].get<bool>());
+  EXPECT_TRUE(steps["started"]["bar_visible"].get<bool>());
+  const auto at = [&](const char* step) { return steps[step]["replay"]["time"].get<double>(); };
+  EXPECT_FALSE(steps["paused"]["replay"]["playing"].get<bool>());
+  EXPECT_EQ(steps["paused"]["button"], "play");
+  EXPECT_NEAR(at("paused_later"), at("paused"), 1e-9) << "the time moved while paused";
+  const double target = steps["seek_target"].get<double>();
+  EXPECT_NEAR(at("sought"), target, 0.05);  // the slider's step
+  // The view as the run was then: the newest fused_state that had arrived by that time, one the
+  // pipeline published (this test read it on DDS), stamped shortly before it.
+  const nlohmann::json& sought = steps["sought"]["robot"];
+  ASSERT_TRUE(sought["localized"].get<bool>()) << sought.dump();
+  const long long sought_ns = std::llround(sought["stamp"].get<double>() * 1e9);
+  const std::optional<msg::FusedState> then =
+      fused_at(mutex, fused_by_stamp, sought_ns, sought["pose"]["x"].get<double>());
+  ASSERT_TRUE(then) << "the replayed pose is no fused_state of the run";
+  EXPECT_NEAR(sought["pose"]["x"].get<double>(), dds::from_msg(then->pose()).x, 1e-9);
+  EXPECT_LE(sought["stamp"].get<double>(), at("sought"));
+  EXPECT_GT(sought["stamp"].get<double>(), at("sought") - 0.5);
+  const double advanced = at("played") - at("sought");
+  std::printf("replay of %.1f s: paused at %.2f s, sought to %.2f s, 1 s of play advanced %.2f s\n", length,
+              at("paused") - started["start"].get<double>(), target - started["start"].get<double>(),
+              advanced);
+  EXPECT_GT(advanced, 0.6);
+  EXPECT_LT(advanced, 1.6);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "ilm/dds/camera_convert.hpp"
+#include "ilm/dds/cdr.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/mcap/mcap_reader.hpp"
 #include "ilm/ros/odometry.hpp"
@@ -67,19 +68,10 @@ double seconds_of(const ros::Time& t) {
   return static_cast<double>(t.sec()) + 1e-9 * static_cast<double>(t.nanosec());
 }
 
-/// A message's CDR bytes (with their encapsulation header) as a sample of T; false when they do
-/// not decode (too short, a sequence past its bound).
+/// A message's CDR bytes as a sample of T; false when they do not decode (ilm/dds/cdr.hpp).
 template <class T, class PubSubType>
 bool decode(const mcap::MessageView& m, T& out) {
-  static PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.size));
-  std::memcpy(payload.data, m.data, m.size);
-  payload.length = static_cast<std::uint32_t>(m.size);
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (const std::exception&) {  // Fast CDR throws for a buffer that ends too soon
-    return false;
-  }
+  return dds::decode_cdr<T, PubSubType>(m.data, m.size, out);
 }
 
 bool finite(const std::vector<Observation>& landmarks) {

@@ -1,5 +1,6 @@
 // The monitor's live view (docs/web-view.md): draws the newest state the monitor pushes on
-// /live, at most once per animation frame. Messages are kept newest-only: a page that falls
+// /live, at most once per animation frame. Replaying a recording (ilm-monitor --replay), the
+// states carry the player's position, and the controls send play, pause and seek requests back. Messages are kept newest-only: a page that falls
 // behind skips states, it never queues them. window.ilmLive holds what was received and drawn,
 // for tests and for a look from the browser's console.
 "use strict";
@@ -9,7 +10,7 @@ const TRAIL_SECONDS = 15;
 
 const live = (window.ilmLive = {
   field: null, state: null, messages: 0, states: 0, draws: 0, drawnTime: null,
-  connected: false, trail: [],
+  connected: false, trail: [], replay: null, send: null,
 });
 
 const canvas = document.getElementById("field");
@@ -160,10 +161,36 @@ function showPanel(state) {
   }));
 }
 
+let dragging = false;  // the slider is in the user's hand: the states do not move it
+
+function showReplay(replay) {
+  const bar = document.getElementById("replay");
+  bar.hidden = false;
+  const slider = document.getElementById("slider");
+  slider.min = replay.start; slider.max = replay.end;
+  if (!dragging) slider.value = replay.time;
+  document.getElementById("play").textContent = replay.playing ? "pause" : "play";
+  document.getElementById("replay-time").textContent =
+    `${(replay.time - replay.start).toFixed(1)} / ${(replay.end - replay.start).toFixed(1)} s`;
+}
+
+function setUpReplayControls() {
+  const slider = document.getElementById("slider");
+  slider.addEventListener("pointerdown", () => { dragging = true; });
+  slider.addEventListener("pointerup", () => { dragging = false; });
+  slider.addEventListener("input", () => live.send && live.send({ op: "seek", time: Number(slider.value) }));
+  document.getElementById("play").addEventListener("click", () => {
+    if (live.send && live.replay) live.send({ op: live.replay.playing ? "pause" : "play" });
+  });
+}
+
 function connect() {
   const ws = new WebSocket(`ws://${location.host}/live`);
   const status = document.getElementById("connection");
-  ws.onopen = () => { live.connected = true; status.textContent = "live"; status.className = "good"; };
+  ws.onopen = () => {
+    live.connected = true; status.textContent = "live"; status.className = "good";
+    live.send = (request) => ws.send(JSON.stringify(request));
+  };
   ws.onclose = () => {
     live.connected = false; status.textContent = "disconnected: retrying"; status.className = "bad";
     setTimeout(connect, 1000);
@@ -174,7 +201,14 @@ function connect() {
     if (message.type === "field") { live.field = message; fitField(message.dimensions); dirty = true; return; }
     if (message.type !== "state") return;
     live.states += 1;
+    // A replay sought backwards: the trail of the later part goes.
+    if (live.state && message.time < live.state.time - 0.5) live.trail = [];
     live.state = message;  // newest only: a state not yet drawn is replaced, not queued
+    if (message.replay) {
+      live.replay = message.replay;
+      status.textContent = "replay"; status.className = "good";
+      showReplay(message.replay);
+    }
     for (const r of message.robots)
       if (r.pose && r.localized) live.trail.push({ time: message.time, x: r.pose.x, y: r.pose.y });
     showPanel(message);
@@ -182,5 +216,6 @@ function connect() {
   };
 }
 
+setUpReplayControls();
 connect();
 requestAnimationFrame(draw);
