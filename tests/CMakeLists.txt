@@ -7,7 +7,7 @@ file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test
 # the camera_detections type (ilm_dds_camera), test_ros_convert the ROS 2 types (ilm_ros), and test_gamecontroller_app the logic of a service's
 # folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert)\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert|live_view)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -45,6 +45,8 @@ target_link_libraries(test_gamecontroller_packets PRIVATE ilm_gamecontroller)
 if(ILM_BUILD_SERVICES)
   # ilm-gamecontroller's logic without DDS (services/ilm-gamecontroller/gamecontroller_app).
   target_link_libraries(test_gamecontroller_app PRIVATE ilm_gamecontroller_app)
+  # ilm-monitor's live view: the lines a person watching the run reads (services/ilm-monitor).
+  target_link_libraries(test_live_view PRIVATE ilm_monitor_app)
 endif()
 
 add_subdirectory(tools)

@@ -21,7 +21,8 @@ add_executable(ilm-convergence ilm-convergence/main.cpp)
 target_link_libraries(ilm-convergence PRIVATE ilm_core ilm_sim CLI11::CLI11 ilm_warnings)
 
 if(ILM_BUILD_SERVICES)
-  add_executable(ilm-launch ilm-launch/main.cpp ilm-launch/launcher.cpp ilm-launch/supervised_process.cpp)
+  add_executable(ilm-launch ilm-launch/main.cpp ilm-launch/launcher.cpp ilm-launch/supervised_process.cpp
+                            ilm-launch/console.cpp)
   target_link_libraries(ilm-launch PRIVATE ilm_config ilm_dds CLI11::CLI11 Threads::Threads ilm_warnings)
   target_compile_definitions(ilm-launch PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

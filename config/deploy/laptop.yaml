@@ -17,6 +17,8 @@ processes:
   - command: ilm-monitor
     description: monitor and recorder (report.json, log.jsonl, trajectory.png under /var/lib/ilm), on the laptop
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
     # Under systemd there is no terminal for the live view; the files go to the state directory.
     systemd: {args: [--no-live], out_dir: /var/lib/ilm/monitor}
   - command: ilm-solver

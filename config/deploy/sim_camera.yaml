@@ -13,6 +13,8 @@ duration: 0
 processes:
   - command: ilm-monitor
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
     restart: on-failure
   - command: ilm-fusion
     args: [--config, config/localizer/ilm.yaml]

@@ -15,6 +15,8 @@ duration: 0
 processes:
   - command: ilm-monitor
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
   - command: ilm-fusion
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure

@@ -13,6 +13,8 @@ duration: 111
 processes:
   - command: ilm-monitor
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
     restart: on-failure
   # Team 7, player 3: the script's team_number and player_number.
   - command: ilm-gamecontroller

@@ -26,6 +26,8 @@ processes:
   # the run and writes report.json, log.jsonl and trajectory.png into the run folder.
   - command: ilm-monitor
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
     # A monitor that dies must not end the localization it watches; a restarted one records and
     # reports from its start on (into the same run folder).
     restart: on-failure

@@ -24,6 +24,8 @@ processes:
   - command: ilm-monitor
     args: [--robot-id, robot1, --team, team1]
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
 
   # --- robot1 ---
   - command: ilm-fusion

@@ -23,6 +23,8 @@ processes:
     member: bench
     args: [--robot-id, robot1]
     pass_out_dir: true
+    # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
+    terminal: true
 
   # --- robot1 ---
   - command: ilm-fusion

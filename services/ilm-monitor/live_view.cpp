@@ -1,9 +1,12 @@
 #include "live_view.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <ctime>
 #include <string>
 
 #include "report.hpp"
@@ -25,49 +28,161 @@ std::string short_state(msg::HealthState state) {
   return name;
 }
 
-/// One line per robot of the team: as the reader holds it, or that it holds none.
-void team_lines(const MonitorSnapshot& counters, std::vector<std::string>& out) {
+/// "12 s", "2.4 s", "3 min 05 s": how long a robot has been localized or lost.
+std::string duration(double s) {
+  s = std::max(0.0, s);
+  if (s < 10.0) return format("%.1f s", s);
+  if (s < 60.0) return format("%.0f s", s);
+  return format("%.0f min %02.0f s", std::floor(s / 60.0), std::fmod(std::floor(s), 60.0));
+}
+
+/// What one robot's line says, from fused_state (the watched robot) or team/pose (a teammate).
+struct RobotState {
+  std::string name;
+  bool localized = false;
+  bool ever_localized = false;  ///< a `localized: false` after a localized one is a lost robot
+  double since = 0.0;           ///< [s] how long it has been as it is
+  Pose2 pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  std::string solver;
+  const PoseError* error = nullptr;  ///< none without ground truth (or while not localized)
+  std::string note;                  ///< e.g. the age of a teammate's pose
+};
+
+std::string robot_line(const RobotState& r) {
+  std::string line = r.name + ": ";
+  if (r.localized)
+    line += "localized for " + duration(r.since);
+  else if (r.ever_localized)
+    line += "LOST for " + duration(r.since);
+  else
+    line += "NOT LOCALIZED yet";
+  line += format(", x %.2f y %.2f m, heading %.1f deg", r.pose.x, r.pose.y, r.pose.theta * 180.0 / M_PI);
+  line += format(", sigma %.2f m %.1f deg", position_sigma(r.covariance), heading_sigma_deg(r.covariance));
+  line += ", solver " + (r.solver.empty() ? std::string("none") : r.solver);
+  if (r.error && r.localized)
+    line += format(", error %.2f m %.1f deg", r.error->position_m, r.error->heading_deg);
+  return line + r.note;
+}
+
+/// The watched robot's line from its newest fused_state.
+std::string own_robot_line(const MonitorSnapshot& counters, const std::string& robot_id, double now,
+                           bool ever_localized) {
+  if (!counters.fused) return robot_id + ": no fused_state yet";
+  const FusedView& f = *counters.fused;
+  RobotState r;
+  r.name = robot_id;
+  r.localized = f.localized;
+  r.ever_localized = ever_localized;
+  r.since = now - counters.localized_change;
+  r.pose = f.pose;
+  r.covariance = f.covariance;
+  r.solver = f.solver;
+  r.error = counters.fused_error ? &*counters.fused_error : nullptr;
+  if (now - f.arrival > 1.0) r.note = " (no fused_state for " + duration(now - f.arrival) + ")";
+  return robot_line(r);
+}
+
+/// One line per other robot of the team, from the team/pose the reader holds.
+void team_lines(const MonitorSnapshot& counters, const std::string& robot_id, double now,
+                std::vector<std::string>& out) {
   if (counters.team.empty()) return;
-  if (counters.team_members.empty()) out.push_back("  team " + counters.team + ": no team/pose yet");
+  if (counters.team_members.empty()) out.push_back("team " + counters.team + ": no team/pose yet");
   for (const std::string& robot : counters.team_members) {
     const Teammate* held = nullptr;
     for (const Teammate& mate : counters.teammates)
       if (mate.sample.robot_id == robot) held = &mate;
-    std::string line = "  " + counters.team + "/" + robot + ": ";
+    const std::string name = counters.team + "/" + robot;
+    if (robot == robot_id) {
+      // The watched robot has its line from fused_state: here only how fresh its team/pose is.
+      out.push_back(name + ": team/pose " +
+                    (held ? format("age %.3f s", held->age) : std::string("NOT HELD")));
+      continue;
+    }
     if (!held) {
-      out.push_back(line + "NOT HELD (no team/pose within its max age)");
+      out.push_back(name + ": NOT HELD (no team/pose within its max age)");
       continue;
     }
     const TeammateSample& s = held->sample;
-    line += s.localized ? "localized" : "NOT LOCALIZED";
-    line += format(", quality %.2f, age %.3f s", s.quality, held->age);
-    out.push_back(line + ", solver " + (s.active_solver.empty() ? "none" : s.active_solver));
+    RobotState r;
+    r.name = name;
+    r.localized = s.localized;
+    // Since its last change as the monitor saw it (the samples' stamps are the system clock too).
+    if (const auto l = counters.team_localization.find(robot); l != counters.team_localization.end()) {
+      r.since = now - l->second.change_stamp;
+      r.ever_localized = l->second.ever_localized;
+    }
+    r.pose = s.pose;
+    r.covariance = s.covariance;
+    r.solver = s.active_solver;
+    const auto error = counters.team_errors.find(robot);
+    r.error = error != counters.team_errors.end() ? &error->second : nullptr;
+    r.note = format(", age %.3f s", held->age);
+    out.push_back(robot_line(r));
   }
+}
+
+/// The processes packed several to a line: "name: state in/out per s" (dropped only when any).
+void process_lines(const MonitorSnapshot& counters, const std::map<std::string, ProcessStatus>& last,
+                   double now, std::vector<std::string>& out) {
+  constexpr std::size_t kWidth = 100;
+  std::string line = "processes:";
+  const std::size_t indent = line.size();
+  for (const auto& [name, p] : counters.processes) {
+    std::string entry =
+        name + " " + short_state(p.state) + (now - p.last_stamp < kAliveSeconds ? "" : " (silent)");
+    // Rates between two health samples, so that a stall shows within a few seconds.
+    if (auto it = last.find(name); it != last.end()) {
+      const double span = p.last_stamp - it->second.last_stamp;
+      if (span > 0.0 && p.received >= it->second.received && p.published >= it->second.published &&
+          p.dropped >= it->second.dropped) {
+        entry += format(" %.0f>%.0f/s", static_cast<double>(p.received - it->second.received) / span,
+                        static_cast<double>(p.published - it->second.published) / span);
+        if (p.dropped > it->second.dropped)
+          entry += format(" DROPPED %.0f/s", static_cast<double>(p.dropped - it->second.dropped) / span);
+      }
+    }
+    if (line.size() > indent && line.size() + 2 + entry.size() > kWidth) {
+      out.push_back(line);
+      line = std::string(indent, ' ');
+    }
+    line += (line.size() > indent ? ", " : " ") + entry;
+  }
+  if (line.size() > indent) out.push_back(line);
 }
 
 }  // namespace
 
-LiveView::LiveView(std::FILE* out) : out_(out), terminal_(isatty(fileno(out)) != 0) {}
+double position_sigma(const Eigen::Matrix3d& c) {
+  // The larger eigenvalue of the symmetric 2 x 2 block [[a, b], [b, d]].
+  const double a = c(0, 0), d = c(1, 1), b = 0.5 * (c(0, 1) + c(1, 0));
+  const double larger = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  return std::sqrt(std::max(0.0, larger));
+}
+
+double heading_sigma_deg(const Eigen::Matrix3d& c) {
+  return std::sqrt(std::max(0.0, c(2, 2))) * 180.0 / M_PI;
+}
+
+LiveView::LiveView(std::FILE* out, std::string robot_id)
+    : out_(out), robot_id_(std::move(robot_id)), terminal_(isatty(fileno(out)) != 0) {}
 
 std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double now) {
   std::vector<std::string> out;
   const double dt = last_time_ > 0.0 ? now - last_time_ : 0.0;
-  for (const auto& [name, p] : counters.processes) {
-    std::string line =
-        "  " + name + ": " + short_state(p.state) + (now - p.last_stamp < kAliveSeconds ? "" : " (silent)");
-    // Rates between two health samples, so that a stall shows within a few seconds.
-    if (auto it = last_processes_.find(name); it != last_processes_.end()) {
-      const double span = p.last_stamp - it->second.last_stamp;
-      if (span > 0.0 && p.received >= it->second.received && p.published >= it->second.published &&
-          p.dropped >= it->second.dropped)
-        line += format(" in %.0f/s out %.0f/s dropped %.0f/s",
-                       static_cast<double>(p.received - it->second.received) / span,
-                       static_cast<double>(p.published - it->second.published) / span,
-                       static_cast<double>(p.dropped - it->second.dropped) / span);
-    }
-    out.push_back(line);
+  // Localized once: a fused_state that is not localized now is a lost robot, not a starting one.
+  if (counters.fused && counters.fused->localized) ever_localized_ = true;
+  out.push_back(own_robot_line(counters, robot_id_, now, ever_localized_));
+  team_lines(counters, robot_id_, now, out);
+  // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only).
+  if (!counters.source_changes.empty()) {
+    const double silent = now - counters.last_estimate_arrival;
+    out.push_back("solver " + counters.source_changes.back().solver +
+                  (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
+                  format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
   }
-  std::string topics = "  topics [Hz]:";
+  process_lines(counters, last_processes_, now, out);
+  std::string topics = "topics [Hz]:";
   for (const auto& [topic, n] : counters.counts) {
     const auto it = last_counts_.find(topic);
     const double r = dt > 0.0 && it != last_counts_.end() && n >= it->second
@@ -77,18 +192,10 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
   }
   out.push_back(topics);
   if (counters.landmarks_gaps.missed() + counters.detections_gaps.missed() > 0)
-    out.push_back(format("  frames lost on the way: landmarks %.0f (%.1f %%), detections %.0f",
+    out.push_back(format("frames lost on the way: landmarks %.0f (%.1f %%), detections %.0f",
                          static_cast<double>(counters.landmarks_gaps.missed()),
                          100.0 * counters.landmarks_gaps.missed_fraction(),
                          static_cast<double>(counters.detections_gaps.missed())));
-  // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only).
-  if (!counters.source_changes.empty()) {
-    const double silent = now - counters.last_estimate_arrival;
-    out.push_back("  solver: " + counters.source_changes.back().solver +
-                  (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
-                  format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
-  }
-  team_lines(counters, out);
   last_time_ = now;
   last_counts_ = counters.counts;
   last_processes_ = counters.processes;
@@ -96,16 +203,31 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
 }
 
 void LiveView::update(const MonitorSnapshot& counters, double now) {
-  const std::vector<std::string> text = lines(counters, now);
-  if (terminal_) {
-    // Back over the previous redraw and clear to the end of the screen.
-    if (printed_ > 0) std::fprintf(out_, "\033[%zuA\033[J", printed_);
-    printed_ = text.size() + 1;
-    std::fprintf(out_, "ilm-monitor\n");
-  } else {
+  std::vector<std::string> text = lines(counters, now);
+  if (!terminal_) {
     std::fprintf(out_, "ilm-monitor status:\n");
+    for (const auto& line : text) std::fprintf(out_, "  %s\n", line.c_str());
+    std::fflush(out_);
+    return;
   }
+  // A line wider than the terminal would wrap and the cursor would not come back over all of it;
+  // a frame taller than the terminal could not be redrawn in place: cut both to its size.
+  winsize size{};
+  if (ioctl(fileno(out_), TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 2) {
+    for (std::string& line : text)
+      if (line.size() >= size.ws_col) line.resize(size.ws_col - 1);
+    if (text.size() + 2 > size.ws_row) text.resize(size.ws_row - 2);
+  }
+  std::fputs(kFrameBegin, out_);
+  // Back over the previous redraw and clear to the end of the screen.
+  if (printed_ > 0) std::fprintf(out_, "\r\033[%zuA\033[J", printed_);
+  printed_ = text.size() + 1;
+  const std::time_t seconds = static_cast<std::time_t>(now);
+  char clock[16] = "";
+  if (std::tm local{}; localtime_r(&seconds, &local)) std::strftime(clock, sizeof clock, "%H:%M:%S", &local);
+  std::fprintf(out_, "ilm-monitor %s\n", clock);
   for (const auto& line : text) std::fprintf(out_, "%s\n", line.c_str());
+  std::fputs(kFrameEnd, out_);
   std::fflush(out_);
 }
 

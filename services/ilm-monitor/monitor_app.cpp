@@ -15,6 +15,11 @@ using Info = dds::fdds::SampleInfo;
 
 }  // namespace
 
+PoseError pose_error(const Pose2& estimate, const Pose2& truth) {
+  return {std::hypot(estimate.x - truth.x, estimate.y - truth.y),
+          std::abs(wrap_angle(estimate.theta - truth.theta)) * 180.0 / M_PI};
+}
+
 const std::vector<std::string>& monitored_topics() {
   static const std::vector<std::string> topics{
       "detections",    "camera_detections", "landmarks",        "odometry",
@@ -90,6 +95,11 @@ void MonitorApp::take_team(const std::vector<Teammate>& held, bool snapshot) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (const Teammate& mate : held)
     if (team_tracks_.add_team_pose(mate.sample)) {
+      const auto [it, fresh] = state_.team_localization.try_emplace(mate.sample.robot_id);
+      TeamLocalization& l = it->second;
+      if (fresh || l.localized != mate.sample.localized) l.change_stamp = mate.sample.stamp;
+      l.localized = mate.sample.localized;
+      l.ever_localized = l.ever_localized || mate.sample.localized;
       count("team/pose");
       if (std::find(state_.team_members.begin(), state_.team_members.end(), mate.sample.robot_id) ==
           state_.team_members.end()) {
@@ -191,10 +201,16 @@ void MonitorApp::on_fused(const msg::FusedState& s) {
     ++state_.malformed;
     return;
   }
+  if (!state_.fused || state_.fused->localized != s.localized()) state_.localized_change = arrival;
+  state_.fused = FusedView{
+      t, arrival, pose, dds::covariance_from_msg(s.covariance()), s.localized(), s.last_solver().to_string()};
+  state_.fused_error.reset();
   // The truth of this stamp came first (the simulator writes it before the odometry sample).
   if (s.localized())
-    if (const std::optional<Pose2> truth = state_.stats.truth_at_or_before(t))
+    if (const std::optional<Pose2> truth = state_.stats.truth_at_or_before(t)) {
       state_.errors.add(arrival, pose, *truth);
+      state_.fused_error = pose_error(pose, *truth);
+    }
 }
 
 void MonitorApp::on_truth(const msg::GroundTruth& s) {
@@ -278,6 +294,13 @@ MonitorSnapshot MonitorApp::counters() const {
   copy.team = state_.team;
   copy.team_members = state_.team_members;
   copy.teammates = state_.teammates;
+  copy.fused = state_.fused;
+  copy.localized_change = state_.localized_change;
+  copy.fused_error = state_.fused_error;
+  copy.team_localization = state_.team_localization;
+  for (const Teammate& mate : state_.teammates)
+    if (const std::optional<Pose2> truth = team_tracks_.truth_near(mate.sample.robot_id, mate.sample.stamp))
+      copy.team_errors[mate.sample.robot_id] = pose_error(mate.sample.pose, *truth);
   return copy;
 }
 

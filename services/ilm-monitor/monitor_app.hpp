@@ -9,12 +9,14 @@
 // track's accuracy (team_tracks.hpp). TeammatePoses is polled (it has no callback): a thread takes
 // each robot's newest sample every kTeamPollPeriod, well within team/pose's 10 Hz.
 
+#include <Eigen/Core>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -24,6 +26,7 @@
 #include "frame_gaps.hpp"
 #include "ilm/core/evaluation/run_statistics.hpp"
 #include "ilm/core/fusion/pose_ekf.hpp"
+#include "ilm/core/model/pose2.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm/dds/team.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -66,6 +69,28 @@ struct GameStateChange {
   }
 };
 
+/// The newest fused_state of the watched robot, for the live view's robot line.
+struct FusedView {
+  double stamp = 0.0, arrival = 0.0;  ///< [s] its stamp, and its arrival (system clock)
+  Pose2 pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x, y, theta)
+  bool localized = false;
+  std::string solver;  ///< of the last applied estimate; "" before the first
+};
+
+/// A team robot's localization as its team/pose samples went.
+struct TeamLocalization {
+  double change_stamp = 0.0;    ///< [s] of its first sample, or of its last change of `localized`
+  bool localized = false;       ///< of its newest sample
+  bool ever_localized = false;  ///< one of its samples was: not localized now is lost
+};
+
+/// A pose against the ground truth at its stamp.
+struct PoseError {
+  double position_m = 0.0, heading_deg = 0.0;
+};
+PoseError pose_error(const Pose2& estimate, const Pose2& truth);
+
 /// Everything the report, the figure and the live view need, copied under the mutex.
 struct MonitorSnapshot {
   RunStatistics stats;
@@ -95,6 +120,16 @@ struct MonitorSnapshot {
   std::vector<Teammate> teammates;
   /// The game's timeline (empty without a GameController): a change per entry.
   std::vector<GameStateChange> game_states;
+  /// The newest fused_state (none before the first), the arrival [s] of the last change of its
+  /// `localized` (or of the first sample), and, in simulation, the error of the newest localized
+  /// one against the truth at its stamp (none without ground truth, or while not localized).
+  std::optional<FusedView> fused;
+  double localized_change = 0.0;
+  std::optional<PoseError> fused_error;
+  /// Per team robot: when its `localized` on team/pose last changed, and the error of its newest
+  /// team/pose against its truth at that stamp (counters() only).
+  std::map<std::string, TeamLocalization> team_localization;
+  std::map<std::string, PoseError> team_errors;
 };
 
 /// The topics the monitor reads, in report order; the reliable ones are checked for lost samples.
@@ -108,7 +143,8 @@ class MonitorApp {
   MonitorApp& operator=(const MonitorApp&) = delete;
 
   MonitorSnapshot snapshot() const;
-  /// Light copy for the once-a-second view: counts and processes only.
+  /// Light copy for the once-a-second view: counts, processes, the newest fused state and error,
+  /// and the team's newest poses.
   MonitorSnapshot counters() const;
   /// Flushes and closes the recording (the report is written from a snapshot afterwards).
   void close_log();

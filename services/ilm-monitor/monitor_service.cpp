@@ -33,7 +33,7 @@ MonitorService::MonitorService(dds::Participant& participant, const MonitorOptio
     : options_(options),
       field_(field),
       config_(monitor_config(options, robot_id)),
-      view_(stdout),
+      view_(stdout, robot_id),
       app_(participant, config_) {
   report_path_ = (fs::path(options.out_dir) / "report.json").string();
   log_path_ = config_.log_path;

@@ -42,6 +42,12 @@ bool TeamTracks::add_truth(const std::string& robot, double t, const Pose2& pose
   return true;
 }
 
+std::optional<Pose2> TeamTracks::truth_near(const std::string& robot, double t) const {
+  const auto it = robots_.find(robot);
+  if (it == robots_.end() || !std::isfinite(t)) return std::nullopt;
+  return nearest_truth(it->second.truth, RunStatistics::to_ms(t));
+}
+
 bool TeamTracks::add_team_pose(const TeammateSample& sample) {
   if (!robots_.count(sample.robot_id) && robots_.size() >= kMaxRobots) return false;
   TeamRobotTrack& track = robots_[sample.robot_id];

@@ -65,6 +65,9 @@ class TeamTracks {
   /// Matches what is still pending against the truth there is (the end of a run).
   void flush();
 
+  /// `robot`'s truth nearest to `t` [s] within kMatchToleranceMs, if any.
+  std::optional<Pose2> truth_near(const std::string& robot, double t) const;
+
   /// Robots that sent team/pose, by robot_id (ground truth alone does not make a team member).
   std::map<std::string, TeamRobotTrack> team_robots() const;
 

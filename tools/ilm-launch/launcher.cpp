@@ -24,7 +24,9 @@ std::optional<fs::path> executable_in_build(const fs::path& build_dir, const std
 }
 
 Launcher::Launcher(DeployConfig deployment, LaunchOptions options)
-    : deployment_(std::move(deployment)), options_(std::move(options)) {
+    : deployment_(std::move(deployment)),
+      options_(std::move(options)),
+      console_(std::cout, isatty(STDOUT_FILENO) != 0) {
   deployment_.processes = launched_processes(deployment_);
 }
 
@@ -67,8 +69,7 @@ std::vector<std::string> Launcher::environment_of(const ProcessSpec& spec) const
 }
 
 void Launcher::say(const std::string& line) {
-  std::lock_guard<std::mutex> lock(output_mutex_);
-  std::cout << "[ilm-launch] " << line << '\n' << std::flush;
+  console_.line("[ilm-launch] " + line);
 }
 
 bool Launcher::supervise() {
@@ -118,8 +119,8 @@ int Launcher::run(dds::ShutdownSignal& shutdown) {
   fs::create_directories(options_.out_dir);
   for (const ProcessSpec& spec : deployment_.processes)
     children_.push_back(std::make_unique<SupervisedProcess>(
-        spec.name, argv_of(spec), (options_.out_dir / (spec.name + ".log")).string(), output_mutex_,
-        environment_of(spec)));
+        spec.name, argv_of(spec), (options_.out_dir / (spec.name + ".log")).string(), console_,
+        environment_of(spec), spec.terminal));
   finished_.assign(children_.size(), false);
   say("deployment '" + deployment_.name + "' on DDS domain " + std::to_string(options_.domain) +
       ", run folder " + options_.out_dir.string());
@@ -150,6 +151,7 @@ int Launcher::run(dds::ShutdownSignal& shutdown) {
     for (std::size_t i = 0; i < children_.size(); ++i) all_done = all_done && started[i] && finished_[i];
     if (all_done) break;
   }
+  console_.release_frame();  // the last status stays on the screen, above the closing lines
   say("stopping (" + reason + ")");
   stop_all();
   if (!failure_.empty()) {

@@ -47,7 +47,7 @@ class Launcher {
 
   DeployConfig deployment_;
   LaunchOptions options_;
-  std::mutex output_mutex_;
+  Console console_;
   std::vector<std::unique_ptr<SupervisedProcess>> children_;
   std::vector<bool> finished_;  // ended as the deployment allows (may_exit with status 0)
   std::string failure_;

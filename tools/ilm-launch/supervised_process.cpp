@@ -1,26 +1,31 @@
 #include "supervised_process.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/ioctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include <tuple>
 
 extern char** environ;
 
 namespace ilm::launch {
 
 SupervisedProcess::SupervisedProcess(std::string name, std::vector<std::string> argv,
-                                     const std::string& log_path, std::mutex& output_mutex,
-                                     std::vector<std::string> environment)
+                                     const std::string& log_path, Console& console,
+                                     std::vector<std::string> environment, bool terminal)
     : name_(std::move(name)),
       argv_(std::move(argv)),
       log_(log_path, std::ios::app),
-      output_mutex_(output_mutex) {
+      console_(console),
+      terminal_(terminal && console.terminal()) {
   const auto key = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
   for (char** entry = environ; *entry; ++entry) {
     const std::string inherited = *entry;
@@ -40,10 +45,32 @@ SupervisedProcess::~SupervisedProcess() {
   if (reader_.joinable()) reader_.join();
 }
 
+std::pair<int, int> SupervisedProcess::open_terminal() const {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  char slave_name[64];
+  if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0 ||
+      ptsname_r(master, slave_name, sizeof slave_name) != 0) {
+    if (master >= 0) close(master);
+    throw std::runtime_error(name_ + ": cannot open a pseudo-terminal: " + std::strerror(errno));
+  }
+  const int slave = open(slave_name, O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (slave < 0) {
+    close(master);
+    throw std::runtime_error(name_ + ": cannot open " + slave_name + ": " + std::strerror(errno));
+  }
+  // The launcher's terminal's size, so that the process cuts its lines to the screen it is on.
+  if (winsize size{}; ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0) ioctl(master, TIOCSWINSZ, &size);
+  return {master, slave};
+}
+
 void SupervisedProcess::start() {
   if (reader_.joinable()) reader_.join();  // the previous run's output is fully copied
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw std::runtime_error(name_ + ": cannot create a pipe");
+  if (terminal_) {
+    std::tie(pipe_fds[0], pipe_fds[1]) = open_terminal();
+  } else if (pipe(pipe_fds) != 0) {
+    throw std::runtime_error(name_ + ": cannot create a pipe");
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
@@ -75,15 +102,14 @@ void SupervisedProcess::start() {
   }
   status_.reset();
   ++starts_;
-  reader_ = std::thread([this, fd = pipe_fds[0]] { pump_output(fd); });
+  reader_ = std::thread([this, fd = pipe_fds[0]] { terminal_ ? pump_terminal(fd) : pump_output(fd); });
 }
 
 void SupervisedProcess::pump_output(int fd) {
   std::string pending;
   char buffer[4096];
   const auto emit = [&](const std::string& line) {
-    std::lock_guard<std::mutex> lock(output_mutex_);
-    std::cout << '[' << name_ << "] " << line << '\n' << std::flush;
+    console_.line('[' + name_ + "] " + line);
     log_ << line << '\n' << std::flush;
   };
   for (;;) {
@@ -95,6 +121,26 @@ void SupervisedProcess::pump_output(int fd) {
   }
   if (!pending.empty()) emit(pending);
   close(fd);
+}
+
+void SupervisedProcess::pump_terminal(int fd) {
+  TerminalOutput output(
+      [this](const std::string& line) {
+        console_.line('[' + name_ + "] " + line);
+        log_ << without_escapes(line) << '\n' << std::flush;
+      },
+      [this](const std::vector<std::string>& frame) {
+        console_.frame(frame);
+        for (const std::string& line : frame) log_ << line << '\n';
+        log_ << std::flush;
+      });
+  char buffer[4096];
+  // EIO once the process and every child of it closed the pseudo-terminal: its end.
+  for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;)
+    output.feed(buffer, static_cast<std::size_t>(n));
+  output.finish();
+  close(fd);
+  console_.release_frame();  // its last frame stays on the screen
 }
 
 std::optional<int> SupervisedProcess::poll() {

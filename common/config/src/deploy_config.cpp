@@ -37,7 +37,7 @@ SystemdProcessSpec read_systemd_process(const YamlMap& map) {
 ProcessSpec read_process(const YamlMap& map) {
   map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
                            "max_restarts", "start_delay", "member", "nice", "launch", "description",
-                           "systemd"});
+                           "systemd", "terminal"});
   ProcessSpec p;
   if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
   p.command = map.text("command");
@@ -46,6 +46,7 @@ ProcessSpec read_process(const YamlMap& map) {
   if (map.has("dds")) p.dds = map.boolean("dds");
   if (map.has("pass_out_dir")) p.pass_out_dir = map.boolean("pass_out_dir");
   if (map.has("may_exit")) p.may_exit = map.boolean("may_exit");
+  if (map.has("terminal")) p.terminal = map.boolean("terminal");
   if (map.has("restart")) {
     const std::string policy = map.text("restart");
     if (policy == "never")
@@ -121,12 +122,16 @@ DeployConfig load_deploy_config(const std::string& path) {
     root.fail("processes", "expected a non-empty list of processes");
   const YAML::Node list = root.value("processes");
   std::set<std::string> names;
+  std::string terminal;  // the process that has the launcher's terminal, if any
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlMap entry(list[i], path, "processes[" + std::to_string(i) + "]");
     ProcessSpec p = read_process(entry);
     if (!names.insert(p.name).second) entry.fail("name", "'" + p.name + "' is used by another process");
     if (d.security.enabled && p.dds && p.member.empty() && d.security.member.empty())
       entry.fail("member", "is required with security enabled (or set security.member)");
+    if (p.terminal && !terminal.empty())
+      entry.fail("terminal", "only one process can have the terminal, and '" + terminal + "' has it");
+    if (p.terminal) terminal = p.name;
     d.processes.push_back(std::move(p));
   }
   if (launched_processes(d).empty()) root.fail("processes", "has no process with launch: true");

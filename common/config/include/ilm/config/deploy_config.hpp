@@ -29,6 +29,10 @@ struct ProcessSpec {
   bool dds = true;                ///< gets `--domain N` (a DDS process of the service set)
   bool pass_out_dir = false;      ///< gets `--out <run dir>` (for example the monitor)
   bool may_exit = false;          ///< ending by itself with status 0 is expected (a replay that ends)
+  /// When ilm-launch runs on a terminal: its output goes to a pseudo-terminal of its own, so that it
+  /// can redraw a status in place (the monitor's live view), kept at the bottom of the launcher's
+  /// screen. At most one process of a deployment.
+  bool terminal = false;
   RestartPolicy restart = RestartPolicy::Never;
   int max_restarts = 3;      ///< with restart: on-failure
   double start_delay = 0.0;  ///< [s] after the launcher starts
