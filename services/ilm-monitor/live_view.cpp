@@ -57,7 +57,8 @@ std::string robot_line(const RobotState& r) {
     line += "LOST for " + duration(r.since);
   else
     line += "NOT LOCALIZED yet";
-  line += format(", x %.2f y %.2f m, heading %.1f deg", r.pose.x, r.pose.y, r.pose.theta * 180.0 / M_PI);
+  line += format(", x %.2f y %.2f m, heading %.1f deg", r.pose.x, r.pose.y,
+                 wrap_angle(r.pose.theta) * 180.0 / M_PI);
   line += format(", sigma %.2f m %.1f deg", position_sigma(r.covariance), heading_sigma_deg(r.covariance));
   line += ", solver " + (r.solver.empty() ? std::string("none") : r.solver);
   if (r.error && r.localized)
@@ -174,12 +175,16 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
   if (counters.fused && counters.fused->localized) ever_localized_ = true;
   out.push_back(own_robot_line(counters, robot_id_, now, ever_localized_));
   team_lines(counters, robot_id_, now, out);
-  // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only).
+  // The solver fusion follows (pose_estimate is EXCLUSIVE: the monitor sees the primary only):
+  // worth a line when it changed or fell silent.
   if (!counters.source_changes.empty()) {
     const double silent = now - counters.last_estimate_arrival;
-    out.push_back("solver " + counters.source_changes.back().solver +
-                  (silent > 1.0 ? format(" (no estimate for %.1f s)", silent) : "") +
-                  format(", %.0f changes", static_cast<double>(counters.source_changes.size() - 1)));
+    const std::size_t changes = counters.source_changes.size() - 1;
+    if (changes > 0 || silent > 1.0)
+      out.push_back("pose_estimate from " + counters.source_changes.back().solver +
+                    (silent > 1.0 ? format(", none for %.1f s", silent) : "") +
+                    format(changes == 1 ? ", %.0f solver change" : ", %.0f solver changes",
+                           static_cast<double>(changes)));
   }
   process_lines(counters, last_processes_, now, out);
   std::string topics = "topics [Hz]:";

@@ -185,7 +185,7 @@ class PseudoTerminal {
   }
   ~PseudoTerminal() {
     close_slave();
-    reader_.join();
+    if (reader_.joinable()) reader_.join();
     ::close(master_);
   }
   const std::string& slave_path() const { return slave_path_; }

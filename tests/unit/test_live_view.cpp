@@ -1,8 +1,10 @@
 // ilm-monitor's live view as a person reads it: the robot's line first, with the localization, the
 // fused pose, its uncertainty, the solver and (with ground truth) the error of the samples given;
 // a lost robot says so and for how long; without truth there is no error; the team's robots follow.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@ namespace ilm {
 namespace {
 
 using ::testing::AllOf;
+using ::testing::Contains;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
@@ -148,6 +151,48 @@ TEST(LiveView, ALostTeammateSaysSo) {
   const std::string line = lines_of(s)[1];
   EXPECT_THAT(line, StartsWith("team1/robot2: LOST for 1 min 15 s"));
   EXPECT_THAT(line, Not(HasSubstr("error")));
+}
+
+TEST(LiveView, ASolverChangeOrASilentSolverGetsALine) {
+  MonitorSnapshot s = localized_robot();
+  s.source_changes = {{kNow - 20.0, "ilm", 0.0}};
+  s.last_estimate_arrival = kNow - 0.05;
+  EXPECT_THAT(lines_of(s), Not(Contains(HasSubstr("pose_estimate from"))));  // nothing to tell
+  s.source_changes.push_back({kNow - 5.0, "ilm-backup", 0.2});
+  EXPECT_THAT(lines_of(s), Contains("pose_estimate from ilm-backup, 1 solver change"));
+  s.last_estimate_arrival = kNow - 3.0;
+  EXPECT_THAT(lines_of(s), Contains("pose_estimate from ilm-backup, none for 3.0 s, 1 solver change"));
+}
+
+TEST(LiveView, OnATerminalEachRedrawGoesBackOverThePreviousOne) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  std::FILE* terminal = std::fopen(ptsname(master), "w");
+  ASSERT_NE(terminal, nullptr);
+  {
+    LiveView view(terminal, "robot1");
+    view.update(localized_robot(), kNow);
+    view.update(localized_robot(), kNow + 1.0);
+  }
+  std::fclose(terminal);
+  std::string text;
+  char buffer[4096];
+  for (ssize_t n; (n = read(master, buffer, sizeof buffer)) > 0;)
+    text.append(buffer, static_cast<std::size_t>(n));
+  close(master);
+  // Two frames, each bracketed as a synchronized update; the second moves the cursor back up over
+  // the header and the lines of the first.
+  const std::string begin = kFrameBegin, end = kFrameEnd;
+  ASSERT_EQ(text.rfind(begin, 0), 0u) << text;
+  const std::size_t second = text.find(begin, begin.size());
+  ASSERT_NE(second, std::string::npos) << text;
+  const std::size_t first_lines = LiveView(stdout, "robot1").lines(localized_robot(), kNow).size() + 1;
+  EXPECT_EQ(text.find("\r\033[" + std::to_string(first_lines) + "A\033[J", second), second + begin.size());
+  EXPECT_THAT(text, HasSubstr("robot1: localized for 12 s"));
+  EXPECT_THAT(text, Not(HasSubstr("ilm-monitor status:")));
+  EXPECT_NE(text.find(end), std::string::npos);
 }
 
 TEST(LiveView, OnAPipeItPrintsPlainLinesWithoutEscapes) {

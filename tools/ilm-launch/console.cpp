@@ -57,9 +57,9 @@ void Console::draw_frame() {
 
 void Console::line(const std::string& text) {
   std::lock_guard<std::mutex> lock(mutex_);
-  erase_frame();
+  if (terminal_) erase_frame();
   out_ << text << '\n';
-  draw_frame();
+  if (terminal_) draw_frame();
   out_ << std::flush;
 }
 
