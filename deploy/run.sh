@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The main job: set-up if needed, build, then run the simulated system with ilm-launch
 # (config/deploy/sim.yaml: ilm-sim, ilm-perception, ilm-solver, ilm-fusion, ilm-monitor on loopback
-# DDS) for ILM_RUN_DURATION seconds (default 60). The monitor's live status lines scroll by; at the
-# end it prints the accuracy and latency summary and where the report, log and figure are.
+# DDS) for ILM_RUN_DURATION seconds (default 60). On a terminal the monitor's live view (the robot's
+# pose, uncertainty, localization and error first) stays at the bottom, refreshed in place; piped,
+# it prints plain lines once a second. At the end it prints the accuracy and latency summary and
+# where the report, log and figure are.
 #   ./deploy/run.sh              the simulated system
 #   ./deploy/run.sh --offline    localize the shipped sample log with ilm-localize instead
 # Other arguments go to ilm-launch (for example --domain 7), or to ilm-localize with --offline.

@@ -7,7 +7,9 @@
 #   domain      DDS domain of every process (--domain overrides)
 #   duration    [s] stop after this; 0 = until Ctrl-C (--duration overrides)
 #   processes   each: command (a service of this build or a path), args, dds (pass --domain),
-#               pass_out_dir (pass --out <run folder>), may_exit, restart (never | on-failure),
+#               pass_out_dir (pass --out <run folder>), terminal (when ilm-launch runs on a
+#               terminal, the process gets a pseudo-terminal and its redraws stay at the bottom
+#               of the screen; one process at most), may_exit, restart (never | on-failure),
 #               max_restarts, start_delay [s], member (DDS-Security identity), nice (-20..19:
 #               the niceness of the process and all its threads; unset: the launcher's own;
 #               below 0 needs root), launch (false: not started by ilm-launch, only a systemd
