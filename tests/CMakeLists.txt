@@ -7,7 +7,7 @@ file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test
 # the camera_detections type (ilm_dds_camera), test_ros_convert the ROS 2 types (ilm_ros), and test_gamecontroller_app the logic of a service's
 # folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert|live_view)\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert|live_view|launch_console)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -47,6 +47,8 @@ if(ILM_BUILD_SERVICES)
   target_link_libraries(test_gamecontroller_app PRIVATE ilm_gamecontroller_app)
   # ilm-monitor's live view: the lines a person watching the run reads (services/ilm-monitor).
   target_link_libraries(test_live_view PRIVATE ilm_monitor_app)
+  # ilm-launch's screen: the monitor's frames at the bottom, the other lines above (tools/ilm-launch).
+  target_link_libraries(test_launch_console PRIVATE ilm_launch_console)
 endif()
 
 add_subdirectory(tools)

@@ -21,9 +21,13 @@ add_executable(ilm-convergence ilm-convergence/main.cpp)
 target_link_libraries(ilm-convergence PRIVATE ilm_core ilm_sim CLI11::CLI11 ilm_warnings)
 
 if(ILM_BUILD_SERVICES)
-  add_executable(ilm-launch ilm-launch/main.cpp ilm-launch/launcher.cpp ilm-launch/supervised_process.cpp
-                            ilm-launch/console.cpp)
-  target_link_libraries(ilm-launch PRIVATE ilm_config ilm_dds CLI11::CLI11 Threads::Threads ilm_warnings)
+  # ilm-launch's screen (the monitor's frame kept at the bottom): a library, so that tests/unit tests it.
+  add_library(ilm_launch_console STATIC ilm-launch/console.cpp)
+  target_include_directories(ilm_launch_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ilm-launch)
+  target_link_libraries(ilm_launch_console PRIVATE ilm_warnings)
+  add_executable(ilm-launch ilm-launch/main.cpp ilm-launch/launcher.cpp ilm-launch/supervised_process.cpp)
+  target_link_libraries(ilm-launch PRIVATE ilm_launch_console ilm_config ilm_dds CLI11::CLI11 Threads::Threads
+                                           ilm_warnings)
   target_compile_definitions(ilm-launch PRIVATE ILM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(ILM_BUILD_SERVICES)

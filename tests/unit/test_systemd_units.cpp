@@ -148,7 +148,21 @@ processes:
   EXPECT_EQ(d.systemd.target, "ilm-d.target");
 }
 
-TEST(DeployConfigKeys, BadSystemdKeysAreRefusedNamingTheKey) {
+TEST(DeployConfigKeys, TheMonitorHasTheTerminalWhereAPersonWatchesTheRun) {
+  const auto terminal_of = [](const std::string& name) {
+    std::vector<std::string> with;
+    for (const ProcessSpec& p :
+         load_deploy_config(std::string(ILM_SOURCE_DIR) + "/config/deploy/" + name).processes)
+      if (p.terminal) with.push_back(p.name);
+    return with;
+  };
+  for (const char* name : {"sim.yaml", "sim_camera.yaml", "sim_failover.yaml", "sim_game.yaml",
+                           "sim_ros.yaml", "sim_team.yaml", "sim_team_secure.yaml", "laptop.yaml"})
+    EXPECT_THAT(terminal_of(name), ElementsAre("ilm-monitor")) << name;
+  EXPECT_THAT(terminal_of("robot.yaml"), ::testing::IsEmpty()) << "the onboard recorder shows no view";
+}
+
+TEST(DeployConfigKeys, BadSystemdOrTerminalKeysAreRefusedNamingTheKey) {
   TempDir dir;
   const auto error_of = [&](const std::string& text) -> std::string {
     try {
@@ -166,6 +180,10 @@ TEST(DeployConfigKeys, BadSystemdKeysAreRefusedNamingTheKey) {
               HasSubstr("NAME.target"));
   EXPECT_THAT(error_of("processes:\n  - command: ilm-fusion\n    launch: false\n"),
               HasSubstr("launch: true"));
+  EXPECT_THAT(
+      error_of("processes:\n  - command: ilm-monitor\n    terminal: true\n  - command: ilm-sim\n"
+               "    terminal: true\n"),
+      HasSubstr("'processes[1].terminal': only one process can have the terminal, and 'ilm-monitor' has it"));
 }
 
 }  // namespace

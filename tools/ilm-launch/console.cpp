@@ -33,7 +33,8 @@ std::string without_escapes(const std::string& text) {
   return out;
 }
 
-Console::Console(std::ostream& out, bool terminal) : out_(out), terminal_(terminal) {}
+Console::Console(std::ostream& out, bool terminal, int size_fd)
+    : out_(out), terminal_(terminal), size_fd_(size_fd) {}
 
 void Console::erase_frame() {
   // Back to the frame's first line and clear from there to the end of the screen.
@@ -44,7 +45,7 @@ void Console::erase_frame() {
 void Console::draw_frame() {
   // Cut to the screen: a wrapped line or a frame taller than the screen could not be erased again.
   std::size_t columns = 0, rows = 0;
-  if (winsize size{}; ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0) {
+  if (winsize size{}; size_fd_ >= 0 && ioctl(size_fd_, TIOCGWINSZ, &size) == 0) {
     columns = size.ws_col;
     rows = size.ws_row;
   }

@@ -21,8 +21,8 @@ namespace ilm::launch {
 class Console {
  public:
   /// `out`: the launcher's standard output; `terminal`: whether it is a terminal (a frame is kept
-  /// at the bottom only then).
-  Console(std::ostream& out, bool terminal);
+  /// at the bottom only then); `size_fd`: the terminal whose size cuts the frame (-1: not cut).
+  Console(std::ostream& out, bool terminal, int size_fd = -1);
   bool terminal() const { return terminal_; }
   /// One line of output, above the frame.
   void line(const std::string& text);
@@ -38,6 +38,7 @@ class Console {
 
   std::ostream& out_;
   bool terminal_;
+  int size_fd_;
   std::mutex mutex_;
   std::vector<std::string> frame_;
   std::size_t drawn_ = 0;  // lines of the frame on the screen now

@@ -26,7 +26,7 @@ std::optional<fs::path> executable_in_build(const fs::path& build_dir, const std
 Launcher::Launcher(DeployConfig deployment, LaunchOptions options)
     : deployment_(std::move(deployment)),
       options_(std::move(options)),
-      console_(std::cout, isatty(STDOUT_FILENO) != 0) {
+      console_(std::cout, isatty(STDOUT_FILENO) != 0, STDOUT_FILENO) {
   deployment_.processes = launched_processes(deployment_);
 }
 
