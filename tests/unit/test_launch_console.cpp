@@ -34,6 +34,15 @@ TEST(LaunchConsole, OnATerminalTheFrameStaysBelowTheLinesThatFollowIt) {
   out.str("");
   console.line("[ilm-launch] stopping");
   EXPECT_EQ(out.str(), "[ilm-launch] stopping\n");
+  // A restarted monitor draws again; once the run stops, its last redraws are not drawn.
+  out.str("");
+  console.frame({"ilm-monitor 06:41:20"});
+  EXPECT_EQ(out.str(), "ilm-monitor 06:41:20\n");
+  console.stop_frames();
+  out.str("");
+  console.frame({"ilm-monitor 06:41:21"});
+  console.line("[ilm-monitor] summary");
+  EXPECT_EQ(out.str(), "[ilm-monitor] summary\n");
 }
 
 TEST(LaunchConsole, WithoutATerminalThereAreOnlyLines) {

@@ -71,6 +71,7 @@ void Console::frame(const std::vector<std::string>& lines) {
     out_ << std::flush;
     return;
   }
+  if (stopped_) return;
   erase_frame();
   frame_ = lines;
   draw_frame();
@@ -81,6 +82,12 @@ void Console::release_frame() {
   std::lock_guard<std::mutex> lock(mutex_);
   frame_.clear();
   drawn_ = 0;
+}
+
+void Console::stop_frames() {
+  release_frame();
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopped_ = true;
 }
 
 TerminalOutput::TerminalOutput(std::function<void(const std::string&)> on_line,

@@ -31,6 +31,9 @@ class Console {
   /// Leaves the frame where it is: the lines that follow go below it (the run is stopping, or the
   /// process ended).
   void release_frame();
+  /// Releases the frame for good: later frames (the last redraws before a stopping process ends)
+  /// are not drawn.
+  void stop_frames();
 
  private:
   void erase_frame();
@@ -42,6 +45,7 @@ class Console {
   std::mutex mutex_;
   std::vector<std::string> frame_;
   std::size_t drawn_ = 0;  // lines of the frame on the screen now
+  bool stopped_ = false;
 };
 
 /// Splits the bytes of a pseudo-terminal into lines and frames (see above). Carriage returns and

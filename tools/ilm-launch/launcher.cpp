@@ -151,7 +151,7 @@ int Launcher::run(dds::ShutdownSignal& shutdown) {
     for (std::size_t i = 0; i < children_.size(); ++i) all_done = all_done && started[i] && finished_[i];
     if (all_done) break;
   }
-  console_.release_frame();  // the last status stays on the screen, above the closing lines
+  console_.stop_frames();  // the last status stays on the screen, above the closing lines
   say("stopping (" + reason + ")");
   stop_all();
   if (!failure_.empty()) {

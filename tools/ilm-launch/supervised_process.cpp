@@ -129,7 +129,9 @@ void SupervisedProcess::pump_terminal(int fd) {
         console_.line('[' + name_ + "] " + line);
         log_ << without_escapes(line) << '\n' << std::flush;
       },
-      [this](const std::vector<std::string>& frame) {
+      [this, fd](const std::vector<std::string>& frame) {
+        // A resized terminal: the process cuts its next frame to the new size.
+        if (winsize size{}; ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0) ioctl(fd, TIOCSWINSZ, &size);
         console_.frame(frame);
         for (const std::string& line : frame) log_ << line << '\n';
         log_ << std::flush;
