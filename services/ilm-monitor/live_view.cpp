@@ -152,6 +152,22 @@ void process_lines(const MonitorSnapshot& counters, const std::map<std::string, 
   if (line.size() > indent) out.push_back(line);
 }
 
+/// `line` as lines of at most `width` characters, broken after ", " where it can be (cut where
+/// not), the continuations indented.
+void fit(std::string line, std::size_t width, std::vector<std::string>& out) {
+  const std::string indent = "    ";
+  bool first = true;
+  while (line.size() > width) {
+    std::size_t at = line.rfind(", ", width - 1);
+    const std::size_t keep = at != std::string::npos && at > indent.size() ? at + 1 : width;
+    out.push_back(line.substr(0, keep));
+    line = indent + line.substr(keep + (line.compare(keep, 1, " ") == 0 ? 1 : 0));
+    first = false;
+  }
+  if (!first && line == indent) return;
+  out.push_back(line);
+}
+
 }  // namespace
 
 double position_sigma(const Eigen::Matrix3d& c) {
@@ -215,12 +231,14 @@ void LiveView::update(const MonitorSnapshot& counters, double now) {
     std::fflush(out_);
     return;
   }
-  // A line wider than the terminal would wrap and the cursor would not come back over all of it;
-  // a frame taller than the terminal could not be redrawn in place: cut both to its size.
+  // A line wider than the terminal would wrap by itself and the cursor would not come back over
+  // all of it: broken after a comma, so that the robot's error is not cut off. A frame taller
+  // than the terminal could not be redrawn in place: cut to its height.
   winsize size{};
-  if (ioctl(fileno(out_), TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 2) {
-    for (std::string& line : text)
-      if (line.size() >= size.ws_col) line.resize(size.ws_col - 1);
+  if (ioctl(fileno(out_), TIOCGWINSZ, &size) == 0 && size.ws_col > 10 && size.ws_row > 2) {
+    std::vector<std::string> fitted;
+    for (const std::string& line : text) fit(line, size.ws_col - 1, fitted);
+    text = std::move(fitted);
     if (text.size() + 2 > size.ws_row) text.resize(size.ws_row - 2);
   }
   std::fputs(kFrameBegin, out_);

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -193,6 +194,36 @@ TEST(LiveView, OnATerminalEachRedrawGoesBackOverThePreviousOne) {
   EXPECT_THAT(text, HasSubstr("robot1: localized for 12 s"));
   EXPECT_THAT(text, Not(HasSubstr("ilm-monitor status:")));
   EXPECT_NE(text.find(end), std::string::npos);
+}
+
+TEST(LiveView, OnANarrowTerminalLongLinesBreakAfterACommaAndNothingIsCutOff) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  winsize size{};
+  size.ws_col = 60;
+  size.ws_row = 30;
+  ASSERT_EQ(ioctl(master, TIOCSWINSZ, &size), 0);
+  std::FILE* terminal = std::fopen(ptsname(master), "w");
+  ASSERT_NE(terminal, nullptr);
+  LiveView(terminal, "robot1").update(localized_robot(), kNow);
+  std::fclose(terminal);
+  std::string text;
+  char buffer[4096];
+  for (ssize_t n; (n = read(master, buffer, sizeof buffer)) > 0;)
+    text.append(buffer, static_cast<std::size_t>(n));
+  close(master);
+  std::vector<std::string> lines;
+  for (std::size_t from = 0, eol; (eol = text.find('\n', from)) != std::string::npos; from = eol + 1)
+    lines.push_back(text.substr(from, eol - from));
+  for (std::string& line : lines)
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // the pty's \r\n
+  ASSERT_GE(lines.size(), 4u) << text;
+  EXPECT_EQ(lines[1], "robot1: localized for 12 s, x 1.25 y -0.50 m,");
+  EXPECT_EQ(lines[2], "    heading 30.0 deg, sigma 0.10 m 2.0 deg, solver ilm,");
+  EXPECT_EQ(lines[3], "    error 0.07 m 1.5 deg");
+  for (const std::string& line : lines) EXPECT_LE(line.size(), 59u) << line;
 }
 
 TEST(LiveView, OnAPipeItPrintsPlainLinesWithoutEscapes) {
