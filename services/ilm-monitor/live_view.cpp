@@ -126,7 +126,7 @@ void team_lines(const MonitorSnapshot& counters, const std::string& robot_id, do
 /// The processes packed several to a line: "name: state in/out per s" (dropped only when any).
 void process_lines(const MonitorSnapshot& counters, const std::map<std::string, ProcessStatus>& last,
                    double now, std::vector<std::string>& out) {
-  constexpr std::size_t kWidth = 100;
+  constexpr std::size_t kWidth = 79;  // an 80-column terminal's
   std::string line = "processes:";
   const std::size_t indent = line.size();
   for (const auto& [name, p] : counters.processes) {
@@ -203,15 +203,15 @@ std::vector<std::string> LiveView::lines(const MonitorSnapshot& counters, double
                            static_cast<double>(changes)));
   }
   process_lines(counters, last_processes_, now, out);
-  std::string topics = "topics [Hz]:";
+  std::string topics;
   for (const auto& [topic, n] : counters.counts) {
     const auto it = last_counts_.find(topic);
     const double r = dt > 0.0 && it != last_counts_.end() && n >= it->second
                          ? static_cast<double>(n - it->second) / dt
                          : 0.0;
-    topics += " " + topic + format(" %.0f", r);
+    topics += (topics.empty() ? "topics [Hz]: " : ", ") + topic + format(" %.0f", r);
   }
-  out.push_back(topics);
+  if (!topics.empty()) out.push_back(topics);
   if (counters.landmarks_gaps.missed() + counters.detections_gaps.missed() > 0)
     out.push_back(format("frames lost on the way: landmarks %.0f (%.1f %%), detections %.0f",
                          static_cast<double>(counters.landmarks_gaps.missed()),
