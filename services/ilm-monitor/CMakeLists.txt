@@ -4,10 +4,11 @@ add_library(ilm_monitor_app STATIC monitor_app.cpp report.cpp recovery_report.cp
 target_include_directories(ilm_monitor_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ilm_monitor_app PUBLIC ilm_core ilm_recording ilm_dds nlohmann_json::nlohmann_json
                                       PRIVATE ilm_warnings)
-add_executable(ilm-monitor main.cpp monitor_service.cpp figure.cpp)
+add_executable(ilm-monitor main.cpp monitor_service.cpp figure.cpp web_view.cpp)
+ilm_embed_web_files(ilm-monitor ${CMAKE_CURRENT_SOURCE_DIR}/web index.html live_view.css live_view.js)
 # OpenCV's headers are system headers here, so the project's warnings stay on our code only.
 target_include_directories(ilm-monitor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ilm-monitor PRIVATE ilm_monitor_app ilm_core ilm_config ilm_recording ilm_dds opencv_core
-                                          opencv_imgproc opencv_imgcodecs CLI11::CLI11 spdlog::spdlog
+target_link_libraries(ilm-monitor PRIVATE ilm_monitor_app ilm_core ilm_config ilm_recording ilm_dds ilm_web
+                                          opencv_core opencv_imgproc opencv_imgcodecs CLI11::CLI11 spdlog::spdlog
                                           nlohmann_json::nlohmann_json ilm_warnings)
 set_property(GLOBAL APPEND PROPERTY ILM_SERVICE_TARGETS ilm-monitor)
