@@ -21,5 +21,7 @@ if [ "${1:-}" = "--offline" ]; then
   exit 0
 fi
 out="runs/sim-$(date +%Y%m%d-%H%M%S)"
+echo "live view: http://127.0.0.1:8090/ in a browser; Foxglove: ws://127.0.0.1:8765 (docs/web-view.md)"
 ./build/release/tools/ilm-launch config/deploy/sim.yaml --duration "${ILM_RUN_DURATION:-60}" --out "$out" "$@"
 echo "run folder: $out (report.json, log.jsonl, trajectory.png, run.mcap, one log per process)"
+echo "replay it in the browser: build/release/services/ilm-monitor/ilm-monitor --replay $out"

@@ -359,8 +359,10 @@ std::string WebView::state_message() {
   }
   nlohmann::json processes = nlohmann::json::array();
   for (const auto& [name, h] : processes_)
-    processes.push_back(
-        {{"name", name}, {"state", state_name(h.state())}, {"detail", h.detail().to_string()}});
+    processes.push_back({{"name", name},
+                         {"state", state_name(h.state())},
+                         {"detail", h.detail().to_string()},
+                         {"age", now() - dds::to_seconds(h.stamp())}});  // health comes once a second
   nlohmann::json teammates = nlohmann::json::array();
   if (team_)
     for (const Teammate& mate : team_->latest())

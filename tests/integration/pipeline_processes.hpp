@@ -91,15 +91,21 @@ inline std::vector<std::string> pipeline_command(const std::string& name, int do
   return for_test(argv, name, fusion_state_file);
 }
 
-/// Every process of the sim deployment, in its start order, with its name: the monitor writing
-/// into `run_dir`, fusion's checkpoint in `fusion_state_file`.
-inline std::vector<std::pair<std::string, std::vector<std::string>>> sim_pipeline_commands(
-    int domain, const std::string& run_dir, const std::string& fusion_state_file) {
+/// Every process of deployment `name` (config/deploy/<name>.yaml), in its start order, with its
+/// name: the monitor writing into `run_dir`, fusion's checkpoint in `fusion_state_file`.
+inline std::vector<std::pair<std::string, std::vector<std::string>>> pipeline_commands(
+    const std::string& name, int domain, const std::string& run_dir, const std::string& fusion_state_file) {
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
-  for (const ProcessSpec& spec : launched_processes(deployment("sim")))
-    out.emplace_back(spec.name, for_test(deployment_command("sim", spec.name, domain, run_dir), spec.command,
+  for (const ProcessSpec& spec : launched_processes(deployment(name)))
+    out.emplace_back(spec.name, for_test(deployment_command(name, spec.name, domain, run_dir), spec.command,
                                          fusion_state_file));
   return out;
+}
+
+/// The same for the sim deployment (config/deploy/sim.yaml).
+inline std::vector<std::pair<std::string, std::vector<std::string>>> sim_pipeline_commands(
+    int domain, const std::string& run_dir, const std::string& fusion_state_file) {
+  return pipeline_commands("sim", domain, run_dir, fusion_state_file);
 }
 
 /// A robot of the simulated team of config/deploy/sim_team.yaml on `domain`: the deployment's

@@ -1,5 +1,5 @@
-// The monitor's live view in a real browser: the simulated pipeline of config/deploy/sim.yaml as
-// real processes, the monitor serving its page on a port of this test's own, and headless
+// The monitor's live view in a real browser: the simulated pipeline of config/deploy/sim_failover.yaml
+// (both solvers) as real processes, the monitor serving its page on a port of this test's own, and headless
 // Chromium (Debian's chromium, driven by puppeteer-core: tools/web-check/check_live_view.mjs)
 // opening it. The page must draw the field of the field file, keep up with the monitor's pushes
 // (at least 10 states a second drawn), load nothing from anywhere but the monitor, and show the
@@ -7,13 +7,17 @@
 // same stamp, the truth beside it, and the frame's detections joined to landmarks of their type.
 // Foxglove's own client library (@foxglove/ws-protocol: tools/web-check/check_foxglove.mjs)
 // connects to the monitor's Foxglove WebSocket server and must receive every channel under
-// Foxglove's schemas, at the push rate, with the same values. Then the recording of the run is
-// replayed in the page and driven through its play, pause and slider.
+// Foxglove's schemas, at the push rate, with the same values. The primary solver is killed and the
+// page must show the solver change. Then the recording of the run is replayed in the page and
+// driven through its play, pause and slider. A screenshot of each step stays in
+// <build>/tests/web_view_screenshots/.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -76,8 +80,13 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
             .push_back(s);
       },
       dds::keeping(test::kEveryFusedState));
-  std::vector<std::unique_ptr<test::ChildProcess>> processes;
-  for (auto [name, argv] : test::sim_pipeline_commands(kDomain, dir.path("run"), "")) {
+  // Screenshots of each step, kept in the test's output folder (the build's tests/ folder).
+  const std::string shots = (std::filesystem::current_path() / "web_view_screenshots").string();
+  std::filesystem::create_directories(shots);
+  // The pipeline with both solvers (config/deploy/sim_failover.yaml), so that a killed solver
+  // shows as a solver change.
+  std::map<std::string, std::unique_ptr<test::ChildProcess>> processes;
+  for (auto [name, argv] : test::pipeline_commands("sim_failover", kDomain, dir.path("run"), "")) {
     if (name == "ilm-monitor") {  // a port of its own for each server, instead of none
       argv.erase(
           std::remove_if(argv.begin(), argv.end(),
@@ -86,7 +95,7 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
       argv.insert(argv.end(), {"--http", "127.0.0.1:" + std::to_string(kHttpPort), "--foxglove",
                                "127.0.0.1:" + std::to_string(kFoxglovePort)});
     }
-    processes.push_back(std::make_unique<test::ChildProcess>(argv));
+    processes[name] = std::make_unique<test::ChildProcess>(argv);
   }
   std::this_thread::sleep_for(12s);  // start-up, 2 s on the touch line, localized and walking
 
@@ -94,13 +103,37 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
   const std::string clients = std::string(ILM_SOURCE_DIR) + "/tools/web-check/";
   const std::string out = dir.path("seen.json"), foxglove_out = dir.path("foxglove.json");
   const auto [status, err_text] = run_client(
-      "node " + clients + "check_live_view.mjs " + url + " --seconds 4", out, dir.path("seen.err"));
+      "node " + clients + "check_live_view.mjs " + url + " --seconds 4 --screenshot " + shots + "/live.png",
+      out, dir.path("seen.err"));
   const auto [foxglove_status, foxglove_err] =
       run_client("node " + clients + "check_foxglove.mjs ws://127.0.0.1:" + std::to_string(kFoxglovePort) +
                      " --seconds 3",
                  foxglove_out, dir.path("foxglove.err"));
-  for (auto& p : processes) EXPECT_TRUE(p->running()) << "a process of the pipeline died";
+  // The primary solver killed: the backup (ilm-amcl) takes over, and the page says so.
+  processes.at("ilm-solver")->signal(SIGKILL);
+  std::this_thread::sleep_for(4s);
+  const auto [swap_status, swap_err] =
+      run_client("node " + clients + "check_live_view.mjs " + url + " --seconds 1 --screenshot " + shots +
+                     "/solver-change.png",
+                 dir.path("swap.json"), dir.path("swap.err"));
+  for (auto& [name, p] : processes)
+    if (name != "ilm-solver") {
+      EXPECT_TRUE(p->running()) << name << " died";
+    }
   processes.clear();
+  ASSERT_EQ(swap_status, 0) << "check_live_view.mjs after the kill: " << swap_err;
+  std::ifstream swap_file(dir.path("swap.json"));
+  const nlohmann::json swapped = nlohmann::json::parse(swap_file);
+  EXPECT_EQ(swapped["state"]["robots"][0]["solver"], "amcl") << swapped["state"]["robots"][0].dump();
+  std::string events;
+  for (const auto& e : swapped["events_text"]) events += e.get<std::string>() + "\n";
+  EXPECT_NE(events.find("solver ilm -> amcl"), std::string::npos) << events;
+  EXPECT_NE(swapped["robots_text"][0].get<std::string>().find("(amcl)"), std::string::npos);
+  bool solver_silent = false;
+  for (const auto& row : swapped["processes_text"])
+    solver_silent |= row.get<std::string>().rfind("ilm-solversilent", 0) == 0;
+  EXPECT_TRUE(solver_silent) << "the killed solver is not shown silent: " << swapped["processes_text"].dump();
+  std::printf("screenshots in %s\n", shots.c_str());
   ASSERT_EQ(status, 0) << "check_live_view.mjs: " << err_text;
   ASSERT_EQ(foxglove_status, 0) << "check_foxglove.mjs: " << foxglove_err;
   std::ifstream seen_file(out);
@@ -215,7 +248,8 @@ TEST(WebView, ChromiumAndFoxglovesClientShowThePipelinesFusedPoseTruthAndMatches
                              "--replay", dir.path("run"), "--http",
                              "127.0.0.1:" + std::to_string(kReplayPort), "--no-foxglove"});
   const auto [replay_status, replay_err] =
-      run_client("node " + clients + "check_replay.mjs http://127.0.0.1:" + std::to_string(kReplayPort) + "/",
+      run_client("node " + clients + "check_replay.mjs http://127.0.0.1:" + std::to_string(kReplayPort) +
+                     "/ --screenshot " + shots + "/replay.png",
                  dir.path("replay.json"), dir.path("replay.err"));
   EXPECT_TRUE(replay.running()) << "the replaying monitor died";
   ASSERT_EQ(replay_status, 0) << "check_replay.mjs: " << replay_err;

@@ -3,7 +3,7 @@
 // what it shows, so that a test compares it with what the pipeline published:
 //   node tools/web-check/check_live_view.mjs http://127.0.0.1:8090/ [--seconds S] [--screenshot FILE]
 // Exit status 1 (with the reason on stderr) when the page cannot be opened or never connects.
-import puppeteer from "puppeteer-core";
+import { launchChromium } from "./browser.mjs";
 
 const args = process.argv.slice(2);
 const url = args[0];
@@ -18,12 +18,7 @@ if (!url) {
   process.exit(2);
 }
 
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  // No sandbox as root (CI); no network beyond the page's own host.
-  args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions"],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage();
   const errors = [];

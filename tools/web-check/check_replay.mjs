@@ -3,20 +3,18 @@
 // playing at the start; paused with the play button (its time must stand still); sought with the
 // slider to the middle of the run (the state must be the run's at that time); played again for a
 // second (the time must advance by about that).
-//   node tools/web-check/check_replay.mjs http://127.0.0.1:8090/
-import puppeteer from "puppeteer-core";
+//   node tools/web-check/check_replay.mjs http://127.0.0.1:8090/ [--screenshot FILE (after the seek)]
+import { launchChromium } from "./browser.mjs";
 
 const url = process.argv[2];
+const shotAt = process.argv.indexOf("--screenshot");
+const screenshot = shotAt > 0 ? process.argv[shotAt + 1] : "";
 if (!url) {
-  console.error("usage: check_replay.mjs URL");
+  console.error("usage: check_replay.mjs URL [--screenshot FILE]");
   process.exit(2);
 }
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions"],
-});
+const browser = await launchChromium();
 const snapshot = (page) =>
   page.evaluate(() => ({
     replay: window.ilmLive.replay,
@@ -46,6 +44,7 @@ try {
   }, middle);
   await sleep(500);
   result.sought = await snapshot(page);
+  if (screenshot) await page.screenshot({ path: screenshot });
   await page.click("#play");  // play again
   await sleep(1000);
   result.played = await snapshot(page);

@@ -147,7 +147,11 @@ function showPanel(state) {
   table.replaceChildren(...state.processes.map((p) => {
     const tr = document.createElement("tr");
     const name = document.createElement("td"); name.textContent = p.name;
-    const st = document.createElement("td"); st.textContent = p.state; st.className = p.state;
+    const st = document.createElement("td");
+    // Health comes once a second: one older than 3 s is a process that went silent (killed, hung).
+    const silent = typeof p.age === "number" && p.age > 3;
+    st.textContent = silent ? `silent ${p.age.toFixed(0)} s` : p.state;
+    st.className = silent ? "error" : p.state;
     const detail = document.createElement("td"); detail.textContent = p.detail;
     tr.append(name, st, detail);
     return tr;
