@@ -26,6 +26,7 @@ if(ILM_BUILD_SERVICES)
 endif()
 # test_web_server: the live view's HTTP and WebSocket server, with a raw socket as its client.
 target_link_libraries(test_web_server PRIVATE ilm_web)
+target_link_libraries(test_foxglove_server PRIVATE ilm_web nlohmann_json::nlohmann_json)
 # These two test ilm_core's internals (the association step and its grid): its private headers.
 target_include_directories(test_association PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
 target_include_directories(test_nearest_grid PRIVATE ${PROJECT_SOURCE_DIR}/common/core/src)
