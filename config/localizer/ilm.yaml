@@ -182,6 +182,11 @@ tracker:
   # A whole-field relocalization is taken only once this many consecutive frames (the first
   # included) agree with it; 1 takes it at once. Integer >= 1.
   relocalization_confirmations: 3
+  # Without odometry (no fused prior ever given), a whole-field relocalization takes a solution of
+  # more than this many matches instead of the global search's min_landmarks_exclusive (5): a
+  # narrow or short-range camera rarely sees six (docs/tracker-sweep.md). -1: the global one.
+  # Integer in [-1, 4096].
+  relocalization_min_landmarks_without_odometry: 3
   # When a frame does not fit from the guess, retry from the same position with this many headings
   # (a robot that turned while it saw too little). 0 or 1 disables it. Integer in [0, 360].
   heading_hypotheses: 8

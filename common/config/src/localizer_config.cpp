@@ -69,6 +69,7 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
                            "prior_max_heading_sigma",
                            "relocalize_anywhere",
                            "relocalization_confirmations",
+                           "relocalization_min_landmarks_without_odometry",
                            "heading_hypotheses",
                            "search_headings_after_gap",
                            "confident_min_inliers",
@@ -91,6 +92,8 @@ void read_tracker(const YamlMap& map, TrackerConfig& out) {
   read_number(map, "prior_max_heading_sigma", 0.0, Bound::Above, out.prior_max_heading_sigma);
   if (map.has("relocalize_anywhere")) out.relocalize_anywhere = map.boolean("relocalize_anywhere");
   read_integer(map, "relocalization_confirmations", 1, 1000, out.relocalization_confirmations);
+  read_integer(map, "relocalization_min_landmarks_without_odometry", -1, 4096,
+               out.relocalization_min_landmarks_without_odometry);
   read_integer(map, "heading_hypotheses", 0, 360, out.heading_hypotheses);
   read_number(map, "search_headings_after_gap", 0.0, Bound::AtLeast, out.search_headings_after_gap);
   read_integer(map, "confident_min_inliers", 3, 4096, out.confident_min_inliers);

@@ -55,8 +55,9 @@ GlobalLocalizer::GlobalLocalizer(const FieldMap& map, const IlmConfig& solver_co
   scratch_.matches.reserve(static_cast<std::size_t>(solver_config.max_observations));
 }
 
-bool GlobalLocalizer::acceptable(const SolveResult& r, bool own_half_only) const {
-  return r.ok() && r.inliers > config_.min_landmarks_exclusive && r.mean_error < config_.max_mean_error &&
+bool GlobalLocalizer::acceptable(const SolveResult& r, bool own_half_only,
+                                 int min_landmarks_exclusive) const {
+  return r.ok() && r.inliers > min_landmarks_exclusive && r.mean_error < config_.max_mean_error &&
          (!own_half_only || r.pose.x <= config_.start_max_x);
 }
 
@@ -68,8 +69,19 @@ GlobalLocalizerResult GlobalLocalizer::localize_anywhere(const std::vector<Obser
   return localize(observations, grid_hypotheses_);
 }
 
+GlobalLocalizerResult GlobalLocalizer::localize_anywhere(const std::vector<Observation>& observations,
+                                                         int min_landmarks_exclusive) {
+  return localize(observations, grid_hypotheses_, false, min_landmarks_exclusive);
+}
+
 GlobalLocalizerResult GlobalLocalizer::localize(const std::vector<Observation>& observations,
                                                 const std::vector<Pose2>& hypotheses, bool own_half_only) {
+  return localize(observations, hypotheses, own_half_only, config_.min_landmarks_exclusive);
+}
+
+GlobalLocalizerResult GlobalLocalizer::localize(const std::vector<Observation>& observations,
+                                                const std::vector<Pose2>& hypotheses, bool own_half_only,
+                                                int min_landmarks_exclusive) {
   GlobalLocalizerResult out;
   const int n = static_cast<int>(observations.size());
   const double unmatched_cost = solver_.config().max_match_distance > 0.0
@@ -85,7 +97,7 @@ GlobalLocalizerResult GlobalLocalizer::localize(const std::vector<Observation>& 
       out.best = scratch_;
       return out;
     }
-    if (!acceptable(scratch_, own_half_only)) {
+    if (!acceptable(scratch_, own_half_only, min_landmarks_exclusive)) {
       if (out.candidates.empty() && accepted.empty()) out.best = scratch_;
       continue;
     }

@@ -61,6 +61,7 @@ void Tracker::hold() {
 const TrackUpdate& Tracker::update(double t, const std::vector<Observation>& observations, const Pose2* prior,
                                    const Eigen::Matrix3d* prior_covariance) {
   if (prior_covariance && !prior_covariance->allFinite()) prior_covariance = nullptr;
+  fused_ = fused_ || prior != nullptr;
   update_.accepted = update_.relocalized = update_.implausible_jump = false;
   update_.candidates.clear();
   if (held_) {
@@ -401,10 +402,12 @@ const Candidate& Tracker::choose_candidate(const std::vector<Candidate>& candida
 }
 
 void Tracker::relocalize(double t, const std::vector<Observation>& observations, bool anywhere) {
-  GlobalLocalizerResult g = anywhere ? global_.localize_anywhere(observations)
-                            : placement_.empty()
-                                ? global_.localize_at_start(observations)
-                                : global_.localize(observations, placement_, placement_own_half_);
+  const int without_odometry = config_.relocalization_min_landmarks_without_odometry;
+  GlobalLocalizerResult g =
+      anywhere             ? (fused_ || without_odometry < 0 ? global_.localize_anywhere(observations)
+                                                             : global_.localize_anywhere(observations, without_odometry))
+      : placement_.empty() ? global_.localize_at_start(observations)
+                           : global_.localize(observations, placement_, placement_own_half_);
   update_.candidates = g.candidates;
   update_.result = std::move(g.best);
   if (g.status != SolveStatus::Ok && g.status != SolveStatus::Ambiguous) {

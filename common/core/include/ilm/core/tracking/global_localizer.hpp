@@ -59,6 +59,10 @@ class GlobalLocalizer {
   GlobalLocalizerResult localize_at_start(const std::vector<Observation>& observations);
   /// Tries the whole-field grid.
   GlobalLocalizerResult localize_anywhere(const std::vector<Observation>& observations);
+  /// The same, accepting a solution with more than `min_landmarks_exclusive` matches instead of
+  /// the config's (a tracker without odometry: Tracker::relocalize()).
+  GlobalLocalizerResult localize_anywhere(const std::vector<Observation>& observations,
+                                          int min_landmarks_exclusive);
   /// Tries the given hypotheses; with `own_half_only`, solutions beyond start_max_x are refused.
   GlobalLocalizerResult localize(const std::vector<Observation>& observations,
                                  const std::vector<Pose2>& hypotheses, bool own_half_only = false);
@@ -66,7 +70,10 @@ class GlobalLocalizer {
   const GlobalLocalizerConfig& config() const { return config_; }
 
  private:
-  bool acceptable(const SolveResult& result, bool own_half_only) const;
+  bool acceptable(const SolveResult& result, bool own_half_only, int min_landmarks_exclusive) const;
+  GlobalLocalizerResult localize(const std::vector<Observation>& observations,
+                                 const std::vector<Pose2>& hypotheses, bool own_half_only,
+                                 int min_landmarks_exclusive);
 
   IterativeSolver solver_;
   GlobalLocalizerConfig config_;

@@ -60,6 +60,13 @@ struct TrackerConfig {
   /// (the first included) agree with it: one noisy frame with a false detection can fit a wrong
   /// place, the same wrong place rarely fits the frames that follow.
   int relocalization_confirmations = 3;
+  /// Without odometry (no fused prior was ever given), a whole-field relocalization takes a
+  /// solution of more than this many matches instead of global.min_landmarks_exclusive (the
+  /// paper's five): a camera that sees 0-4 landmarks a frame rarely shows six, so a lost tracker
+  /// stayed lost where plain ILM, following its wrong fixes, found the robot again by chance; the
+  /// confirmations above keep a wrong place out. With odometry a relocalized pose restarts fusion,
+  /// and fewer matches there took wrong places (docs/tracker-sweep.md). < 0: the global one.
+  int relocalization_min_landmarks_without_odometry = 3;
   /// When a frame does not fit from the last pose, retry from the last position with this many
   /// headings: a robot that turned while it saw too little is still where it was, facing elsewhere.
   int heading_hypotheses = 8;
@@ -189,6 +196,7 @@ class Tracker {
   std::vector<Pose2> placement_;
   bool placement_own_half_ = false;
   bool held_ = false;
+  bool fused_ = false;                      // a fused prior was given once: the robot has odometry
   std::vector<Eigen::Vector2d> teammates_;  // set_teammates()
   TrackUpdate update_;
   SolveResult retry_scratch_;
