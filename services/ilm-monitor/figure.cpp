@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dead_reckoning.hpp"
+
 namespace ilm {
 namespace {
 
@@ -146,14 +148,7 @@ std::vector<Pose2> dead_reckoning(const MonitorSnapshot& snapshot) {
   for (const auto& [stamp, u] : odometry) {
     const double dt = stamp - t;
     if (dt <= 0.0) continue;  // before the start pose, or a duplicate stamp
-    // Gaps (a restarted simulator) would integrate one sample over seconds: skip across them.
-    if (dt < 0.5) {
-      const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-      pose.x += (c * u.v_forward - s * u.v_side) * dt;
-      pose.y += (s * u.v_forward + c * u.v_side) * dt;
-      pose.theta += u.yaw_rate * dt;
-      out.push_back(pose);
-    }
+    if (dead_reckon(pose, u, dt)) out.push_back(pose);
     t = stamp;
   }
   return out;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "ilm/core/amcl/amcl.hpp"
+#include "dead_reckoning.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/game_state.hpp"
 #include "ilm/web/embedded_files.hpp"
@@ -213,8 +213,7 @@ void WebView::take(const msg::Odometry& s) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!odometry_pose_) return;
   const double dt = t - odometry_stamp_;
-  // A gap (a restarted simulator, a clock step) would integrate one sample over seconds: skip it.
-  if (dt > 0.0 && dt < 0.5) odometry_pose_ = apply_motion(*odometry_pose_, u, dt);
+  dead_reckon(*odometry_pose_, u, dt);
   if (dt > 0.0 || dt < -1.0) odometry_stamp_ = t;
 }
 
