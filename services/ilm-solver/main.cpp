@@ -4,22 +4,8 @@
 //
 //   ilm-solver [--domain N] [--robot-id ID] [--field FILE] [--config FILE] [--dds-profiles FILE]
 //              [--solver-name NAME] [--process-name NAME] [--strength N] [--duration S]
-#include "ilm_solver_algorithm.hpp"
-#include "solver_process.hpp"
+#include "ilm_solver_component.hpp"
 
 int main(int argc, char** argv) {
-  using namespace ilm;
-  SolverProcess process;
-  process.title = "ILM solver: landmarks -> pose_estimate over DDS.";
-  process.config_help = "localizer YAML (config/localizer/ilm.yaml); default built-in";
-  process.strength_help =
-      "pose_estimate ownership rank: the live solver with the highest is primary (ilm-amcl: 10)";
-  process.defaults.solver_name = "ilm";
-  process.defaults.process_name = "ilm-solver";
-  process.defaults.strength = 20;
-  process.make_algorithm = [](const SolverSetup& setup) {
-    return std::make_unique<IlmSolverAlgorithm>(setup.map, setup.config.solver, setup.config.tracker);
-  };
-  process.describe = [](const LocalizerConfig&) { return std::string("solving"); };
-  return run_solver_process(argc, argv, process);
+  return ilm::dds::run_component(argc, argv, ilm::ilm_solver_component());
 }

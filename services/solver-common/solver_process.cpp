@@ -47,33 +47,39 @@ class SolverService : public dds::ServiceApplication {
 
 }  // namespace
 
-int run_solver_process(int argc, char** argv, const SolverProcess& process) {
-  dds::ServiceOptions defaults;
-  defaults.process_name = process.defaults.process_name;
-  dds::Service service({process.title, "robot whose frames to solve"}, defaults);
-  SolverOptions o{"", "", process.defaults.solver_name, process.defaults.strength, ""};
-  CLI::App& cli = service.cli();
-  cli.add_option("--field", o.field_path, "field YAML; default RoboCup AdultSize");
-  cli.add_option("--config", o.config_path, process.config_help);
-  cli.add_option("--solver-name", o.solver_name, "name in pose_estimate.solver");
-  cli.add_option("--strength", o.strength, process.strength_help)->check(CLI::Range(0, 999));
-  cli.add_option("--team", o.team,
-                 "team whose team/pose (partition team_<NAME>) tells a relocalized pose from its mirror");
-  return service.run(argc, argv, [&](dds::ServiceContext& context) {
-    const dds::ServiceOptions& shared = context.options();
-    const SolverIdentity identity{shared.robot_id, o.solver_name, shared.process_name, o.strength, o.team};
-    FieldMap map = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
-                                        : load_field_map(o.field_path);
-    const GamePlacements placements = o.field_path.empty() ? default_placements(map.dimensions())
-                                                           : load_field_config(o.field_path).placements;
-    const LocalizerConfig config =
-        o.config_path.empty() ? LocalizerConfig{} : load_localizer_config(o.config_path);
-    auto app = std::make_unique<SolverService>(process, std::move(map), placements, config,
-                                               context.participant(), identity);
-    spdlog::info("{} landmarks of '{}' on domain {}, ownership strength {}", process.describe(config),
-                 identity.robot_id, shared.domain, app->strength());
-    return app;
-  });
+dds::Component solver_component(const SolverProcess& process) {
+  dds::Component component;
+  component.name = process.component_name;
+  component.spec = {process.title, "robot whose frames to solve"};
+  component.process_name = process.defaults.process_name;
+  component.declare = [process](CLI::App& cli) -> dds::ServiceFactory {
+    auto options = std::make_shared<SolverOptions>(
+        SolverOptions{"", "", process.defaults.solver_name, process.defaults.strength, ""});
+    SolverOptions& declared = *options;
+    cli.add_option("--field", declared.field_path, "field YAML; default RoboCup AdultSize");
+    cli.add_option("--config", declared.config_path, process.config_help);
+    cli.add_option("--solver-name", declared.solver_name, "name in pose_estimate.solver");
+    cli.add_option("--strength", declared.strength, process.strength_help)->check(CLI::Range(0, 999));
+    cli.add_option("--team", declared.team,
+                   "team whose team/pose (partition team_<NAME>) tells a relocalized pose from its mirror");
+    return [process, options](dds::ServiceContext& context) -> std::unique_ptr<dds::ServiceApplication> {
+      const SolverOptions& o = *options;
+      const dds::ServiceOptions& shared = context.options();
+      const SolverIdentity identity{shared.robot_id, o.solver_name, shared.process_name, o.strength, o.team};
+      FieldMap map = o.field_path.empty() ? FieldMap::from_dimensions(FieldDimensions::adult_size())
+                                          : load_field_map(o.field_path);
+      const GamePlacements placements = o.field_path.empty() ? default_placements(map.dimensions())
+                                                             : load_field_config(o.field_path).placements;
+      const LocalizerConfig config =
+          o.config_path.empty() ? LocalizerConfig{} : load_localizer_config(o.config_path);
+      auto app = std::make_unique<SolverService>(process, std::move(map), placements, config,
+                                                 context.participant(), identity);
+      spdlog::info("{} landmarks of '{}' on domain {}, ownership strength {}", process.describe(config),
+                   identity.robot_id, shared.domain, app->strength());
+      return app;
+    };
+  };
+  return component;
 }
 
 }  // namespace ilm

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "ilm/dds/callback_dispatch.hpp"
 #include "ilm/dds/participant.hpp"
 
 namespace ilm::dds {
@@ -30,6 +31,7 @@ WriterEntity::~WriterEntity() {
 }
 
 bool WriterEntity::write(void* sample) {
+  const WriteScope writing;  // an intra-process reader's callback runs later, not inside this write
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return writer_ && writer_->write(sample);
 }

@@ -46,10 +46,18 @@ void ServiceApplication::run(ShutdownSignal& shutdown, double duration) {
   }
 }
 
-Participant& ServiceContext::participant() {
-  if (!participant_) participant_.emplace(options_.domain, options_.profiles, options_.process_name);
+Participant& ParticipantSlot::get() {
+  if (!participant_) participant_.emplace(domain_, profiles_, name_);
   return *participant_;
 }
+
+ServiceContext::ServiceContext(const ServiceOptions& options)
+    : options_(options),
+      own_(std::in_place, options.domain, options.profiles, options.process_name),
+      slot_(&*own_) {}
+
+ServiceContext::ServiceContext(const ServiceOptions& options, ParticipantSlot& shared)
+    : options_(options), slot_(&shared) {}
 
 Service::Service(const ServiceSpec& spec, ServiceOptions defaults)
     : options_(std::move(defaults)), cli_(spec.title) {
@@ -76,6 +84,14 @@ int Service::run(int argc, char** argv, const ServiceFactory& make) {
     spdlog::error("{}", e.what());
     return kExitError;
   }
+}
+
+int run_component(int argc, char** argv, const Component& component) {
+  ServiceOptions defaults;
+  defaults.process_name = component.process_name;
+  Service service(component.spec, defaults);
+  const ServiceFactory make = component.declare(service.cli());
+  return service.run(argc, argv, make);
 }
 
 }  // namespace ilm::dds

@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <stdexcept>
 
+#include "ilm/dds/callback_dispatch.hpp"
 #include "ilm/dds/convert.hpp"
 #include "ilm/dds/endpoints.hpp"
 #include "ilm_msgs/ilm_msgsPubSubTypes.h"
@@ -107,6 +108,7 @@ bool TeamPosePublisher::publish(double stamp, const Pose2& pose, const Eigen::Ma
 }
 
 bool TeamPosePublisher::write(const msg::TeamPose& sample) {
+  const WriteScope writing;  // an intra-process reader's callback runs later (callback_dispatch.hpp)
   return writer_->write(const_cast<msg::TeamPose*>(&sample));
 }
 

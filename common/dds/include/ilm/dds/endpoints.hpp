@@ -14,10 +14,13 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
+#include "ilm/dds/callback_dispatch.hpp"
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/participant_entity.hpp"
 
@@ -116,15 +119,39 @@ struct has_robot_id : std::false_type {};
 template <class T>
 struct has_robot_id<T, std::void_t<decltype(std::declval<const T&>().robot_id())>> : std::true_type {};
 
-/// Calls `on_sample` on a Fast DDS thread for every valid sample taken (of `options.robot_id`
-/// only, when that is set), and counts the samples DDS reports lost (lost()).
+/// A Reader's callback as its deferred runs hold it (callback_dispatch.hpp): they may run after
+/// the Reader is gone, and then do nothing. One runs at a time.
+template <class T>
+class ReaderCallback {
+ public:
+  using Function = std::function<void(const T&, const fdds::SampleInfo&)>;
+  explicit ReaderCallback(Function function) : function_(std::move(function)) {}
+  void operator()(const T& sample, const fdds::SampleInfo& info) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (function_) function_(sample, info);
+  }
+  /// No call after this returns (it waits for one under way).
+  void end() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    function_ = nullptr;
+  }
+
+ private:
+  std::mutex mutex_;
+  Function function_;
+};
+
+/// Calls `on_sample` for every valid sample taken (of `options.robot_id` only, when that is set),
+/// on a Fast DDS thread or, when the sample was delivered inside another callback or a write (the
+/// intra-process delivery of components in one process), after it (callback_dispatch.hpp); and
+/// counts the samples DDS reports lost (lost()).
 template <class T, class PubSubType>
 class Reader : public fdds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&, const fdds::SampleInfo&)>;
 
   Reader(Participant& participant, const std::string& topic, Callback on_sample, ReaderOptions options)
-      : on_sample_(std::move(on_sample)),
+      : on_sample_(std::make_shared<ReaderCallback<T>>(std::move(on_sample))),
         robot_id_(options.robot_id),
         entity_(
             participant, "'" + topic + "'",
@@ -158,7 +185,12 @@ class Reader : public fdds::DataReaderListener {
       if (!info.valid_data) continue;
       if constexpr (has_robot_id<T>::value)
         if (!robot_id_.empty() && sample.robot_id() != robot_id_) continue;  // a teammate's
-      on_sample_(sample, info);
+      if (callback_may_run_now()) {
+        const CallbackScope scope;
+        (*on_sample_)(sample, info);
+      } else {
+        defer_callback([callback = on_sample_, sample, info] { (*callback)(sample, info); });
+      }
     }
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
@@ -167,7 +199,7 @@ class Reader : public fdds::DataReaderListener {
   }
 
  private:
-  Callback on_sample_;
+  std::shared_ptr<ReaderCallback<T>> on_sample_;
   std::string robot_id_;
   std::atomic<unsigned long long> lost_{0};
   ReaderEntity entity_;  // last: deleted first, so no callback runs into the members above

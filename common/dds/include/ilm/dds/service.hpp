@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "ilm/dds/participant.hpp"
 #include "ilm/dds/shutdown.hpp"
@@ -83,20 +84,54 @@ class ServiceApplication {
   virtual void publish_health() {}
 };
 
-/// What an application is made from: the parsed options and the participant.
-class ServiceContext {
+/// The process's one participant, created when first asked for (Fast DDS 2.9 can deadlock
+/// deleting several participants of one process: docs/composition.md). Components that share a
+/// process share it, and with it Fast DDS's intra-process delivery between their endpoints.
+class ParticipantSlot {
  public:
-  explicit ServiceContext(const ServiceOptions& options) : options_(options) {}
-  const ServiceOptions& options() const { return options_; }
-  /// The process's one participant, created on the first call.
-  Participant& participant();
+  ParticipantSlot(int domain, std::string profiles, std::string name)
+      : domain_(domain), profiles_(std::move(profiles)), name_(std::move(name)) {}
+  Participant& get();
+  bool created() const { return participant_.has_value(); }
 
  private:
-  const ServiceOptions& options_;
+  int domain_;
+  std::string profiles_, name_;
   std::optional<Participant> participant_;
 };
 
+/// What an application is made from: the parsed options and the participant.
+class ServiceContext {
+ public:
+  /// A participant of its own, named after options.process_name.
+  explicit ServiceContext(const ServiceOptions& options);
+  /// The participant of `shared` (one process of several components); it must outlive the context.
+  ServiceContext(const ServiceOptions& options, ParticipantSlot& shared);
+  ServiceContext(const ServiceContext&) = delete;
+  ServiceContext& operator=(const ServiceContext&) = delete;
+  const ServiceOptions& options() const { return options_; }
+  /// The process's one participant, created on the first call.
+  Participant& participant() { return slot_->get(); }
+
+ private:
+  const ServiceOptions& options_;
+  std::optional<ParticipantSlot> own_;
+  ParticipantSlot* slot_;
+};
+
 using ServiceFactory = std::function<std::unique_ptr<ServiceApplication>(ServiceContext&)>;
+
+/// A service's application as a part that runs in a process of its own (run_component(): the
+/// service's executable, e.g. ilm-fusion) or beside others in one process (component_host.hpp:
+/// ilm-node), with the same options, health and behaviour either way.
+struct Component {
+  std::string name;          ///< its name in ilm-node's command line: perception, solver, fusion, ...
+  ServiceSpec spec;          ///< --help's title and the shared options it takes
+  std::string process_name;  ///< default --process-name (health.process, the logger)
+  /// Adds the component's own options to `cli` and returns how to make its application once
+  /// they are parsed (the returned factory owns the options' storage).
+  std::function<ServiceFactory(CLI::App& cli)> declare;
+};
 
 /// A service's main(): construct it first thing (it blocks the signals before any thread exists),
 /// add the service's own options to cli(), then return run(argc, argv, factory).
@@ -115,5 +150,8 @@ class Service {
   ServiceOptions options_;
   CLI::App cli_;
 };
+
+/// The whole main() of a component's own executable; its exit code.
+int run_component(int argc, char** argv, const Component& component);
 
 }  // namespace ilm::dds
