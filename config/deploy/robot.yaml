@@ -6,6 +6,9 @@
 # the offboard solver's estimates (strength 20) while they arrive, falls back to the onboard
 # solver (strength 10) within 250 ms when they stop (link cut, laptop gone: the 200 ms deadline),
 # and returns to the offboard one when it is back. Keys as in config/deploy/sim.yaml, plus
+#   compose       true (here): fusion, the onboard solver and perception run as one ilm-node
+#                 process, which costs the robot's computer less than three processes
+#                 (docs/composition.md); false: each runs its own executable, with the same args
 #   dds_profiles  the participant file every process gets (--dds-profiles); the addresses come
 #                 from ILM_DDS_ADDRESS and ILM_DDS_PEERS (or ILM_DDS_DISCOVERY_SERVER with
 #                 config/dds/two_host_discovery.xml), see config/dds/two_host.xml.
@@ -18,6 +21,7 @@ name: robot
 domain: 0
 duration: 0
 dds_profiles: config/dds/two_host.xml
+compose: true
 systemd:
   target: ilm-robot.target
   description: ILM localization on the robot
@@ -31,11 +35,13 @@ processes:
     pass_out_dir: true
     systemd: {unit: false}
   - command: ilm-fusion
+    component: fusion
     description: fusion filter (odometry + pose estimates -> fused_state), on the robot
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   # The backup: the same ILM solver, a lower strength, its own names in pose_estimate and health.
   - command: ilm-solver
+    component: solver
     name: ilm-solver-onboard
     description: onboard ILM solver, the backup (ownership strength 10), on the robot
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --strength, "10",
@@ -45,11 +51,13 @@ processes:
   # A second backup below the onboard solver: a unit only (ilm-launch does not start it), which
   # a robot enables by hand (deploy/systemd/README.md).
   - command: ilm-amcl
+    component: amcl
     launch: false
     description: aMCL solver, an alternative backup (strength 5), on either machine
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --strength, "5"]
     restart: on-failure
   - command: ilm-perception
+    component: perception
     description: perception adapter (detections -> landmarks), on the robot
     args: [--config, config/services/perception.yaml]
     restart: on-failure

@@ -13,10 +13,15 @@
 #               max_restarts, start_delay [s], member (DDS-Security identity), nice (-20..19:
 #               the niceness of the process and all its threads; unset: the launcher's own;
 #               below 0 needs root), launch (false: not started by ilm-launch, only a systemd
-#               unit), description (one line, the unit's), systemd (unit: false for no unit;
+#               unit), description (one line, the unit's), component (its name in ilm-node:
+#               see compose), systemd (unit: false for no unit;
 #               args: extra arguments of the unit only; out_dir: the unit's --out)
 #   systemd     target and description of the machine's systemd target (ilm-launch
 #               --emit-systemd DIR writes the units; see config/deploy/robot.yaml)
+#   compose     true: the processes with a `component` (perception, solver, amcl, fusion,
+#               gamecontroller) run as one ilm-node process, each with its own args
+#               (docs/composition.md; config/deploy/sim_composed.yaml); false, the default here:
+#               each runs its own executable
 name: sim
 domain: 0
 duration: 0
@@ -31,12 +36,15 @@ processes:
     # reports from its start on (into the same run folder).
     restart: on-failure
   - command: ilm-fusion
+    component: fusion
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   - command: ilm-solver
+    component: solver
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml]
     restart: on-failure
   - command: ilm-perception
+    component: perception
     args: [--config, config/services/perception.yaml]
     restart: on-failure
   - command: ilm-sim

@@ -6,6 +6,7 @@
 // The command lines are the deployments' (config/deploy/<name>.yaml, read with the loader
 // ilm-launch uses): a process added to a deployment, or an argument changed, is the tests' too.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -80,6 +81,10 @@ inline std::vector<std::string> deployment_command(const std::string& name, cons
 inline std::vector<std::string> for_test(std::vector<std::string> argv, const std::string& command,
                                          const std::string& fusion_state_file) {
   if (command == "ilm-fusion") argv.insert(argv.end(), {"--state-file", fusion_state_file});
+  if (command == kComposedProcessName) {  // the fusion component's options follow its name
+    const auto fusion = std::find(argv.begin() + 1, argv.end(), "fusion");
+    if (fusion != argv.end()) argv.insert(fusion + 1, {"--state-file", fusion_state_file});
+  }
   if (command == "ilm-monitor") argv.insert(argv.end(), {"--no-live", "--no-http", "--no-foxglove"});
   return argv;
 }

@@ -41,15 +41,16 @@ const UnitFile& unit_named(const std::vector<UnitFile>& units, const std::string
 
 TEST(SystemdUnits, TheRobotsUnitsAreItsServicesWithoutTheSimulatorAndTheBenchRecorder) {
   const DeployConfig robot = load_deploy_config(std::string(ILM_SOURCE_DIR) + "/config/deploy/robot.yaml");
+  ASSERT_TRUE(robot.compose) << "the robot runs its components in one process";
   const auto units = systemd_units(robot, options_for_test());
-  EXPECT_THAT(names_of(units),
-              ElementsAre("ilm-robot.target", "ilm-fusion.service", "ilm-solver-onboard.service",
-                          "ilm-amcl.service", "ilm-perception.service"));
+  EXPECT_THAT(names_of(units), ElementsAre("ilm-robot.target", "ilm-node.service", "ilm-amcl.service"));
+  EXPECT_THAT(unit_named(units, "ilm-node.service").text,
+              HasSubstr("ExecStart=/srv/ilm/build/release/services/ilm-node/ilm-node fusion --config "
+                        "config/localizer/ilm.yaml solver --config"));
   // ilm-amcl has a unit but ilm-launch does not start it.
   std::vector<std::string> launched;
   for (const ProcessSpec& p : launched_processes(robot)) launched.push_back(p.name);
-  EXPECT_THAT(launched, ElementsAre("ilm-monitor-onboard", "ilm-fusion", "ilm-solver-onboard",
-                                    "ilm-perception", "ilm-sim"));
+  EXPECT_THAT(launched, ElementsAre("ilm-monitor-onboard", "ilm-node", "ilm-sim"));
 }
 
 TEST(SystemdUnits, AServiceRunsTheDeploymentsArgumentsFromTheCheckoutWithTheMachinesSettings) {

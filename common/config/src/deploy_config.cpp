@@ -1,5 +1,6 @@
 #include "ilm/config/deploy_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -37,7 +38,7 @@ SystemdProcessSpec read_systemd_process(const YamlMap& map) {
 ProcessSpec read_process(const YamlMap& map) {
   map.reject_unknown_keys({"name", "command", "args", "dds", "pass_out_dir", "may_exit", "restart",
                            "max_restarts", "start_delay", "member", "nice", "launch", "description",
-                           "systemd", "terminal"});
+                           "systemd", "terminal", "component"});
   ProcessSpec p;
   if (!map.has("command")) map.fail("command", "is required (a service such as ilm-solver, or a path)");
   p.command = map.text("command");
@@ -67,6 +68,11 @@ ProcessSpec read_process(const YamlMap& map) {
   if (map.has("launch")) p.launch = map.boolean("launch");
   if (map.has("description")) p.description = map.text("description");
   if (map.has("systemd")) p.systemd = read_systemd_process(map.map("systemd"));
+  if (map.has("component")) {
+    p.component = map.text("component");
+    if (p.component.empty() || p.component.find_first_of(" \t-/") != std::string::npos)
+      map.fail("component", "expected a component's name (perception, solver, amcl, fusion, gamecontroller)");
+  }
   if (!p.systemd.out_dir.empty() && !p.pass_out_dir)
     map.fail("systemd", "out_dir is for processes with pass_out_dir: true");
   return p;
@@ -103,7 +109,7 @@ SystemdTargetSpec read_systemd_target(const YamlMap& map) {
 DeployConfig load_deploy_config(const std::string& path) {
   const YamlMap root(config_detail::load_yaml_file(path), path, "");
   root.reject_unknown_keys(
-      {"name", "domain", "duration", "dds_profiles", "security", "systemd", "processes"});
+      {"name", "domain", "duration", "dds_profiles", "security", "systemd", "compose", "processes"});
   DeployConfig d;
   d.name = root.has("name") ? root.text("name") : std::filesystem::path(path).stem().string();
   read_integer(root, "domain", 0, 232, d.domain);
@@ -114,6 +120,7 @@ DeployConfig load_deploy_config(const std::string& path) {
       root.fail("dds_profiles", "is empty (leave the key out for the loopback default)");
   }
   if (root.has("security")) d.security = read_security(root.map("security"));
+  if (root.has("compose")) d.compose = root.boolean("compose");
   if (root.has("systemd")) d.systemd = read_systemd_target(root.map("systemd"));
   if (d.systemd.target.empty()) d.systemd.target = "ilm-" + d.name + ".target";
   if (d.systemd.description.empty())
@@ -135,7 +142,62 @@ DeployConfig load_deploy_config(const std::string& path) {
     d.processes.push_back(std::move(p));
   }
   if (launched_processes(d).empty()) root.fail("processes", "has no process with launch: true");
+  if (d.compose) compose_components(d, path);
   return d;
+}
+
+void compose_components(DeployConfig& deployment, const std::string& path) {
+  std::size_t index = 0;  // of the process under way, for the errors
+  const auto fail = [&](const ProcessSpec&, const std::string& key, const std::string& reason) {
+    throw ConfigError(path, "processes[" + std::to_string(index) + "]." + key, reason);
+  };
+  ProcessSpec node;
+  node.name = kComposedProcessName;
+  node.command = kComposedProcessName;
+  node.max_restarts = 0;
+  std::vector<ProcessSpec> out;
+  std::set<std::string> components;
+  std::string names;
+  bool placed = false;
+  for (; index < deployment.processes.size(); ++index) {
+    ProcessSpec& p = deployment.processes[index];
+    if (p.component.empty() || !p.launch) {
+      if (p.name == node.name) fail(p, "name", "'" + p.name + "' is the composed process's name");
+      out.push_back(std::move(p));
+      continue;
+    }
+    if (!p.dds) fail(p, "dds", "a component is a DDS process");
+    if (p.pass_out_dir) fail(p, "pass_out_dir", "a component gets no run folder (run it as its own process)");
+    if (p.terminal) fail(p, "terminal", "a component cannot have the terminal (run it as its own process)");
+    if (p.may_exit) fail(p, "may_exit", "a component ends the whole node (run it as its own process)");
+    if (!p.systemd.args.empty()) fail(p, "systemd", "args of a component's unit have no unit to go to");
+    if (!components.insert(p.component).second)
+      fail(p, "component", "'" + p.component + "' is composed twice (one of each per node)");
+    if (!placed) {
+      node.start_delay = p.start_delay;
+      node.member = p.member;
+      node.nice = p.nice;
+      node.systemd.unit = false;
+    } else {
+      if (p.member != node.member)
+        fail(p, "member", "differs from the other components' (one process, one identity)");
+      if (p.nice != node.nice)
+        fail(p, "nice", "differs from the other components' (one process, one niceness)");
+    }
+    if (p.restart == RestartPolicy::OnFailure) node.restart = RestartPolicy::OnFailure;
+    node.max_restarts = std::max(node.max_restarts, p.max_restarts);
+    node.systemd.unit = node.systemd.unit || p.systemd.unit;
+    node.args.push_back(p.component);
+    node.args.insert(node.args.end(), p.args.begin(), p.args.end());
+    names += (names.empty() ? "" : ", ") + p.name;
+    if (!placed) out.push_back(ProcessSpec{});  // the node's place: the first component's
+    placed = true;
+  }
+  if (!placed) throw ConfigError(path, "compose", "is true but no launched process names a component");
+  node.description = "the robot's components in one process (ilm-node): " + names;
+  for (ProcessSpec& p : out)
+    if (p.command.empty()) p = node;
+  deployment.processes = std::move(out);
 }
 
 std::vector<ProcessSpec> launched_processes(const DeployConfig& deployment) {

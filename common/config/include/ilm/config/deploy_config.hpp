@@ -45,6 +45,9 @@ struct ProcessSpec {
   bool launch = true;
   std::string description;  ///< one line: what it is and where it runs (the unit's Description)
   SystemdProcessSpec systemd;
+  /// Its name as a component of ilm-node (perception, solver, amcl, fusion, gamecontroller);
+  /// with the deployment's `compose: true` it runs in the one ilm-node process (compose_components()).
+  std::string component;
 };
 
 /// DDS-Security for every dds process of a deployment (docs/team-and-security.md), one switch: `enabled`.
@@ -71,10 +74,25 @@ struct DeployConfig {
   std::string dds_profiles;
   SecuritySpec security;
   SystemdTargetSpec systemd;
+  /// The `compose` key: the processes with a `component` (and launch: true) run as one ilm-node
+  /// process, in `processes` already (compose_components()); false: each runs its own executable.
+  bool compose = false;
   std::vector<ProcessSpec> processes;  ///< in start order; also those with launch: false
 };
 
+/// With `compose: true`, the processes are composed already (compose_components()).
 DeployConfig load_deploy_config(const std::string& path);
+
+/// The name of the one process that runs a composed deployment's components.
+inline constexpr const char* kComposedProcessName = "ilm-node";
+
+/// Replaces the launched processes that name a `component` by one ilm-node process at the place of
+/// the first: its args are each component's name followed by the component's own args, in their
+/// order; it restarts on failure when any of them does (up to the most restarts any allows),
+/// starts at the first one's delay, and has their security member and niceness, which must agree.
+/// A component cannot have pass_out_dir, terminal, may_exit or unit-only args (they belong to a
+/// whole process). Fails (ConfigError naming `path` and the key) when they do not fit together.
+void compose_components(DeployConfig& deployment, const std::string& path);
 
 /// The processes ilm-launch starts (launch: true), in start order.
 std::vector<ProcessSpec> launched_processes(const DeployConfig& deployment);
