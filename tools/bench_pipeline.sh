@@ -1,47 +1,126 @@
 #!/usr/bin/env bash
-# Speed of the running service set (targets: latency p50 < 0.5 ms and p99 < 2 ms
-# at 100 Hz, the solver keeps up with >= 2 kHz of observations):
-#  1. end-to-end latency: the simulated pipeline (config/deploy/sim.yaml) for DURATION s; the
-#     monitor measures, per frame, the observation stamp to the fused_state that includes it, and
-#     the same stamp to the frame's detections, landmarks and pose_estimate samples (breakdown);
+# Speed and cost of the running service set (docs/performance.md, docs/composition.md):
+#  1. end-to-end latency and CPU: the simulated pipeline with the robot's services apart
+#     (config/deploy/sim.yaml) and composed into one ilm-node (sim_composed.yaml), side by side, for
+#     DURATION s each at every frame rate of --frame-rates (odometry at 100 Hz); the monitor
+#     measures, per frame, the observation stamp to the fused_state that includes it, and the same
+#     stamp to the frame's detections, landmarks and pose_estimate (breakdown); /proc gives each
+#     process's CPU (share of one core) and context switches per frame;
 #  2. solver throughput: one ilm-solver alone, driven by ilm-solver-load at rising frame rates; a
 #     rate is sustained when every frame is answered (landmarks is keep-last-1: a solver that falls
 #     behind skips frames instead of queueing them).
-# Usage: tools/bench_pipeline.sh [--duration S] [--rates "500 1000 ..."] [--out DIR]
+# Usage: tools/bench_pipeline.sh [--duration S] [--frame-rates "20 30"] [--rates "500 1000 ..."] [--out DIR]
 # Loopback only (config/dds/loopback.xml), on two DDS domains of its own (tests/domains.txt).
 # Build first: deploy/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 duration=30
+frame_rates="20 30"
 rates="500 1000 2000 4000 8000 16000"
 out="runs/bench-$(date +%Y%m%d-%H%M%S)"
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration=$2; shift 2 ;;
     --rates) rates=$2; shift 2 ;;
+    --frame-rates) frame_rates=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--duration S] [--rates \"R1 R2 ...\"] [--out DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--duration S] [--frame-rates \"F1 F2\"] [--rates \"R1 R2 ...\"] [--out DIR]" >&2; exit 2 ;;
   esac
 done
 bin=${ILM_BUILD:-build/release}
 pipeline_domain=$(tests/domains.sh tools/bench_pipeline.sh)
 solver_domain=$((pipeline_domain + 1))
+[ "$duration" -ge 10 ] || { echo "--duration: at least 10 s (the CPU window leaves out 6 s)" >&2; exit 2; }
 mkdir -p "$out"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
-echo "== end-to-end latency: sim pipeline for ${duration} s (domain $pipeline_domain)"
-"$bin/tools/ilm-launch" config/deploy/sim.yaml --duration "$duration" --domain "$pipeline_domain" --out "$out/pipeline" \
-  > "$out/pipeline.log" 2>&1 || { echo "pipeline run failed, see $out/pipeline.log" >&2; exit 1; }
-python3 - "$out/pipeline/report.json" <<'PY'
+# One run of a deployment at a frame rate: the monitor's latency, and the CPU each process used
+# (utime + stime of all its threads from /proc, over the run but its first 4 s and last 2 s, when
+# discovery, the resume window and the shutdown are over) and its context switches per frame.
+run_pipeline() {  # mode deployment frame_rate
+  local mode=$1 deployment=$2 fps=$3 dir="$out/$1-$3hz"
+  local yaml="$out/$1-$3hz.yaml"
+  # The deployment as shipped, the simulator at this frame rate.
+  sed "s|args: \[--config, config/services/sim.yaml\]|args: [--config, config/services/sim.yaml, --frame-rate, \"$fps\"]|" \
+    "config/deploy/$deployment.yaml" > "$yaml"
+  grep -q -- "--frame-rate" "$yaml" || { echo "$deployment.yaml: no ilm-sim args to set the frame rate" >&2; exit 1; }
+  "$bin/tools/ilm-launch" "$yaml" --duration "$duration" --domain "$pipeline_domain" --out "$dir" \
+    > "$dir.log" 2>&1 &
+  local launcher=$!
+  sleep 4
+  local children before after window_start window_end
+  children=$(pgrep -P "$launcher" | tr '\n' ' ')
+  before=$(cpu_sample $children)
+  window_start=$(date +%s.%N)
+  sleep $((duration - 6))
+  after=$(cpu_sample $children)
+  window_end=$(date +%s.%N)
+  wait "$launcher" || { echo "$mode run failed, see $dir.log" >&2; exit 1; }
+  python3 - "$mode" "$fps" "$dir/report.json" "$window_start" "$window_end" "$before" "$after" \
+    "$(getconf CLK_TCK)" >> "$out/pipelines.jsonl" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1]))
-b, l = r["latency_breakdown_ms"], r["latency_ms"]
-print(f"frames fused {l['frames']}, not fused {l['frames_not_fused']}; position RMSE {r['position_rmse_m']:.3f} m")
-print("stamp -> sample at the monitor [ms]     p50      p99")
-for k in ("detections", "landmarks", "pose_estimate", "fused_state"):
-    print(f"  {k:36s} {b[k]['p50']:7.3f}  {b[k]['p99']:7.3f}")
-print(f"  fused_state max {l['max']:.3f} ms; solver time p50 {r['solver_time_us']['p50']:.1f} us, "
-      f"p99 {r['solver_time_us']['p99']:.1f} us")
+mode, fps, report, t0, t1, before, after, hz = sys.argv[1:9]
+seconds = float(t1) - float(t0)
+def parse(text):  # "pid:name:ticks:switches ..."
+    out = {}
+    for item in text.split():
+        pid, name, ticks, switches = item.split(":")
+        out[pid] = (name, int(ticks), int(switches))
+    return out
+b, a = parse(before), parse(after)
+r = json.load(open(report))
+processes = {}
+for pid, (name, ticks, switches) in a.items():
+    if pid not in b: continue
+    processes[name] = {"cpu_percent": 100.0 * (ticks - b[pid][1]) / int(hz) / seconds,
+                       "switches_per_frame": (switches - b[pid][2]) / (seconds * float(fps))}
+print(json.dumps({"mode": mode, "frame_rate": float(fps), "seconds": seconds, "processes": processes,
+                  "latency_ms": r["latency_ms"], "breakdown_ms": r["latency_breakdown_ms"],
+                  "position_rmse_m": r["position_rmse_m"]}))
+PY
+}
+
+# "pid:name:ticks:switches" per process: utime + stime and context switches of all its threads.
+cpu_sample() {
+  local pid
+  for pid in "$@"; do
+    [ -r "/proc/$pid/stat" ] || continue
+    local name ticks switches
+    name=$(cat "/proc/$pid/comm")
+    # utime and stime are fields 14 and 15 of stat (after the name in parentheses: 12 and 13).
+    ticks=$(sed 's/^.*) //' "/proc/$pid/stat" | awk '{print $12 + $13}')
+    switches=$(cat /proc/"$pid"/task/*/status 2>/dev/null |
+      awk '/ctxt_switches/ {n += $2} END {print n + 0}')
+    printf '%s:%s:%s:%s ' "$pid" "$name" "$ticks" "$switches"
+  done
+}
+
+echo "== end-to-end latency and CPU: the sim pipeline apart (sim.yaml) and composed (sim_composed.yaml),"
+echo "   ${duration} s each at ${frame_rates// / and } Hz frames, 100 Hz odometry (domain $pipeline_domain)"
+: > "$out/pipelines.jsonl"
+for fps in $frame_rates; do
+  run_pipeline separate sim "$fps"
+  run_pipeline composed sim_composed "$fps"
+done
+python3 - "$out/pipelines.jsonl" <<'PY'
+import json, sys
+rows = [json.loads(line) for line in open(sys.argv[1])]
+robot = ("ilm-perception", "ilm-solver", "ilm-fusion", "ilm-node")  # what runs on the robot
+print("stamp -> fused_state at the monitor, and CPU in % of one core (the robot's processes)")
+print(f"  {'mode':9s} {'frames':>6s} {'p50 ms':>7s} {'p99 ms':>7s} {'robot %':>8s}  per process (% of a core, switches per frame)")
+for r in rows:
+    l = r["latency_ms"]
+    mine = {k: v for k, v in r["processes"].items() if k in robot}
+    total = sum(v["cpu_percent"] for v in mine.values())
+    detail = ", ".join(f"{k} {v['cpu_percent']:.2f} ({v['switches_per_frame']:.0f})" for k, v in sorted(mine.items()))
+    others = ", ".join(f"{k} {v['cpu_percent']:.2f}" for k, v in sorted(r["processes"].items()) if k not in robot)
+    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {l['p50']:7.3f} {l['p99']:7.3f} {total:8.2f}  {detail}; apart: {others}")
+print("stamp -> sample at the monitor [ms], p50 / p99:")
+for r in rows:
+    b = r["breakdown_ms"]
+    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz " +
+          "  ".join(f"{k} {b[k]['p50']:.3f} / {b[k]['p99']:.3f}" for k in ("detections", "landmarks", "pose_estimate", "fused_state")) +
+          f"; position RMSE {r['position_rmse_m']:.3f} m")
 PY
 
 echo "== solver throughput: ilm-solver alone (domain $solver_domain), 5 s per rate"

@@ -18,19 +18,23 @@ processes:
     # On a terminal, its live view refreshes in place at the bottom of ilm-launch's screen.
     terminal: true
   - command: ilm-fusion
+    component: fusion
     args: [--config, config/localizer/ilm.yaml]
     restart: on-failure
   # The primary: the higher ownership strength.
   - command: ilm-solver
+    component: solver
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --strength, "20"]
     restart: on-failure
     max_restarts: 10
   # The backup: same inputs (plus odometry) and output, solver "amcl".
   - command: ilm-amcl
+    component: amcl
     args: [--config, config/localizer/ilm.yaml, --field, config/field/adult_size.yaml, --strength, "10"]
     restart: on-failure
     max_restarts: 10
   - command: ilm-perception
+    component: perception
     args: [--config, config/services/perception.yaml]
     restart: on-failure
   - command: ilm-sim

@@ -54,23 +54,27 @@ inline std::vector<std::string> deployment_processes(const std::string& name,
 /// `out_dir`), with its start delay left to the test: this build's executable, and every argument
 /// that names a file of the repository made absolute, since ilm-launch runs its processes in the
 /// repository root and the tests do not.
+inline std::vector<std::string> command_of(const DeployConfig& d, const ProcessSpec& spec, int domain,
+                                           const std::string& out_dir = "") {
+  namespace fs = std::filesystem;
+  const auto in_source = [](const std::string& arg) {
+    const bool repository_file =
+        arg.find('/') != std::string::npos && fs::path(arg).is_relative() && fs::exists(source_path(arg));
+    return repository_file ? source_path(arg) : arg;
+  };
+  std::vector<std::string> argv{spec.command.find('/') != std::string::npos ? in_source(spec.command)
+                                : fs::exists(service_binary(spec.command))  ? service_binary(spec.command)
+                                                                            : tool_binary(spec.command)};
+  for (const std::string& arg : launch_arguments(d, spec, domain, out_dir)) argv.push_back(in_source(arg));
+  return argv;
+}
+
+/// The same for process `process` of config/deploy/<name>.yaml.
 inline std::vector<std::string> deployment_command(const std::string& name, const std::string& process,
                                                    int domain, const std::string& out_dir = "") {
-  namespace fs = std::filesystem;
   const DeployConfig& d = deployment(name);
-  for (const ProcessSpec& spec : launched_processes(d)) {
-    if (spec.name != process) continue;
-    const auto in_source = [](const std::string& arg) {
-      const bool repository_file =
-          arg.find('/') != std::string::npos && fs::path(arg).is_relative() && fs::exists(source_path(arg));
-      return repository_file ? source_path(arg) : arg;
-    };
-    std::vector<std::string> argv{spec.command.find('/') != std::string::npos ? in_source(spec.command)
-                                  : fs::exists(service_binary(spec.command))  ? service_binary(spec.command)
-                                                                              : tool_binary(spec.command)};
-    for (const std::string& arg : launch_arguments(d, spec, domain, out_dir)) argv.push_back(in_source(arg));
-    return argv;
-  }
+  for (const ProcessSpec& spec : launched_processes(d))
+    if (spec.name == process) return command_of(d, spec, domain, out_dir);
   throw std::invalid_argument("config/deploy/" + name + ".yaml starts no process '" + process + "'");
 }
 
@@ -87,6 +91,23 @@ inline std::vector<std::string> for_test(std::vector<std::string> argv, const st
   }
   if (command == "ilm-monitor") argv.insert(argv.end(), {"--no-live", "--no-http", "--no-foxglove"});
   return argv;
+}
+
+/// The ilm-node command line of deployment `name` composed (compose: true; docs/composition.md)
+/// but for the processes named in `apart`, which keep running alone: its components' args as the
+/// deployment gives them, fusion's checkpoint in `fusion_state_file`.
+inline std::vector<std::string> composed_node_command(const std::string& name, int domain,
+                                                      const std::string& fusion_state_file,
+                                                      const std::set<std::string>& apart = {}) {
+  DeployConfig d = deployment(name);
+  for (ProcessSpec& p : d.processes)
+    if (apart.count(p.name)) p.component.clear();
+  d.compose = true;
+  compose_components(d, source_path("config/deploy/" + name + ".yaml"));
+  for (const ProcessSpec& spec : launched_processes(d))
+    if (spec.name == kComposedProcessName)
+      return for_test(command_of(d, spec, domain), spec.command, fusion_state_file);
+  throw std::invalid_argument("config/deploy/" + name + ".yaml composes nothing");
 }
 
 /// Command line of process `name` of the sim deployment (config/deploy/sim.yaml) on `domain`.

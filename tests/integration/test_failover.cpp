@@ -3,7 +3,8 @@
 // ownership with a 200 ms deadline lets the readers follow the strongest live one. Killed with
 // SIGKILL, the ILM solver is replaced by aMCL within 250 ms and takes over again when restarted;
 // `ilm-ctl primary` swaps them on purpose. fused_state keeps flowing throughout; a swap outlives ilm-ctl,
-// a solver restart, and a restart of fusion and the solver together.
+// a solver restart, and a restart of fusion and the solver together. Failover and swap work the
+// same with the services composed into one ilm-node (docs/composition.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -245,15 +246,31 @@ class SwapObserver {
   dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates_;
 };
 
+/// How the pipeline's services run (docs/composition.md).
+enum class Form {
+  kSeparate,        ///< each its own process, as sim_failover.yaml runs them
+  kComposed,        ///< fusion, both solvers and perception in one ilm-node
+  kComposedButIlm,  ///< fusion, aMCL and perception in one ilm-node, the ILM solver alone (to be killed)
+};
+
 /// The sim pipeline with both solvers, consumers first (as config/deploy/sim_failover.yaml): the
-/// simulator starts once the others are up (their health reached `participant`).
+/// simulator starts once the others are up (their health reached `participant`). Composed, the
+/// node is `fusion` (and `amcl`, `perception`, and with kComposed `ilm` too: null pointers).
 struct FailoverPipeline {
-  FailoverPipeline(int domain, const TempDir& dir, dds::Participant& participant) {
+  FailoverPipeline(int domain, const TempDir& dir, dds::Participant& participant,
+                   Form form = Form::kSeparate) {
     const test::HealthWatch health(participant);
-    fusion = std::make_unique<ChildProcess>(fusion_command(domain, dir));
-    ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain));
-    amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain));
-    perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
+    if (form == Form::kSeparate) {
+      fusion = std::make_unique<ChildProcess>(fusion_command(domain, dir));
+      amcl = std::make_unique<ChildProcess>(solver_command("ilm-amcl", domain));
+      perception = std::make_unique<ChildProcess>(test::pipeline_command("ilm-perception", domain));
+    } else {
+      std::set<std::string> apart{"ilm-monitor", "ilm-sim"};
+      if (form == Form::kComposedButIlm) apart.insert("ilm-solver");
+      fusion = std::make_unique<ChildProcess>(
+          test::composed_node_command("sim_failover", domain, dir.path("fusion.json"), apart));
+    }
+    if (form != Form::kComposed) ilm = std::make_unique<ChildProcess>(solver_command("ilm-solver", domain));
     if (!health.wait_for({"ilm-fusion", "ilm-solver", "ilm-amcl", "ilm-perception"}, 10s))
       throw std::runtime_error("the failover pipeline's consumers did not start");
     sim = std::make_unique<ChildProcess>(test::pipeline_command("ilm-sim", domain));
@@ -261,12 +278,11 @@ struct FailoverPipeline {
   std::unique_ptr<ChildProcess> fusion, ilm, amcl, perception, sim;
 };
 
-TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterRestart) {
-  constexpr int kDomain = test::domain(0);
+void expect_killed_ilm_solver_replaced_by_amcl(int kDomain, Form form) {
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
-  FailoverPipeline pipeline(kDomain, dir, participant);
+  FailoverPipeline pipeline(kDomain, dir, participant, form);
   ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
   const double run_start = dds::now_seconds();
   // At a phase of the 20 Hz frames drawn from a seeded generator (printed): the switch time
@@ -318,6 +334,16 @@ TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterR
   EXPECT_LT(accuracy.position_rmse(), 0.25);
 }
 
+TEST(Failover, KilledIlmSolverIsReplacedByAmclWithin250msAndTakesOverAgainAfterRestart) {
+  expect_killed_ilm_solver_replaced_by_amcl(test::domain(0), Form::kSeparate);
+}
+
+// The same with fusion, aMCL and perception in one ilm-node: aMCL's estimates reach fusion inside
+// the process, the ILM solver's from outside, and the ownership between them is the same.
+TEST(Failover, ComposedFusionTakesAmclsEstimatesWithin250msOfTheIlmSolversKillAndIlmsAgainAfterRestart) {
+  expect_killed_ilm_solver_replaced_by_amcl(test::domain(4), Form::kComposedButIlm);
+}
+
 /// Runs `ilm-ctl primary <solver>` on `domain`; its exit status.
 int run_ctl_primary(int domain, const std::string& solver) {
   ChildProcess ctl({test::tool_binary("ilm-ctl"), "--domain", std::to_string(domain), "--readers", "3",
@@ -326,8 +352,7 @@ int run_ctl_primary(int domain, const std::string& solver) {
   return status && WIFEXITED(*status) ? WEXITSTATUS(*status) : -1;
 }
 
-TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
-  constexpr int kDomain = test::domain(1);
+void expect_ilm_ctl_primary_swaps(int kDomain, Form form) {
   const TempDir dir;
   dds::Participant participant(kDomain, dds::default_profiles_path(), "test_failover");
   SwapObserver observer(participant);
@@ -341,7 +366,7 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
         std::lock_guard<std::mutex> lock(mutex);
         if (stamps_seen.insert(test::stamp_ms(c.stamp())).second) commands_seen.push_back(dds::now_seconds());
       });
-  FailoverPipeline pipeline(kDomain, dir, participant);
+  FailoverPipeline pipeline(kDomain, dir, participant, form);
   ASSERT_TRUE(test::wait_until([&] { return observer.localized_by("ilm"); }, 10s)) << "ILM never localized";
   const double run_start = dds::now_seconds();
   // The subject: 3 s windows, ILM primary, aMCL primary, then ILM again, each for good.
@@ -391,6 +416,16 @@ TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
                               << delay.missing_runs;
   EXPECT_LT(delay.max_delay, kMaxFusionDelay);
   EXPECT_LT(observer.accuracy(run_start).position_rmse(), 0.25);
+}
+
+TEST(Failover, IlmCtlPrimarySwapsTheSolversWithoutRestartingFusion) {
+  expect_ilm_ctl_primary_swaps(test::domain(1), Form::kSeparate);
+}
+
+// The same with both solvers, fusion and perception in one ilm-node: the command and the solvers'
+// ownership strengths work inside the process as between processes.
+TEST(Failover, ComposedIlmCtlPrimarySwapsTheSolversInsideTheNode) {
+  expect_ilm_ctl_primary_swaps(test::domain(5), Form::kComposed);
 }
 
 TEST(Failover, ASwapOutlivesIlmCtlAndARestartOfTheDemotedSolver) {

@@ -3,12 +3,15 @@
 // follow the simulator's ground truth (paper, "Simulation": ILM fused with odometry). And the same
 // from pixels (config/deploy/sim_camera.yaml): ilm-sim's camera mode publishes camera_detections,
 // ilm-perception projects them with the AdultSize robot file, the solver weights by the points'
-// covariances.
+// covariances. And with the robot's services composed into one ilm-node process
+// (config/deploy/sim_composed.yaml): the same accuracy, and every topic still leaves the process.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "child_process.hpp"
 #include "ilm/core/evaluation/accuracy.hpp"
@@ -23,9 +26,15 @@ namespace {
 
 using namespace std::chrono_literals;
 
+/// What a reader outside the deployment's processes saw of its topics.
+struct SeenOutside {
+  unsigned long long landmarks = 0, pose_estimates = 0;
+  std::set<std::string> health_processes;  ///< health.process of every sample
+};
+
 /// Runs `deployment` (config/deploy/<name>.yaml) for 25 s on `domain` and returns the fused pose's
 /// error against the ground truth at the same stamps (empty on a failure, which it reports).
-AccuracyStats run_deployment(const std::string& deployment, int domain) {
+AccuracyStats run_deployment(const std::string& deployment, int domain, SeenOutside* seen = nullptr) {
   const TempDir dir;
   std::mutex mutex;
   std::map<std::int64_t, Pose2> truth_by_ms;  // ground truth by stamp [ms]
@@ -41,6 +50,23 @@ AccuracyStats run_deployment(const std::string& deployment, int domain) {
         if (!f.localized()) return;
         std::lock_guard<std::mutex> lock(mutex);
         fused.emplace_back(std::llround(dds::to_seconds(f.stamp()) * 1000.0), dds::from_msg(f.pose()));
+      });
+
+  SeenOutside outside;
+  dds::Reader<msg::Landmarks, msg::LandmarksPubSubType> landmarks(
+      participant, "landmarks", [&](const msg::Landmarks&, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++outside.landmarks;
+      });
+  dds::Reader<msg::PoseEstimate, msg::PoseEstimatePubSubType> estimates(
+      participant, "pose_estimate", [&](const msg::PoseEstimate&, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++outside.pose_estimates;
+      });
+  dds::Reader<msg::Health, msg::HealthPubSubType> health(
+      participant, "health", [&](const msg::Health& h, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        outside.health_processes.insert(h.process().to_string());
       });
 
   test::ChildProcess launcher({test::tool_binary("ilm-launch"),
@@ -63,6 +89,7 @@ AccuracyStats run_deployment(const std::string& deployment, int domain) {
     const auto it = truth_by_ms.find(ms);  // the same 10 ms tick grid
     if (it != truth_by_ms.end()) error.add(pose, it->second);
   }
+  if (seen) *seen = outside;
   std::cout << deployment << ": " << error.count() << " fused states, position RMSE " << error.position_rmse()
             << " m, heading RMSE " << error.heading_rmse() * 180.0 / M_PI << " deg\n";
   return error;
@@ -87,6 +114,25 @@ TEST(Pipeline, FusedPoseFollowsTheSimulatedRobotFromPixels) {
   EXPECT_LT(error.position_rmse(), 0.2);
   EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 4.0);
   RecordProperty("position_rmse_m", std::to_string(error.position_rmse()));
+}
+
+// The robot's services as components of one ilm-node (docs/composition.md): fusion, the solver
+// and perception hand their samples to one another inside the process, and the fused pose is as
+// good as theirs apart; every topic still reaches readers in another process (this test's, with
+// the topics' profiles: a QoS the node changed would not match them), and each component keeps
+// its own health.
+TEST(Pipeline, ComposedFusedPoseFollowsTheRobotAndEveryTopicStillLeavesTheProcess) {
+  SeenOutside seen;
+  const AccuracyStats error = run_deployment("sim_composed", test::domain(2), &seen);
+  ASSERT_GT(error.count(), 500);
+  EXPECT_LT(error.position_rmse(), 0.25);
+  EXPECT_LT(error.heading_rmse() * 180.0 / M_PI, 5.0);
+  // ~20 s of 20 Hz frames, each solved; a few lost to best effort on a loaded machine.
+  EXPECT_GT(seen.landmarks, 300u);
+  EXPECT_GT(seen.pose_estimates, 300u);
+  EXPECT_THAT(seen.health_processes, ::testing::IsSupersetOf({"ilm-perception", "ilm-solver", "ilm-fusion"}));
+  std::cout << "outside the node: " << seen.landmarks << " landmarks, " << seen.pose_estimates
+            << " pose estimates\n";
 }
 
 }  // namespace
