@@ -75,7 +75,8 @@ for pid, (name, ticks, switches) in a.items():
     processes[name] = {"cpu_percent": 100.0 * (ticks - b[pid][1]) / int(hz) / seconds,
                        "switches_per_frame": (switches - b[pid][2]) / (seconds * float(fps))}
 print(json.dumps({"mode": mode, "frame_rate": float(fps), "seconds": seconds, "processes": processes,
-                  "latency_ms": r["latency_ms"], "breakdown_ms": r["latency_breakdown_ms"],
+                  "latency_ms": r["latency_ms"], "published_ms": r["latency_to_published_ms"],
+                  "breakdown_ms": r["latency_breakdown_ms"],
                   "position_rmse_m": r["position_rmse_m"]}))
 PY
 }
@@ -106,15 +107,18 @@ python3 - "$out/pipelines.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(line) for line in open(sys.argv[1])]
 robot = ("ilm-perception", "ilm-solver", "ilm-fusion", "ilm-node")  # what runs on the robot
-print("stamp -> fused_state at the monitor, and CPU in % of one core (the robot's processes)")
-print(f"  {'mode':9s} {'frames':>6s} {'p50 ms':>7s} {'p99 ms':>7s} {'robot %':>8s}  per process (% of a core, switches per frame)")
+print("observation stamp -> the fused_state that includes the frame, written by fusion (its source")
+print("timestamp) and at the monitor [ms]; CPU of the robot's processes in % of one core")
+print(f"  {'mode':9s} {'frames':>6s} {'written p50':>11s} {'p99':>6s} {'monitor p50':>11s} {'p99':>6s} {'robot %':>8s}"
+      "  per process (% of a core, context switches per frame)")
 for r in rows:
-    l = r["latency_ms"]
+    l, w = r["latency_ms"], r["published_ms"]
     mine = {k: v for k, v in r["processes"].items() if k in robot}
     total = sum(v["cpu_percent"] for v in mine.values())
     detail = ", ".join(f"{k} {v['cpu_percent']:.2f} ({v['switches_per_frame']:.0f})" for k, v in sorted(mine.items()))
     others = ", ".join(f"{k} {v['cpu_percent']:.2f}" for k, v in sorted(r["processes"].items()) if k not in robot)
-    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {l['p50']:7.3f} {l['p99']:7.3f} {total:8.2f}  {detail}; apart: {others}")
+    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {w['p50']:11.3f} {w['p99']:6.3f} {l['p50']:11.3f} {l['p99']:6.3f}"
+          f" {total:8.2f}  {detail}; apart: {others}")
 print("stamp -> sample at the monitor [ms], p50 / p99:")
 for r in rows:
     b = r["breakdown_ms"]

@@ -46,7 +46,7 @@ MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& confi
           participant, "pose_estimate", [this](const msg::PoseEstimate& s, const Info&) { on_estimate(s); },
           dds::for_robot(config.robot_id)),
       fused_(
-          participant, "fused_state", [this](const msg::FusedState& s, const Info&) { on_fused(s); },
+          participant, "fused_state", [this](const msg::FusedState& s, const Info& info) { on_fused(s, info); },
           dds::for_robot(config.robot_id)),
       // Every robot's truth with a team (its team/pose track's accuracy), and every process's health.
       truth_(participant, "sim/ground_truth",
@@ -191,13 +191,18 @@ void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
   state_.stats.add_estimate_arrival(dds::to_seconds(s.stamp()), arrival);
 }
 
-void MonitorApp::on_fused(const msg::FusedState& s) {
+void MonitorApp::on_fused(const msg::FusedState& s, const dds::fdds::SampleInfo& info) {
   const double arrival = dds::now_seconds();
+  // Fusion's clock when it wrote the sample: the same machine's in simulation, where the latency
+  // is measured; another vendor's writer may send none (0).
+  const double written = info.source_timestamp.to_ns() > 0
+                             ? 1e-9 * static_cast<double>(info.source_timestamp.to_ns())
+                             : std::numeric_limits<double>::quiet_NaN();
   std::lock_guard<std::mutex> lock(mutex_);
   count("fused_state");
   const double t = dds::to_seconds(s.stamp());
   const Pose2 pose = dds::from_msg(s.pose());
-  if (!state_.stats.add_fused(t, pose, s.localized(), s.last_frame_id(), arrival)) {
+  if (!state_.stats.add_fused(t, pose, s.localized(), s.last_frame_id(), arrival, written)) {
     ++state_.malformed;
     return;
   }

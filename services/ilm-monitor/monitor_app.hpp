@@ -161,7 +161,7 @@ class MonitorApp {
   void on_landmarks(const msg::Landmarks& s);
   void on_odometry(const msg::Odometry& s);
   void on_estimate(const msg::PoseEstimate& s);
-  void on_fused(const msg::FusedState& s);
+  void on_fused(const msg::FusedState& s, const dds::fdds::SampleInfo& info);
   void on_truth(const msg::GroundTruth& s);
   void on_health(const msg::Health& s);
   void on_game_state(const msg::GameState& s);

@@ -86,6 +86,11 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
                           {"max", latency.max * 1e3},
                           {"frames", latency.count},
                           {"frames_not_fused", snapshot.stats.unfused_frames()}};
+  // To fusion's write of that state (its source timestamp): the latency of the localization
+  // itself, without the last hop to this reader.
+  const PercentileSummary published = snapshot.stats.published_latency_s();
+  report["latency_to_published_ms"] = {
+      {"p50", published.p50 * 1e3}, {"p99", published.p99 * 1e3}, {"max", published.max * 1e3}, {"frames", published.count}};
   // Where the latency goes: the same frames' landmarks and pose_estimate samples at the monitor.
   const PercentileSummary to_detections = snapshot.stats.detections_latency_s(),
                           to_landmarks = snapshot.stats.landmarks_latency_s(),

@@ -59,6 +59,22 @@ TEST(RunStatistics, LatencyEndsAtTheFirstFusedStateThatIncludesTheFrame) {
   EXPECT_EQ(stats.unfused_frames(), 1u);
 }
 
+// The same frames to the fused states' writes (source timestamps): the latency without the hop
+// to the monitor; a state without a write time (another vendor's writer) has none.
+TEST(RunStatistics, PublishedLatencyEndsAtTheWriteOfTheFusedStateThatIncludesTheFrame) {
+  RunStatistics stats;
+  stats.add_frame(1, 100.000, 100.005);
+  stats.add_frame(2, 100.050, 100.055);
+  stats.add_fused(100.06, Pose2{}, true, 1, 100.012, 100.002);  // frame 1 written 2 ms after its stamp
+  stats.add_fused(100.07, Pose2{}, true, 2, 100.070);           // frame 2: no write time
+  stats.add_fused(100.08, Pose2{}, true, 4, 100.090, 100.085);  // frame 4 arrives after its state
+  stats.add_frame(4, 100.080, 100.095);
+  const PercentileSummary published = stats.published_latency_s();
+  ASSERT_EQ(published.count, 2u);
+  EXPECT_NEAR(published.max, 0.005, 1e-9);  // frame 4: 100.080 -> 100.085
+  EXPECT_EQ(stats.latency_s().count, 3u);
+}
+
 TEST(RunStatistics, AFrameArrivingAfterANewerFusedFrameWasNeverFused) {
   RunStatistics stats;
   stats.add_fused(1.0, Pose2{}, true, 5, 1.00);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
 #include <utility>
@@ -62,8 +63,10 @@ class RunStatistics {
 
   /// A fused state that arrived at `arrival` (system clock [s]). Every state counts for the gap;
   /// only localized ones are compared with ground truth and only finite ones are kept.
+  /// `written`: when fusion wrote it (the sample's source timestamp; NaN when unknown), which ends
+  /// the frame's latency to the fused state's publication, without the hop to this reader.
   bool add_fused(double t, const Pose2& pose, bool localized, unsigned long long last_frame_id,
-                 double arrival) {
+                 double arrival, double written = std::numeric_limits<double>::quiet_NaN()) {
     if (last_arrival_) max_gap_ = std::max(max_gap_, arrival - *last_arrival_);
     last_arrival_ = arrival;
     if (!std::isfinite(t) || !is_finite(pose)) return reject();
@@ -73,13 +76,14 @@ class RunStatistics {
     // they have no latency and are counted apart.
     if (!max_frame_id_ || last_frame_id > *max_frame_id_) {
       max_frame_id_ = last_frame_id;
-      recent_fused_ids_.push_back(last_frame_id);
+      recent_fused_ids_.emplace_back(last_frame_id, written);
       if (recent_fused_ids_.size() > kRecentFusedIds) recent_fused_ids_.pop_front();
     }
     while (!pending_frames_.empty() && pending_frames_.front().first <= last_frame_id) {
-      if (pending_frames_.front().first == last_frame_id)
+      if (pending_frames_.front().first == last_frame_id) {
         latencies_.push_back(arrival - pending_frames_.front().second);
-      else
+        if (std::isfinite(written)) published_latencies_.push_back(written - pending_frames_.front().second);
+      } else
         ++unfused_frames_;
       pending_frames_.pop_front();
     }
@@ -96,11 +100,12 @@ class RunStatistics {
     // A fused state already covering this frame can arrive before the frame itself (two topics,
     // two delivery paths): then the frame ends at its own arrival.
     if (max_frame_id_ && frame_id <= *max_frame_id_) {
-      const bool fused =
-          std::find(recent_fused_ids_.begin(), recent_fused_ids_.end(), frame_id) != recent_fused_ids_.end();
-      if (fused)
+      const auto fused = std::find_if(recent_fused_ids_.begin(), recent_fused_ids_.end(),
+                                      [&](const auto& id_written) { return id_written.first == frame_id; });
+      if (fused != recent_fused_ids_.end()) {
         latencies_.push_back(arrival - stamp);
-      else
+        if (std::isfinite(fused->second)) published_latencies_.push_back(fused->second - stamp);
+      } else
         ++unfused_frames_;
       return;
     }
@@ -154,6 +159,8 @@ class RunStatistics {
   }
 
   PercentileSummary latency_s() const { return summarize(latencies_); }
+  /// A frame's observation stamp to the write of the first fused state that includes it.
+  PercentileSummary published_latency_s() const { return summarize(published_latencies_); }
   /// Observation stamp to the camera's `detections` sample at the monitor.
   PercentileSummary detections_latency_s() const { return summarize(detections_latencies_); }
   /// Observation stamp to the frame's `landmarks` sample at the monitor.
@@ -182,11 +189,12 @@ class RunStatistics {
   std::map<std::int64_t, Pose2> truth_, fused_;                       // by stamp [ms]
   std::deque<std::pair<unsigned long long, double>> pending_frames_;  // (frame id, stamp)
   std::optional<unsigned long long> max_frame_id_;
-  std::deque<unsigned long long> recent_fused_ids_;  // ascending, the newest kRecentFusedIds
+  // Ascending, the newest kRecentFusedIds, each with its state's write time.
+  std::deque<std::pair<unsigned long long, double>> recent_fused_ids_;
   std::optional<double> last_arrival_;
   double max_gap_ = 0.0;
-  std::vector<double> latencies_, detections_latencies_, landmarks_latencies_, estimate_latencies_,
-      solve_times_;
+  std::vector<double> latencies_, published_latencies_, detections_latencies_, landmarks_latencies_,
+      estimate_latencies_, solve_times_;
   unsigned long long rejected_ = 0, unfused_frames_ = 0;
 };
 
