@@ -76,7 +76,7 @@ for pid, (name, ticks, switches) in a.items():
                        "switches_per_frame": (switches - b[pid][2]) / (seconds * float(fps))}
 print(json.dumps({"mode": mode, "frame_rate": float(fps), "seconds": seconds, "processes": processes,
                   "latency_ms": r["latency_ms"], "published_ms": r["latency_to_published_ms"],
-                  "breakdown_ms": r["latency_breakdown_ms"],
+                  "breakdown_ms": r["latency_breakdown_ms"], "written_ms": r["latency_breakdown_written_ms"],
                   "position_rmse_m": r["position_rmse_m"]}))
 PY
 }
@@ -119,12 +119,13 @@ for r in rows:
     others = ", ".join(f"{k} {v['cpu_percent']:.2f}" for k, v in sorted(r["processes"].items()) if k not in robot)
     print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {w['p50']:11.3f} {w['p99']:6.3f} {l['p50']:11.3f} {l['p99']:6.3f}"
           f" {total:8.2f}  {detail}; apart: {others}")
-print("stamp -> sample at the monitor [ms], p50 / p99:")
-for r in rows:
-    b = r["breakdown_ms"]
-    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz " +
-          "  ".join(f"{k} {b[k]['p50']:.3f} / {b[k]['p99']:.3f}" for k in ("detections", "landmarks", "pose_estimate", "fused_state")) +
-          f"; position RMSE {r['position_rmse_m']:.3f} m")
+for title, key in (("written by its writer (source timestamps)", "written_ms"), ("at the monitor", "breakdown_ms")):
+    print(f"stamp -> each stage's sample of the frame, {title} [ms], p50 / p99:")
+    for r in rows:
+        b = r[key]
+        print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz " +
+              "  ".join(f"{k} {b[k]['p50']:.3f} / {b[k]['p99']:.3f}" for k in ("detections", "landmarks", "pose_estimate", "fused_state")) +
+              (f"; position RMSE {r['position_rmse_m']:.3f} m" if key == "breakdown_ms" else ""))
 PY
 
 echo "== solver throughput: ilm-solver alone (domain $solver_domain), 5 s per rate"

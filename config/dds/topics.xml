@@ -100,6 +100,15 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_reader>
+    <!-- fused_state for a reader that wants only the newest state: the solvers' prior, the
+         GameController's return packets, the live view. Best effort: a state lost is replaced by
+         the next one 10 ms later, and a reliable reader in another process costs fusion an
+         acknowledgement round per state (measured: docs/composition.md). Volatile: a best-effort
+         reader gets no history in Fast DDS; the next state comes within 10 ms. -->
+    <data_reader profile_name="fused_state_latest">
+      <qos><reliability><kind>BEST_EFFORT</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
 
     <!-- health: reliable, keep last 1 per process (keyed), transient local -->
     <data_writer profile_name="health">

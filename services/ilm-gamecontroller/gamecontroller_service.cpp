@@ -74,7 +74,7 @@ GameControllerService::GameControllerService(dds::Participant& participant, cons
             std::lock_guard<std::mutex> lock(mutex_);
             app_.on_fused_pose(s.pose().x(), s.pose().y(), s.pose().theta());
           },
-          dds::for_robot(shared.robot_id)) {
+          dds::newest_of_robot("fused_state_latest", shared.robot_id)) {
   spdlog::info(
       "listening for the GameController on {}:{} as team {} player {} ('{}' on domain {}); return "
       "packets to {}:{} every {} s",

@@ -30,23 +30,27 @@ const std::vector<std::string>& monitored_topics() {
 MonitorApp::MonitorApp(dds::Participant& participant, const MonitorConfig& config)
     : config_(config),
       detections_(
-          participant, "detections", [this](const msg::Detections& s, const Info&) { on_detections(s); },
+          participant, "detections",
+          [this](const msg::Detections& s, const Info& info) { on_detections(s, info); },
           dds::for_robot(config.robot_id)),
       camera_detections_(
           participant, "camera_detections",
-          [this](const msg::CameraDetections& s, const Info&) { on_camera_detections(s); },
+          [this](const msg::CameraDetections& s, const Info& info) { on_camera_detections(s, info); },
           dds::for_robot(config.robot_id)),
       landmarks_(
-          participant, "landmarks", [this](const msg::Landmarks& s, const Info&) { on_landmarks(s); },
+          participant, "landmarks",
+          [this](const msg::Landmarks& s, const Info& info) { on_landmarks(s, info); },
           dds::for_robot(config.robot_id)),
       odometry_(
           participant, "odometry", [this](const msg::Odometry& s, const Info&) { on_odometry(s); },
           dds::for_robot(config.robot_id)),
       estimates_(
-          participant, "pose_estimate", [this](const msg::PoseEstimate& s, const Info&) { on_estimate(s); },
+          participant, "pose_estimate",
+          [this](const msg::PoseEstimate& s, const Info& info) { on_estimate(s, info); },
           dds::for_robot(config.robot_id)),
       fused_(
-          participant, "fused_state", [this](const msg::FusedState& s, const Info& info) { on_fused(s, info); },
+          participant, "fused_state",
+          [this](const msg::FusedState& s, const Info& info) { on_fused(s, info); },
           dds::for_robot(config.robot_id)),
       // Every robot's truth with a team (its team/pose track's accuracy), and every process's health.
       truth_(participant, "sim/ground_truth",
@@ -118,29 +122,38 @@ std::vector<Teammate> MonitorApp::sample_team(double now) {
   return held;
 }
 
+double MonitorApp::written_at(const Info& info) {
+  // The writer's clock when it wrote the sample: this machine's in simulation, where latencies are
+  // measured; another vendor's writer may send none (0).
+  return info.source_timestamp.to_ns() > 0 ? 1e-9 * static_cast<double>(info.source_timestamp.to_ns())
+                                           : std::numeric_limits<double>::quiet_NaN();
+}
+
 void MonitorApp::count(const std::string& topic) {
   ++state_.counts[topic];
 }
 
-void MonitorApp::on_detections(const msg::Detections& s) {
+void MonitorApp::on_detections(const msg::Detections& s, const Info& info) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("detections");
   state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
+  state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
 }
 
 // A camera frame (pixels) is the same frame as `detections` for the latency breakdown and the loss:
 // a robot sends one or the other, with one frame_id sequence.
-void MonitorApp::on_camera_detections(const msg::CameraDetections& s) {
+void MonitorApp::on_camera_detections(const msg::CameraDetections& s, const Info& info) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("camera_detections");
   state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
+  state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
 }
 
-void MonitorApp::on_landmarks(const msg::Landmarks& s) {
+void MonitorApp::on_landmarks(const msg::Landmarks& s, const Info& info) {
   const double arrival = dds::now_seconds(), t = dds::to_seconds(s.stamp());
   recording::FrameRecord frame;
   frame.t = t;
@@ -151,6 +164,7 @@ void MonitorApp::on_landmarks(const msg::Landmarks& s) {
   count("landmarks");
   state_.landmarks_gaps.add(s.frame_id());
   state_.stats.add_frame(s.frame_id(), t, arrival);
+  state_.stats.add_write(RunStatistics::Stage::kLandmarks, t, written_at(info));
   // A frame with an unknown type or a NaN would be a malformed line for every reader of the log.
   if (!ok) {
     ++state_.malformed;
@@ -178,7 +192,7 @@ void MonitorApp::on_odometry(const msg::Odometry& s) {
   }
 }
 
-void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
+void MonitorApp::on_estimate(const msg::PoseEstimate& s, const Info& info) {
   const double arrival = dds::now_seconds();
   std::lock_guard<std::mutex> lock(mutex_);
   count("pose_estimate");
@@ -189,15 +203,12 @@ void MonitorApp::on_estimate(const msg::PoseEstimate& s) {
     state_.source_changes.push_back({arrival, s.solver().to_string(), gap});
   state_.stats.add_solve_time(s.solve_time_us());
   state_.stats.add_estimate_arrival(dds::to_seconds(s.stamp()), arrival);
+  state_.stats.add_write(RunStatistics::Stage::kEstimate, dds::to_seconds(s.stamp()), written_at(info));
 }
 
-void MonitorApp::on_fused(const msg::FusedState& s, const dds::fdds::SampleInfo& info) {
+void MonitorApp::on_fused(const msg::FusedState& s, const Info& info) {
   const double arrival = dds::now_seconds();
-  // Fusion's clock when it wrote the sample: the same machine's in simulation, where the latency
-  // is measured; another vendor's writer may send none (0).
-  const double written = info.source_timestamp.to_ns() > 0
-                             ? 1e-9 * static_cast<double>(info.source_timestamp.to_ns())
-                             : std::numeric_limits<double>::quiet_NaN();
+  const double written = written_at(info);
   std::lock_guard<std::mutex> lock(mutex_);
   count("fused_state");
   const double t = dds::to_seconds(s.stamp());

@@ -156,11 +156,13 @@ class MonitorApp {
 
  private:
   void count(const std::string& topic);
-  void on_detections(const msg::Detections& s);
-  void on_camera_detections(const msg::CameraDetections& s);
-  void on_landmarks(const msg::Landmarks& s);
+  /// A sample's source timestamp [s, system clock]; NaN when its writer sent none.
+  static double written_at(const dds::fdds::SampleInfo& info);
+  void on_detections(const msg::Detections& s, const dds::fdds::SampleInfo& info);
+  void on_camera_detections(const msg::CameraDetections& s, const dds::fdds::SampleInfo& info);
+  void on_landmarks(const msg::Landmarks& s, const dds::fdds::SampleInfo& info);
   void on_odometry(const msg::Odometry& s);
-  void on_estimate(const msg::PoseEstimate& s);
+  void on_estimate(const msg::PoseEstimate& s, const dds::fdds::SampleInfo& info);
   void on_fused(const msg::FusedState& s, const dds::fdds::SampleInfo& info);
   void on_truth(const msg::GroundTruth& s);
   void on_health(const msg::Health& s);

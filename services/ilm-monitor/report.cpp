@@ -89,8 +89,10 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   // To fusion's write of that state (its source timestamp): the latency of the localization
   // itself, without the last hop to this reader.
   const PercentileSummary published = snapshot.stats.published_latency_s();
-  report["latency_to_published_ms"] = {
-      {"p50", published.p50 * 1e3}, {"p99", published.p99 * 1e3}, {"max", published.max * 1e3}, {"frames", published.count}};
+  report["latency_to_published_ms"] = {{"p50", published.p50 * 1e3},
+                                       {"p99", published.p99 * 1e3},
+                                       {"max", published.max * 1e3},
+                                       {"frames", published.count}};
   // Where the latency goes: the same frames' landmarks and pose_estimate samples at the monitor.
   const PercentileSummary to_detections = snapshot.stats.detections_latency_s(),
                           to_landmarks = snapshot.stats.landmarks_latency_s(),
@@ -100,6 +102,17 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
       {"landmarks", {{"p50", to_landmarks.p50 * 1e3}, {"p99", to_landmarks.p99 * 1e3}}},
       {"pose_estimate", {{"p50", to_estimate.p50 * 1e3}, {"p99", to_estimate.p99 * 1e3}}},
       {"fused_state", {{"p50", latency.p50 * 1e3}, {"p99", latency.p99 * 1e3}}}};
+  // The same by the writers' clocks (source timestamps): where the time goes without the hops to
+  // the monitor, each stage's write after the observation.
+  const auto written = [&](RunStatistics::Stage stage) {
+    const PercentileSummary w = snapshot.stats.write_latency_s(stage);
+    return json{{"p50", w.p50 * 1e3}, {"p99", w.p99 * 1e3}};
+  };
+  report["latency_breakdown_written_ms"] = {
+      {"detections", written(RunStatistics::Stage::kDetections)},
+      {"landmarks", written(RunStatistics::Stage::kLandmarks)},
+      {"pose_estimate", written(RunStatistics::Stage::kEstimate)},
+      {"fused_state", {{"p50", published.p50 * 1e3}, {"p99", published.p99 * 1e3}}}};
   report["solver_time_us"] = {{"p50", solve.p50}, {"p99", solve.p99}, {"estimates", solve.count}};
   report["counts"] = snapshot.counts;
   unsigned long long lost_total = 0;

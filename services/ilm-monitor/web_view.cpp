@@ -111,7 +111,8 @@ WebView::WebView(dds::Participant* participant, const FieldMap& map, WebViewConf
     dds::Participant& p = *participant;
     const dds::ReaderOptions mine = dds::for_robot(config_.robot_id);
     fused_reader_.emplace(
-        p, "fused_state", [this](const msg::FusedState& s, const auto&) { take(s); }, mine);
+        p, "fused_state", [this](const msg::FusedState& s, const auto&) { take(s); },
+        dds::newest_of_robot("fused_state_latest", config_.robot_id));
     truth_reader_.emplace(
         p, "sim/ground_truth", [this](const msg::GroundTruth& s, const auto&) { take(s); }, mine);
     odometry_reader_.emplace(

@@ -31,7 +31,7 @@ SolverNode::SolverNode(dds::Participant& participant, SolverAlgorithm& algorithm
       fused_(
           participant, "fused_state",
           [this](const msg::FusedState& s, const dds::fdds::SampleInfo&) { on_fused_state(s); },
-          dds::for_robot(identity.robot_id)),
+          dds::newest_of_robot("fused_state_latest", identity.robot_id)),
       landmarks_(
           participant, "landmarks",
           [this](const msg::Landmarks& s, const dds::fdds::SampleInfo&) { on_landmarks(s); },

@@ -112,6 +112,14 @@ inline ReaderOptions for_robot(const std::string& robot_id) {
   return options;
 }
 
+/// The options of a reader of `robot_id`'s samples with the reader profile `profile` (e.g.
+/// fused_state_latest: the newest state, best effort).
+inline ReaderOptions newest_of_robot(const std::string& profile, const std::string& robot_id) {
+  ReaderOptions options = for_robot(robot_id);
+  options.profile = profile;
+  return options;
+}
+
 /// True for a type with a robot_id() member: ours. ROS 2 types (ilm-ros-bridge) have none; their
 /// readers cannot filter by robot (ReaderOptions::robot_id must stay empty).
 template <class T, class = void>

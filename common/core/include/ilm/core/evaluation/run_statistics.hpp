@@ -136,6 +136,18 @@ class RunStatistics {
       reject();
   }
 
+  /// A frame's sample of a stage before fusion, written at `written` by its writer's clock (the
+  /// sample's source timestamp): the breakdown without the hops to the monitor.
+  enum class Stage { kDetections, kLandmarks, kEstimate };
+  void add_write(Stage stage, double stamp, double written) {
+    if (std::isfinite(stamp) && std::isfinite(written))
+      write_latencies_[static_cast<std::size_t>(stage)].push_back(written - stamp);
+  }
+  /// Observation stamp to the write of that stage's sample.
+  PercentileSummary write_latency_s(Stage stage) const {
+    return summarize(write_latencies_[static_cast<std::size_t>(stage)]);
+  }
+
   void add_solve_time(double us) {
     if (std::isfinite(us) && us >= 0.0)
       solve_times_.push_back(us);
@@ -195,6 +207,7 @@ class RunStatistics {
   double max_gap_ = 0.0;
   std::vector<double> latencies_, published_latencies_, detections_latencies_, landmarks_latencies_,
       estimate_latencies_, solve_times_;
+  std::vector<double> write_latencies_[3];  // by Stage
   unsigned long long rejected_ = 0, unfused_frames_ = 0;
 };
 
