@@ -76,6 +76,7 @@ for pid, (name, ticks, switches) in a.items():
                        "switches_per_frame": (switches - b[pid][2]) / (seconds * float(fps))}
 print(json.dumps({"mode": mode, "frame_rate": float(fps), "seconds": seconds, "processes": processes,
                   "latency_ms": r["latency_ms"], "published_ms": r["latency_to_published_ms"],
+                  "pipeline_ms": r["latency_pipeline_ms"],
                   "breakdown_ms": r["latency_breakdown_ms"], "written_ms": r["latency_breakdown_written_ms"],
                   "position_rmse_m": r["position_rmse_m"]}))
 PY
@@ -107,17 +108,19 @@ python3 - "$out/pipelines.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(line) for line in open(sys.argv[1])]
 robot = ("ilm-perception", "ilm-solver", "ilm-fusion", "ilm-node")  # what runs on the robot
-print("observation stamp -> the fused_state that includes the frame, written by fusion (its source")
-print("timestamp) and at the monitor [ms]; CPU of the robot's processes in % of one core")
-print(f"  {'mode':9s} {'frames':>6s} {'written p50':>11s} {'p99':>6s} {'monitor p50':>11s} {'p99':>6s} {'robot %':>8s}"
-      "  per process (% of a core, context switches per frame)")
+print("latency [ms] to the fused_state that includes a frame, written by fusion (its source timestamp):")
+print("from the camera's sample's write (pipeline) and from the observation stamp (written), and at the")
+print("monitor from the stamp; CPU of the robot's processes in % of one core")
+print(f"  {'mode':9s} {'frames':>6s} {'pipeline p50':>12s} {'p99':>6s} {'written p50':>11s} {'p99':>6s} {'monitor p50':>11s} {'p99':>6s}"
+      f" {'robot %':>8s}  per process (% of a core, context switches per frame)")
 for r in rows:
-    l, w = r["latency_ms"], r["published_ms"]
+    l, w, p = r["latency_ms"], r["published_ms"], r["pipeline_ms"]
     mine = {k: v for k, v in r["processes"].items() if k in robot}
     total = sum(v["cpu_percent"] for v in mine.values())
     detail = ", ".join(f"{k} {v['cpu_percent']:.2f} ({v['switches_per_frame']:.0f})" for k, v in sorted(mine.items()))
     others = ", ".join(f"{k} {v['cpu_percent']:.2f}" for k, v in sorted(r["processes"].items()) if k not in robot)
-    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {w['p50']:11.3f} {w['p99']:6.3f} {l['p50']:11.3f} {l['p99']:6.3f}"
+    print(f"  {r['mode']:9s} {r['frame_rate']:4.0f}Hz {p['p50']:12.3f} {p['p99']:6.3f} {w['p50']:11.3f} {w['p99']:6.3f}"
+          f" {l['p50']:11.3f} {l['p99']:6.3f}"
           f" {total:8.2f}  {detail}; apart: {others}")
 for title, key in (("written by its writer (source timestamps)", "written_ms"), ("at the monitor", "breakdown_ms")):
     print(f"stamp -> each stage's sample of the frame, {title} [ms], p50 / p99:")

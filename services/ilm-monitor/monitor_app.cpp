@@ -140,6 +140,7 @@ void MonitorApp::on_detections(const msg::Detections& s, const Info& info) {
   state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
   state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
+  state_.stats.add_frame_input_write(s.frame_id(), written_at(info));
 }
 
 // A camera frame (pixels) is the same frame as `detections` for the latency breakdown and the loss:
@@ -151,6 +152,7 @@ void MonitorApp::on_camera_detections(const msg::CameraDetections& s, const Info
   state_.detections_gaps.add(s.frame_id());
   state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
   state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
+  state_.stats.add_frame_input_write(s.frame_id(), written_at(info));
 }
 
 void MonitorApp::on_landmarks(const msg::Landmarks& s, const Info& info) {

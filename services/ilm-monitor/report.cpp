@@ -89,6 +89,12 @@ nlohmann::json make_report(const MonitorSnapshot& snapshot, double now) {
   // To fusion's write of that state (its source timestamp): the latency of the localization
   // itself, without the last hop to this reader.
   const PercentileSummary published = snapshot.stats.published_latency_s();
+  // From the camera's sample's write to the fused state's: the localization's own share.
+  const PercentileSummary pipeline = snapshot.stats.pipeline_latency_s();
+  report["latency_pipeline_ms"] = {{"p50", pipeline.p50 * 1e3},
+                                   {"p99", pipeline.p99 * 1e3},
+                                   {"max", pipeline.max * 1e3},
+                                   {"frames", pipeline.count}};
   report["latency_to_published_ms"] = {{"p50", published.p50 * 1e3},
                                        {"p99", published.p99 * 1e3},
                                        {"max", published.max * 1e3},

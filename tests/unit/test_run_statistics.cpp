@@ -63,6 +63,7 @@ TEST(RunStatistics, LatencyEndsAtTheFirstFusedStateThatIncludesTheFrame) {
 // to the monitor; a state without a write time (another vendor's writer) has none.
 TEST(RunStatistics, PublishedLatencyEndsAtTheWriteOfTheFusedStateThatIncludesTheFrame) {
   RunStatistics stats;
+  stats.add_frame_input_write(1, 100.0005);  // the camera's sample of frame 1, written 0.5 ms after its stamp
   stats.add_frame(1, 100.000, 100.005);
   stats.add_frame(2, 100.050, 100.055);
   stats.add_fused(100.06, Pose2{}, true, 1, 100.012, 100.002);  // frame 1 written 2 ms after its stamp
@@ -73,6 +74,9 @@ TEST(RunStatistics, PublishedLatencyEndsAtTheWriteOfTheFusedStateThatIncludesThe
   ASSERT_EQ(published.count, 2u);
   EXPECT_NEAR(published.max, 0.005, 1e-9);  // frame 4: 100.080 -> 100.085
   EXPECT_EQ(stats.latency_s().count, 3u);
+  // From the camera sample's write: only frame 1 has one.
+  ASSERT_EQ(stats.pipeline_latency_s().count, 1u);
+  EXPECT_NEAR(stats.pipeline_latency_s().max, 0.0015, 1e-9);
 }
 
 TEST(RunStatistics, AFrameArrivingAfterANewerFusedFrameWasNeverFused) {

@@ -82,7 +82,7 @@ class RunStatistics {
     while (!pending_frames_.empty() && pending_frames_.front().first <= last_frame_id) {
       if (pending_frames_.front().first == last_frame_id) {
         latencies_.push_back(arrival - pending_frames_.front().second);
-        if (std::isfinite(written)) published_latencies_.push_back(written - pending_frames_.front().second);
+        add_published(last_frame_id, pending_frames_.front().second, written);
       } else
         ++unfused_frames_;
       pending_frames_.pop_front();
@@ -104,7 +104,7 @@ class RunStatistics {
                                       [&](const auto& id_written) { return id_written.first == frame_id; });
       if (fused != recent_fused_ids_.end()) {
         latencies_.push_back(arrival - stamp);
-        if (std::isfinite(fused->second)) published_latencies_.push_back(fused->second - stamp);
+        add_published(frame_id, stamp, fused->second);
       } else
         ++unfused_frames_;
       return;
@@ -143,6 +143,17 @@ class RunStatistics {
     if (std::isfinite(stamp) && std::isfinite(written))
       write_latencies_[static_cast<std::size_t>(stage)].push_back(written - stamp);
   }
+  /// The camera's sample of frame `frame_id` written at `written`: a fused state that includes the
+  /// frame ends its pipeline latency (pipeline_latency_s()).
+  void add_frame_input_write(unsigned long long frame_id, double written) {
+    if (!std::isfinite(written)) return;
+    input_writes_.emplace_back(frame_id, written);
+    if (input_writes_.size() > kRecentFusedIds) input_writes_.pop_front();
+  }
+  /// From the write of a frame's camera sample (detections or camera_detections) to the write of
+  /// the first fused state that includes it: the localization's own latency, without the camera's
+  /// time from exposure to its sample and without the hop to the monitor.
+  PercentileSummary pipeline_latency_s() const { return summarize(pipeline_latencies_); }
   /// Observation stamp to the write of that stage's sample.
   PercentileSummary write_latency_s(Stage stage) const {
     return summarize(write_latencies_[static_cast<std::size_t>(stage)]);
@@ -193,6 +204,15 @@ class RunStatistics {
   static constexpr std::size_t kRecentFusedIds = 256;
 
  private:
+  /// Frame `frame_id`, observed at `stamp`, is in a fused state written at `written` (NaN: unknown).
+  void add_published(unsigned long long frame_id, double stamp, double written) {
+    if (!std::isfinite(written)) return;
+    published_latencies_.push_back(written - stamp);
+    const auto input = std::find_if(input_writes_.begin(), input_writes_.end(),
+                                    [&](const auto& id_written) { return id_written.first == frame_id; });
+    if (input != input_writes_.end()) pipeline_latencies_.push_back(written - input->second);
+  }
+
   bool reject() {
     ++rejected_;
     return false;
@@ -208,6 +228,8 @@ class RunStatistics {
   std::vector<double> latencies_, published_latencies_, detections_latencies_, landmarks_latencies_,
       estimate_latencies_, solve_times_;
   std::vector<double> write_latencies_[3];  // by Stage
+  std::vector<double> pipeline_latencies_;
+  std::deque<std::pair<unsigned long long, double>> input_writes_;  // the newest kRecentFusedIds
   unsigned long long rejected_ = 0, unfused_frames_ = 0;
 };
 
