@@ -1,8 +1,8 @@
 // Clean shutdown of every service: on SIGINT and on SIGTERM each process of the simulated pipeline
-// exits with status 0 within 2 s, leaves no Fast DDS shared-memory segment behind, and no sample
-// was lost on the reliable topics while it ran. It holds the resource lock shm_segments
-// (tests/CMakeLists.txt) with every test that SIGKILLs services: their killed processes leave
-// orphaned segments that this test cannot tell from its own.
+// (and on SIGTERM the composed one's ilm-node, config/deploy/sim_composed.yaml) exits with status 0 within 2
+// s, leaves no Fast DDS shared-memory segment behind, and no sample was lost on the reliable topics while it
+// ran. It holds the resource lock shm_segments (tests/CMakeLists.txt) with every test that SIGKILLs services:
+// their killed processes leave orphaned segments that this test cannot tell from its own.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,11 +22,18 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-class CleanShutdown : public ::testing::TestWithParam<int> {};
+/// The signal, the deployment (config/deploy/<name>.yaml) and the test's domain index.
+struct Case {
+  int signal;
+  const char* deployment;
+  int domain_index;
+};
+
+class CleanShutdown : public ::testing::TestWithParam<Case> {};
 
 TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) {
-  const int signal = GetParam();
-  const int domain = test::domain(signal == SIGINT ? 0 : 1);
+  const int signal = GetParam().signal;
+  const int domain = test::domain(GetParam().domain_index);
   const TempDir dir;
   const auto orphans = [] {
     const auto names = dds::orphaned_shm_segments("/dev/shm", std::chrono::seconds(0));
@@ -35,9 +42,9 @@ TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) 
   const std::set<std::string> orphans_before = orphans();
   {
     std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> processes;
-    // Every process of config/deploy/sim.yaml, in its order: the monitor first.
+    // Every process of the deployment, in its order: the monitor first.
     for (const auto& [name, argv] :
-         test::sim_pipeline_commands(domain, dir.path("run"), dir.path("fusion.json")))
+         test::pipeline_commands(GetParam().deployment, domain, dir.path("run"), dir.path("fusion.json")))
       processes.emplace_back(name, std::make_unique<ChildProcess>(argv));
     std::this_thread::sleep_for(6s);  // the subject: a 6 s run, then every service's shutdown
     // Producers first, as ilm-launch does, so that no consumer misses a sample in flight.
@@ -74,9 +81,12 @@ TEST_P(CleanShutdown, EveryServiceExitsWithinTwoSecondsAndLeavesNoSharedMemory) 
   EXPECT_GE(estimates + 5, frames) << "pose estimates lost";
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, CleanShutdown, ::testing::Values(SIGINT, SIGTERM),
-                         [](const ::testing::TestParamInfo<int>& param) {
-                           return std::string(param.param == SIGINT ? "Sigint" : "Sigterm");
+INSTANTIATE_TEST_SUITE_P(Signals, CleanShutdown,
+                         ::testing::Values(Case{SIGINT, "sim", 0}, Case{SIGTERM, "sim", 1},
+                                           Case{SIGTERM, "sim_composed", 2}),
+                         [](const ::testing::TestParamInfo<Case>& param) {
+                           return std::string(param.param.signal == SIGINT ? "Sigint" : "Sigterm") +
+                                  (std::string(param.param.deployment) == "sim" ? "" : "Composed");
                          });
 
 }  // namespace
