@@ -57,6 +57,7 @@ int ComponentHost::run(int argc, char** argv) {
     chosen.cli = cli.add_subcommand(available_[i].name, available_[i].spec.title);
     // The node's options (--domain, --robot-id, ...) may also come after a component's.
     chosen.cli->fallthrough();
+    chosen.cli->footer("");  // the node's example is not the component's
     add_process_name_option(*chosen.cli, chosen.options.process_name);
     chosen.make = available_[i].declare(*chosen.cli);
   }
