@@ -7,7 +7,7 @@ file(GLOB ILM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test
 # the camera_detections type (ilm_dds_camera), test_ros_convert the ROS 2 types (ilm_ros), and test_gamecontroller_app the logic of a service's
 # folder: services only.
 if(NOT ILM_BUILD_SERVICES)
-  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert|live_view|launch_console)\\.cpp$")
+  list(FILTER ILM_UNIT_TESTS EXCLUDE REGEX "/test_(security_files|camera_convert|gamecontroller_app|ros_convert|live_view|launch_console|callback_dispatch)\\.cpp$")
 endif()
 foreach(test_source ${ILM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -20,6 +20,8 @@ foreach(test_source ${ILM_UNIT_TESTS})
 endforeach()
 if(ILM_BUILD_SERVICES)
   target_link_libraries(test_security_files PRIVATE ilm_dds)
+  # When a DDS reader's callback runs (ilm/dds/callback_dispatch.hpp), without DDS.
+  target_link_libraries(test_callback_dispatch PRIVATE ilm_dds)
   target_link_libraries(test_camera_convert PRIVATE ilm_dds_camera)
   # The ROS 2 conversions (common/ros) and the generated ROS types' CDR layout.
   target_link_libraries(test_ros_convert PRIVATE ilm_ros)
