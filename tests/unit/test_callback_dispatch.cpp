@@ -91,7 +91,7 @@ TEST(CallbackDispatch, AReadersCallbackCalledAfterItsEndDoesNothing) {
   int seen = 0;
   auto callback =
       std::make_shared<ReaderCallback<int>>([&](const int& v, const fdds::SampleInfo&) { seen += v; });
-  const fdds::SampleInfo info;
+  const fdds::SampleInfo info{};
   (*callback)(1, info);
   callback->end();
   (*callback)(10, info);
