@@ -1,5 +1,6 @@
 #include "ilm/dds/component_host.hpp"
 
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -18,6 +19,33 @@ struct Chosen {
   ServiceOptions options;  ///< the node's, with the component's own --process-name
   ServiceFactory make;
   CLI::App* cli = nullptr;
+};
+
+// The component whose code runs on this thread: its factory, its run and its stop. The log lines
+// then say whose they are ("[ilm-node/ilm-fusion]"); a DDS callback's lines, on Fast DDS's threads
+// that every component shares, have the node's name alone.
+thread_local const std::string* t_component = nullptr;
+
+class ComponentFlag : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg&, const std::tm&, spdlog::memory_buf_t& dest) override {
+    if (!t_component) return;
+    dest.push_back('/');
+    dest.append(t_component->data(), t_component->data() + t_component->size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<ComponentFlag>(); }
+};
+
+/// Marks the thread as running `name`'s code for its lifetime.
+class ComponentTag {
+ public:
+  explicit ComponentTag(const std::string& name) : previous_(t_component) { t_component = &name; }
+  ~ComponentTag() { t_component = previous_; }
+  ComponentTag(const ComponentTag&) = delete;
+  ComponentTag& operator=(const ComponentTag&) = delete;
+
+ private:
+  const std::string* previous_;
 };
 
 std::string names_of(const std::vector<Component>& components) {
@@ -67,6 +95,9 @@ int ComponentHost::run(int argc, char** argv) {
     return cli.exit(e);
   }
   spdlog::set_default_logger(spdlog::stderr_color_mt(node.process_name));
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<ComponentFlag>('*').set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%n%*] [%^%l%$] %v");
+  spdlog::default_logger()->set_formatter(std::move(formatter));
 
   // The order: --components first, then the subcommands as they came.
   std::vector<Chosen*> order;
@@ -110,6 +141,7 @@ int ComponentHost::run(int argc, char** argv) {
     options = node;
     options.process_name = process_name;
     try {
+      const ComponentTag tag(options.process_name);
       contexts.push_back(std::make_unique<ServiceContext>(options, participant));
       apps.push_back(chosen->make(*contexts.back()));
     } catch (const std::exception& e) {
@@ -128,6 +160,7 @@ int ComponentHost::run(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < apps.size(); ++i)
     threads.emplace_back([&, i] {
+      const ComponentTag tag(order[i]->options.process_name);
       try {
         apps[i]->run(stop, node.duration);
       } catch (const std::exception& e) {
@@ -142,6 +175,7 @@ int ComponentHost::run(int argc, char** argv) {
   stop.request();
   for (std::thread& thread : threads) thread.join();
   for (std::size_t i = 0; i < apps.size(); ++i) {
+    const ComponentTag tag(order[i]->options.process_name);
     try {
       apps[i]->stop();
     } catch (const std::exception& e) {
