@@ -134,25 +134,24 @@ void MonitorApp::count(const std::string& topic) {
 }
 
 void MonitorApp::on_detections(const msg::Detections& s, const Info& info) {
-  const double arrival = dds::now_seconds();
-  std::lock_guard<std::mutex> lock(mutex_);
-  count("detections");
-  state_.detections_gaps.add(s.frame_id());
-  state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
-  state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
-  state_.stats.add_frame_input_write(s.frame_id(), written_at(info));
+  on_camera_frame("detections", s.frame_id(), dds::to_seconds(s.stamp()), info);
 }
 
 // A camera frame (pixels) is the same frame as `detections` for the latency breakdown and the loss:
 // a robot sends one or the other, with one frame_id sequence.
 void MonitorApp::on_camera_detections(const msg::CameraDetections& s, const Info& info) {
-  const double arrival = dds::now_seconds();
+  on_camera_frame("camera_detections", s.frame_id(), dds::to_seconds(s.stamp()), info);
+}
+
+void MonitorApp::on_camera_frame(const std::string& topic, unsigned long long frame_id, double stamp,
+                                 const Info& info) {
+  const double arrival = dds::now_seconds(), written = written_at(info);
   std::lock_guard<std::mutex> lock(mutex_);
-  count("camera_detections");
-  state_.detections_gaps.add(s.frame_id());
-  state_.stats.add_detections_arrival(dds::to_seconds(s.stamp()), arrival);
-  state_.stats.add_write(RunStatistics::Stage::kDetections, dds::to_seconds(s.stamp()), written_at(info));
-  state_.stats.add_frame_input_write(s.frame_id(), written_at(info));
+  count(topic);
+  state_.detections_gaps.add(frame_id);
+  state_.stats.add_detections_arrival(stamp, arrival);
+  state_.stats.add_write(RunStatistics::Stage::kDetections, stamp, written);
+  state_.stats.add_frame_input_write(frame_id, written);
 }
 
 void MonitorApp::on_landmarks(const msg::Landmarks& s, const Info& info) {

@@ -160,6 +160,9 @@ class MonitorApp {
   static double written_at(const dds::fdds::SampleInfo& info);
   void on_detections(const msg::Detections& s, const dds::fdds::SampleInfo& info);
   void on_camera_detections(const msg::CameraDetections& s, const dds::fdds::SampleInfo& info);
+  /// Either of the two: one frame from the camera, `stamp` [s] its observation.
+  void on_camera_frame(const std::string& topic, unsigned long long frame_id, double stamp,
+                       const dds::fdds::SampleInfo& info);
   void on_landmarks(const msg::Landmarks& s, const dds::fdds::SampleInfo& info);
   void on_odometry(const msg::Odometry& s);
   void on_estimate(const msg::PoseEstimate& s, const dds::fdds::SampleInfo& info);

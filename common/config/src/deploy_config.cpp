@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "yaml_reader.hpp"
@@ -148,7 +149,7 @@ DeployConfig load_deploy_config(const std::string& path) {
 
 void compose_components(DeployConfig& deployment, const std::string& path) {
   std::size_t index = 0;  // of the process under way, for the errors
-  const auto fail = [&](const ProcessSpec&, const std::string& key, const std::string& reason) {
+  const auto fail = [&](const std::string& key, const std::string& reason) {
     throw ConfigError(path, "processes[" + std::to_string(index) + "]." + key, reason);
   };
   ProcessSpec node;
@@ -158,31 +159,32 @@ void compose_components(DeployConfig& deployment, const std::string& path) {
   std::vector<ProcessSpec> out;
   std::set<std::string> components;
   std::string names;
-  bool placed = false;
+  std::optional<std::size_t> node_at;  // the node's place in `out`: the first component's
   for (; index < deployment.processes.size(); ++index) {
     ProcessSpec& p = deployment.processes[index];
     if (p.component.empty() || !p.launch) {
-      if (p.name == node.name) fail(p, "name", "'" + p.name + "' is the composed process's name");
+      if (p.name == node.name) fail("name", "'" + p.name + "' is the composed process's name");
       out.push_back(std::move(p));
       continue;
     }
-    if (!p.dds) fail(p, "dds", "a component is a DDS process");
-    if (p.pass_out_dir) fail(p, "pass_out_dir", "a component gets no run folder (run it as its own process)");
-    if (p.terminal) fail(p, "terminal", "a component cannot have the terminal (run it as its own process)");
-    if (p.may_exit) fail(p, "may_exit", "a component ends the whole node (run it as its own process)");
-    if (!p.systemd.args.empty()) fail(p, "systemd", "args of a component's unit have no unit to go to");
+    if (!p.dds) fail("dds", "a component is a DDS process");
+    if (p.pass_out_dir) fail("pass_out_dir", "a component gets no run folder (run it as its own process)");
+    if (p.terminal) fail("terminal", "a component cannot have the terminal (run it as its own process)");
+    if (p.may_exit) fail("may_exit", "a component ends the whole node (run it as its own process)");
+    if (!p.systemd.args.empty()) fail("systemd", "args of a component's unit have no unit to go to");
     if (!components.insert(p.component).second)
-      fail(p, "component", "'" + p.component + "' is composed twice (one of each per node)");
-    if (!placed) {
+      fail("component", "'" + p.component + "' is composed twice (one of each per node)");
+    if (!node_at) {
+      node_at = out.size();
+      out.emplace_back();
       node.start_delay = p.start_delay;
       node.member = p.member;
       node.nice = p.nice;
       node.systemd.unit = false;
     } else {
       if (p.member != node.member)
-        fail(p, "member", "differs from the other components' (one process, one identity)");
-      if (p.nice != node.nice)
-        fail(p, "nice", "differs from the other components' (one process, one niceness)");
+        fail("member", "differs from the other components' (one process, one identity)");
+      if (p.nice != node.nice) fail("nice", "differs from the other components' (one process, one niceness)");
     }
     if (p.restart == RestartPolicy::OnFailure) node.restart = RestartPolicy::OnFailure;
     node.max_restarts = std::max(node.max_restarts, p.max_restarts);
@@ -190,13 +192,10 @@ void compose_components(DeployConfig& deployment, const std::string& path) {
     node.args.push_back(p.component);
     node.args.insert(node.args.end(), p.args.begin(), p.args.end());
     names += (names.empty() ? "" : ", ") + p.name;
-    if (!placed) out.push_back(ProcessSpec{});  // the node's place: the first component's
-    placed = true;
   }
-  if (!placed) throw ConfigError(path, "compose", "is true but no launched process names a component");
+  if (!node_at) throw ConfigError(path, "compose", "is true but no launched process names a component");
   node.description = "the robot's components in one process (ilm-node): " + names;
-  for (ProcessSpec& p : out)
-    if (p.command.empty()) p = node;
+  out[*node_at] = std::move(node);
   deployment.processes = std::move(out);
 }
 

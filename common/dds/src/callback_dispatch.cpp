@@ -11,9 +11,9 @@
 namespace ilm::dds {
 namespace {
 
-thread_local int t_writes = 0;     // WriteScope depth
-thread_local int t_callbacks = 0;  // CallbackScope depth
-thread_local std::deque<std::function<void()>>* t_queue = nullptr;
+thread_local int t_writes = 0;                           // WriteScope depth
+thread_local int t_callbacks = 0;                        // CallbackScope depth
+thread_local std::deque<std::function<void()>> t_queue;  // delivered inside a callback
 
 void run_guarded(const std::function<void()>& callback) {
   try {
@@ -97,9 +97,9 @@ CallbackScope::~CallbackScope() {
   }
   // The outermost callback: run what was delivered meanwhile, still marked as in a callback, so
   // that what those deliver is queued behind them.
-  while (t_queue && !t_queue->empty()) {
-    std::function<void()> callback = std::move(t_queue->front());
-    t_queue->pop_front();
+  while (!t_queue.empty()) {
+    std::function<void()> callback = std::move(t_queue.front());
+    t_queue.pop_front();
     run_guarded(callback);
   }
   --t_callbacks;
@@ -107,9 +107,7 @@ CallbackScope::~CallbackScope() {
 
 void defer_callback(std::function<void()> callback) {
   if (t_callbacks > 0) {
-    static thread_local std::deque<std::function<void()>> queue;
-    t_queue = &queue;
-    queue.push_back(std::move(callback));
+    t_queue.push_back(std::move(callback));
     return;
   }
   dispatch_thread().post(std::move(callback));

@@ -156,7 +156,6 @@ int ComponentHost::run(int argc, char** argv) {
 
   ShutdownSignal stop{ShutdownSignal::Manual{}};
   std::atomic<bool> failed{false};
-  std::atomic<int> ended{0};
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < apps.size(); ++i)
     threads.emplace_back([&, i] {
@@ -167,10 +166,9 @@ int ComponentHost::run(int argc, char** argv) {
         spdlog::error("{}: {}", order[i]->options.process_name, e.what());
         failed = true;
       }
-      ++ended;
       stop.request();  // one component's end is the node's: a supervisor restarts it whole
     });
-  while (!signals_.wait_for(std::chrono::milliseconds(100)) && ended == 0) {
+  while (!signals_.wait_for(std::chrono::milliseconds(100)) && !stop.requested()) {
   }
   stop.request();
   for (std::thread& thread : threads) thread.join();

@@ -92,7 +92,6 @@ class ParticipantSlot {
   ParticipantSlot(int domain, std::string profiles, std::string name)
       : domain_(domain), profiles_(std::move(profiles)), name_(std::move(name)) {}
   Participant& get();
-  bool created() const { return participant_.has_value(); }
 
  private:
   int domain_;

@@ -76,8 +76,7 @@ class RunStatistics {
     // they have no latency and are counted apart.
     if (!max_frame_id_ || last_frame_id > *max_frame_id_) {
       max_frame_id_ = last_frame_id;
-      recent_fused_ids_.emplace_back(last_frame_id, written);
-      if (recent_fused_ids_.size() > kRecentFusedIds) recent_fused_ids_.pop_front();
+      remember(recent_fused_ids_, last_frame_id, written);
     }
     while (!pending_frames_.empty() && pending_frames_.front().first <= last_frame_id) {
       if (pending_frames_.front().first == last_frame_id) {
@@ -100,11 +99,9 @@ class RunStatistics {
     // A fused state already covering this frame can arrive before the frame itself (two topics,
     // two delivery paths): then the frame ends at its own arrival.
     if (max_frame_id_ && frame_id <= *max_frame_id_) {
-      const auto fused = std::find_if(recent_fused_ids_.begin(), recent_fused_ids_.end(),
-                                      [&](const auto& id_written) { return id_written.first == frame_id; });
-      if (fused != recent_fused_ids_.end()) {
+      if (const std::optional<double> fused_written = recalled(recent_fused_ids_, frame_id)) {
         latencies_.push_back(arrival - stamp);
-        add_published(frame_id, stamp, fused->second);
+        add_published(frame_id, stamp, *fused_written);
       } else
         ++unfused_frames_;
       return;
@@ -146,9 +143,7 @@ class RunStatistics {
   /// The camera's sample of frame `frame_id` written at `written`: a fused state that includes the
   /// frame ends its pipeline latency (pipeline_latency_s()).
   void add_frame_input_write(unsigned long long frame_id, double written) {
-    if (!std::isfinite(written)) return;
-    input_writes_.emplace_back(frame_id, written);
-    if (input_writes_.size() > kRecentFusedIds) input_writes_.pop_front();
+    if (std::isfinite(written)) remember(input_writes_, frame_id, written);
   }
   /// From the write of a frame's camera sample (detections or camera_detections) to the write of
   /// the first fused state that includes it: the localization's own latency, without the camera's
@@ -208,9 +203,21 @@ class RunStatistics {
   void add_published(unsigned long long frame_id, double stamp, double written) {
     if (!std::isfinite(written)) return;
     published_latencies_.push_back(written - stamp);
-    const auto input = std::find_if(input_writes_.begin(), input_writes_.end(),
-                                    [&](const auto& id_written) { return id_written.first == frame_id; });
-    if (input != input_writes_.end()) pipeline_latencies_.push_back(written - input->second);
+    if (const std::optional<double> input = recalled(input_writes_, frame_id))
+      pipeline_latencies_.push_back(written - *input);
+  }
+
+  /// The newest kRecentFusedIds (frame id, write time) pairs, and the time of frame `frame_id`.
+  using RecentWrites = std::deque<std::pair<unsigned long long, double>>;
+  static void remember(RecentWrites& recent, unsigned long long frame_id, double written) {
+    recent.emplace_back(frame_id, written);
+    if (recent.size() > kRecentFusedIds) recent.pop_front();
+  }
+  static std::optional<double> recalled(const RecentWrites& recent, unsigned long long frame_id) {
+    const auto it =
+        std::find_if(recent.begin(), recent.end(), [&](const auto& e) { return e.first == frame_id; });
+    if (it == recent.end()) return std::nullopt;
+    return it->second;
   }
 
   bool reject() {
@@ -221,15 +228,14 @@ class RunStatistics {
   std::map<std::int64_t, Pose2> truth_, fused_;                       // by stamp [ms]
   std::deque<std::pair<unsigned long long, double>> pending_frames_;  // (frame id, stamp)
   std::optional<unsigned long long> max_frame_id_;
-  // Ascending, the newest kRecentFusedIds, each with its state's write time.
-  std::deque<std::pair<unsigned long long, double>> recent_fused_ids_;
+  RecentWrites recent_fused_ids_;  // ascending, each fused frame id with its state's write time
   std::optional<double> last_arrival_;
   double max_gap_ = 0.0;
   std::vector<double> latencies_, published_latencies_, detections_latencies_, landmarks_latencies_,
       estimate_latencies_, solve_times_;
   std::vector<double> write_latencies_[3];  // by Stage
   std::vector<double> pipeline_latencies_;
-  std::deque<std::pair<unsigned long long, double>> input_writes_;  // the newest kRecentFusedIds
+  RecentWrites input_writes_;  // each frame's camera sample's write time
   unsigned long long rejected_ = 0, unfused_frames_ = 0;
 };
 
